@@ -34,22 +34,34 @@ def explorer(draw, controls: dict, *, height="520px"):
     Returns
     -------
     ipywidgets.VBox
-        With attribute ``.refresh()`` that redraws (the browser test and pytest call it).
+        With ``.refresh(raise_errors=False)`` that redraws (pytest calls it), ``.controls`` and
+        ``.last_error`` (the exception of the latest redraw, or None).
     """
     import matplotlib.pyplot as plt
 
     out = W.Output(layout=W.Layout(height=height))
 
-    def refresh(*_):
+    def refresh(*_, raise_errors=False):
+        """Redraw with the controls' current values; with ``raise_errors`` re-raise a failure."""
+        error = None
         with out:
             out.clear_output(wait=True)
-            draw(**{k: w.value for k, w in controls.items()})
-            plt.show()
+            try:
+                draw(**{k: w.value for k, w in controls.items()})
+                plt.show()
+            except Exception as exc:  # shown in the Output widget, as ipywidgets would
+                error = exc
+                raise
+            finally:
+                box.last_error = error
+        if error is not None and raise_errors:
+            raise error
 
-    for w in controls.values():
-        w.observe(refresh, names="value")
     box = W.VBox([W.HBox(list(controls.values()), layout=W.Layout(flex_flow="row wrap")), out])
     box.refresh = refresh
     box.controls = controls
-    refresh()
+    box.last_error = None
+    for w in controls.values():
+        w.observe(refresh, names="value")
+    refresh(raise_errors=True)  # the first draw fails the cell, so CI sees it
     return box
