@@ -1,0 +1,118 @@
+"""Figures of occupancy grids and costmaps (RViz's map and costmap displays, seed Fig. 3.2)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ._common import axes_for
+
+_UNKNOWN_GREY = 205 / 255
+
+
+def _finish(ax, gridmap, title):
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    if title is None:
+        title = gridmap.name
+    if title:
+        ax.set_title(title)
+
+
+def plot_gridmap(gridmap, ax=None, *, title=None, **imshow_kwargs):
+    """Draw an occupancy grid in world coordinates [m] (row 0 at the bottom).
+
+    Free cells are white, occupied black, unknown (-1) grey 205 as in map_server images;
+    scale values 1..99 are shades of grey.
+
+    Returns
+    -------
+    matplotlib.image.AxesImage
+    """
+    occ = np.asarray(gridmap.occupancy).astype(float)
+    shade = 1.0 - np.clip(occ, 0.0, 100.0) / 100.0
+    shade[occ == -1] = _UNKNOWN_GREY
+    ax = axes_for(ax)
+    kwargs = dict(cmap="gray", vmin=0.0, vmax=1.0, interpolation="nearest")
+    kwargs.update(imshow_kwargs)
+    image = ax.imshow(shade, origin="lower", extent=gridmap.extent, **kwargs)
+    _finish(ax, gridmap, title)
+    return image
+
+
+def costmap_colormap():
+    """A 256-entry colormap for costmap_2d values: 0 white, 1..252 yellow -> red, 253 purple
+    (inscribed), 254 black (lethal), 255 grey (unknown)."""
+    import matplotlib as mpl
+    from matplotlib.colors import ListedColormap
+
+    colours = np.ones((256, 4))
+    colours[1:253] = mpl.colormaps["YlOrRd"](np.linspace(0.05, 0.95, 252))
+    colours[253] = (0.45, 0.1, 0.6, 1.0)
+    colours[254] = (0.0, 0.0, 0.0, 1.0)
+    colours[255] = (_UNKNOWN_GREY, _UNKNOWN_GREY, _UNKNOWN_GREY, 1.0)
+    return ListedColormap(colours, name="costmap_2d")
+
+
+def plot_costmap(costmap, ax=None, *, title=None, colorbar=False, **imshow_kwargs):
+    """Draw a costmap's costs (0..255) in world coordinates [m], as RViz's costmap display.
+
+    Returns
+    -------
+    matplotlib.image.AxesImage
+    """
+    ax = axes_for(ax)
+    kwargs = dict(cmap=costmap_colormap(), vmin=-0.5, vmax=255.5, interpolation="nearest")
+    kwargs.update(imshow_kwargs)
+    image = ax.imshow(costmap.cost, origin="lower", extent=costmap.gridmap.extent, **kwargs)
+    if title is None:
+        title = (f"costmap: r_inscribed {costmap.inscribed_radius:.3f} m, "
+                 f"inflation {costmap.inflation_radius:g} m, k {costmap.cost_scaling_factor:g}")
+    _finish(ax, costmap.gridmap, title)
+    if colorbar:
+        ax.figure.colorbar(image, ax=ax, label="cost")
+    return image
+
+
+def plot_cost_profile(costmap, ax=None, *, max_distance=None):
+    """Cost against distance to the nearest lethal cell [m] for the costmap's settings.
+
+    Marks the inscribed, circumscribed and inflation radii.
+
+    Returns
+    -------
+    list of matplotlib artists
+    """
+    from ..costmap import cell_inflation_radius, inflation_cost
+
+    ax = axes_for(ax, figsize=(6.0, 3.5), equal=False)
+    res = costmap.resolution
+    reach = max_distance if max_distance is not None else 1.2 * max(costmap.inflation_radius, res)
+    cells = np.arange(0, int(np.ceil(reach / res)) + 1, dtype=float)
+    cost = inflation_cost(cells, res, costmap.inscribed_radius, costmap.cost_scaling_factor)
+    cost = np.where(cells > cell_inflation_radius(costmap.inflation_radius, res), 0, cost)
+    artists = ax.step(cells * res, cost, where="mid", label="cost at a cell centre")
+    for r, name, style in ((costmap.inscribed_radius, "inscribed", ":"),
+                           (costmap.circumscribed_radius, "circumscribed", "--"),
+                           (costmap.inflation_radius, "inflation radius", "-.")):
+        artists.append(ax.axvline(r, color="0.4", linestyle=style, label=f"{name} {r:.3f} m"))
+    ax.set_xlabel("distance to the nearest lethal cell [m]")
+    ax.set_ylabel("cost")
+    ax.set_ylim(-5, 260)
+    ax.legend(fontsize="small")
+    return artists
+
+
+def plot_costmap_and_profile(costmap, *, figsize=(11.0, 4.8)):
+    """The costmap explorer's figure: the costmap (left) and its cost profile (right).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    import matplotlib.pyplot as plt
+
+    fig, (left, right) = plt.subplots(1, 2, figsize=figsize, layout="constrained",
+                                      gridspec_kw={"width_ratios": [1.1, 1.0]})
+    plot_costmap(costmap, ax=left)
+    plot_cost_profile(costmap, ax=right)
+    return fig

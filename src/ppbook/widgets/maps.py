@@ -1,0 +1,42 @@
+"""Costmap explorer: sliders over costmap_2d's inflation settings (seed section 3.1, Fig. 3.3)."""
+
+from __future__ import annotations
+
+from ..costmap import inflate, square_footprint
+from ..plots.maps import plot_costmap_and_profile
+from ._common import explorer, float_slider
+
+
+def costmap_explorer(gridmap=None, *, inflation_radius=3.0, cost_scaling_factor=1.2,
+                     half_side=0.5, footprint_padding=0.05, height="560px"):
+    """Sliders for inflation_radius [m], cost_scaling_factor [1/m], the square footprint's
+    half side [m] and footprint_padding [m]; redraws :func:`ppbook.inflate` of ``gridmap``.
+
+    Each redraw is ``inflate(gridmap, r, k, footprint=square_footprint(h), footprint_padding=p)``
+    followed by :func:`ppbook.plots.maps.plot_costmap_and_profile`. Defaults are the seed's
+    settings; ``gridmap`` defaults to the built-in "default" map.
+
+    Returns
+    -------
+    ipywidgets.VBox
+        With ``.refresh()`` and ``.controls``.
+    """
+    if gridmap is None:
+        from ..maps import load_map
+
+        gridmap = load_map("default")
+
+    def draw(inflation_radius, cost_scaling_factor, half_side, footprint_padding):
+        costmap = inflate(gridmap, inflation_radius, cost_scaling_factor,
+                          footprint=square_footprint(half_side),
+                          footprint_padding=footprint_padding)
+        plot_costmap_and_profile(costmap)
+
+    controls = {
+        "inflation_radius": float_slider(inflation_radius, 0.0, 4.0, 0.05, "inflation_radius [m]"),
+        "cost_scaling_factor": float_slider(cost_scaling_factor, 0.1, 10.0, 0.1,
+                                            "cost_scaling_factor [1/m]"),
+        "half_side": float_slider(half_side, 0.05, 0.8, 0.01, "footprint half side [m]"),
+        "footprint_padding": float_slider(footprint_padding, 0.0, 0.2, 0.01, "padding [m]"),
+    }
+    return explorer(draw, controls, height=height)
