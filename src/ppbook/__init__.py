@@ -32,6 +32,9 @@ _LAZY = {
     "load_movingai": "maps",
     "Costmap": "costmap",
     "inflate": "costmap",
+    "seed_costmap": "costmap",
+    "square_footprint": "costmap",
+    "save_movingai": "maps",
     "GridPlan": "planning",
     "Plan": "planning",
     "plan_grid": "planning",
@@ -42,6 +45,13 @@ _LAZY = {
     "simulate": "sim",
     "Run": "sim",
     "load_params": "config",
+    "save_params": "config",
+    "Params": "config",
+    "SimParams": "config",
+    "PurePursuitParams": "controllers",
+    "RegulatedPurePursuitParams": "controllers",
+    "GoToGoalParams": "controllers",
+    "LateralPIDParams": "controllers",
 }
 _SUBMODULES = {
     "analysis", "config", "controllers", "costmap", "geometry", "interpolation", "maps",

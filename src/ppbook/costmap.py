@@ -311,3 +311,18 @@ def inflate(gridmap: GridMap, inflation_radius: float, cost_scaling_factor: floa
         cost = np.where(unknown & takes, inflated, np.maximum(cost, inflated)).astype(np.uint8)
     return Costmap(cost, gridmap, inscribed, circumscribed, float(inflation_radius),
                    float(cost_scaling_factor), polygon)
+
+
+def seed_costmap(gridmap: GridMap) -> Costmap:
+    """The seed's planner costmap (section 3.1, Fig. 3.3): footprint ±0.5 m square, padding
+    0.05 m, inflation_radius 3.0 m, cost_scaling_factor 1.2 1/m, lethal threshold 100.
+
+    Note: the seed's text calls the footprint "a square of 0.5 m side", but its YAML vertices
+    (±0.5, ±0.5) describe a 1.0 m square; costmap_2d uses the vertices, so the inscribed radius is
+    0.55 m with the padding, and ``robot_radius: 0.20`` is ignored when a footprint is given.
+
+    >>> round(seed_costmap(GridMap(np.zeros((40, 40), np.int8), 0.05)).inscribed_radius, 3)
+    0.55
+    """
+    return inflate(gridmap, 3.0, 1.2, footprint=square_footprint(0.5), footprint_padding=0.05,
+                   lethal_threshold=100)

@@ -1,0 +1,151 @@
+"""Speed of ppbook's simulation loop against two straightforward peers, on the same 60 s mission.
+
+Run: ``python benchmarks/bench_sim.py``. Prints the best-of-N wall time of
+
+* ppbook: ``pp.simulate`` (scalar-math loop, incremental target search, one DataFrame at the end,
+  vectorised metrics), textbook pure pursuit with the continuous lookahead;
+* (a) the same algorithm written as a plain per-tick loop that calls numpy on every tick
+  (numpy distances over a window, ``geometry.world_to_robot``, ``np.clip``, preallocated arrays);
+* (b) PythonRobotics-style code (a ``State`` class, the nearest index searched over the whole
+  path with numpy on every tick, list appends);
+
+and the time to re-simulate and redraw the run figure (what a slider callback costs).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+
+import ppbook as pp
+from ppbook.geometry import polyline_lengths, world_to_robot
+
+DT, V, L = 0.05, 0.22, 0.3
+MAX_W = 2.84
+
+
+def mission_path(seconds=60.0, points_per_m=20):
+    """A smooth serpentine whose length takes ``seconds`` at 0.22 m/s."""
+    def serpentine(x_end, n):
+        x = np.linspace(0.0, x_end, n)
+        return np.column_stack([x, 0.6 * np.sin(2 * np.pi * x / 4.0)])
+
+    length = V * seconds
+    x_end = length * length / polyline_lengths(serpentine(length, 2000))[-1]
+    return serpentine(x_end, int(length * points_per_m) + 1)
+
+
+def best_of(fn, repeat):
+    times = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        out = fn()
+        times.append(time.perf_counter() - t0)
+    return min(times), out
+
+
+def numpy_per_tick(path):
+    """(a) The same loop, but numpy on every tick (what a first version usually looks like)."""
+    n_max = int((3 * polyline_lengths(path)[-1] / V + 20) / DT) + 1
+    log = np.zeros((n_max, 6))
+    pose = np.array([path[0, 0], path[0, 1], math.atan2(*(path[1] - path[0])[::-1])])
+    i = 0
+    k = 0
+    for k in range(n_max):
+        if np.hypot(*(path[-1] - pose[:2])) < 0.05:
+            break
+        window = path[i:i + 200]
+        d = np.hypot(window[:, 0] - pose[0], window[:, 1] - pose[1])
+        i += int(np.argmin(d))
+        ahead = np.hypot(path[i:, 0] - pose[0], path[i:, 1] - pose[1])
+        j = i + int(np.argmax(ahead >= L)) if np.any(ahead >= L) else len(path) - 1
+        dy = world_to_robot(path[j], pose)[1]
+        w = float(np.clip(V * 2 * dy / L**2, -MAX_W, MAX_W))
+        log[k] = (k * DT, pose[0], pose[1], pose[2], V, w)
+        yaw1 = pose[2] + w * DT
+        if abs(w) > 1e-9:
+            pose = pose + np.array([V / w * (np.sin(yaw1) - np.sin(pose[2])),
+                                    -V / w * (np.cos(yaw1) - np.cos(pose[2])), w * DT])
+        else:
+            pose = pose + np.array([V * DT * np.cos(pose[2]), V * DT * np.sin(pose[2]), 0.0])
+    return log[:k + 1]
+
+
+class State:
+    """(b) PythonRobotics' pure_pursuit.py style."""
+
+    def __init__(self, x=0.0, y=0.0, yaw=0.0, v=0.0):
+        self.x, self.y, self.yaw, self.v = x, y, yaw, v
+
+    def update(self, w):
+        self.x += self.v * math.cos(self.yaw) * DT
+        self.y += self.v * math.sin(self.yaw) * DT
+        self.yaw += w * DT
+
+
+def python_robotics(path):
+    cx, cy = path[:, 0], path[:, 1]
+    state = State(cx[0], cy[0], math.atan2(cy[1] - cy[0], cx[1] - cx[0]), V)
+    xs, ys, yaws, ts = [state.x], [state.y], [state.yaw], [0.0]
+    t, t_max = 0.0, 3 * polyline_lengths(path)[-1] / V + 20
+    while t < t_max and math.hypot(cx[-1] - state.x, cy[-1] - state.y) > 0.05:
+        d = np.hypot(cx - state.x, cy - state.y)          # whole path, every tick
+        ind = int(np.argmin(d))
+        while ind + 1 < len(cx) and math.hypot(cx[ind] - state.x, cy[ind] - state.y) < L:
+            ind += 1
+        alpha = math.atan2(cy[ind] - state.y, cx[ind] - state.x) - state.yaw
+        w = max(-MAX_W, min(MAX_W, 2.0 * V * math.sin(alpha) / L))
+        state.update(w)
+        t += DT
+        xs.append(state.x)
+        ys.append(state.y)
+        yaws.append(state.yaw)
+        ts.append(t)
+    return np.array([ts, xs, ys, yaws]).T
+
+
+def compare(points_per_m):
+    path = mission_path(points_per_m=points_per_m)
+    kw = dict(target="continuous", law="textbook", lookahead=L, speed_normal=V, dt=DT)
+    pp.simulate(path, **kw)                               # warm-up (imports, caches)
+    t_pp, run = best_of(lambda: pp.simulate(path, **kw), 7)
+    t_a, log_a = best_of(lambda: numpy_per_tick(path), 3)
+    t_b, log_b = best_of(lambda: python_robotics(path), 3)
+    sim_s = run.log.t.iloc[-1]
+    print(f"\nmission at {points_per_m} waypoints/m: {polyline_lengths(path)[-1]:.1f} m serpentine, {len(path)} waypoints, "
+          f"{sim_s:.1f} s simulated, {len(run.log)} ticks, reached_goal={run.metrics['reached_goal']}")
+    print(f"ppbook simulate (loop + DataFrame + metrics): {1000 * t_pp:7.1f} ms  "
+          f"({sim_s / t_pp:,.0f}x real time)")
+    print(f"(a) numpy on every tick (loop only):           {1000 * t_a:7.1f} ms  "
+          f"-> ppbook is {t_a / t_pp:.1f}x faster ({len(log_a)} ticks)")
+    print(f"(b) PythonRobotics style (loop only):          {1000 * t_b:7.1f} ms  "
+          f"-> ppbook is {t_b / t_pp:.1f}x faster ({len(log_b)} ticks)")
+    return path, kw
+
+
+def main():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    path, kw = compare(20)
+    compare(100)
+
+    fig, ax = plt.subplots(figsize=(6, 4))
+
+    def redraw():
+        ax.clear()
+        pp.simulate(path, **kw).plot(ax=ax)
+        fig.canvas.draw()
+
+    redraw()
+    t_draw, _ = best_of(redraw, 5)
+    print(f"re-simulate + redraw the run figure (a slider callback): {1000 * t_draw:.1f} ms")
+    plt.close(fig)
+
+
+if __name__ == "__main__":
+    main()

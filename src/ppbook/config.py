@@ -1,0 +1,304 @@
+"""Parameters of a mission and the seed's ``parametros.yaml``.
+
+:class:`Params` gathers one frozen dataclass per component; every field has a unique name, so
+``pp.simulate(path, lookahead=0.35, dt=0.05)`` can address any of them by name. The seed's
+Spanish names are translated in one place, :data:`SEED_NAMES` (the glossary of
+ARCHITECTURE.md).
+
+>>> p = Params.build(lookahead=0.35, velocidad_normal=0.15)
+>>> p.pure_pursuit.lookahead, p.pure_pursuit.speed_normal
+(0.35, 0.15)
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+import os
+import tempfile
+from dataclasses import asdict, dataclass, field, fields, replace
+from pathlib import Path
+
+from .controllers import (
+    GoToGoalParams,
+    LateralPIDParams,
+    PurePursuitParams,
+    RegulatedPurePursuitParams,
+)
+from .errors import MapFormatError, ParameterError, PPBookFileNotFoundError, require
+from .interpolation import InterpolationParams
+from .robot import RobotParams
+
+
+@dataclass(frozen=True)
+class SimParams:
+    """The simulation loop.
+
+    Parameters
+    ----------
+    dt : float
+        Control period [s]; the seed's ``rospy.Rate(20)`` gives 0.05.
+    """
+
+    dt: float = 0.05
+
+    def __post_init__(self):
+        require(_finite(self.dt) and self.dt > 0,
+                f"dt must be a positive number of seconds, got {self.dt!r}; the seed uses 0.05")
+
+
+@dataclass(frozen=True)
+class ReplannerParams:
+    """The obstacle replanner's parameters (used by the replanner issue; stored here now).
+
+    Parameters
+    ----------
+    front_window_deg : float
+        Half-width of the front scan window in mode 1 [deg] (seed ``ang_ini`` 45 /
+        ``ang_fin`` 315, i.e. ±45°).
+    mode2_segment_length : float
+        Length of each mode-2 segment [m] (seed ``longitud_tramos_modo_2``; the seed gives no
+        number, 1.0 is ppbook's choice).
+    detect_distance : float
+        Detection distance d [m] satisfying d·tanα − b > 0.5 (seed section 4.2.8: 1.3).
+    """
+
+    front_window_deg: float = 45.0
+    mode2_segment_length: float = 1.0
+    detect_distance: float = 1.3
+
+    def __post_init__(self):
+        for name in ("front_window_deg", "mode2_segment_length", "detect_distance"):
+            value = getattr(self, name)
+            require(_finite(value) and value > 0,
+                    f"{name} must be a positive finite number, got {value!r}")
+        require(self.front_window_deg <= 180,
+                f"front_window_deg must be at most 180, got {self.front_window_deg!r}")
+
+
+GROUPS = {
+    "robot": RobotParams,
+    "pure_pursuit": PurePursuitParams,
+    "regulated": RegulatedPurePursuitParams,
+    "go_to_goal": GoToGoalParams,
+    "lateral_pid": LateralPIDParams,
+    "sim": SimParams,
+    "replanner": ReplannerParams,
+    "interpolation": InterpolationParams,
+}
+
+#: top-level fields of :class:`Params` that are not in a group
+TOP_LEVEL = ("controller", "replan")
+
+#: the seed's parametros.yaml names -> ppbook's (ARCHITECTURE.md glossary)
+SEED_NAMES = {
+    "L": "lookahead",
+    "wp_tolerancia": "waypoint_tolerance",
+    "tolerancia_wp_replan": "waypoint_tolerance",
+    "escala_npoints": "points_per_m",
+    "interp_dim": "interp_dim",
+    "velocidad_normal": "speed_normal",
+    "velocidad_replan": "speed_replan",
+    "modo_pid": "controller",          # True -> "pid", False -> "pure_pursuit"
+    "modo_replanificar": "replan",
+    "ang_ini": "front_window_deg",     # 45 -> 45
+    "ang_fin": "front_window_deg",     # 315 -> 360 - 315 = 45
+    "longitud_tramos_modo_2": "mode2_segment_length",
+    "d": "detect_distance",
+}
+
+
+def _finite(value) -> bool:
+    try:
+        return math.isfinite(float(value))
+    except (TypeError, ValueError):
+        return False
+
+
+def _field_index() -> dict[str, str]:
+    """ppbook field name -> its group (each name is unique across groups)."""
+    index = {}
+    for group, cls in GROUPS.items():
+        for f in fields(cls):
+            assert f.name not in index, f"duplicate parameter name {f.name}"
+            index[f.name] = group
+    return index
+
+
+def parameter_names() -> list[str]:
+    """Every parameter name :func:`ppbook.simulate` and :meth:`Params.build` accept."""
+    return sorted([*_field_index(), *TOP_LEVEL])
+
+
+def _unknown(name, known) -> ParameterError:
+    close = difflib.get_close_matches(str(name), list(known), n=3, cutoff=0.6)
+    hint = f" Did you mean {', '.join(map(repr, close))}?" if close else ""
+    return ParameterError(f"unknown parameter {name!r}.{hint} "
+                          f"ppbook.config.parameter_names() lists them all.")
+
+
+@dataclass(frozen=True)
+class Params:
+    """All parameters of a mission, one frozen dataclass per component.
+
+    Build with :meth:`build` (flat names) or :func:`load_params` (a parametros.yaml);
+    :meth:`flat` gives the flat dict back.
+    """
+
+    robot: RobotParams = field(default_factory=RobotParams)
+    pure_pursuit: PurePursuitParams = field(default_factory=PurePursuitParams)
+    regulated: RegulatedPurePursuitParams = field(default_factory=RegulatedPurePursuitParams)
+    go_to_goal: GoToGoalParams = field(default_factory=GoToGoalParams)
+    lateral_pid: LateralPIDParams = field(default_factory=LateralPIDParams)
+    sim: SimParams = field(default_factory=SimParams)
+    replanner: ReplannerParams = field(default_factory=ReplannerParams)
+    interpolation: InterpolationParams = field(default_factory=InterpolationParams)
+    controller: str = "pure_pursuit"
+    replan: bool = False
+
+    @classmethod
+    def build(cls, base: Params | dict | str | os.PathLike | None = None, **overrides) -> Params:
+        """Params from ``base`` (Params, dict, YAML path or None) with flat ``overrides``.
+
+        Names may be ppbook's or the seed's (:data:`SEED_NAMES`); an unknown name raises a
+        :class:`~ppbook.errors.ParameterError` listing close matches.
+        """
+        if base is None:
+            params = cls()
+        elif isinstance(base, Params):
+            params = base
+        else:
+            params = load_params(base)
+        return params.replace(**overrides) if overrides else params
+
+    def replace(self, **flat) -> Params:
+        """A copy with the named fields changed (flat ppbook or seed names)."""
+        index = _field_index()
+        per_group: dict[str, dict] = {}
+        top: dict = {}
+        for name, value in _translate(flat).items():
+            if name in TOP_LEVEL:
+                top[name] = value
+            elif name in index:
+                per_group.setdefault(index[name], {})[name] = value
+            else:
+                raise _unknown(name, [*index, *TOP_LEVEL, *SEED_NAMES])
+        changes = {g: replace(getattr(self, g), **kw) for g, kw in per_group.items()}
+        if "replan" in top:
+            require(isinstance(top["replan"], bool), f"replan must be True or False, got "
+                                                      f"{top['replan']!r}")
+        if "controller" in top:
+            from .controllers import CONTROLLERS
+
+            require(top["controller"] in CONTROLLERS,
+                    f"controller must be one of {CONTROLLERS}, got {top['controller']!r}")
+        return replace(self, **changes, **top)
+
+    def flat(self) -> dict:
+        """Every parameter as ``{ppbook name: value}``."""
+        out = {}
+        for group in GROUPS:
+            out.update(asdict(getattr(self, group)))
+        out.update({name: getattr(self, name) for name in TOP_LEVEL})
+        return out
+
+    def __getitem__(self, name):
+        """Flat access: ``params["lookahead"]``."""
+        flat = self.flat()
+        if name not in flat:
+            raise _unknown(name, flat)
+        return flat[name]
+
+
+def _translate(raw: dict) -> dict:
+    """Map seed names to ppbook names (with the value conversions of the glossary)."""
+    out = {}
+    for key, value in raw.items():
+        name = SEED_NAMES.get(key, key)
+        if key == "modo_pid":
+            value = "pid" if _truthy(value) else "pure_pursuit"
+        elif key == "modo_replanificar":
+            value = _truthy(value)
+        elif key == "ang_fin":
+            value = 360.0 - float(value)
+        elif key == "interp_dim" and value is not None:
+            value = int(value)
+        if name in out and out[name] != value:
+            raise ParameterError(f"{key!r} gives {name}={value!r} but another key already gave "
+                                 f"{out[name]!r}; keep one of them")
+        out[name] = value
+    return out
+
+
+def _truthy(value) -> bool:
+    if isinstance(value, str):
+        return value.strip().lower() in ("1", "true", "yes", "si", "sí", "on")
+    return bool(value)
+
+
+def load_params(path_or_dict) -> Params:
+    """Read a parametros.yaml (seed or ppbook names) or a dict into :class:`Params`.
+
+    Replaces the seed's ``rospy.get_param`` reads of its parametros.yaml (sections 4.2.13, 5.4).
+    A nested ``{group: {field: value}}`` layout (what :func:`save_params` writes) is accepted
+    as well as a flat one; unknown keys raise :class:`~ppbook.errors.ParameterError`.
+
+    >>> load_params({"L": 0.14, "wp_tolerancia": 0.055, "modo_pid": False}).pure_pursuit.lookahead
+    0.14
+    """
+    if isinstance(path_or_dict, dict):
+        raw = dict(path_or_dict)
+    else:
+        import yaml
+
+        path = Path(path_or_dict)
+        if not path.is_file():
+            raise PPBookFileNotFoundError(f"parameter file {str(path)!r} does not exist; "
+                                          f"check the path")
+        try:
+            raw = yaml.safe_load(path.read_text(encoding="utf-8")) or {}
+        except yaml.YAMLError as exc:
+            raise MapFormatError(f"{path} is not valid YAML: {exc}") from exc
+        require(isinstance(raw, dict), f"{path} must hold a mapping of parameter names to values",
+                ParameterError)
+    flat = {}
+    for key, value in raw.items():
+        if key in GROUPS and isinstance(value, dict):
+            flat.update(value)
+        else:
+            flat[key] = value
+    return Params().replace(**flat)
+
+
+def save_params(params: Params, path, *, seed_names: bool = False) -> Path:
+    """Write ``params`` as YAML to ``path`` atomically; returns the path.
+
+    ``seed_names=True`` writes the flat seed parametros.yaml keys the seed's nodes read
+    (only the parameters the seed had), otherwise the full nested ppbook layout.
+    """
+    import yaml
+
+    if seed_names:
+        p, r = params.pure_pursuit, params.replanner
+        data = {"modo_pid": params.controller == "pid", "modo_replanificar": params.replan,
+                "L": p.lookahead, "wp_tolerancia": p.waypoint_tolerance,
+                "velocidad_normal": p.speed_normal, "velocidad_replan": p.speed_replan,
+                "ang_ini": r.front_window_deg, "ang_fin": 360.0 - r.front_window_deg,
+                "longitud_tramos_modo_2": r.mode2_segment_length, "d": r.detect_distance,
+                "escala_npoints": params.interpolation.points_per_m,
+                "interp_dim": params.interpolation.interp_dim}
+    else:
+        data = {g: asdict(getattr(params, g)) for g in GROUPS}
+        data.update({name: getattr(params, name) for name in TOP_LEVEL})
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            yaml.safe_dump(data, fh, sort_keys=False, allow_unicode=True)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+    return path

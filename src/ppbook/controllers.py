@@ -1,0 +1,555 @@
+"""Path-tracking controllers: pure pursuit (every variant), Regulated PP, go-to-goal and lateral PID.
+
+Each controller is built on a local path (the seed's ``/waypoints_local``) and called once
+per control tick with the pose the robot believes it has; it returns the (v, w) command
+[m/s, rad/s] and exposes what the log records (``target_index``, ``target_x``, ``target_y``,
+``dy``, ``lookahead``, ``goal_reached``). The per-tick code is scalar ``math`` on Python
+lists (no numpy), because a tick must cost microseconds; world -> robot frames follow
+:func:`ppbook.geometry.world_to_robot` (the tests check the logged ``dy`` against it).
+
+Waypoint supply (the seed's section 5.3), selected by ``target``:
+
+``"seed"``
+    The seed's ``controladorPP`` (5.3/5.4): starting at the robot, the first local waypoint
+    at distance >= L becomes the target and is kept until the robot is within
+    ``waypoint_tolerance`` of it; then the search continues from there.
+``"sequential"``
+    The seed's first, "erroneous" design (5.8): waypoints in order, advancing by at most one
+    waypoint per tick once the current one is closer than L.
+``"continuous"``
+    Coulter / Nav2: the lookahead point is the intersection of the circle of radius L with
+    the path, searched forward from the robot's projection on the path (monotone progress).
+
+Control law, selected by ``law``: ``"textbook"`` (Coulter) w = v·2·dy/L²; ``"seed"``
+(section 5.4, ``yaw = 2*dy/L**2``) w = 2·dy/L², i.e. the textbook law with a gain 1/v.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from .errors import ParameterError, require
+
+LAWS = ("textbook", "seed")
+TARGETS = ("seed", "sequential", "continuous")
+CONTROLLERS = ("pure_pursuit", "regulated_pure_pursuit", "pid", "lateral_pid")
+
+
+def _finite(value) -> bool:
+    try:
+        return math.isfinite(float(value))
+    except (TypeError, ValueError):
+        return False
+
+
+def _positive(obj, *names):
+    for name in names:
+        value = getattr(obj, name)
+        require(_finite(value) and value > 0,
+                f"{name} must be a positive finite number, got {value!r}; "
+                f"pass e.g. {name}=0.2")
+
+
+def _non_negative(obj, *names):
+    for name in names:
+        value = getattr(obj, name)
+        require(_finite(value) and value >= 0,
+                f"{name} must be a finite number >= 0, got {value!r}")
+
+
+@dataclass(frozen=True)
+class PurePursuitParams:
+    """Pure pursuit's parameters (the seed's ``Pure_Pursuit.py`` and its parametros.yaml).
+
+    Parameters
+    ----------
+    lookahead : float
+        L, lookahead distance [m] (seed ``L``; its best value 0.2).
+    law : {"seed", "textbook"}
+        Control law (module docstring). Default: the seed's.
+    target : {"seed", "sequential", "continuous"}
+        Waypoint supply (module docstring). Default: the seed's.
+    waypoint_tolerance : float
+        Distance [m] at which the held target counts as reached (seed ``wp_tolerancia`` /
+        ``tolerancia_wp_replan``, 0.05).
+    goal_tolerance : float
+        Distance [m] to the last waypoint at which the stop signal (``/parada``) is raised.
+    adaptive_end_lookahead : bool
+        The seed's section 5.9: once no waypoint at distance >= L remains, the law uses the
+        distance to the last waypoint (at least ``goal_tolerance``) instead of L, so the
+        robot can finish; False keeps L (with large L the robot may then miss the goal).
+    speed_normal, speed_replan : float
+        Constant linear speed [m/s] outside / inside replanning (seed ``velocidad_normal``,
+        ``velocidad_replan``; the seed gives no numbers: 0.22, the Burger's maximum, and
+        0.1 are ppbook's choice).
+    """
+
+    lookahead: float = 0.2
+    law: str = "seed"
+    target: str = "seed"
+    waypoint_tolerance: float = 0.05
+    goal_tolerance: float = 0.05
+    adaptive_end_lookahead: bool = True
+    speed_normal: float = 0.22
+    speed_replan: float = 0.1
+
+    def __post_init__(self):
+        _positive(self, "lookahead", "speed_normal", "speed_replan")
+        _non_negative(self, "waypoint_tolerance", "goal_tolerance")
+        require(self.law in LAWS, f"law must be one of {LAWS}, got {self.law!r}")
+        require(self.target in TARGETS, f"target must be one of {TARGETS}, got {self.target!r}")
+
+
+@dataclass(frozen=True)
+class RegulatedPurePursuitParams:
+    """Nav2 Regulated Pure Pursuit's extras (nav2_regulated_pure_pursuit_controller).
+
+    The carrot is interpolated on the path (``target="continuous"``) and the law is the
+    textbook one with the carrot's distance, w = v·2·dy/d². Speed and ``goal_tolerance``
+    come from :class:`PurePursuitParams`.
+
+    Parameters
+    ----------
+    lookahead_time : float
+        Velocity-scaled lookahead L = |v|·lookahead_time [s] (Nav2 1.5).
+    min_lookahead, max_lookahead : float
+        Clamp of the scaled lookahead [m] (Nav2 0.3 / 0.9).
+    use_velocity_scaled_lookahead : bool
+        False uses ``lookahead`` of :class:`PurePursuitParams` instead.
+    regulated_min_radius : float
+        Below this path radius [m] the speed is scaled by radius / regulated_min_radius (Nav2 0.9).
+    regulated_min_speed : float
+        Floor [m/s] of the curvature-regulated speed. Nav2's default 0.25 is above the Burger's
+        0.22 m/s, which silently disables the regulation; ppbook uses 0.05.
+    approach_distance : float
+        Remaining path length [m] below which the speed is scaled down towards the goal (Nav2 0.6).
+    min_approach_speed : float
+        Floor [m/s] of the approach slow-down (Nav2 0.05).
+    rotate_to_heading_angle : float
+        Rotate in place when the carrot is more than this far off the heading [rad] (Nav2 0.785).
+    rotate_to_heading_rate : float
+        Yaw rate of that rotation [rad/s] (Nav2 1.8).
+    """
+
+    lookahead_time: float = 1.5
+    min_lookahead: float = 0.3
+    max_lookahead: float = 0.9
+    use_velocity_scaled_lookahead: bool = True
+    regulated_min_radius: float = 0.9
+    regulated_min_speed: float = 0.05
+    approach_distance: float = 0.6
+    min_approach_speed: float = 0.05
+    rotate_to_heading_angle: float = 0.785
+    rotate_to_heading_rate: float = 1.8
+
+    def __post_init__(self):
+        _positive(self, "lookahead_time", "min_lookahead", "max_lookahead",
+                  "regulated_min_radius", "rotate_to_heading_angle", "rotate_to_heading_rate")
+        _non_negative(self, "regulated_min_speed", "approach_distance", "min_approach_speed")
+        require(self.min_lookahead <= self.max_lookahead,
+                f"min_lookahead ({self.min_lookahead}) must not exceed max_lookahead "
+                f"({self.max_lookahead})")
+
+
+@dataclass(frozen=True)
+class GoToGoalParams:
+    """diff_drive's go-to-goal controller (merose/diff_drive ``goal_controller.py``), the seed's "PID".
+
+    Parameters
+    ----------
+    kp, ka, kb : float
+        Gains of v = kp·ρ and w = ka·α + kb·β (code defaults 3.0, 8.0, -1.5).
+    pid_max_speed, pid_max_yaw_rate : float
+        diff_drive's limits [m/s], [rad/s] (0.2, 1.0); the Burger's limits also apply. When a
+        command exceeds a limit, v and w are scaled by the same factor (curvature kept).
+    pid_linear_tolerance : float
+        Goal reached when ρ < this [m] (0.05) ...
+    pid_angular_tolerance : float
+        ... and then, after turning in place, the heading error is below this [rad] (3°).
+    """
+
+    kp: float = 3.0
+    ka: float = 8.0
+    kb: float = -1.5
+    pid_max_speed: float = 0.2
+    pid_max_yaw_rate: float = 1.0
+    pid_linear_tolerance: float = 0.05
+    pid_angular_tolerance: float = math.radians(3.0)
+
+    def __post_init__(self):
+        for name in ("kp", "ka", "kb"):
+            require(_finite(getattr(self, name)),
+                    f"{name} must be a finite number, got {getattr(self, name)!r}")
+        _positive(self, "pid_max_speed", "pid_max_yaw_rate", "pid_linear_tolerance",
+                  "pid_angular_tolerance")
+
+
+@dataclass(frozen=True)
+class LateralPIDParams:
+    """A PID on the lateral offset dy of the pure-pursuit target: w = kp·dy + ki·∫dy + kd·ḋy.
+
+    With ``lateral_ki = lateral_kd = 0`` and ``lateral_kp = 2/L²`` it is the seed's law
+    (Coulter's remark that pure pursuit is a P controller with gain 2/L², section 5.2).
+
+    Parameters
+    ----------
+    lateral_kp : float or None
+        Proportional gain [1/(m·s)]; None means 2/L² with L = ``lookahead``.
+    lateral_ki : float
+        Integral gain [1/(m·s²)].
+    lateral_kd : float
+        Derivative gain [1/m].
+    """
+
+    lateral_kp: float | None = None
+    lateral_ki: float = 0.0
+    lateral_kd: float = 0.0
+
+    def __post_init__(self):
+        if self.lateral_kp is not None:
+            require(_finite(self.lateral_kp), f"lateral_kp must be finite or None, got "
+                                              f"{self.lateral_kp!r}")
+        for name in ("lateral_ki", "lateral_kd"):
+            require(_finite(getattr(self, name)),
+                    f"{name} must be a finite number, got {getattr(self, name)!r}")
+
+
+# --------------------------------------------------------------------------- waypoint supply
+
+
+class _Target:
+    """Common state of the waypoint-supply strategies: path as lists, current target."""
+
+    __slots__ = ("px", "py", "last", "index", "tx", "ty", "at_end")
+
+    def __init__(self, path):
+        self.px = [float(p[0]) for p in path]
+        self.py = [float(p[1]) for p in path]
+        self.last = len(self.px) - 1
+        self.index = 0
+        self.tx, self.ty = self.px[0], self.py[0]
+        self.at_end = False
+
+
+class SeedTarget(_Target):
+    """The seed's waypoint supply (5.3/5.4): hold the first waypoint at >= L until reached."""
+
+    __slots__ = ("tolerance", "holding")
+
+    def __init__(self, path, tolerance):
+        super().__init__(path)
+        self.tolerance = tolerance
+        self.holding = False
+
+    def update(self, x, y, lookahead):
+        px, py, i = self.px, self.py, self.index
+        if self.holding and math.hypot(px[i] - x, py[i] - y) <= self.tolerance:
+            self.holding = False
+        if not self.holding:
+            while i < self.last and math.hypot(px[i] - x, py[i] - y) < lookahead:
+                i += 1
+            self.holding = True
+        self.index = i
+        self.tx, self.ty = px[i], py[i]
+        self.at_end = i == self.last and math.hypot(px[i] - x, py[i] - y) < lookahead
+
+
+class SequentialTarget(_Target):
+    """The seed's "erroneous" supply (5.8): every waypoint in order, one step per tick at most."""
+
+    __slots__ = ()
+
+    def update(self, x, y, lookahead):
+        i = self.index
+        if i < self.last and math.hypot(self.px[i] - x, self.py[i] - y) < lookahead:
+            i += 1
+        self.index = i
+        self.tx, self.ty = self.px[i], self.py[i]
+        self.at_end = (i == self.last
+                       and math.hypot(self.px[i] - x, self.py[i] - y) < lookahead)
+
+
+class ContinuousTarget(_Target):
+    """Coulter / Nav2 lookahead point: circle-segment intersection ahead of the projection.
+
+    The projection (segment ``seg``, parameter ``u``) descends locally along the path, and the
+    carrot (segment ``index - 1``, parameter ``cu``) never moves backwards.
+    """
+
+    __slots__ = ("seg", "u", "cseg", "cu", "cum", "remaining")
+
+    def __init__(self, path):
+        super().__init__(path)
+        self.seg, self.u = 0, 0.0
+        self.cseg, self.cu = 0, 0.0
+        cum = [0.0]
+        for k in range(self.last):
+            cum.append(cum[-1] + math.hypot(self.px[k + 1] - self.px[k],
+                                            self.py[k + 1] - self.py[k]))
+        self.cum = cum
+        self.remaining = cum[-1]
+
+    def _project(self, k, x, y):
+        ax, ay = self.px[k], self.py[k]
+        bx, by = self.px[k + 1] - ax, self.py[k + 1] - ay
+        ab2 = bx * bx + by * by
+        u = 0.0 if ab2 == 0.0 else min(1.0, max(0.0, ((x - ax) * bx + (y - ay) * by) / ab2))
+        return u, math.hypot(ax + u * bx - x, ay + u * by - y)
+
+    def update(self, x, y, lookahead):
+        px, py, last = self.px, self.py, self.last
+        # 1. projection: local descent along the segments, never past the carrot
+        k = self.seg
+        u, d = self._project(k, x, y)
+        while k + 1 < last:
+            u2, d2 = self._project(k + 1, x, y)
+            if d2 > d:
+                break
+            k, u, d = k + 1, u2, d2
+        self.seg, self.u = k, u
+        self.remaining = self.cum[-1] - (self.cum[k] + u * (self.cum[k + 1] - self.cum[k]))
+        # 2. carrot: start at the later of the projection and the previous carrot
+        if (k, u) > (self.cseg, self.cu):
+            self.cseg, self.cu = k, u
+        k, u = self.cseg, self.cu
+        r2 = lookahead * lookahead
+        while True:
+            ax, ay = px[k], py[k]
+            bx, by = px[k + 1] - ax, py[k + 1] - ay
+            sx, sy = ax + u * bx - x, ay + u * by - y       # start point, robot-relative
+            if sx * sx + sy * sy >= r2:                     # already outside: hold it
+                break
+            a = bx * bx + by * by
+            if a > 0.0:
+                b = sx * bx + sy * by                       # solve |s + t·ab|² = L², t >= 0
+                c = sx * sx + sy * sy - r2
+                t = (-b + math.sqrt(b * b - a * c)) / a
+                if u + t <= 1.0:
+                    u += t
+                    break
+            if k + 1 == last:                               # end of the path inside the circle
+                u = 1.0
+                break
+            k, u = k + 1, 0.0
+        self.cseg, self.cu = k, u
+        self.index = k + 1 if u > 0.0 else k
+        self.tx = px[k] + u * (px[k + 1] - px[k])
+        self.ty = py[k] + u * (py[k + 1] - py[k])
+        self.at_end = k + 1 == last and u == 1.0 and math.hypot(
+            self.tx - x, self.ty - y) < lookahead
+
+
+def make_target(path, params: PurePursuitParams):
+    """The waypoint-supply strategy named by ``params.target`` on ``path`` (N, 2)."""
+    if params.target == "seed":
+        return SeedTarget(path, params.waypoint_tolerance)
+    if params.target == "sequential":
+        return SequentialTarget(path)
+    return ContinuousTarget(path)
+
+
+# --------------------------------------------------------------------------- controllers
+
+
+class _Tracker:
+    """Shared goal logic and logged fields of the target-based controllers."""
+
+    def __init__(self, path, pp: PurePursuitParams, target=None):
+        self.pp = pp
+        self.target = target if target is not None else make_target(path, pp)
+        self.gx, self.gy = self.target.px[-1], self.target.py[-1]
+        self.target_index, self.target_x, self.target_y = 0, self.gx, self.gy
+        self.dy = 0.0
+        self.lookahead = pp.lookahead
+        self.goal_reached = False
+        self.speed = pp.speed_normal
+
+    def _locate(self, x, y, yaw, lookahead):
+        """Update the target and return its robot-frame offsets (dx, dy) and distance."""
+        tg = self.target
+        tg.update(x, y, lookahead)
+        self.target_index, self.target_x, self.target_y = tg.index, tg.tx, tg.ty
+        c, s = math.cos(yaw), math.sin(yaw)
+        ex, ey = tg.tx - x, tg.ty - y
+        dx, dy = c * ex + s * ey, -s * ex + c * ey      # geometry.world_to_robot, inlined
+        self.dy = dy
+        return dx, dy
+
+    def _at_goal(self, x, y):
+        if math.hypot(self.gx - x, self.gy - y) <= self.pp.goal_tolerance:
+            self.goal_reached = True
+        return self.goal_reached
+
+    def _law_lookahead(self, x, y):
+        """L of the law; the seed's 5.9 end adaptation shrinks it near the last waypoint."""
+        if self.pp.adaptive_end_lookahead and self.target.at_end:
+            d = math.hypot(self.target_x - x, self.target_y - y)
+            return min(self.pp.lookahead, max(d, self.pp.goal_tolerance, 1e-3))
+        return self.pp.lookahead
+
+
+class PurePursuit(_Tracker):
+    """Pure pursuit with the seed's or the textbook law (seed ``controladorPP``, section 5.4)."""
+
+    def step(self, x, y, yaw):
+        if self._at_goal(x, y):
+            return 0.0, 0.0
+        _, dy = self._locate(x, y, yaw, self.pp.lookahead)
+        L = self._law_lookahead(x, y)
+        self.lookahead = L
+        gain = 2.0 / (L * L)
+        if self.pp.law == "textbook":
+            return self.speed, self.speed * gain * dy
+        return self.speed, gain * dy
+
+
+class LateralPID(_Tracker):
+    """PID on dy of the same target sequence as pure pursuit (section 5.2's P-controller analogy)."""
+
+    def __init__(self, path, pp, pid: LateralPIDParams, dt):
+        super().__init__(path, pp)
+        L = pp.lookahead
+        self.kp = 2.0 / (L * L) if pid.lateral_kp is None else float(pid.lateral_kp)
+        self.ki, self.kd, self.dt = pid.lateral_ki, pid.lateral_kd, dt
+        self.integral, self.previous = 0.0, None
+
+    def step(self, x, y, yaw):
+        if self._at_goal(x, y):
+            return 0.0, 0.0
+        _, dy = self._locate(x, y, yaw, self.pp.lookahead)
+        self.integral += dy * self.dt
+        derivative = 0.0 if self.previous is None else (dy - self.previous) / self.dt
+        self.previous = dy
+        return self.speed, self.kp * dy + self.ki * self.integral + self.kd * derivative
+
+
+class RegulatedPurePursuit(_Tracker):
+    """Nav2 Regulated Pure Pursuit (velocity-scaled lookahead, curvature and approach regulation)."""
+
+    def __init__(self, path, pp, rpp: RegulatedPurePursuitParams, max_yaw_rate):
+        super().__init__(path, pp, ContinuousTarget(path))
+        self.rpp = rpp
+        self.max_yaw_rate = max_yaw_rate
+        self.v_last = 0.0
+
+    def step(self, x, y, yaw):
+        if self._at_goal(x, y):
+            return 0.0, 0.0
+        rpp = self.rpp
+        if rpp.use_velocity_scaled_lookahead:
+            L = min(rpp.max_lookahead, max(rpp.min_lookahead, abs(self.v_last) * rpp.lookahead_time))
+        else:
+            L = self.pp.lookahead
+        dx, dy = self._locate(x, y, yaw, L)
+        self.lookahead = L
+        d2 = dx * dx + dy * dy
+        if abs(math.atan2(dy, dx)) > rpp.rotate_to_heading_angle:
+            self.v_last = 0.0
+            return 0.0, math.copysign(min(rpp.rotate_to_heading_rate, self.max_yaw_rate), dy)
+        curvature = 2.0 * dy / d2 if d2 > 1e-12 else 0.0
+        v = self.speed
+        if curvature != 0.0:
+            radius = 1.0 / abs(curvature)
+            if radius < rpp.regulated_min_radius:
+                v *= radius / rpp.regulated_min_radius
+        v = max(v, rpp.regulated_min_speed)
+        remaining = self.target.remaining
+        if remaining < rpp.approach_distance and rpp.approach_distance > 0:
+            v = max(min(v, v * remaining / rpp.approach_distance), rpp.min_approach_speed)
+        v = min(v, self.speed)
+        self.v_last = v
+        return v, v * curvature
+
+
+class GoToGoal:
+    """diff_drive's polar go-to-goal controller driven goal by goal (seed section 5.11's "PID").
+
+    Every path point after the first is a pose goal whose heading points along the next
+    segment (the last one keeps the final segment's heading). ρ, α = wrap(bearing − θ),
+    β = −wrap(θ − θ_goal) − α; v = kp·ρ, w = ka·α + kb·β, forward only; within
+    ``pid_linear_tolerance`` it turns in place (w = kb·wrap(θ − θ_goal)) until the heading is
+    within ``pid_angular_tolerance``, then takes the next goal.
+    """
+
+    def __init__(self, path, pid: GoToGoalParams, robot):
+        px = [float(p[0]) for p in path]
+        py = [float(p[1]) for p in path]
+        goals = []
+        for k in range(1, len(px)):
+            if goals and math.hypot(px[k] - goals[-1][0], py[k] - goals[-1][1]) < 1e-9:
+                continue
+            j = k + 1
+            while j < len(px) and math.hypot(px[j] - px[k], py[j] - py[k]) < 1e-9:
+                j += 1
+            if j < len(px):
+                heading = math.atan2(py[j] - py[k], px[j] - px[k])
+            else:
+                heading = math.atan2(py[k] - py[k - 1], px[k] - px[k - 1])
+            goals.append((px[k], py[k], heading, k))
+        require(goals, "the path has no goal distinct from its start; give at least two "
+                       "different points")
+        self.goals, self.goal = goals, 0
+        self.p = pid
+        self.vmax = min(pid.pid_max_speed, robot.max_speed)
+        self.wmax = min(pid.pid_max_yaw_rate, robot.max_yaw_rate)
+        gx, gy, _, k = goals[0]
+        self.target_index, self.target_x, self.target_y = k, gx, gy
+        self.dy, self.lookahead, self.goal_reached = 0.0, math.nan, False
+
+    def step(self, x, y, yaw):
+        if self.goal_reached:
+            return 0.0, 0.0
+        p = self.p
+        while True:
+            gx, gy, gyaw, k = self.goals[self.goal]
+            rho = math.hypot(gx - x, gy - y)
+            theta = _wrap(yaw - gyaw)
+            if rho < p.pid_linear_tolerance and abs(theta) < p.pid_angular_tolerance:
+                if self.goal + 1 == len(self.goals):
+                    self.goal_reached = True
+                    return 0.0, 0.0
+                self.goal += 1
+                continue
+            break
+        self.target_index, self.target_x, self.target_y = k, gx, gy
+        self.dy = -math.sin(yaw) * (gx - x) + math.cos(yaw) * (gy - y)
+        if rho < p.pid_linear_tolerance:
+            v, w = 0.0, p.kb * theta
+        else:
+            alpha = _wrap(math.atan2(gy - y, gx - x) - yaw)
+            beta = _wrap(-theta - alpha)
+            v, w = p.kp * rho, p.ka * alpha + p.kb * beta
+        if abs(v) > self.vmax:
+            ratio = self.vmax / abs(v)
+            v, w = v * ratio, w * ratio
+        if abs(w) > self.wmax:
+            ratio = self.wmax / abs(w)
+            v, w = v * ratio, w * ratio
+        return v, w
+
+
+def _wrap(angle):
+    """Scalar twin of :func:`ppbook.geometry.wrap_angle` for the per-tick loop: [-pi, pi)."""
+    return (angle + math.pi) % (2.0 * math.pi) - math.pi
+
+
+def make_controller(name, path, params, dt):
+    """Build the controller ``name`` (one of :data:`CONTROLLERS`) for ``path`` and ``params``.
+
+    ``params`` is a :class:`ppbook.config.Params`.
+    """
+    if name == "pure_pursuit":
+        return PurePursuit(path, params.pure_pursuit)
+    if name == "lateral_pid":
+        return LateralPID(path, params.pure_pursuit, params.lateral_pid, dt)
+    if name == "regulated_pure_pursuit":
+        return RegulatedPurePursuit(path, params.pure_pursuit, params.regulated,
+                                    params.robot.max_yaw_rate)
+    if name == "pid":
+        return GoToGoal(path, params.go_to_goal, params.robot)
+    import difflib
+
+    close = difflib.get_close_matches(str(name), CONTROLLERS, n=2)
+    hint = f" Did you mean {' or '.join(map(repr, close))}?" if close else ""
+    raise ParameterError(f"unknown controller {name!r}; choose one of {CONTROLLERS}.{hint}")

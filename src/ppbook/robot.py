@@ -1,0 +1,151 @@
+"""The TurtleBot3 Burger as a differential-drive (unicycle) model with its limits.
+
+The seed's robot is a Gazebo TurtleBot3 Burger driven by ``/cmd_vel`` (v, w); ppbook replaces
+Gazebo with the exact kinematics below. Limits and footprint from the ROBOTIS e-manual:
+0.22 m/s, 2.84 rad/s, 0.138 m long x 0.178 m wide.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import require
+
+FOOTPRINT_MODELS = ("rectangle", "circle")
+
+
+@dataclass(frozen=True)
+class RobotParams:
+    """The Burger's limits, footprint and the optional non-idealities of the simulated drive.
+
+    Parameters
+    ----------
+    max_speed : float
+        Linear speed limit [m/s] (Burger: 0.22).
+    max_yaw_rate : float
+        Angular speed limit [rad/s] (Burger: 2.84); the seed's section 5.6 saturation.
+    footprint_length, footprint_width : float
+        Body rectangle along x (forward) and y (left) [m], centred on the rotation centre
+        (a simplification: the real Burger's axle is 0.03 m behind the body centre).
+    footprint_model : {"rectangle", "circle"}
+        Collision shape: the rectangle, or its circumscribed circle (radius 0.1126 m).
+    actuator_tau : float
+        First-order lag of the drive [s]; 0 applies each command at once.
+    command_delay : float
+        Transport delay of ``/cmd_vel`` [s], rounded to whole control ticks.
+    odometry_noise_linear : float
+        Relative standard deviation of each odometry distance increment [-] (0 = perfect).
+    odometry_noise_angular : float
+        Standard deviation of the odometry heading increment per metre driven [rad/m].
+    seed : int
+        Seed of the odometry noise generator (runs are deterministic for a fixed seed).
+    """
+
+    max_speed: float = 0.22
+    max_yaw_rate: float = 2.84
+    footprint_length: float = 0.138
+    footprint_width: float = 0.178
+    footprint_model: str = "rectangle"
+    actuator_tau: float = 0.0
+    command_delay: float = 0.0
+    odometry_noise_linear: float = 0.0
+    odometry_noise_angular: float = 0.0
+    seed: int = 0
+
+    def __post_init__(self):
+        for name in ("max_speed", "max_yaw_rate", "footprint_length", "footprint_width"):
+            value = getattr(self, name)
+            require(_finite(value) and value > 0,
+                    f"{name} must be a positive finite number, got {value!r}")
+        for name in ("actuator_tau", "command_delay", "odometry_noise_linear",
+                     "odometry_noise_angular"):
+            value = getattr(self, name)
+            require(_finite(value) and value >= 0,
+                    f"{name} must be a finite number >= 0, got {value!r}")
+        require(self.footprint_model in FOOTPRINT_MODELS,
+                f"footprint_model must be one of {FOOTPRINT_MODELS}, got {self.footprint_model!r}")
+
+    @property
+    def circumscribed_radius(self) -> float:
+        """Radius [m] of the circle around the footprint rectangle."""
+        return 0.5 * math.hypot(self.footprint_length, self.footprint_width)
+
+    def footprint(self, pose) -> np.ndarray:
+        """World corners (4, 2) [m] of the footprint rectangle at ``pose`` = (x, y, yaw)."""
+        from .geometry import robot_to_world
+
+        hx, hy = 0.5 * self.footprint_length, 0.5 * self.footprint_width
+        corners = np.array([[hx, hy], [-hx, hy], [-hx, -hy], [hx, -hy]])
+        return robot_to_world(corners, pose)
+
+
+def _finite(value) -> bool:
+    try:
+        return math.isfinite(float(value))
+    except (TypeError, ValueError):
+        return False
+
+
+def arc_step(x: float, y: float, yaw: float, v: float, w: float, dt: float):
+    """Pose after driving (v [m/s], w [rad/s]) for ``dt`` [s]: the exact unicycle arc.
+
+    Scalar math (no numpy) because the 20 Hz loop calls it once per tick. For |w·dt| below
+    1e-9 the straight-line limit is used.
+
+    >>> [round(c, 6) for c in arc_step(0.0, 0.0, 0.0, 1.0, math.pi / 2, 1.0)]
+    [0.63662, 0.63662, 1.570796]
+    """
+    dyaw = w * dt
+    new_yaw = yaw + dyaw
+    if abs(dyaw) < 1e-9:
+        return x + v * dt * math.cos(yaw), y + v * dt * math.sin(yaw), new_yaw
+    r = v / w
+    return (x + r * (math.sin(new_yaw) - math.sin(yaw)),
+            y - r * (math.cos(new_yaw) - math.cos(yaw)),
+            new_yaw)
+
+
+def integrate(pose, v, w, dt: float) -> np.ndarray:
+    """Poses (n+1, 3) reached by applying the commands v (n,) [m/s], w (n,) [rad/s] for ``dt`` each.
+
+    The vectorised counterpart of :func:`arc_step` (headings accumulate, then every arc is
+    integrated exactly at once); handy for open-loop checks and tests.
+
+    >>> integrate((0, 0, 0), [0.2, 0.2], [0.0, 0.0], 0.5)[-1].round(12).tolist()
+    [0.2, 0.0, 0.0]
+    """
+    require(_finite(dt) and dt > 0, f"dt must be a positive number of seconds, got {dt!r}")
+    v = np.asarray(v, dtype=float)
+    w = np.broadcast_to(np.asarray(w, dtype=float), v.shape)
+    yaw0 = np.concatenate([[float(pose[2])], float(pose[2]) + np.cumsum(w * dt)])
+    dyaw = w * dt
+    straight = np.abs(dyaw) < 1e-9
+    safe_w = np.where(straight, 1.0, w)
+    dx = np.where(straight, v * dt * np.cos(yaw0[:-1]),
+                  v / safe_w * (np.sin(yaw0[1:]) - np.sin(yaw0[:-1])))
+    dy = np.where(straight, v * dt * np.sin(yaw0[:-1]),
+                  -v / safe_w * (np.cos(yaw0[1:]) - np.cos(yaw0[:-1])))
+    x = float(pose[0]) + np.concatenate([[0.0], np.cumsum(dx)])
+    y = float(pose[1]) + np.concatenate([[0.0], np.cumsum(dy)])
+    return np.stack([x, y, yaw0], axis=1)
+
+
+def saturate(v: float, w: float, params: RobotParams):
+    """Clip a command to the Burger's limits; returns (v, w, saturated) with saturated a bool."""
+    vmax, wmax = params.max_speed, params.max_yaw_rate
+    sat = False
+    if v > vmax:
+        v, sat = vmax, True
+    elif v < -vmax:
+        v, sat = -vmax, True
+    if w > wmax:
+        w, sat = wmax, True
+    elif w < -wmax:
+        w, sat = -wmax, True
+    return v, w, sat
+
+
+__all__ = ["RobotParams", "arc_step", "integrate", "saturate"]

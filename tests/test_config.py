@@ -1,0 +1,117 @@
+"""Parameters: flat names, the seed's parametros.yaml, the writer, errors."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+import ppbook as pp
+from ppbook.config import SEED_NAMES, Params, load_params, parameter_names, save_params
+from ppbook.errors import ParameterError, PPBookError, PPBookFileNotFoundError
+
+SEED_YAML = """\
+modo_pid: false
+interp_dim: 3
+escala_npoints: 40
+L: 0.14
+wp_tolerancia: 0.055
+velocidad_normal: 0.2
+velocidad_replan: 0.08
+modo_replanificar: false
+ang_ini: 30
+ang_fin: 330
+longitud_tramos_modo_2: 0.8
+"""
+
+
+def test_defaults_are_the_seeds_values():
+    p = Params()
+    assert p.pure_pursuit.lookahead == 0.2
+    assert p.pure_pursuit.waypoint_tolerance == 0.05
+    assert p.sim.dt == 0.05
+    assert p.pure_pursuit.speed_normal == 0.22
+    assert p.replanner.front_window_deg == 45.0 and p.replanner.detect_distance == 1.3
+    assert (p.robot.max_speed, p.robot.max_yaw_rate) == (0.22, 2.84)
+    assert (p.go_to_goal.kp, p.go_to_goal.ka, p.go_to_goal.kb) == (3.0, 8.0, -1.5)
+
+
+def test_seed_parametros_yaml_is_read_through_the_glossary(tmp_path):
+    path = tmp_path / "parametros.yaml"
+    path.write_text(SEED_YAML, encoding="utf-8")
+    p = load_params(path)
+    assert p.pure_pursuit.lookahead == 0.14
+    assert p.pure_pursuit.waypoint_tolerance == 0.055
+    assert (p.pure_pursuit.speed_normal, p.pure_pursuit.speed_replan) == (0.2, 0.08)
+    assert p.interpolation.points_per_m == 40 and p.interpolation.interp_dim == 3
+    assert p.replanner.front_window_deg == 30.0
+    assert p.replanner.mode2_segment_length == 0.8
+    assert p.controller == "pure_pursuit" and p.replan is False
+    assert load_params({"modo_pid": True}).controller == "pid"
+
+
+def test_ppbook_names_and_nested_layout_round_trip(tmp_path):
+    p = Params.build(lookahead=0.35, law="textbook", target="continuous", dt=0.02,
+                     actuator_tau=0.1, kb=-2.0, lateral_kd=0.3, front_window_deg=60.0)
+    out = save_params(p, tmp_path / "sub" / "p.yaml")
+    assert load_params(out) == p
+    assert not [f for f in out.parent.iterdir() if f.name.startswith(".")]
+
+
+def test_seed_names_writer_round_trips_the_seed_fields(tmp_path):
+    path = tmp_path / "parametros.yaml"
+    path.write_text(SEED_YAML, encoding="utf-8")
+    p = load_params(path)
+    again = load_params(save_params(p, tmp_path / "again.yaml", seed_names=True))
+    assert again == p
+
+
+def test_unknown_key_lists_close_matches(tmp_path):
+    with pytest.raises(ParameterError, match="'lookahead'"):
+        load_params({"lookahed": 0.2})
+    with pytest.raises(ParameterError, match="wp_tolerancia"):
+        load_params({"wp_tolerance": 0.2})
+    with pytest.raises(ParameterError, match="unknown parameter"):
+        pp.simulate([[0, 0], [1, 0]], banana=1)
+
+
+def test_conflicting_seed_keys_are_an_error():
+    with pytest.raises(ParameterError, match="keep one"):
+        load_params({"wp_tolerancia": 0.05, "tolerancia_wp_replan": 0.1})
+    assert load_params({"wp_tolerancia": 0.1, "tolerancia_wp_replan": 0.1}).pure_pursuit.\
+        waypoint_tolerance == 0.1
+
+
+def test_bad_values_and_files(tmp_path):
+    with pytest.raises(ParameterError, match="lookahead"):
+        load_params({"L": -0.2})
+    with pytest.raises(ParameterError, match="dt"):
+        Params.build(dt=math.nan)
+    with pytest.raises(PPBookFileNotFoundError):
+        load_params(tmp_path / "missing.yaml")
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("L: [0.2\n", encoding="utf-8")
+    with pytest.raises(PPBookError, match="YAML"):
+        load_params(bad)
+    listy = tmp_path / "list.yaml"
+    listy.write_text("- 1\n- 2\n", encoding="utf-8")
+    with pytest.raises(ParameterError, match="mapping"):
+        load_params(listy)
+
+
+def test_every_name_is_accepted_by_simulate_and_seed_names_map_to_real_fields():
+    names = parameter_names()
+    assert len(names) == len(set(names))
+    assert set(SEED_NAMES.values()) <= set(names)
+    p = Params()
+    flat = p.flat()
+    assert set(flat) == set(names)
+    assert p["lookahead"] == 0.2
+
+
+def test_simulate_takes_a_parameter_file(tmp_path):
+    path = tmp_path / "parametros.yaml"
+    path.write_text("L: 0.35\nvelocidad_normal: 0.15\n", encoding="utf-8")
+    run = pp.simulate([[0, 0], [1, 0], [1, 1]], params=path, target="continuous")
+    assert run.params.pure_pursuit.lookahead == 0.35
+    assert run.log.v.iloc[0] == 0.15
