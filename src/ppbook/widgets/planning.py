@@ -1,0 +1,46 @@
+"""Explorer of the planners: algorithm, cost weight and start/goal on a map or costmap.
+
+The callback is one compute call (:func:`ppbook.planning.plan`) plus its ``.plot()``;
+:func:`compare_planners` is the table the notebook shows beside it.
+"""
+
+from __future__ import annotations
+
+import ipywidgets as W
+
+from ..errors import PPBookError
+from ..planning import ALGORITHMS, compare_planners, plan
+from ._common import explorer, float_slider
+
+__all__ = ["planner_explorer", "compare_planners"]
+
+
+def planner_explorer(costmap_or_gridmap, start, goal, *, algorithm="lazy_theta_star", cost_weight=0.0,
+                     height="620px"):
+    """Dropdown for the algorithm, a cost_weight slider and start/goal sliders [m].
+
+    A start or goal moved into a blocked cell prints the planner's message instead of a figure.
+    Returns the explorer VBox (``.refresh()`` redraws, ``.controls`` holds the widgets).
+    """
+    gridmap = getattr(costmap_or_gridmap, "gridmap", costmap_or_gridmap)
+    left, right, bottom, top = gridmap.extent
+    step = gridmap.resolution
+    controls = {
+        "algorithm": W.Dropdown(options=list(ALGORITHMS), value=algorithm, description="algorithm"),
+        "cost_weight": float_slider(cost_weight, 0.0, 20.0, 0.5, "cost weight", readout_format=".1f"),
+        "start_x": float_slider(start[0], left, right, step, "start x [m]"),
+        "start_y": float_slider(start[1], bottom, top, step, "start y [m]"),
+        "goal_x": float_slider(goal[0], left, right, step, "goal x [m]"),
+        "goal_y": float_slider(goal[1], bottom, top, step, "goal y [m]"),
+    }
+
+    def draw(algorithm, cost_weight, start_x, start_y, goal_x, goal_y):
+        try:
+            result = plan(costmap_or_gridmap, (start_x, start_y), (goal_x, goal_y), algorithm,
+                          cost_weight=cost_weight)
+        except PPBookError as error:
+            print(f"{type(error).__name__}: {error}")
+            return
+        result.plot()
+
+    return explorer(draw, controls, height=height)

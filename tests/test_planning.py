@@ -1,0 +1,448 @@
+"""Planners on the corner lattice: validity, optimality bounds, trace, errors and the world level."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+import ppbook as pp
+from ppbook.errors import NoPathError, ParameterError, PlanningError
+from ppbook.planning import (
+    ALGORITHMS,
+    GridPlan,
+    compare_planners,
+    path_is_free,
+    path_length_study,
+    plan,
+    plan_grid,
+    random_grid,
+    segment_is_free,
+    segments_are_free,
+    visibility_graph_path,
+)
+
+SETTINGS = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+
+
+@st.composite
+def grid_queries(draw, max_side=12):
+    """A random small grid with a start and goal corner that each touch a free cell."""
+    rows = draw(st.integers(2, max_side))
+    cols = draw(st.integers(2, max_side))
+    fraction = draw(st.sampled_from([0.0, 0.05, 0.1, 0.2, 0.3, 0.4]))
+    grid = random_grid((rows, cols), fraction, seed=draw(st.integers(0, 2**31 - 1)))
+    pad = np.pad(grid, 1, constant_values=True)
+    touches_free = ~(pad[:-1, :-1] & pad[:-1, 1:] & pad[1:, :-1] & pad[1:, 1:])
+    corners = np.argwhere(touches_free)  # (y, x)
+    if len(corners) == 0:
+        grid[0, 0] = False
+        return grid, (0, 0), (1, 1)
+    i, j = draw(st.integers(0, len(corners) - 1)), draw(st.integers(0, len(corners) - 1))
+    return grid, (int(corners[i][1]), int(corners[i][0])), (int(corners[j][1]), int(corners[j][0]))
+
+
+def lattice_dijkstra(blocked, start, goal):
+    """Shortest 8-neighbour lattice path length, written independently with scipy."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import dijkstra
+
+    rows, cols = blocked.shape
+    pad = np.pad(blocked, 1, constant_values=True)  # cell (x, y) = pad[y + 1, x + 1]
+
+    def cell(x, y):
+        return pad[y + 1, x + 1]
+
+    width = cols + 1
+    src, dst, w = [], [], []
+    for y in range(rows + 1):
+        for x in range(cols + 1):
+            for mx, my in [(1, 0), (0, 1), (1, 1), (-1, 1)]:
+                nx, ny = x + mx, y + my
+                if not (0 <= nx <= cols and 0 <= ny <= rows):
+                    continue
+                if mx and my:
+                    ok = not cell(min(x, nx), y)
+                elif mx:
+                    ok = not (cell(x, y - 1) and cell(x, y))
+                else:
+                    ok = not (cell(x - 1, y) and cell(x, y))
+                if ok:
+                    src.append(y * width + x)
+                    dst.append(ny * width + nx)
+                    w.append(np.hypot(mx, my))
+    n = (rows + 1) * width
+    graph = coo_matrix((w, (src, dst)), shape=(n, n)).tocsr()
+    dist = dijkstra(graph, directed=False, indices=start[1] * width + start[0])
+    return dist[goal[1] * width + goal[0]]
+
+
+# --------------------------------------------------------------------------------------------
+# properties on random grids
+
+
+@SETTINGS
+@given(grid_queries(), st.sampled_from(["pass", "block"]))
+def test_planners_valid_and_bounded_by_optimum_and_astar(query, double_corners):
+    grid, start, goal = query
+    mode = dict(double_corners=double_corners)
+    try:
+        optimum = visibility_graph_path(grid, start, goal, **mode)
+    except NoPathError:
+        for algorithm in ALGORITHMS:
+            with pytest.raises(NoPathError):
+                plan_grid(grid, start, goal, algorithm, **mode)
+        if double_corners == "pass":
+            assert not np.isfinite(lattice_dijkstra(grid, start, goal))
+        return
+    assert path_is_free(grid, optimum.path, **mode)
+    lengths = {}
+    for algorithm in ALGORITHMS:
+        result = plan_grid(grid, start, goal, algorithm, **mode)
+        assert tuple(result.path[0]) == start and tuple(result.path[-1]) == goal
+        assert path_is_free(grid, result.path, **mode), algorithm
+        assert result.cost == pytest.approx(result.length, abs=1e-9)  # g of the goal = its path length
+        assert result.length >= optimum.length - 1e-9, algorithm
+        lengths[algorithm] = result.length
+    assert lengths["theta_star"] <= lengths["astar"] + 1e-9
+    assert lengths["lazy_theta_star"] <= lengths["astar"] + 1e-9
+    if double_corners == "pass":
+        assert lengths["astar"] == pytest.approx(lattice_dijkstra(grid, start, goal), abs=1e-9)
+    else:
+        assert lengths["astar"] >= lattice_dijkstra(grid, start, goal) - 1e-9
+
+
+@SETTINGS
+@given(grid_queries(max_side=9), st.lists(st.tuples(st.integers(0, 9), st.integers(0, 9),
+                                                    st.integers(0, 9), st.integers(0, 9)),
+                                          min_size=1, max_size=30),
+       st.sampled_from(["pass", "block"]))
+def test_line_of_sight_kernel_agrees_with_segment_is_free(query, segments, double_corners):
+    from ppbook import _search
+    from ppbook.planning import _pinch
+
+    grid = query[0]
+    rows, cols = grid.shape
+    pad = np.pad(grid, 1, constant_values=True).astype(np.uint8)
+    pinch = _pinch(grid, double_corners)
+    seg = np.array(segments) % np.array([cols + 1, rows + 1, cols + 1, rows + 1])
+    expected = segments_are_free(grid, seg[:, :2], seg[:, 2:], double_corners=double_corners)
+    for (x0, y0, x1, y1), free in zip(seg, expected):
+        visible, _ = _search.line_of_sight(pad, pinch, np.zeros((1, 1)), False, x0, y0, x1, y1)
+        assert visible == free, (grid.astype(int), (x0, y0, x1, y1))
+
+
+def test_segment_is_free_conventions():
+    blocked = np.zeros((3, 3), bool)
+    blocked[1, 1] = True  # cell [1,2] x [1,2]
+    assert segment_is_free(blocked, (0, 1), (3, 1))  # along its lower edge: one side free
+    assert not segment_is_free(blocked, (1, 1), (2, 2))  # through the interior
+    assert segment_is_free(blocked, (0, 0), (3, 0))  # along the grid boundary, inside free
+    assert not segment_is_free(blocked, (-1, 0.5), (1, 0.5))  # leaves the grid
+    two = np.zeros((3, 3), bool)
+    two[1, :2] = True  # cells (0,1) and (1,1)
+    assert segment_is_free(two, (0, 2), (2, 2))
+    stacked = np.zeros((2, 3), bool)
+    stacked[:, 1] = True  # cells (1,0) and (1,1) share the edge x in [1,2], y = 1
+    assert not segment_is_free(stacked, (1, 1), (2, 1))
+    double = np.array([[True, False], [False, True]])  # touching only at corner (1, 1)
+    assert segment_is_free(double, (2, 0), (0, 2))  # passes exactly through that corner
+    assert plan_grid(double, (2, 0), (0, 2)).length == pytest.approx(np.hypot(2, 2))
+    assert not segment_is_free(double, (2, 0), (0, 2), double_corners="block")
+    assert segment_is_free(double, (2, 0), (1, 1), double_corners="block")  # ending there is fine
+    with pytest.raises(NoPathError):  # the only way is through the double corner
+        plan_grid(double, (2, 0), (0, 2), double_corners="block")
+
+
+# --------------------------------------------------------------------------------------------
+# the kernel
+
+
+def test_trace_is_consistent_and_matches_counters():
+    grid = random_grid((30, 30), 0.25, seed=3)
+    grid[0, 0] = grid[-1, -1] = False
+    for algorithm in ALGORITHMS:
+        result = plan_grid(grid, (0, 0), (30, 30), algorithm, trace=True)
+        order = [tuple(v) for v in result.expansion_order]
+        assert len(order) == len(set(order)) == result.expansions
+        assert order[0] == (0, 0) and order[-1] == (30, 30)
+        parents = result.expansion_parents
+        assert tuple(parents[0]) == (0, 0)
+        # every parent was expanded before its child, and sees it
+        position = {v: i for i, v in enumerate(order)}
+        for i, (p, v) in enumerate(zip(map(tuple, parents[1:]), order[1:]), start=1):
+            assert position[p] < i
+            assert segment_is_free(grid, p, v)
+        assert tuple(parents[-1]) == tuple(result.path[-2])
+
+
+def test_pure_python_run_agrees_with_compiled():
+    from ppbook import _search
+
+    from ppbook.planning import _pinch
+
+    grid = random_grid((6, 7), 0.3, seed=5)
+    grid[0, 0] = grid[-1, -1] = False
+    pad = np.pad(grid, 1, constant_values=True).astype(np.uint8)
+    pinch = _pinch(grid, "block")
+    assert pinch.any()  # the grid has double corners, so the blocking branch runs
+    for name, mode in _search.MODES.items():
+        compiled = _search.search(pad, pinch, np.zeros((1, 1)), 0.0, 0, 0, 7, 6, mode, True)
+        python = _search.search.py_func(pad, pinch, np.zeros((1, 1)), 0.0, 0, 0, 7, 6, mode, True)
+        assert compiled[0] == python[0], name
+        for a, b in zip(compiled[1:], python[1:]):
+            np.testing.assert_array_equal(a, b)
+
+
+def test_lazy_theta_star_checks_line_of_sight_less_than_theta_star():
+    grid = random_grid((120, 120), 0.2, seed=11, kind="rectangles")
+    grid[0, 0] = grid[-1, -1] = False
+    lazy = plan_grid(grid, (0, 0), (120, 120), "lazy_theta_star")
+    theta = plan_grid(grid, (0, 0), (120, 120), "theta_star")
+    astar = plan_grid(grid, (0, 0), (120, 120), "astar")
+    assert lazy.los_checks < theta.los_checks / 2
+    assert lazy.los_checks <= lazy.expansions * 2  # about one check per expanded vertex
+    assert astar.los_checks == 0
+    assert lazy.length < astar.length and theta.length < astar.length
+
+
+def test_any_angle_is_straight_in_open_space():
+    grid = np.zeros((10, 20), bool)
+    for algorithm in ("theta_star", "lazy_theta_star"):
+        result = plan_grid(grid, (0, 0), (20, 7), algorithm)
+        assert len(result.path) == 2 and result.length == pytest.approx(np.hypot(20, 7))
+    astar = plan_grid(grid, (0, 0), (20, 7), "astar")
+    assert astar.length == pytest.approx(13 + 7 * np.sqrt(2))
+
+
+def test_start_equals_goal():
+    result = plan_grid(np.zeros((3, 3), bool), (1, 1), (1, 1))
+    assert result.path.shape == (1, 2) and result.length == 0
+
+
+def test_cost_weight_zero_is_the_plain_search_and_weight_avoids_cost():
+    # two routes round a wall: the short one through a costly band, the long one through free space
+    grid = np.zeros((20, 20), bool)
+    grid[2:16, 10] = True  # a wall; the way round its top end is shorter
+    cost = np.zeros(grid.shape)
+    cost[12:, 6:15] = 1.0  # a costly area round the top end
+    start, goal = (5, 10), (15, 10)
+    for algorithm in ALGORITHMS:
+        plain = plan_grid(grid, start, goal, algorithm)
+        zero = plan_grid(grid, start, goal, algorithm, cell_cost=cost, cost_weight=0.0)
+        np.testing.assert_array_equal(plain.path, zero.path)
+        assert plain.expansions == zero.expansions
+        weighted = plan_grid(grid, start, goal, algorithm, cell_cost=cost, cost_weight=10.0)
+        assert path_is_free(grid, weighted.path)
+        assert plain.path[:, 1].max() >= 16  # the short way, through the costly area
+        assert weighted.path[:, 1].max() <= 12 and weighted.path[:, 1].min() <= 2, algorithm
+        assert weighted.cost >= weighted.length
+
+
+# --------------------------------------------------------------------------------------------
+# errors
+
+
+def test_enclosed_goal_raises_no_path():
+    grid = np.zeros((9, 9), bool)
+    grid[3:6, 3:6] = True
+    grid[4, 4] = False  # a free pocket, walled in
+    for algorithm in ALGORITHMS:
+        with pytest.raises(NoPathError, match="no path"):
+            plan_grid(grid, (0, 0), (4, 4), algorithm)
+    with pytest.raises(NoPathError):
+        visibility_graph_path(grid, (0, 0), (4, 4))
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    (dict(algorithm="dijkstra"), "astar, theta_star, lazy_theta_star"),
+    (dict(start=(-1, 0)), "outside the corner lattice"),
+    (dict(goal=(5, 9)), "outside the corner lattice"),
+    (dict(start=(0.5, 0)), "not a lattice corner"),
+    (dict(start=(0, 0, 0)), "two finite numbers"),
+    (dict(goal=(2, 2)), "no free cell around it"),
+])
+def test_bad_queries_raise_planning_error(kwargs, match):
+    grid = np.zeros((4, 5), bool)
+    grid[1:3, 1:3] = True
+    args = dict(blocked=grid, start=(0, 0), goal=(5, 4), algorithm="lazy_theta_star") | kwargs
+    with pytest.raises(PlanningError, match=match):
+        plan_grid(args["blocked"], args["start"], args["goal"], args["algorithm"])
+
+
+def test_bad_grid_and_weight():
+    with pytest.raises(PlanningError, match="2-D"):
+        plan_grid(np.zeros((2, 2, 2), bool), (0, 0), (1, 1))
+    with pytest.raises(PlanningError, match="boolean"):
+        plan_grid(np.full((2, 2), 7), (0, 0), (1, 1))
+    with pytest.raises(ParameterError, match="cost_weight"):
+        plan_grid(np.zeros((2, 2), bool), (0, 0), (1, 1), cost_weight=-1)
+    with pytest.raises(ParameterError, match="cell_cost"):
+        plan_grid(np.zeros((2, 2), bool), (0, 0), (1, 1), cost_weight=1)
+
+
+# --------------------------------------------------------------------------------------------
+# exact optimum, random grids, the study
+
+
+def test_visibility_graph_known_optimum():
+    blocked = np.zeros((3, 3), bool)
+    blocked[1, 1] = True
+    best = visibility_graph_path(blocked, (0, 0), (3, 3))
+    assert best.length == pytest.approx(2 * np.sqrt(5))
+    assert plan_grid(blocked, (0, 0), (3, 3)).length == pytest.approx(best.length)
+
+
+def test_random_grid_fraction_and_determinism():
+    for kind in ("cells", "rectangles"):
+        a = random_grid((100, 80), 0.2, seed=1, kind=kind)
+        np.testing.assert_array_equal(a, random_grid((100, 80), 0.2, seed=1, kind=kind))
+        assert a.mean() == pytest.approx(0.2, abs=0.03)
+    with pytest.raises(ParameterError):
+        random_grid((10, 10), 1.5, seed=0)
+    with pytest.raises(ParameterError, match="kind"):
+        random_grid((10, 10), 0.1, seed=0, kind="mazes")
+
+
+def test_path_length_study():
+    table = path_length_study(shapes=((12, 12),), fractions=(0.1, 0.3), n_trials=4, seed=2)
+    assert len(table) == 2 * 4 * 3
+    assert (table["ratio"] >= 1 - 1e-9).all()
+    mean = table.groupby("algorithm")["ratio"].mean()
+    assert mean["lazy_theta_star"] < mean["astar"] and mean["theta_star"] < mean["astar"]
+    los = table.groupby("algorithm")["los_checks"].sum()
+    assert los["lazy_theta_star"] < los["theta_star"]
+
+
+# --------------------------------------------------------------------------------------------
+# world level
+
+
+def _world(yaw=0.0):
+    occ = np.zeros((40, 60), np.int8)
+    occ[10:30, 25:28] = 100  # a wall in the middle
+    occ[0:3, 50:] = -1
+    return pp.GridMap(occ, 0.05, (-1.0, 2.0, yaw), name="test")
+
+
+@pytest.mark.parametrize("yaw", [0.0, 0.4])
+def test_plan_on_gridmap_world_points(yaw):
+    gm = _world(yaw)
+    start, goal = gm.grid_to_world(10.3, 20.6), gm.grid_to_world(50.2, 21.1)
+    result = plan(gm, start, goal)
+    w = result.waypoints
+    np.testing.assert_allclose(w[0], start)
+    np.testing.assert_allclose(w[-1], goal)
+    assert len(w) >= 3  # the wall is in the way
+    from ppbook.geometry import heading_changes, polyline_lengths
+
+    assert (heading_changes(w) > 1e-9).all()  # a waypoint only where the heading changes
+    assert result.length == pytest.approx(polyline_lengths(w)[-1])
+    gx, gy = gm.world_to_grid(w[:, 0], w[:, 1])
+    blocked = gm.occupancy >= 100
+    # back on the lattice (the rotation round trip leaves ~1e-15 noise on corners along walls)
+    assert path_is_free(blocked, np.round(np.column_stack([gx, gy]), 9))
+    assert isinstance(result.grid_path, GridPlan)
+
+
+def test_plan_on_costmap_blocks_inscribed_and_unknown():
+    occ = np.zeros((30, 30), np.int8)
+    cost = np.zeros((30, 30), np.uint8)
+    cost[:, 14] = 253  # inscribed band: blocked at the default blocked_cost
+    cost[:5, 14] = 200
+    costmap = pp.Costmap(cost, pp.GridMap(occ, 0.1), 0.1, 0.15)
+    result = plan(costmap, (0.5, 2.5), (2.5, 2.5))
+    gx, gy = np.array(result.waypoints).T / 0.1
+    assert path_is_free(cost >= 253, np.column_stack([gx, gy]))
+    assert np.min(gy) <= 5 + 1e-9  # had to go through the gap
+    straight = plan(costmap, (0.5, 2.5), (2.5, 2.5), blocked_cost=254)
+    assert len(straight.waypoints) == 2
+    cost[:5, 14] = 255
+    unknown = pp.Costmap(cost, pp.GridMap(occ, 0.1), 0.1, 0.15)
+    with pytest.raises(NoPathError):
+        plan(unknown, (0.5, 2.5), (2.5, 2.5))
+    assert plan(unknown, (0.5, 2.5), (2.5, 2.5), unknown_is_blocked=False).length > 0
+
+
+def test_plan_bad_points_name_the_point_and_extent():
+    gm = _world()
+    with pytest.raises(PlanningError, match=r"goal \(9\.000, 9\.000\) m is outside the map.*x -1\.000\.\.2\.000"):
+        plan(gm, (0.0, 3.0), (9.0, 9.0))
+    wall = gm.cell_to_world(20, 26)
+    with pytest.raises(PlanningError, match="start .* lies in a blocked cell"):
+        plan(gm, wall, (0.0, 3.0))
+    with pytest.raises(PlanningError, match="GridMap or a Costmap"):
+        plan(np.zeros((3, 3)), (0, 0), (1, 1))
+    with pytest.raises(PlanningError, match="unknown algorithm"):
+        plan(gm, (0.0, 3.0), (0.2, 3.0), "rrt")
+
+
+def test_compare_planners_table():
+    gm = _world()
+    table = compare_planners(gm, gm.grid_to_world(10, 20), gm.grid_to_world(50, 21), repeats=1)
+    assert list(table.columns) == ["algorithm", "length_m", "waypoints", "expansions", "los_checks", "time_ms"]
+    row = table.set_index("algorithm")
+    assert row.loc["lazy_theta_star", "length_m"] <= row.loc["astar", "length_m"]
+    assert row.loc["lazy_theta_star", "los_checks"] < row.loc["theta_star", "los_checks"]
+    assert (table["time_ms"] > 0).all()
+
+
+def test_default_map_plans_fast():
+    import time
+
+    try:
+        gm = pp.load_map("default")
+    except Exception as exc:  # noqa: BLE001 - the built-in map is another module's work
+        pytest.skip(f"built-in map not available: {exc}")
+    free = np.argwhere(gm.occupancy == 0)
+    start, goal = gm.cell_to_world(*free[0]), gm.cell_to_world(*free[-1])
+    plan(gm, start, goal)  # compile or load the cache
+    t0 = time.perf_counter()
+    result = plan(gm, start, goal)
+    assert time.perf_counter() - t0 < 0.2
+    assert result.length > 0
+
+
+# --------------------------------------------------------------------------------------------
+# figures and widget
+
+
+def test_plots_and_widget():
+    from ppbook.plots import paths
+
+    grid = random_grid((15, 15), 0.2, seed=4)
+    grid[0, 0] = grid[-1, -1] = False
+    plans = [plan_grid(grid, (0, 0), (15, 15), a, trace=True) for a in ALGORITHMS]
+    assert plans[0].plot(blocked=grid)
+    assert paths.compare_grid_plans(plans, grid)
+    assert paths.plot_expansion_trace(plans[2], grid, upto=10)
+    with pytest.raises(ParameterError, match="trace=True"):
+        paths.plot_expansion_trace(plan_grid(grid, (0, 0), (15, 15)), grid)
+    gm = _world()
+    world = plan(gm, gm.grid_to_world(10, 20), gm.grid_to_world(50, 21))
+    assert world.plot()
+    from ppbook.widgets.planning import planner_explorer
+
+    box = planner_explorer(gm, gm.grid_to_world(10, 20), gm.grid_to_world(50, 21))
+    box.controls["algorithm"].value = "astar"
+    box.controls["start_x"].value = gm.cell_to_world(20, 26)[0]  # into the wall: message, no crash
+    box.refresh()
+
+
+def test_lazy_theta_star_near_optimal_on_random_grids():
+    """Catches a SetVertex that does not keep the running best (the seed's planner's defect):
+    with it, the mean ratio here rises from about 1.0035 to about 1.008 and A* wins on some grids."""
+    ratios = []
+    for seed in range(40):
+        grid = random_grid((25, 25), 0.3, seed=seed)
+        grid[0, 0] = grid[-1, -1] = False
+        try:
+            optimum = visibility_graph_path(grid, (0, 0), (25, 25)).length
+        except NoPathError:
+            continue
+        lazy = plan_grid(grid, (0, 0), (25, 25)).length
+        assert lazy <= plan_grid(grid, (0, 0), (25, 25), "astar").length + 1e-9, seed
+        ratios.append(lazy / optimum)
+    assert len(ratios) >= 20
+    assert np.mean(ratios) < 1.005
