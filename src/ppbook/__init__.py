@@ -55,7 +55,7 @@ _LAZY = {
 }
 _SUBMODULES = {
     "analysis", "config", "controllers", "costmap", "geometry", "interpolation", "maps",
-    "metrics", "planning", "plots", "robot", "sim", "widgets",
+    "metrics", "planning", "plots", "robot", "sim", "studies", "widgets",
 }
 
 __all__ = sorted(

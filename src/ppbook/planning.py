@@ -702,3 +702,33 @@ def compare_planners(costmap_or_gridmap, start_xy, goal_xy, *, algorithms=ALGORI
                          expansions=result.expansions, los_checks=result.los_checks,
                          time_ms=1e3 * best))
     return pd.DataFrame(rows)
+
+
+def cost_weight_study(costmap, start_xy, goal_xy, weights=(0.0, 1.0, 2.0, 5.0, 10.0), *,
+                      algorithm="lazy_theta_star"):
+    """What the cost weight buys: path length against clearance from walls, one query.
+
+    The seed's cost-aware planner (``costlazythetastar``, section 3.1) trades length for distance
+    from obstacles; this measures the trade on a Costmap. Clearance is sampled along the
+    waypoint polyline every half cell, from the costmap's lethal cells.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per weight: cost_weight, length_m, waypoints, min_clearance_m,
+        mean_clearance_m, expansions.
+    """
+    import pandas as pd
+
+    from .interpolation import clearance_at, clearance_field, interpolate
+
+    field = clearance_field(costmap)
+    rows = []
+    for weight in weights:
+        result = plan(costmap, start_xy, goal_xy, algorithm, cost_weight=weight)
+        samples = interpolate(result.waypoints, points_per_m=2.0 / costmap.resolution, method="linear")
+        clearance = clearance_at(costmap, samples, field)
+        rows.append(dict(cost_weight=float(weight), length_m=result.length,
+                         waypoints=len(result.waypoints), min_clearance_m=float(clearance.min()),
+                         mean_clearance_m=float(clearance.mean()), expansions=result.expansions))
+    return pd.DataFrame(rows)

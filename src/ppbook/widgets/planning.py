@@ -9,10 +9,11 @@ from __future__ import annotations
 import ipywidgets as W
 
 from ..errors import PPBookError
-from ..planning import ALGORITHMS, compare_planners, plan
-from ._common import explorer, float_slider
+from ..planning import ALGORITHMS, compare_planners, plan, plan_grid
+from ..plots.paths import plot_expansion_trace
+from ._common import explorer, float_slider, int_slider
 
-__all__ = ["planner_explorer", "compare_planners"]
+__all__ = ["planner_explorer", "compare_planners", "trace_explorer"]
 
 
 def planner_explorer(costmap_or_gridmap, start, goal, *, algorithm="lazy_theta_star", cost_weight=0.0,
@@ -42,5 +43,24 @@ def planner_explorer(costmap_or_gridmap, start, goal, *, algorithm="lazy_theta_s
             print(f"{type(error).__name__}: {error}")
             return
         result.plot()
+
+    return explorer(draw, controls, height=height)
+
+
+def trace_explorer(blocked, start, goal, *, algorithm="lazy_theta_star", height="520px"):
+    """Replay a search step by step: a slider over the expansion count, a dropdown for the algorithm.
+
+    Each redraw is ``plan_grid(blocked, start, goal, algorithm, trace=True)`` and
+    :func:`ppbook.plots.paths.plot_expansion_trace` of its first ``step`` expansions.
+    """
+    total = plan_grid(blocked, start, goal, "astar").expansions
+    controls = {
+        "algorithm": W.Dropdown(options=list(ALGORITHMS), value=algorithm, description="algorithm"),
+        "step": int_slider(max(1, total // 3), 1, total, 1, "expansions"),
+    }
+
+    def draw(algorithm, step):
+        result = plan_grid(blocked, start, goal, algorithm, trace=True)
+        plot_expansion_trace(result, blocked, upto=step)
 
     return explorer(draw, controls, height=height)

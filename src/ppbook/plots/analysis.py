@@ -1,0 +1,224 @@
+"""Figures of the linear analysis of pure pursuit (:mod:`ppbook.analysis`, seed section 5.2).
+
+Pole maps over L, z-plane poles of the sampled loop, error responses (linear against
+simulated), Bode plots with margins, and the derivation geometry of figure 5.3. Every
+function takes ``ax=None`` and returns the axes it drew on.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ._common import axes_for
+
+LAW_COLOURS = {"textbook": "tab:blue", "seed": "tab:red"}
+
+
+def plot_poles(model, ax=None):
+    """The closed-loop poles of a :class:`ppbook.analysis.LinearModel` in the s-plane."""
+    ax = axes_for(ax, figsize=(5.0, 4.0), equal=False)
+    p = model.poles
+    ax.plot(p.real, p.imag, "x", ms=10, mew=2, color=LAW_COLOURS.get(model.law, "k"),
+            label=f"{model.law}: zeta = {model.zeta:.3f}, wn = {model.wn:.2f} rad/s")
+    ax.axvline(0.0, color="0.6", lw=0.8)
+    ax.axhline(0.0, color="0.6", lw=0.8)
+    ax.set(xlabel="Re s [rad/s]", ylabel="Im s [rad/s]",
+           title=f"Poles, v = {model.v:g} m/s, L = {model.lookahead:g} m")
+    ax.legend(fontsize="small")
+    return ax
+
+
+def plot_pole_map(pole_map, ax=None):
+    """Poles of each law over the L sweep of a :class:`ppbook.analysis.PoleMap` (colour = L)."""
+    ax = axes_for(ax, figsize=(7.0, 4.5), equal=False)
+    table = pole_map.table
+    norm = (table["lookahead"].min(), table["lookahead"].max())
+    markers = {"textbook": "o", "seed": "s"}
+    art = None
+    for law, rows in table.groupby("law", sort=False):
+        art = ax.scatter(rows["real"], rows["imag"], c=rows["lookahead"], cmap="viridis",
+                         vmin=norm[0], vmax=norm[1], marker=markers.get(law, "o"), s=22,
+                         edgecolors=LAW_COLOURS.get(law, "k"), linewidths=0.8,
+                         label=f"{law} law")
+    if art is not None:
+        ax.figure.colorbar(art, ax=ax, label="lookahead L [m]")
+    ax.axvline(0.0, color="0.6", lw=0.8)
+    ax.axhline(0.0, color="0.6", lw=0.8)
+    ax.set_xscale("symlog", linthresh=1.0)
+    ax.set(xlabel="Re s [rad/s] (symlog)", ylabel="Im s [rad/s]",
+           title=f"Closed-loop poles over L at v = {pole_map.v:g} m/s")
+    ax.legend(fontsize="small")
+    return ax
+
+
+def plot_z_poles(discrete, ax=None):
+    """Sampled-loop poles against ``exp(p·dt)`` in the z-plane (:class:`~ppbook.analysis.DiscreteModel`)."""
+    ax = axes_for(ax, figsize=(4.5, 4.5), equal=True)
+    a = np.linspace(0.0, 2.0 * np.pi, 200)
+    ax.plot(np.cos(a), np.sin(a), color="0.6", lw=0.8)
+    z, zc = discrete.poles, discrete.c2d_poles
+    ax.plot(zc.real, zc.imag, "o", mfc="none", ms=9, label="exp(p·dt) = c2d of the loop")
+    ax.plot(z.real, z.imag, "x", ms=9, mew=2,
+            label=f"sampled control, delay {discrete.delay_steps} tick(s)")
+    ax.set(xlabel="Re z", ylabel="Im z",
+           title=f"{discrete.model.law} law, dt = {discrete.dt:g} s: zeta {discrete.zeta:.3f}")
+    ax.legend(fontsize="small", loc="lower left")
+    return ax
+
+
+def plot_error_response(response, ax=None, *, normalise=True, **style):
+    """Lateral error e/e0 (or e [m]) against the distance travelled [m]."""
+    ax = axes_for(ax, figsize=(7.0, 3.5), equal=False)
+    y = response.e / response.offset if normalise else response.e
+    ax.plot(response.distance, y, label=response.label, **style)
+    ax.axhline(0.0, color="0.6", lw=0.8)
+    ax.set(xlabel="distance travelled [m]", ylabel="e / e0" if normalise else "e [m]")
+    ax.legend(fontsize="small")
+    return ax
+
+
+def plot_error_responses(responses, ax=None):
+    """Several :class:`~ppbook.analysis.ErrorResponse` overlaid (e.g. linear against simulated)."""
+    ax = axes_for(ax, figsize=(7.0, 3.5), equal=False)
+    styles = [{"lw": 2.5, "alpha": 0.6}, {"ls": "--"}, {"ls": ":"}, {"ls": "-."}]
+    for k, r in enumerate(responses):
+        plot_error_response(r, ax=ax, **styles[k % len(styles)])
+    ax.set_title("Lateral error after an initial offset, robot parallel to the line")
+    return ax
+
+
+def plot_margins(margins, ax=None):
+    """Bode magnitude and phase of the loop with the crossover and phase margin marked.
+
+    ``ax``: None or a pair of axes (magnitude, phase). Returns the pair.
+    """
+    import matplotlib.pyplot as plt
+
+    if ax is None:
+        _, ax = plt.subplots(2, 1, figsize=(6.5, 5.0), sharex=True, layout="constrained")
+    ax_mag, ax_phase = ax
+    w, mag, phase = margins.frequency_response()
+    m = margins.model
+    label = f"{m.law}, L = {m.lookahead:g} m, v = {m.v:g} m/s"
+    ax_mag.loglog(w, mag, label=label)
+    ax_mag.axhline(1.0, color="0.6", lw=0.8)
+    ax_phase.semilogx(w, phase, label=label)
+    ax_phase.axhline(-180.0, color="0.6", lw=0.8)
+    wc = margins.crossover_frequency
+    if np.isfinite(wc):
+        for a in ax:
+            a.axvline(wc, color="0.4", ls=":", lw=0.8)
+        ax_phase.annotate(f"PM {margins.phase_margin:.1f}°\ndelay margin {margins.delay_margin:.3f} s",
+                          (wc, -180.0 + margins.phase_margin), textcoords="offset points",
+                          xytext=(6, -28), fontsize="small")
+    ax_mag.set(ylabel="|L(jw)|", title="Loop transfer function (broken at the w command)")
+    ax_phase.set(xlabel="w [rad/s]", ylabel="phase [deg]")
+    ax_mag.legend(fontsize="small")
+    return ax
+
+
+def plot_pursuit_geometry(geometry, ax=None):
+    """Figure 5.3: robot, target at lookahead L, chord, arc, centre of curvature and radius.
+
+    Drawn in the robot frame with x forward (up the page is +y, to the robot's left). The
+    labels give both namings: ROS ``(x forward, y left)`` and the seed's (lateral Δx, forward Δy).
+    """
+    ax = axes_for(ax, figsize=(8.5, 5.5), equal=True)
+    g = geometry
+    L, (tx, ty) = g.lookahead, g.target
+    arc = g.arc()
+    ax.plot(arc[:, 0], arc[:, 1], color="tab:blue", lw=2.5, label=f"arc, κ = 2·y/L² = {g.curvature:.2f} 1/m")
+    ax.plot([0.0, tx], [0.0, ty], color="tab:green", lw=1.5, label=f"chord L = {L:g} m")
+    ax.plot([tx, tx], [0.0, ty], color="tab:orange", ls="--", lw=1.2,
+            label=f"y = {ty:.3f} m (seed: Δx)")
+    ax.plot([0.0, tx], [0.0, 0.0], color="tab:purple", ls="--", lw=1.2,
+            label=f"x = {tx:.3f} m (seed: Δy)")
+    ax.plot(tx, ty, "o", color="tab:red", ms=9, label="target point")
+    circle = np.linspace(0.0, 2.0 * np.pi, 200)
+    ax.plot(L * np.cos(circle), L * np.sin(circle), color="0.75", lw=0.8, ls=":")
+    if np.isfinite(g.radius) and abs(g.radius) < 20 * L:
+        cx, cy = g.centre
+        r = abs(g.radius)
+        ax.plot(cx + r * np.cos(circle), cy + r * np.sin(circle), color="tab:blue", lw=0.6, alpha=0.4)
+        ax.plot(cx, cy, "+", color="k", ms=12, mew=2, label=f"centre (0, r), r = L²/(2y) = {g.radius:.3f} m")
+        ax.plot([tx, cx], [ty, cy], color="k", lw=0.8)
+        ax.annotate("r", ((tx + cx) / 2, (ty + cy) / 2), textcoords="offset points", xytext=(4, 4))
+        ax.plot([0.0, tx], [ty, ty], color="0.3", lw=0.8, ls=":")
+        ax.plot([0.0, 0.0], [ty, cy], color="tab:brown", lw=2.0, label=f"d = r − y = {g.d:.3f} m")
+        ax.annotate("", (0.35 * L, 0.0), (0.0, 0.0), arrowprops={"arrowstyle": "-|>", "lw": 2})
+    ax.annotate("", (0.0, 0.35 * L), (0.0, 0.0), arrowprops={"arrowstyle": "-|>", "lw": 1, "color": "0.4"})
+    ax.text(0.37 * L, -0.06 * L, "x (forward)", fontsize="small")
+    ax.text(0.02 * L, 0.37 * L, "y (left)", fontsize="small")
+    ax.set(xlim=(-0.8 * L, 1.3 * L), ylim=(-1.3 * L, 1.6 * L),
+           xlabel="x, robot frame [m]", ylabel="y, robot frame [m]",
+           title=f"Pure pursuit geometry (fig. 5.3): bearing {np.degrees(g.bearing):.0f}°")
+    ax.legend(fontsize="small", loc="upper left", bbox_to_anchor=(1.02, 1.0))
+    return ax
+
+
+def plot_controller_comparison(comparison, ax=None):
+    """Trajectories of a :class:`ppbook.studies.ControllerComparison` over its reference path
+    (and the map, when the runs had one)."""
+    ax = axes_for(ax, figsize=(6.5, 6.0), equal=True)
+    first = next(iter(comparison.runs.values()))
+    if first.gridmap is not None:
+        from .maps import plot_gridmap
+
+        plot_gridmap(first.gridmap, ax=ax)
+        xy = np.vstack([r.log[["x", "y"]].to_numpy() for r in comparison.runs.values()])
+        lo, hi = xy.min(axis=0) - 0.5, xy.max(axis=0) + 0.5
+        ax.set(xlim=(lo[0], hi[0]), ylim=(lo[1], hi[1]))
+    ref = comparison.reference
+    ax.plot(ref[:, 0], ref[:, 1], ".", color="tab:blue", ms=2, label="local waypoints")
+    wp = comparison.waypoints
+    ax.plot(wp[:, 0], wp[:, 1], "o", color="red", ms=5, label="global waypoints (PID goals)")
+    styles = ["-", "--", "-."]
+    for k, (label, run) in enumerate(comparison.runs.items()):
+        row = comparison.table.loc[label]
+        ax.plot(run.log["x"], run.log["y"], styles[k % 3], lw=2,
+                label=f"{label}: {row['time to goal [s]']:.1f} s, RMS {row['RMS [mm]']:.0f} mm")
+    ax.set(xlabel="x [m]", ylabel="y [m]", title="Pure pursuit against diff_drive's go-to-goal")
+    ax.legend(fontsize="small", loc="best")
+    return ax
+
+
+def plot_controller_signals(comparison, axes=None):
+    """Applied speed v [m/s] and yaw rate w [rad/s] against time for each controller.
+
+    Shows go-to-goal's stop-and-turn at each goal against pure pursuit's constant speed.
+    Returns the two axes.
+    """
+    import matplotlib.pyplot as plt
+
+    if axes is None:
+        _, axes = plt.subplots(2, 1, sharex=True, figsize=(8.0, 4.8), layout="constrained")
+    styles = ["-", "--", "-."]
+    for k, (label, run) in enumerate(comparison.runs.items()):
+        log = run.log
+        axes[0].plot(log["t"], log["v_actual"], styles[k % 3], label=label)
+        axes[1].plot(log["t"], log["w_actual"], styles[k % 3], label=label)
+    axes[0].set_ylabel("v [m/s]")
+    axes[1].set(xlabel="t [s]", ylabel="w [rad/s]")
+    axes[0].legend(fontsize="small")
+    axes[0].set_title("Commands applied to the robot")
+    return axes
+
+
+def plot_target_distance(run, ax=None):
+    """Figure 5.5: distance from the robot to its current target against time, with L.
+
+    With the seed's supply the distance starts at L when a target is taken and shrinks to
+    the waypoint tolerance before the next one; the continuous supply keeps it at L.
+    """
+    ax = axes_for(ax, figsize=(8.0, 3.2), equal=False)
+    log = run.log[~run.log["stop"]]
+    d = np.hypot(log["target_x"] - log["x"], log["target_y"] - log["y"])
+    ax.plot(log["t"], d, label="robot -> target distance")
+    pp_params = run.params.pure_pursuit
+    ax.axhline(pp_params.lookahead, color="tab:green", ls="--", label=f"L = {pp_params.lookahead:g} m")
+    ax.axhline(pp_params.waypoint_tolerance, color="tab:red", ls=":",
+               label=f"waypoint tolerance {pp_params.waypoint_tolerance:g} m")
+    ax.set(xlabel="t [s]", ylabel="distance [m]",
+           title=f"Waypoint supply '{pp_params.target}' (seed fig. 5.5)")
+    ax.legend(fontsize="small", loc="upper right")
+    return ax

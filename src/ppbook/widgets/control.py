@@ -1,0 +1,85 @@
+"""Explorers of pure pursuit's geometry, laws and the PID comparison (notebooks 05 and 07).
+
+Each callback is one ppbook compute call plus one plot call; the same compute functions
+(:func:`ppbook.analysis.pursuit_geometry`, :func:`ppbook.simulate`,
+:func:`ppbook.studies.compare_controllers`) are called in plain notebook cells and in pytest.
+"""
+
+from __future__ import annotations
+
+import math
+
+import ipywidgets as W
+
+from ._common import explorer, float_slider
+
+
+def _dropdown(options, value, description):
+    return W.Dropdown(options=list(options), value=value, description=description,
+                      style={"description_width": "initial"})
+
+
+def geometry_explorer(bearing_deg=35.0, lookahead=0.2, *, height="460px"):
+    """Figure 5.3 live: the target's bearing [deg] and L [m] -> the arc and κ = 2y/L².
+
+    Seed section 5.2.
+    """
+    from ..analysis import pursuit_geometry
+
+    def draw(bearing_deg, lookahead):
+        g = pursuit_geometry(math.radians(bearing_deg), lookahead)
+        g.plot()
+        print(f"target (x, y) = ({g.target[0]:.3f}, {g.target[1]:.3f}) m   "
+              f"κ = 2y/L² = {g.curvature:.3f} 1/m   r = {g.radius:.3f} m   "
+              f"w = v·κ = {0.22 * g.curvature:.3f} rad/s at 0.22 m/s")
+
+    controls = {
+        "bearing_deg": float_slider(bearing_deg, -170.0, 170.0, 5.0, "target bearing [deg]",
+                                    readout_format=".0f"),
+        "lookahead": float_slider(lookahead, 0.05, 1.0, 0.01, "L [m]"),
+    }
+    return explorer(draw, controls, height=height)
+
+
+def law_explorer(path, *, lookahead=0.2, speed=0.22, law="seed", target="seed",
+                 start_pose=None, height="560px"):
+    """Simulate pure pursuit on ``path`` with sliders for L [m], speed [m/s], law and supply.
+
+    Seed sections 5.4–5.6.
+    """
+    from ..controllers import LAWS, TARGETS
+    from ..sim import simulate
+
+    def draw(lookahead, speed, law, target):
+        run = simulate(path, start_pose=start_pose, lookahead=lookahead, speed_normal=speed,
+                       law=law, target=target)
+        run.plot()
+
+    controls = {
+        "lookahead": float_slider(lookahead, 0.05, 1.5, 0.01, "L [m]"),
+        "speed": float_slider(speed, 0.02, 0.22, 0.01, "speed [m/s]"),
+        "law": _dropdown(LAWS, law, "law"),
+        "target": _dropdown(TARGETS, target, "waypoint supply"),
+    }
+    return explorer(draw, controls, height=height)
+
+
+def gains_explorer(waypoints, *, lookahead=0.2, kp=3.0, ka=8.0, kb=-1.5, local=None,
+                   height="600px"):
+    """Pure pursuit's L against the go-to-goal PID's kP, kA, kB on the same path (seed 5.11)."""
+    from ..studies import compare_controllers
+
+    def draw(lookahead, kp, ka, kb):
+        compare_controllers(waypoints, lookahead=lookahead, kp=kp, ka=ka, kb=kb,
+                            local=local).plot()
+
+    controls = {
+        "lookahead": float_slider(lookahead, 0.05, 1.5, 0.01, "L [m]"),
+        "kp": float_slider(kp, 0.1, 10.0, 0.1, "kP"),
+        "ka": float_slider(ka, 0.5, 20.0, 0.5, "kA"),
+        "kb": float_slider(kb, -8.0, 0.0, 0.1, "kB"),
+    }
+    return explorer(draw, controls, height=height)
+
+
+__all__ = ["gains_explorer", "geometry_explorer", "law_explorer"]

@@ -1,0 +1,72 @@
+"""Explorers of the interpolator: the seed's three-point cases, and density against lookahead L.
+
+Each callback is one compute call (:func:`ppbook.interpolation.compare_triple`,
+:func:`ppbook.interpolation.lookahead_density`) plus its ``.plot()``.
+"""
+
+from __future__ import annotations
+
+import ipywidgets as W
+
+from ..interpolation import InterpolationParams, compare_triple, lookahead_density, triple_presets
+from ._common import explorer, float_slider
+
+
+def triple_explorer(preset="increasing x", *, height="560px"):
+    """Sliders for three points P1..P3 (and a preset per case): the seed's case and spline.
+
+    Choosing a preset moves the sliders; moving a slider redraws. Returns the explorer VBox
+    (``.refresh()`` redraws, ``.controls`` holds the widgets).
+    """
+    presets = triple_presets()
+    start = presets[preset]
+    controls = {}
+    for k, (x, y) in enumerate(start):
+        controls[f"x{k}"] = float_slider(x, -1.0, 3.0, 0.05, f"P{k + 1} x")
+        controls[f"y{k}"] = float_slider(y, -1.0, 3.0, 0.05, f"P{k + 1} y")
+    choice = W.Dropdown(options=list(presets), value=preset, description="case")
+
+    muted = {"on": False}  # while a preset moves the six sliders, draw once at the end
+
+    def draw(x0, y0, x1, y1, x2, y2):
+        if not muted["on"]:
+            compare_triple((x0, y0), (x1, y1), (x2, y2)).plot()
+
+    box = explorer(draw, controls, height=height)
+
+    def apply(change):
+        muted["on"] = True
+        try:
+            for k, (x, y) in enumerate(presets[change["new"]]):
+                controls[f"x{k}"].value, controls[f"y{k}"].value = x, y
+        finally:
+            muted["on"] = False
+        box.refresh()
+
+    choice.observe(apply, names="value")
+    box.children = (choice, *box.children)
+    box.preset = choice
+    return box
+
+
+def density_explorer(waypoints, *, method="seed", height="520px"):
+    """Sliders for points_per_m, the lookahead L and the place on the path: points per L.
+
+    Parameters
+    ----------
+    waypoints : array (N, 2)
+        Global waypoints [m] (e.g. ``plan.waypoints``).
+    method : str
+        Interpolation method.
+    """
+    default = InterpolationParams().points_per_m
+    controls = {
+        "points_per_m": float_slider(default, 5.0, 120.0, 5.0, "points per m", readout_format=".0f"),
+        "lookahead": float_slider(0.2, 0.05, 1.0, 0.01, "L [m]"),
+        "at": float_slider(0.5, 0.0, 1.0, 0.01, "place on path"),
+    }
+
+    def draw(points_per_m, lookahead, at):
+        lookahead_density(waypoints, points_per_m, lookahead, method=method, at=at).plot()
+
+    return explorer(draw, controls, height=height)
