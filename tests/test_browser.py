@@ -103,16 +103,16 @@ def test_run_all_then_move_a_slider_changes_the_figure(lab, tmp_path):
         page.click("li.lm-Menu-item:has-text('Run All Cells')")
         slider = page.wait_for_selector(".widget-slider .noUi-handle, .widget-slider .slider-handle",
                                         timeout=240_000)
-        page.wait_for_function("() => document.querySelectorAll('.widget-output img').length > 0",
+        page.wait_for_function("() => document.querySelectorAll('.jp-OutputArea-output img.widget-image').length > 0",
                                timeout=240_000)
         page.wait_for_selector(".jp-Notebook-ExecutionIndicator[data-status='idle']", timeout=300_000)
-        before = page.eval_on_selector_all(".widget-output img", "els => els.map(e => e.src)")
+        before = page.eval_on_selector_all(".jp-OutputArea-output img.widget-image", "els => els.map(e => e.src)")
         slider.scroll_into_view_if_needed()
         slider.focus()
         for _ in range(4):
             page.keyboard.press("ArrowRight")
         page.wait_for_function(
-            "(before) => { const now = [...document.querySelectorAll('.widget-output img')].map(e => e.src);"
+            "(before) => { const now = [...document.querySelectorAll('.jp-OutputArea-output img.widget-image')].map(e => e.src);"
             " return now.length > 0 && now.some((s, i) => s !== before[i]); }",
             arg=before, timeout=120_000)
         page.screenshot(path=str(tmp_path / "after_slider.png"))
