@@ -9,8 +9,9 @@ and checks that the two costmaps are identical.
 
 from __future__ import annotations
 
+from _timing import best_of
+
 import argparse
-import time
 
 import numpy as np
 
@@ -49,13 +50,6 @@ def inflate_by_stamping(gridmap, inflation_radius, cost_scaling_factor, inscribe
     return np.where(unknown & (inflated >= INSCRIBED), inflated, np.maximum(cost, inflated))
 
 
-def best_time(fn, repeat):
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        out = fn()
-        times.append(time.perf_counter() - t0)
-    return min(times), out
 
 
 def main():
@@ -65,8 +59,8 @@ def main():
 
     m = pp.load_map("default")
     pp.inflate(m, **SEED, **FOOTPRINT)  # warm-up (imports scipy)
-    t_vec, cm = best_time(lambda: pp.inflate(m, **SEED, **FOOTPRINT), args.repeat)
-    t_loop, looped = best_time(
+    t_vec, cm = best_of(lambda: pp.inflate(m, **SEED, **FOOTPRINT), args.repeat)
+    t_loop, looped = best_of(
         lambda: inflate_by_stamping(m, SEED["inflation_radius"], SEED["cost_scaling_factor"],
                                     cm.inscribed_radius), max(1, args.repeat // 2))
     lethal = int((cm.cost == LETHAL).sum())

@@ -10,8 +10,9 @@ Run: ``python benchmarks/bench_interpolation.py [n_waypoints]``
 
 from __future__ import annotations
 
+from _timing import best_of
+
 import sys
-import time
 
 import numpy as np
 from scipy.interpolate import CubicSpline
@@ -56,13 +57,6 @@ def per_piece_loop(w, points_per_m):
     return np.vstack(out)
 
 
-def best_of(fn, repeat=5):
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        result = fn()
-        times.append(time.perf_counter() - t0)
-    return min(times), result
 
 
 def main(n=2000, points_per_m=60.0):

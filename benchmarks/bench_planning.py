@@ -11,6 +11,8 @@ Run:  python benchmarks/bench_planning.py
 
 from __future__ import annotations
 
+from _timing import best_of
+
 import heapq
 import math
 import os
@@ -25,14 +27,6 @@ REPEATS = 3
 SHAPE = (400, 400)
 
 
-def best_time(fn, repeats=REPEATS):
-    """(best wall time [s], last result) of ``repeats`` calls."""
-    best, result = math.inf, None
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        result = fn()
-        best = min(best, time.perf_counter() - t0)
-    return best, result
 
 
 # ---------------------------------------------------------------------------------------------
@@ -193,13 +187,13 @@ def main():
 
     results = {}
     for algorithm in ("lazy_theta_star", "theta_star", "astar"):
-        t, r = best_time(lambda a=algorithm: plan_grid(blocked, start, goal, a))
+        t, r = best_of(lambda a=algorithm: plan_grid(blocked, start, goal, a), REPEATS)
         results[f"ppbook {algorithm}"] = (t, r.length, r.expansions, r.los_checks)
     runs = [pathfinding_astar(blocked, (0, 0), (cols - 1, rows - 1)) for _ in range(REPEATS)]
     build, search, pf_length = min(r[0] for r in runs), min(r[1] for r in runs), runs[0][2]
     results["pathfinding A* (search)"] = (search, pf_length, None, None)
     results["pathfinding A* (+ grid build)"] = (search + build, pf_length, None, None)
-    t, (_, base_length) = best_time(lambda: baseline_lazy_theta_star(blocked.tolist(), start, goal), 1)
+    t, (_, base_length) = best_of(lambda: baseline_lazy_theta_star(blocked.tolist(), start, goal), 1)
     results["heapq Lazy Theta* (baseline)"] = (t, base_length, None, None)
 
     lazy_t = results["ppbook lazy_theta_star"][0]

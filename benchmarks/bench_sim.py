@@ -14,8 +14,9 @@ and the time to re-simulate and redraw the run figure (what a slider callback co
 
 from __future__ import annotations
 
+from _timing import best_of
+
 import math
-import time
 
 import numpy as np
 
@@ -37,13 +38,6 @@ def mission_path(seconds=60.0, points_per_m=20):
     return serpentine(x_end, int(length * points_per_m) + 1)
 
 
-def best_of(fn, repeat):
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        out = fn()
-        times.append(time.perf_counter() - t0)
-    return min(times), out
 
 
 def numpy_per_tick(path):

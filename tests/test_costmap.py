@@ -307,4 +307,6 @@ def test_costmap_explorer_refresh():
     plt.close("all")
     box.controls["half_side"].value = 0.3  # triggers a redraw
     box.refresh()
-    assert plt.get_fignums()  # the explorer drew a figure
+    assert box.last_error is None
+    assert bytes(box.figures.children[0].value).startswith(b"\x89PNG")  # the explorer drew a figure
+    assert not plt.get_fignums()  # and closed it once rendered

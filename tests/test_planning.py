@@ -428,6 +428,7 @@ def test_plots_and_widget():
     box.controls["algorithm"].value = "astar"
     box.controls["start_x"].value = gm.cell_to_world(20, 26)[0]  # into the wall: message, no crash
     box.refresh()
+    assert box.last_error is None and not box.figures.children  # a message instead of a figure
 
 
 def test_lazy_theta_star_near_optimal_on_random_grids():

@@ -150,6 +150,7 @@ def test_explorers_refresh():
         box.refresh()
         first = next(iter(box.controls.values()))
         first.value = first.value * 0.9 if first.value else 0.1  # triggers a redraw
+        assert box.last_error is None and box.figures.children
     assert boxes[0].controls["lookahead"].value == pytest.approx(0.2)
     g = an.pursuit_geometry(math.radians(boxes[0].controls["bearing_deg"].value), 0.2)
     assert g.curvature == pytest.approx(2 * g.target[1] / 0.04)
