@@ -23,8 +23,8 @@ def world_to_robot(points, pose):
 
     Replaces the seed's ``TF_world_to_robot`` (section 5.4: waypoints into the robot frame).
 
-    >>> world_to_robot([1.0, 1.0], (1.0, 0.0, np.pi / 2)).round(12).tolist()
-    [1.0, -0.0]
+    >>> world_to_robot([0.0, 1.0], (1.0, 0.0, np.pi / 2)).round(12).tolist()
+    [1.0, 1.0]
     """
     x, y, yaw = pose
     p = np.asarray(points, dtype=float)
