@@ -13,7 +13,6 @@ ARCHITECTURE.md).
 from __future__ import annotations
 
 import difflib
-import math
 import os
 import tempfile
 from dataclasses import asdict, dataclass, field, fields, replace
@@ -25,7 +24,8 @@ from .controllers import (
     PurePursuitParams,
     RegulatedPurePursuitParams,
 )
-from .errors import MapFormatError, ParameterError, PPBookFileNotFoundError, require
+from .errors import (MapFormatError, ParameterError, PPBookFileNotFoundError, is_finite_number,
+                     require, require_positive)
 from .interpolation import InterpolationParams
 from .robot import RobotParams
 
@@ -43,7 +43,7 @@ class SimParams:
     dt: float = 0.05
 
     def __post_init__(self):
-        require(_finite(self.dt) and self.dt > 0,
+        require(is_finite_number(self.dt) and self.dt > 0,
                 f"dt must be a positive number of seconds, got {self.dt!r}; the seed uses 0.05")
 
 
@@ -68,10 +68,7 @@ class ReplannerParams:
     detect_distance: float = 1.3
 
     def __post_init__(self):
-        for name in ("front_window_deg", "mode2_segment_length", "detect_distance"):
-            value = getattr(self, name)
-            require(_finite(value) and value > 0,
-                    f"{name} must be a positive finite number, got {value!r}")
+        require_positive(self, "front_window_deg", "mode2_segment_length", "detect_distance")
         require(self.front_window_deg <= 180,
                 f"front_window_deg must be at most 180, got {self.front_window_deg!r}")
 
@@ -108,11 +105,6 @@ SEED_NAMES = {
 }
 
 
-def _finite(value) -> bool:
-    try:
-        return math.isfinite(float(value))
-    except (TypeError, ValueError):
-        return False
 
 
 def _field_index() -> dict[str, str]:

@@ -29,33 +29,13 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from .errors import ParameterError, require
+from .errors import ParameterError, is_finite_number, require, require_non_negative, require_positive
 
 LAWS = ("textbook", "seed")
 TARGETS = ("seed", "sequential", "continuous")
 CONTROLLERS = ("pure_pursuit", "regulated_pure_pursuit", "pid", "lateral_pid")
 
 
-def _finite(value) -> bool:
-    try:
-        return math.isfinite(float(value))
-    except (TypeError, ValueError):
-        return False
-
-
-def _positive(obj, *names):
-    for name in names:
-        value = getattr(obj, name)
-        require(_finite(value) and value > 0,
-                f"{name} must be a positive finite number, got {value!r}; "
-                f"pass e.g. {name}=0.2")
-
-
-def _non_negative(obj, *names):
-    for name in names:
-        value = getattr(obj, name)
-        require(_finite(value) and value >= 0,
-                f"{name} must be a finite number >= 0, got {value!r}")
 
 
 @dataclass(frozen=True)
@@ -95,8 +75,8 @@ class PurePursuitParams:
     speed_replan: float = 0.1
 
     def __post_init__(self):
-        _positive(self, "lookahead", "speed_normal", "speed_replan")
-        _non_negative(self, "waypoint_tolerance", "goal_tolerance")
+        require_positive(self, "lookahead", "speed_normal", "speed_replan")
+        require_non_negative(self, "waypoint_tolerance", "goal_tolerance")
         require(self.law in LAWS, f"law must be one of {LAWS}, got {self.law!r}")
         require(self.target in TARGETS, f"target must be one of {TARGETS}, got {self.target!r}")
 
@@ -144,9 +124,9 @@ class RegulatedPurePursuitParams:
     rotate_to_heading_rate: float = 1.8
 
     def __post_init__(self):
-        _positive(self, "lookahead_time", "min_lookahead", "max_lookahead",
+        require_positive(self, "lookahead_time", "min_lookahead", "max_lookahead",
                   "regulated_min_radius", "rotate_to_heading_angle", "rotate_to_heading_rate")
-        _non_negative(self, "regulated_min_speed", "approach_distance", "min_approach_speed")
+        require_non_negative(self, "regulated_min_speed", "approach_distance", "min_approach_speed")
         require(self.min_lookahead <= self.max_lookahead,
                 f"min_lookahead ({self.min_lookahead}) must not exceed max_lookahead "
                 f"({self.max_lookahead})")
@@ -179,9 +159,9 @@ class GoToGoalParams:
 
     def __post_init__(self):
         for name in ("kp", "ka", "kb"):
-            require(_finite(getattr(self, name)),
+            require(is_finite_number(getattr(self, name)),
                     f"{name} must be a finite number, got {getattr(self, name)!r}")
-        _positive(self, "pid_max_speed", "pid_max_yaw_rate", "pid_linear_tolerance",
+        require_positive(self, "pid_max_speed", "pid_max_yaw_rate", "pid_linear_tolerance",
                   "pid_angular_tolerance")
 
 
@@ -208,10 +188,10 @@ class LateralPIDParams:
 
     def __post_init__(self):
         if self.lateral_kp is not None:
-            require(_finite(self.lateral_kp), f"lateral_kp must be finite or None, got "
+            require(is_finite_number(self.lateral_kp), f"lateral_kp must be finite or None, got "
                                               f"{self.lateral_kp!r}")
         for name in ("lateral_ki", "lateral_kd"):
-            require(_finite(getattr(self, name)),
+            require(is_finite_number(getattr(self, name)),
                     f"{name} must be a finite number, got {getattr(self, name)!r}")
 
 

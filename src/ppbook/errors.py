@@ -36,3 +36,29 @@ def require(condition: bool, message: str, error: type[PPBookError] = ParameterE
     """Raise ``error(message)`` unless ``condition`` holds (a one-line guard for inputs)."""
     if not condition:
         raise error(message)
+
+
+def is_finite_number(value) -> bool:
+    """True when ``value`` converts to a finite float (False for None, strings, NaN, inf)."""
+    import math
+
+    try:
+        return math.isfinite(float(value))
+    except (TypeError, ValueError):
+        return False
+
+
+def require_positive(obj, *names: str) -> None:
+    """Raise ParameterError unless each attribute ``names`` of ``obj`` is a finite number > 0."""
+    for name in names:
+        value = getattr(obj, name)
+        require(is_finite_number(value) and value > 0,
+                f"{name} must be a positive finite number, got {value!r}; pass a value > 0")
+
+
+def require_non_negative(obj, *names: str) -> None:
+    """Raise ParameterError unless each attribute ``names`` of ``obj`` is a finite number >= 0."""
+    for name in names:
+        value = getattr(obj, name)
+        require(is_finite_number(value) and value >= 0,
+                f"{name} must be a finite number >= 0, got {value!r}; pass 0 to disable it")

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import require
+from .errors import is_finite_number, require, require_non_negative, require_positive
 
 FOOTPRINT_MODELS = ("rectangle", "circle")
 
@@ -56,15 +56,9 @@ class RobotParams:
     seed: int = 0
 
     def __post_init__(self):
-        for name in ("max_speed", "max_yaw_rate", "footprint_length", "footprint_width"):
-            value = getattr(self, name)
-            require(_finite(value) and value > 0,
-                    f"{name} must be a positive finite number, got {value!r}")
-        for name in ("actuator_tau", "command_delay", "odometry_noise_linear",
-                     "odometry_noise_angular"):
-            value = getattr(self, name)
-            require(_finite(value) and value >= 0,
-                    f"{name} must be a finite number >= 0, got {value!r}")
+        require_positive(self, "max_speed", "max_yaw_rate", "footprint_length", "footprint_width")
+        require_non_negative(self, "actuator_tau", "command_delay", "odometry_noise_linear",
+                             "odometry_noise_angular")
         require(self.footprint_model in FOOTPRINT_MODELS,
                 f"footprint_model must be one of {FOOTPRINT_MODELS}, got {self.footprint_model!r}")
 
@@ -82,11 +76,6 @@ class RobotParams:
         return robot_to_world(corners, pose)
 
 
-def _finite(value) -> bool:
-    try:
-        return math.isfinite(float(value))
-    except (TypeError, ValueError):
-        return False
 
 
 def arc_step(x: float, y: float, yaw: float, v: float, w: float, dt: float):
@@ -117,7 +106,7 @@ def integrate(pose, v, w, dt: float) -> np.ndarray:
     >>> integrate((0, 0, 0), [0.2, 0.2], [0.0, 0.0], 0.5)[-1].round(12).tolist()
     [0.2, 0.0, 0.0]
     """
-    require(_finite(dt) and dt > 0, f"dt must be a positive number of seconds, got {dt!r}")
+    require(is_finite_number(dt) and dt > 0, f"dt must be a positive number of seconds, got {dt!r}")
     v = np.asarray(v, dtype=float)
     w = np.broadcast_to(np.asarray(w, dtype=float), v.shape)
     yaw0 = np.concatenate([[float(pose[2])], float(pose[2]) + np.cumsum(w * dt)])
