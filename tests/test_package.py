@@ -49,3 +49,19 @@ def test_bad_input_names_the_problem(call, fragment):
     with pytest.raises(pp.PPBookError) as info:
         call()
     assert fragment in str(info.value)
+
+
+def test_atomic_write_keeps_the_old_file_when_the_writer_fails(tmp_path):
+    from ppbook.files import atomic_write
+
+    target = tmp_path / "sub" / "params.yaml"
+    atomic_write(target, lambda tmp: tmp.write_text("old"))
+
+    def failing(tmp):
+        tmp.write_text("half")
+        raise OSError("disk full")
+
+    with pytest.raises(OSError, match="disk full"):
+        atomic_write(target, failing)
+    assert target.read_text() == "old"
+    assert [p.name for p in target.parent.iterdir()] == ["params.yaml"]  # no temp file left

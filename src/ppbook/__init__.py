@@ -65,7 +65,7 @@ _LAZY = {
 }
 _SUBMODULES = {
     "analysis", "config", "controllers", "costmap", "geometry", "interpolation", "maps",
-    "metrics", "planning", "plots", "robot", "sim", "studies", "widgets",
+    "files", "metrics", "planning", "plots", "robot", "sim", "studies", "widgets",
 }
 
 __all__ = sorted(

@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import difflib
 import os
-import tempfile
 from dataclasses import asdict, dataclass, field, fields, replace
 from pathlib import Path
 
@@ -24,6 +23,7 @@ from .controllers import (
     PurePursuitParams,
     RegulatedPurePursuitParams,
 )
+from .files import atomic_write
 from .errors import (MapFormatError, ParameterError, PPBookFileNotFoundError, is_finite_number,
                      require, require_positive)
 from .interpolation import InterpolationParams
@@ -282,15 +282,5 @@ def save_params(params: Params, path, *, seed_names: bool = False) -> Path:
     else:
         data = {g: asdict(getattr(params, g)) for g in GROUPS}
         data.update({name: getattr(params, name) for name in TOP_LEVEL})
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            yaml.safe_dump(data, fh, sort_keys=False, allow_unicode=True)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-    return path
+    text = yaml.safe_dump(data, sort_keys=False, allow_unicode=True)
+    return atomic_write(path, lambda tmp: tmp.write_text(text, encoding="utf-8"))

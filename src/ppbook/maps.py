@@ -10,12 +10,12 @@ from __future__ import annotations
 
 import math
 import os
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
+from .files import atomic_write
 from .errors import MapFormatError, ParameterError, PPBookFileNotFoundError, require
 
 MODES = ("trinary", "scale", "raw")
@@ -384,21 +384,6 @@ def load_map(name_or_yaml_path, *, mode=None, strict_origin=True) -> GridMap:
 _PIL_FORMATS = {"pgm": "PPM", "png": "PNG", "bmp": "BMP"}
 
 
-def _atomic_write(path: Path, write) -> None:
-    """Call ``write(tmp_path)`` on a temporary file next to ``path``, then rename it into place."""
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    os.close(fd)
-    umask = os.umask(0)
-    os.umask(umask)
-    try:
-        write(Path(tmp))
-        os.chmod(tmp, 0o666 & ~umask)  # mkstemp creates 0600; give the usual file mode
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-
-
 def _occupancy_to_pixels(occ: np.ndarray, mode: str, thresholds):
     """Grey levels (uint8) and alpha (or None) that :func:`pixels_to_occupancy` maps to ``occ``."""
     if mode == "raw":
@@ -486,7 +471,7 @@ def save_map(gridmap: GridMap, yaml_path, *, image_format="pgm", mode=None) -> P
     else:
         img = Image.fromarray(grey[::-1].copy(), "L")
     image_path = yaml_path.with_suffix(f".{image_format}")
-    _atomic_write(image_path, lambda tmp: img.save(tmp, format=_PIL_FORMATS[image_format]))
+    atomic_write(image_path, lambda tmp: img.save(tmp, format=_PIL_FORMATS[image_format]))
     x, y, yaw = (_yaml_float(v) for v in gridmap.origin)
     text = (f"image: {image_path.name}\n"
             f"mode: {mode}\n"
@@ -495,7 +480,7 @@ def save_map(gridmap: GridMap, yaml_path, *, image_format="pgm", mode=None) -> P
             f"negate: 0\n"
             f"occupied_thresh: {thresholds[0]!r}\n"
             f"free_thresh: {thresholds[1]!r}\n")
-    _atomic_write(yaml_path, lambda tmp: tmp.write_text(text))
+    atomic_write(yaml_path, lambda tmp: tmp.write_text(text))
     return yaml_path
 
 
@@ -573,5 +558,5 @@ def save_movingai(blocked, path, *, map_type="octile") -> Path:
     path = Path(path)
     body = "\n".join("".join(np.where(row, "@", ".")) for row in grid)
     text = f"type {map_type}\nheight {grid.shape[0]}\nwidth {grid.shape[1]}\nmap\n{body}\n"
-    _atomic_write(path, lambda tmp: tmp.write_text(text))
+    atomic_write(path, lambda tmp: tmp.write_text(text))
     return path

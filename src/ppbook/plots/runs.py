@@ -2,25 +2,17 @@
 
 from __future__ import annotations
 
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
 
 from ._common import axes_for
+from ..files import atomic_write
+from .maps import plot_gridmap
 
 GLOBAL_COLOR = "red"
 LOCAL_COLOR = "tab:blue"
 ODOM_COLOR = "gold"
-
-
-def _draw_map(ax, gridmap):
-    occ = np.asarray(gridmap.occupancy, dtype=float)
-    shade = np.where(occ < 0, 0.8, 1.0 - np.clip(occ, 0, 100) / 100.0)
-    x0, x1, y0, y1 = gridmap.extent
-    ax.imshow(shade, origin="lower", extent=(x0, x1, y0, y1), cmap="gray", vmin=0, vmax=1,
-              interpolation="nearest", zorder=0)
 
 
 def plot_run(run, ax=None, *, waypoints=None, show_map=True, title=None):
@@ -41,7 +33,7 @@ def plot_run(run, ax=None, *, waypoints=None, show_map=True, title=None):
     """
     ax = axes_for(ax)
     if show_map and run.gridmap is not None:
-        _draw_map(ax, run.gridmap)
+        plot_gridmap(run.gridmap, ax=ax, zorder=0)
     path = np.asarray(run.path)
     ax.plot(path[:, 0], path[:, 1], ".", color=LOCAL_COLOR, ms=3, label="local waypoints")
     wp = run.waypoints if waypoints is None else np.asarray(waypoints, dtype=float)
@@ -153,16 +145,9 @@ def save_gif(run, path, *, stride: int = 4, fps: int = 10, **kwargs) -> Path:
     import matplotlib.pyplot as plt
     from matplotlib.animation import PillowWriter
 
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
     anim = animate_run(run, stride=stride, **kwargs)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}.", suffix=".gif")
-    os.close(fd)
     try:
-        anim.save(tmp, writer=PillowWriter(fps=fps))
-        os.replace(tmp, path)
+        return atomic_write(path, lambda tmp: anim.save(tmp, writer=PillowWriter(fps=fps)),
+                            suffix=".gif")
     finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
         plt.close(anim._fig)
-    return path
