@@ -10,10 +10,10 @@ from scipy.interpolate import CubicSpline
 
 import ppbook as pp
 from ppbook.costmap import LETHAL, Costmap
+from ppbook.costmap import clearance_at
 from ppbook.geometry import point_to_polyline_distance
 from ppbook.interpolation import (
     clean_waypoints,
-    clearance_at,
     compare_triple,
     interpolate_pieces,
     interpolation_metrics,

@@ -41,6 +41,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .errors import ParameterError, require
+from .costmap import clearance_at, clearance_field
 from .geometry import point_to_polyline_distance, polyline_lengths, wrap_angle
 
 METHODS = ("seed", "linear", "best_triples", "smooth")
@@ -385,55 +386,6 @@ def _best_pieces(w, interp_dim):
 
 # ----------------------------------------------------------------------------------------------
 # clearance
-
-
-def clearance_field(grid) -> np.ndarray:
-    """Distance [m] from every cell centre to the nearest lethal cell centre.
-
-    ``grid`` is a :class:`~ppbook.Costmap` (lethal = cost 254) or a :class:`~ppbook.GridMap`
-    (lethal = occupancy >= 100, the seed's ``lethal_cost_threshold``). Without lethal cells the
-    field is +inf. Vectorised with ``scipy.ndimage.distance_transform_edt``.
-    """
-    from scipy.ndimage import distance_transform_edt
-
-    from .costmap import LETHAL, Costmap
-
-    if isinstance(grid, Costmap):
-        lethal, res = grid.cost == LETHAL, grid.resolution
-    else:
-        require(hasattr(grid, "occupancy"), "expected a Costmap or a GridMap (pp.inflate / pp.load_map)")
-        lethal, res = np.asarray(grid.occupancy) >= 100, grid.resolution
-    if not lethal.any():
-        return np.full(lethal.shape, np.inf)
-    return distance_transform_edt(~lethal) * res
-
-
-def clearance_at(grid, points, field=None) -> np.ndarray:
-    """Clearance [m] of world points (m, 2) from lethal cells.
-
-    Bilinear interpolation of :func:`clearance_field` between cell centres (so it varies
-    continuously along a path); 0 in a lethal cell or outside the map.
-    """
-    gm = getattr(grid, "gridmap", grid)
-    f = clearance_field(grid) if field is None else field
-    p = np.atleast_2d(np.asarray(points, dtype=float))
-    gx, gy = gm.world_to_grid(p[:, 0], p[:, 1])
-    gx, gy = np.atleast_1d(gx), np.atleast_1d(gy)
-    rows, cols = f.shape
-    out = np.zeros(len(p))
-    inside = (gx >= 0) & (gx < cols) & (gy >= 0) & (gy < rows)
-    cx, cy = gx[inside] - 0.5, gy[inside] - 0.5  # cell-centre coordinates
-    c0 = np.clip(np.floor(cx).astype(int), 0, cols - 1)
-    r0 = np.clip(np.floor(cy).astype(int), 0, rows - 1)
-    c1, r1 = np.minimum(c0 + 1, cols - 1), np.minimum(r0 + 1, rows - 1)
-    fx, fy = np.clip(cx - c0, 0.0, 1.0), np.clip(cy - r0, 0.0, 1.0)
-    with np.errstate(invalid="ignore"):  # inf * 0 when the map has no lethal cell
-        value = ((f[r0, c0] * (1 - fx) + f[r0, c1] * fx) * (1 - fy)
-                 + (f[r1, c0] * (1 - fx) + f[r1, c1] * fx) * fy)
-    value = np.where(np.isnan(value), np.inf, value)
-    own = f[np.floor(gy[inside]).astype(int), np.floor(gx[inside]).astype(int)]
-    out[inside] = np.where(own > 0, value, 0.0)
-    return out
 
 
 # ----------------------------------------------------------------------------------------------

@@ -720,7 +720,8 @@ def cost_weight_study(costmap, start_xy, goal_xy, weights=(0.0, 1.0, 2.0, 5.0, 1
     """
     import pandas as pd
 
-    from .interpolation import clearance_at, clearance_field, interpolate
+    from .costmap import clearance_at, clearance_field
+    from .interpolation import interpolate
 
     field = clearance_field(costmap)
     rows = []
