@@ -65,3 +65,18 @@ def test_atomic_write_keeps_the_old_file_when_the_writer_fails(tmp_path):
         atomic_write(target, failing)
     assert target.read_text() == "old"
     assert [p.name for p in target.parent.iterdir()] == ["params.yaml"]  # no temp file left
+
+
+def test_readme_gives_the_two_commands_and_ci_runs_the_test_one():
+    from pathlib import Path
+
+    repo = Path(__file__).resolve().parents[1]
+    readme = (repo / "README.md").read_text()
+    lines = readme.splitlines()
+    commands = {}
+    for marker in ("<!-- lab-command -->", "<!-- test-command -->"):
+        i = lines.index(marker)
+        commands[marker] = next(line for line in lines[i + 1:] if not line.startswith("```"))
+    assert "jupyter lab notebooks/" in commands["<!-- lab-command -->"]
+    assert commands["<!-- test-command -->"].endswith("-m pytest")
+    assert "<!-- test-command -->" in (repo / ".ci" / "run").read_text()
