@@ -11,7 +11,7 @@ def axes_for(ax=None, *, figsize=(6.0, 6.0), equal=True):
     import matplotlib.pyplot as plt
 
     if ax is None:
-        _, ax = plt.subplots(figsize=figsize, layout="constrained")
+        _, ax = plt.subplots(figsize=figsize)  # default margins: no layout engine, one render
     if equal:
         ax.set_aspect("equal")
     return ax

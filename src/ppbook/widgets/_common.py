@@ -21,9 +21,9 @@ def int_slider(value, min, max, step, description, **kwargs):
 
 
 def figure_png(fig) -> bytes:
-    """A matplotlib figure rendered to PNG bytes (tight bounding box)."""
+    """A matplotlib figure rendered to PNG bytes (one render: the figures use constrained layout)."""
     buffer = io.BytesIO()
-    fig.savefig(buffer, format="png", bbox_inches="tight")
+    fig.savefig(buffer, format="png")
     return buffer.getvalue()
 
 
