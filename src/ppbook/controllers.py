@@ -188,8 +188,8 @@ class LateralPIDParams:
 
     def __post_init__(self):
         if self.lateral_kp is not None:
-            require(is_finite_number(self.lateral_kp), f"lateral_kp must be finite or None, got "
-                                              f"{self.lateral_kp!r}")
+            require(is_finite_number(self.lateral_kp),
+                    f"lateral_kp must be finite or None, got {self.lateral_kp!r}")
         for name in ("lateral_ki", "lateral_kd"):
             require(is_finite_number(getattr(self, name)),
                     f"{name} must be a finite number, got {getattr(self, name)!r}")
