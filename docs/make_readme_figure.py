@@ -1,6 +1,7 @@
-"""Draw the README's picture: the seed's costmap, Lazy Theta* waypoints and a pure pursuit run.
+"""Draw the README's pictures: the seed's costmap with Lazy Theta* waypoints and a pure pursuit
+run (readme_mission.png), and an animation of pure pursuit at a corner (readme_pursuit.gif).
 
-Run from anywhere: ``python docs/make_readme_figure.py`` (writes docs/readme_mission.png).
+Run from anywhere: ``python docs/make_readme_figure.py``.
 """
 
 from pathlib import Path
@@ -12,6 +13,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 import ppbook as pp  # noqa: E402
 
+HERE = Path(__file__).parent
+
 gridmap = pp.load_map("default")
 costmap = pp.seed_costmap(gridmap)
 plan = pp.plan(costmap, (-5.5, -4.5), (-5.5, 6.2))
@@ -22,4 +25,9 @@ axes[0].set_title(f"Lazy Theta* on the seed's costmap: {len(plan.waypoints)} way
 run.plot(ax=axes[1])
 axes[1].set_title(f"pure pursuit, L = 0.2 m: {run.metrics['time_to_goal']:.1f} s, "
                   f"RMS {1e3 * run.metrics['rms_cross_track']:.1f} mm")
-fig.savefig(Path(__file__).with_name("readme_mission.png"), dpi=80)
+fig.savefig(HERE / "readme_mission.png", dpi=80)
+
+corner = pp.interpolate([[0.0, 0.0], [2.0, 0.0], [2.0, 2.0]], method="linear")
+pursuit = pp.simulate(corner, lookahead=0.35, law="textbook", target="continuous")
+_, ax = plt.subplots(figsize=(5, 5), dpi=72)
+pursuit.save_gif(HERE / "readme_pursuit.gif", stride=6, fps=12, ax=ax)
