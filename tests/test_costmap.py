@@ -310,3 +310,20 @@ def test_costmap_explorer_refresh():
     assert box.last_error is None
     assert bytes(box.figures.children[0].value).startswith(b"\x89PNG")  # the explorer drew a figure
     assert not plt.get_fignums()  # and closed it once rendered
+
+
+def test_obstacle_distance_is_the_exact_distance_to_the_nearest_obstacle_square():
+    from ppbook.costmap import ObstacleDistance
+
+    rng = np.random.default_rng(7)
+    occ = np.where(rng.random((30, 40)) < 0.1, 100, 0).astype(np.int8)
+    gm = pp.GridMap(occ, 0.05, (-1.0, 2.0, 0.0))
+    points = rng.uniform([-1.2, 1.8], [1.2, 3.7], size=(300, 2))
+    rows, cols = np.nonzero(occ == 100)
+    lo = np.column_stack([-1.0 + cols * 0.05, 2.0 + rows * 0.05])     # lower-left corners
+    gap = np.maximum(np.maximum(lo[None] - points[:, None], points[:, None] - (lo[None] + 0.05)), 0)
+    brute = np.hypot(gap[..., 0], gap[..., 1]).min(axis=1)
+    assert np.allclose(ObstacleDistance(gm)(points), brute, atol=1e-12)
+    # a Costmap measures from its lethal cells, which are the map's occupied cells
+    cm = pp.inflate(gm, 0.3, 5.0, robot_radius=0.1)
+    assert np.allclose(ObstacleDistance(cm)(points), brute, atol=1e-12)

@@ -328,48 +328,51 @@ def seed_costmap(gridmap: GridMap) -> Costmap:
                    lethal_threshold=100)
 
 
-def clearance_field(grid) -> np.ndarray:
-    """Distance [m] from every cell centre to the nearest lethal cell centre.
+class ObstacleDistance:
+    """Clearance: the exact distance [m] from world points to the nearest obstacle cell.
 
-    ``grid`` is a :class:`~ppbook.Costmap` (lethal = cost 254) or a :class:`~ppbook.GridMap`
-    (lethal = occupancy >= 100, the seed's ``lethal_cost_threshold``). Without lethal cells the
-    field is +inf. Vectorised with ``scipy.ndimage.distance_transform_edt``.
+    The one definition of clearance in ppbook (run metrics, interpolation, planner studies): the
+    Euclidean distance from a point to the closed square of the nearest obstacle cell, 0 inside
+    one. Obstacle cells are a Costmap's lethal cells (cost 254) or a GridMap's occupied cells
+    (occupancy >= ``occupied``, costmap_2d's ``lethal_cost_threshold``). Built once per map (a
+    KD-tree on the obstacle cell centres), then vectorised over points.
+
+    >>> grid = np.zeros((5, 5), np.int8); grid[2, 4] = 100
+    >>> d = ObstacleDistance(GridMap(grid, 1.0))
+    >>> d([[0.5, 2.5], [4.5, 2.5]]).tolist()
+    [3.5, 0.0]
     """
-    from scipy.ndimage import distance_transform_edt
 
-    if isinstance(grid, Costmap):
-        lethal, res = grid.cost == LETHAL, grid.resolution
-    else:
-        require(hasattr(grid, "occupancy"), "expected a Costmap or a GridMap (pp.inflate / pp.load_map)")
-        lethal, res = np.asarray(grid.occupancy) >= 100, grid.resolution
-    if not lethal.any():
-        return np.full(lethal.shape, np.inf)
-    return distance_transform_edt(~lethal) * res
+    def __init__(self, grid, *, occupied: int = 100):
+        from scipy.spatial import cKDTree
+
+        if isinstance(grid, Costmap):
+            obstacle, self.gridmap = grid.cost == LETHAL, grid.gridmap
+        else:
+            require(hasattr(grid, "occupancy"),
+                    "expected a Costmap or a GridMap (pp.inflate / pp.load_map)")
+            obstacle, self.gridmap = np.asarray(grid.occupancy) >= occupied, grid
+        rows, cols = np.nonzero(obstacle)
+        res = self.gridmap.resolution
+        self._half = 0.5 * res
+        self._centres = np.column_stack([(cols + 0.5) * res, (rows + 0.5) * res])
+        self._tree = cKDTree(self._centres) if len(self._centres) else None
+
+    def __call__(self, points) -> np.ndarray:
+        """Clearance (m,) [m] of world points (m, 2); +inf on a map without obstacles."""
+        p = np.atleast_2d(np.asarray(points, dtype=float))
+        if self._tree is None:
+            return np.full(len(p), np.inf)
+        gx, gy = self.gridmap.world_to_grid(p[:, 0], p[:, 1])
+        res = self.gridmap.resolution
+        g = np.column_stack([np.atleast_1d(gx) * res, np.atleast_1d(gy) * res])  # map frame [m]
+        k = min(16, len(self._centres))
+        _, idx = self._tree.query(g, k=k)
+        nearest = self._centres[np.asarray(idx).reshape(len(g), k)]
+        gap = np.maximum(np.abs(nearest - g[:, None, :]) - self._half, 0.0)
+        return np.hypot(gap[..., 0], gap[..., 1]).min(axis=1)
 
 
-def clearance_at(grid, points, field=None) -> np.ndarray:
-    """Clearance [m] of world points (m, 2) from lethal cells.
-
-    Bilinear interpolation of :func:`clearance_field` between cell centres (so it varies
-    continuously along a path); 0 in a lethal cell or outside the map.
-    """
-    gm = getattr(grid, "gridmap", grid)
-    f = clearance_field(grid) if field is None else field
-    p = np.atleast_2d(np.asarray(points, dtype=float))
-    gx, gy = gm.world_to_grid(p[:, 0], p[:, 1])
-    gx, gy = np.atleast_1d(gx), np.atleast_1d(gy)
-    rows, cols = f.shape
-    out = np.zeros(len(p))
-    inside = (gx >= 0) & (gx < cols) & (gy >= 0) & (gy < rows)
-    cx, cy = gx[inside] - 0.5, gy[inside] - 0.5  # cell-centre coordinates
-    c0 = np.clip(np.floor(cx).astype(int), 0, cols - 1)
-    r0 = np.clip(np.floor(cy).astype(int), 0, rows - 1)
-    c1, r1 = np.minimum(c0 + 1, cols - 1), np.minimum(r0 + 1, rows - 1)
-    fx, fy = np.clip(cx - c0, 0.0, 1.0), np.clip(cy - r0, 0.0, 1.0)
-    with np.errstate(invalid="ignore"):  # inf * 0 when the map has no lethal cell
-        value = ((f[r0, c0] * (1 - fx) + f[r0, c1] * fx) * (1 - fy)
-                 + (f[r1, c0] * (1 - fx) + f[r1, c1] * fx) * fy)
-    value = np.where(np.isnan(value), np.inf, value)
-    own = f[np.floor(gy[inside]).astype(int), np.floor(gx[inside]).astype(int)]
-    out[inside] = np.where(own > 0, value, 0.0)
-    return out
+def clearance_at(grid, points) -> np.ndarray:
+    """Clearance [m] of world points (m, 2) on a Costmap or GridMap (see :class:`ObstacleDistance`)."""
+    return ObstacleDistance(grid)(points)

@@ -41,7 +41,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .errors import ParameterError, require
-from .costmap import clearance_at, clearance_field
+from .costmap import ObstacleDistance
 from .geometry import point_to_polyline_distance, polyline_lengths, wrap_angle
 
 METHODS = ("seed", "linear", "best_triples", "smooth")
@@ -400,7 +400,7 @@ def _fillets(w, max_deviation, grid):
         t = np.where(roundable, max_deviation / np.tan(a / 4), 0.0)
     t = np.minimum(t, 0.5 * np.minimum(seg[:-1], seg[1:]))
     if grid is not None and roundable.any():
-        field = clearance_field(grid)
+        clearance = ObstacleDistance(grid)
         inscribed = float(getattr(grid, "inscribed_radius", 0.0))
         # sample each arc (and the legs it replaces) at most half a cell apart
         longest = float(np.max(np.where(roundable, t, 0.0))) * np.pi
@@ -408,14 +408,14 @@ def _fillets(w, max_deviation, grid):
         # clearance of the polyline stretch each arc replaces
         legs = np.concatenate([w[1:-1, None] - (t[:, None] * (1 - k))[..., None] * u[:-1, None],
                                w[1:-1, None] + (t[:, None] * k)[..., None] * u[1:, None]], axis=1)
-        poly_clear = clearance_at(grid, legs.reshape(-1, 2), field).reshape(len(t), -1).min(axis=1)
+        poly_clear = clearance(legs.reshape(-1, 2)).reshape(len(t), -1).min(axis=1)
         # an arc keeps min(inscribed radius, the replaced polyline's clearance) less 1e-9 for
         # rounding, and never enters a lethal cell
         required = np.maximum(np.minimum(inscribed, poly_clear) - 1e-9, 1e-9)
         bad = roundable.copy()
         for _ in range(40):
             arcs = _arc_points(w[1:-1], u[:-1], u[1:], phi, t, k)
-            clear = clearance_at(grid, arcs.reshape(-1, 2), field).reshape(len(t), -1).min(axis=1)
+            clear = clearance(arcs.reshape(-1, 2)).reshape(len(t), -1).min(axis=1)
             bad = roundable & (t > 0) & (clear < required)
             if not bad.any():
                 break
@@ -602,11 +602,11 @@ def interpolation_metrics(points, waypoints, costmap=None, *, joints=None) -> di
         "length_m": float(s[-1]),
     }
     if costmap is not None:
-        field = clearance_field(costmap)
-        out["min_clearance_m"] = float(clearance_at(costmap, p, field).min())
+        clearance = ObstacleDistance(costmap)
+        out["min_clearance_m"] = float(clearance(p).min())
         spacing = float(np.median(seg[keep])) if keep.any() else 0.05
         straight = interpolate(w, 1.0 / max(spacing, 1e-3), "linear")
-        out["polyline_min_clearance_m"] = float(clearance_at(costmap, straight, field).min())
+        out["polyline_min_clearance_m"] = float(clearance(straight).min())
     return out
 
 

@@ -10,8 +10,8 @@ import math
 
 import numpy as np
 
-#: occupancy values >= this count as obstacles (map_server's occupied_thresh 0.65 in percent)
-OCCUPIED = 65
+#: occupancy values >= this count as obstacles (costmap_2d's lethal_cost_threshold, as the planner)
+OCCUPIED = 100
 #: |w| below this [rad/s] is treated as zero when counting sign reversals
 W_ZERO = 0.01
 
@@ -83,7 +83,7 @@ class Clearance:
         self.radius = robot.circumscribed_radius
         self.margin = self.radius + self.res * math.sqrt(2.0)
         self.reach = int(math.ceil(self.radius / self.res)) + 1
-        self._centres = None
+        self._distance = None
 
     def _grid(self, x, y):
         dx, dy = x - self.ox, y - self.oy
@@ -125,23 +125,12 @@ class Clearance:
         return bool(np.any(~sep))
 
     def distances(self, points) -> np.ndarray:
-        """Distance (m,) [m] from each world point to the nearest occupied cell (its square)."""
-        p = np.atleast_2d(np.asarray(points, dtype=float))
-        if not self.any:
-            return np.full(len(p), np.inf)
-        from scipy.spatial import cKDTree
+        """Clearance (m,) [m] of world points: :class:`ppbook.costmap.ObstacleDistance`."""
+        if self._distance is None:
+            from .costmap import ObstacleDistance
 
-        if self._centres is None:
-            rr, cc = np.nonzero(self.occupied)
-            self._centres = np.column_stack([(cc + 0.5) * self.res, (rr + 0.5) * self.res])
-            self._tree = cKDTree(self._centres)
-        dx, dy = p[:, 0] - self.ox, p[:, 1] - self.oy
-        g = np.column_stack([self.c * dx + self.s * dy, -self.s * dx + self.c * dy])
-        k = min(8, len(self._centres))
-        _, idx = self._tree.query(g, k=k)
-        q = self._centres[np.asarray(idx).reshape(len(g), k)]
-        e = np.maximum(np.abs(q - g[:, None, :]) - 0.5 * self.res, 0.0)
-        return np.hypot(e[..., 0], e[..., 1]).min(axis=1)
+            self._distance = ObstacleDistance(self.gridmap, occupied=OCCUPIED)
+        return self._distance(points)
 
 
 def sign_reversals(w, threshold: float = W_ZERO) -> int:

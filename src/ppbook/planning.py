@@ -720,15 +720,15 @@ def cost_weight_study(costmap, start_xy, goal_xy, weights=(0.0, 1.0, 2.0, 5.0, 1
     """
     import pandas as pd
 
-    from .costmap import clearance_at, clearance_field
+    from .costmap import ObstacleDistance
     from .interpolation import interpolate
 
-    field = clearance_field(costmap)
+    clearance_of = ObstacleDistance(costmap)
     rows = []
     for weight in weights:
         result = plan(costmap, start_xy, goal_xy, algorithm, cost_weight=weight)
         samples = interpolate(result.waypoints, points_per_m=2.0 / costmap.resolution, method="linear")
-        clearance = clearance_at(costmap, samples, field)
+        clearance = clearance_of(samples)
         rows.append(dict(cost_weight=float(weight), length_m=result.length,
                          waypoints=len(result.waypoints), min_clearance_m=float(clearance.min()),
                          mean_clearance_m=float(clearance.mean()), expansions=result.expansions))
