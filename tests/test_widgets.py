@@ -49,11 +49,12 @@ def test_a_failing_redraw_is_recorded_and_raised_on_request():
         box.refresh(raise_errors=True)
 
 
-def test_mission_explorer_matches_a_plain_simulation():
-    from ppbook.widgets.mission import mission_explorer
+def test_law_explorer_with_a_map_redraws_on_every_control():
+    from ppbook.widgets.control import law_explorer
 
     path = np.column_stack([np.linspace(0, 2, 81), np.zeros(81)])
-    box = mission_explorer(path, lookahead=0.3)
+    gridmap = pp.GridMap(np.zeros((20, 60), np.int8), 0.05, (-0.5, -0.5, 0.0))
+    box = law_explorer(path, gridmap=gridmap, lookahead=0.3)
     assert box.last_error is None and box.figures.children
     box.controls["law"].value = "textbook"
     assert box.last_error is None

@@ -61,6 +61,15 @@ def polyline_lengths(points):
     return np.concatenate([[0.0], np.cumsum(seg)])
 
 
+def polyline_length(points) -> float:
+    """Total length [m] of a polyline (n, 2); 0 for a single point.
+
+    >>> polyline_length([[0, 0], [3, 4], [3, 5]])
+    6.0
+    """
+    return float(polyline_lengths(points)[-1])
+
+
 def point_to_polyline_distance(points, polyline):
     """Distance (m,) [m] from each of ``points`` (m, 2) to the nearest point of ``polyline`` (n, 2).
 

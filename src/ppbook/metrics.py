@@ -10,6 +10,8 @@ import math
 
 import numpy as np
 
+from .geometry import polyline_length
+
 #: occupancy values >= this count as obstacles (costmap_2d's lethal_cost_threshold, as the planner)
 OCCUPIED = 100
 #: |w| below this [rad/s] is treated as zero when counting sign reversals
@@ -175,7 +177,7 @@ def run_metrics(log, path, stop_reason, *, dt, robot=None, clearance=None) -> di
         "saturated_fraction": (float(np.mean(log["saturated"].to_numpy()[controlled]))
                                if controlled.any() else 0.0),
         "w_sign_reversals": sign_reversals(w[controlled]),
-        "path_length_driven": float(np.sum(np.hypot(*np.diff(xy, axis=0).T))),
+        "path_length_driven": polyline_length(xy),
         "control_effort": float(np.sum(w ** 2) * dt),
         "final_goal_distance": float(np.hypot(*(xy[-1] - end))),
         "duration": float(t[-1]),

@@ -29,6 +29,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .errors import NoPathError, ParameterError, PlanningError, require
+from .geometry import polyline_length
 
 ALGORITHMS = ("astar", "theta_star", "lazy_theta_star")
 
@@ -263,14 +264,8 @@ def plan_grid(blocked, start, goal, algorithm="lazy_theta_star", *, trace=False,
     if trace:
         traced = dict(expansion_order=np.column_stack([order % width, order // width]),
                       expansion_parents=np.column_stack([order_parent % width, order_parent // width]))
-    return GridPlan(path=path, length=_polyline_length(path), expansions=int(expansions),
+    return GridPlan(path=path, length=polyline_length(path), expansions=int(expansions),
                     los_checks=int(los_checks), algorithm=algorithm, cost=float(path_cost), **traced)
-
-
-def _polyline_length(points: np.ndarray) -> float:
-    from .geometry import polyline_lengths
-
-    return float(polyline_lengths(points)[-1]) if len(points) > 1 else 0.0
 
 
 # --------------------------------------------------------------------------------------------
@@ -438,7 +433,7 @@ def visibility_graph_path(blocked, start, goal, *, double_corners="pass") -> Gri
     while chain[-1] != i_start:
         chain.append(int(pred[chain[-1]]))
     path = nodes[chain[::-1]] if s != g else nodes[[i_start]]
-    return GridPlan(path=path, length=_polyline_length(path), expansions=n, los_checks=len(free),
+    return GridPlan(path=path, length=polyline_length(path), expansions=n, los_checks=len(free),
                     algorithm="visibility_graph", cost=float(dist[i_goal]))
 
 
@@ -667,7 +662,7 @@ def plan(costmap_or_gridmap, start_xy, goal_xy, algorithm="lazy_theta_star", *, 
     wx, wy = gridmap.grid_to_world(grid_points[:, 0], grid_points[:, 1])
     waypoints = np.column_stack([wx, wy])
     waypoints[0], waypoints[-1] = np.asarray(start_xy, float), np.asarray(goal_xy, float)
-    return Plan(waypoints=waypoints, length=_polyline_length(waypoints),
+    return Plan(waypoints=waypoints, length=polyline_length(waypoints),
                 expansions=grid_plan.expansions, los_checks=grid_plan.los_checks,
                 algorithm=algorithm, grid_path=grid_plan, source=costmap_or_gridmap,
                 cost_weight=weight)

@@ -19,6 +19,7 @@ import numpy as np
 
 from . import analysis as an
 from .errors import require
+from .geometry import polyline_length
 
 L_PATH_WAYPOINTS = ((0.0, 0.0), (2.0, 0.0), (2.0, 2.0))
 """The L-shaped test path: 2 m along x, a 90° left turn, 2 m along y [m]."""
@@ -521,7 +522,7 @@ def seed_claims_5_11(comparison: ControllerComparison, sensitivity):
     counted = {c: list(s[(s.controller == c) & s.matters].parameter) for c in s.controller.unique()}
     pp_names, pid_names = counted.get("pure pursuit, seed's node", []), counted.get(
         "go-to-goal PID (diff_drive)", [])
-    path_len = float(np.sum(np.hypot(*np.diff(comparison.reference, axis=0).T)))
+    path_len = polyline_length(comparison.reference)
     from .config import Params
 
     p = Params.build()

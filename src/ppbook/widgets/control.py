@@ -41,19 +41,24 @@ def geometry_explorer(bearing_deg=35.0, lookahead=0.2, *, height="460px"):
     return explorer(draw, controls, height=height)
 
 
-def law_explorer(path, *, lookahead=0.2, speed=0.22, law="seed", target="seed",
+def law_explorer(path, *, gridmap=None, lookahead=0.2, speed=0.22, law="seed", target="seed",
                  start_pose=None, height="560px"):
     """Simulate pure pursuit on ``path`` with sliders for L [m], speed [m/s], law and supply.
 
-    Seed sections 5.4–5.6.
+    Each redraw is ``simulate(path, gridmap=gridmap, lookahead=L, speed_normal=speed, law=law,
+    target=target)`` followed by ``Run.plot()``, titled with the run's time and RMS error.
+    ``path`` is local waypoints (N, 2) or a Plan; ``gridmap`` is drawn under the run and used for
+    collisions and clearance. Seed sections 5.4–5.6.
     """
     from ..controllers import LAWS, TARGETS
     from ..sim import simulate
 
     def draw(lookahead, speed, law, target):
-        run = simulate(path, start_pose=start_pose, lookahead=lookahead, speed_normal=speed,
-                       law=law, target=target)
-        run.plot()
+        run = simulate(path, start_pose=start_pose, gridmap=gridmap, lookahead=lookahead,
+                       speed_normal=speed, law=law, target=target)
+        m = run.metrics
+        run.plot(title=f"L = {lookahead:.2f} m, {law} law, {target} target: "
+                       f"{m['time_to_goal']:.1f} s, RMS {1e3 * m['rms_cross_track']:.0f} mm")
 
     controls = {
         "lookahead": float_slider(lookahead, 0.05, 1.5, 0.01, "L [m]"),
