@@ -62,10 +62,16 @@ _LAZY = {
     "RegulatedPurePursuitParams": "controllers",
     "GoToGoalParams": "controllers",
     "LateralPIDParams": "controllers",
+    "Finding": "findings",
+    "findings_table": "findings",
+    "Box": "world",
+    "Cylinder": "world",
+    "World": "world",
+    "avoidance_margin": "world",
 }
 _SUBMODULES = {
     "analysis", "config", "controllers", "costmap", "geometry", "interpolation", "maps",
-    "files", "metrics", "planning", "plots", "robot", "sim", "studies", "widgets",
+    "files", "findings", "metrics", "world", "planning", "plots", "robot", "sim", "studies", "widgets",
 }
 
 __all__ = sorted(
