@@ -14,7 +14,8 @@ import ppbook as pp
 from ppbook.errors import ParameterError, PPBookError
 from ppbook.geometry import point_to_polyline_distance, world_to_robot
 from ppbook.maps import GridMap
-from ppbook.metrics import Clearance, cross_track
+from ppbook.metrics import cross_track
+from ppbook.world import World
 from ppbook.robot import RobotParams
 
 L_PATH = [[0.0, 0.0], [2.0, 0.0], [2.0, 2.0]]
@@ -219,21 +220,21 @@ def test_circle_footprint_is_more_conservative_than_the_rectangle():
 
 def test_clearance_distances_match_brute_force():
     gm = _walled_map(1.0)
-    cl = Clearance(gm, RobotParams())
+    cl = World(gm, robot=RobotParams())
     pts = np.random.default_rng(0).uniform([-1, -1.5], [3, 1.5], (200, 2))
     rr, cc = np.nonzero(gm.occupancy >= 65)
     lo = np.column_stack([-1 + cc * 0.05, -1.5 + rr * 0.05])
     hi = lo + 0.05
     e = np.maximum(np.maximum(lo[None] - pts[:, None], pts[:, None] - hi[None]), 0)
     brute = np.hypot(e[..., 0], e[..., 1]).min(axis=1)
-    assert np.allclose(cl.distances(pts), brute, atol=1e-12)
+    assert np.allclose(cl.clearance(pts), brute, atol=1e-12)
 
 
 def test_free_map_run_has_clearance_and_no_collision():
     gm = _walled_map(2.9)
     run = pp.simulate(DENSE_L * [0.5, 0.5], gridmap=gm, target="continuous")
     assert run.metrics["reached_goal"] and not run.metrics["collided"]
-    expected = np.min(Clearance(gm, RobotParams()).distances(run.log[["x", "y"]].to_numpy()))
+    expected = np.min(World(gm).clearance(run.log[["x", "y"]].to_numpy()))
     assert run.metrics["min_clearance"] == pytest.approx(expected)
     assert math.isnan(pp.simulate(DENSE_L).metrics["min_clearance"])
 
@@ -262,7 +263,7 @@ def test_cross_track_equals_the_exact_polyline_distance(seed, n):
     ({"lookahead": 0.0}, "lookahead"), ({"lookahead": -1.0}, "lookahead"),
     ({"lookahead": float("nan")}, "lookahead"), ({"waypoint_tolerance": -0.05}, "tolerance"),
     ({"dt": 0.0}, "dt"), ({"dt": -0.05}, "dt"), ({"controller": "mpc"}, "controller"),
-    ({"lookahed": 0.3}, "lookahead"), ({"replan": True}, "replanner"),
+    ({"lookahed": 0.3}, "lookahead"), ({"replan": "yes"}, "replan"),
     ({"obstacles": (object(),)}, "obstacles"), ({"time_limit": -1.0}, "time_limit"),
     ({"start_pose": (0.0, float("nan"), 0.0)}, "start_pose"),
 ])

@@ -27,6 +27,8 @@ from .files import atomic_write
 from .errors import (MapFormatError, ParameterError, PPBookFileNotFoundError, is_finite_number,
                      require, require_positive)
 from .interpolation import InterpolationParams
+from .lidar import LidarParams
+from .replanner import ReplannerParams
 from .robot import RobotParams
 
 
@@ -47,32 +49,6 @@ class SimParams:
                 f"dt must be a positive number of seconds, got {self.dt!r}; the seed uses 0.05")
 
 
-@dataclass(frozen=True)
-class ReplannerParams:
-    """The obstacle replanner's parameters (used by the replanner issue; stored here now).
-
-    Parameters
-    ----------
-    front_window_deg : float
-        Half-width of the front scan window in mode 1 [deg] (seed ``ang_ini`` 45 /
-        ``ang_fin`` 315, i.e. ±45°).
-    mode2_segment_length : float
-        Length of each mode-2 segment [m] (seed ``longitud_tramos_modo_2``; the seed gives no
-        number, 1.0 is ppbook's choice).
-    detect_distance : float
-        Detection distance d [m] satisfying d·tanα − b > 0.5 (seed section 4.2.8: 1.3).
-    """
-
-    front_window_deg: float = 45.0
-    mode2_segment_length: float = 1.0
-    detect_distance: float = 1.3
-
-    def __post_init__(self):
-        require_positive(self, "front_window_deg", "mode2_segment_length", "detect_distance")
-        require(self.front_window_deg <= 180,
-                f"front_window_deg must be at most 180, got {self.front_window_deg!r}")
-
-
 GROUPS = {
     "robot": RobotParams,
     "pure_pursuit": PurePursuitParams,
@@ -81,6 +57,7 @@ GROUPS = {
     "lateral_pid": LateralPIDParams,
     "sim": SimParams,
     "replanner": ReplannerParams,
+    "lidar": LidarParams,
     "interpolation": InterpolationParams,
 }
 
@@ -144,6 +121,7 @@ class Params:
     lateral_pid: LateralPIDParams = field(default_factory=LateralPIDParams)
     sim: SimParams = field(default_factory=SimParams)
     replanner: ReplannerParams = field(default_factory=ReplannerParams)
+    lidar: LidarParams = field(default_factory=LidarParams)
     interpolation: InterpolationParams = field(default_factory=InterpolationParams)
     controller: str = "pure_pursuit"
     replan: bool = False

@@ -34,6 +34,7 @@ from .errors import ParameterError, is_finite_number, require, require_non_negat
 LAWS = ("textbook", "seed")
 TARGETS = ("seed", "sequential", "continuous")
 CONTROLLERS = ("pure_pursuit", "regulated_pure_pursuit", "pid", "lateral_pid")
+RELEASE_RULES = ("replan", "never", "always")
 
 
 
@@ -63,6 +64,11 @@ class PurePursuitParams:
         Constant linear speed [m/s] outside / inside replanning (seed ``velocidad_normal``,
         ``velocidad_replan``; the seed gives no numbers: 0.22, the Burger's maximum, and
         0.1 are ppbook's choice).
+    release_passed_target : {"replan", "never", "always"}
+        When the seed's held target (``target="seed"``) is let go once it is behind the robot:
+        only while replanning (default; with the textbook law the seed's rule circles the first
+        mode-1 waypoint), never (the seed's rule: the robot turns back for a missed waypoint,
+        its section 4.2.13), or always.
     """
 
     lookahead: float = 0.2
@@ -73,9 +79,13 @@ class PurePursuitParams:
     adaptive_end_lookahead: bool = True
     speed_normal: float = 0.22
     speed_replan: float = 0.1
+    release_passed_target: str = "replan"
 
     def __post_init__(self):
         require_positive(self, "lookahead", "speed_normal", "speed_replan")
+        require(self.release_passed_target in RELEASE_RULES,
+                f"release_passed_target must be one of {RELEASE_RULES}, got "
+                f"{self.release_passed_target!r}")
         require_non_negative(self, "waypoint_tolerance", "goal_tolerance")
         require(self.law in LAWS, f"law must be one of {LAWS}, got {self.law!r}")
         require(self.target in TARGETS, f"target must be one of {TARGETS}, got {self.target!r}")
@@ -199,33 +209,68 @@ class LateralPIDParams:
 
 
 class _Target:
-    """Common state of the waypoint-supply strategies: path as lists, current target."""
+    """Common state of the waypoint-supply strategies: path as lists, active span, current target.
 
-    __slots__ = ("px", "py", "last", "index", "tx", "ty", "at_end")
+    The local path can grow while the robot drives (the replanner appends waypoints, as the
+    seed's ``/waypoints_local`` does, figure 4.17): :meth:`extend` appends points and
+    :meth:`follow` makes the span ``first..last`` of local indices the one to track.
+    """
+
+    __slots__ = ("px", "py", "first", "last", "index", "tx", "ty", "at_end")
 
     def __init__(self, path):
         self.px = [float(p[0]) for p in path]
         self.py = [float(p[1]) for p in path]
-        self.last = len(self.px) - 1
+        self.first, self.last = 0, len(self.px) - 1
         self.index = 0
         self.tx, self.ty = self.px[0], self.py[0]
         self.at_end = False
 
+    def extend(self, points):
+        """Append local waypoints (k, 2) [m] at the end of the vector."""
+        for p in points:
+            self.px.append(float(p[0]))
+            self.py.append(float(p[1]))
+
+    def follow(self, first, last):
+        """Track the local waypoints ``first..last`` (indices into the whole vector) from now on."""
+        require(0 <= first <= last < len(self.px),
+                f"span {first}..{last} is outside the {len(self.px)} local waypoints")
+        self.first, self.last, self.index = int(first), int(last), int(first)
+        self.tx, self.ty = self.px[self.first], self.py[self.first]
+        self.at_end = False
+
 
 class SeedTarget(_Target):
-    """The seed's waypoint supply (5.3/5.4): hold the first waypoint at >= L until reached."""
+    """The seed's waypoint supply (5.3/5.4): hold the first waypoint at >= L until reached.
 
-    __slots__ = ("tolerance", "holding")
+    With ``release_passed`` a held target that has fallen behind the robot (negative x in the
+    robot frame) is let go and the search goes on: without it the textbook law circles back to
+    a missed target (the seed's "movimientos circulares", section 5.10).
+    """
+
+    __slots__ = ("tolerance", "holding", "release_passed")
 
     def __init__(self, path, tolerance):
         super().__init__(path)
         self.tolerance = tolerance
         self.holding = False
+        self.release_passed = False
 
-    def update(self, x, y, lookahead):
+    def follow(self, first, last):
+        super().follow(first, last)
+        self.holding = False
+
+    def update(self, x, y, lookahead, yaw=None):
         px, py, i = self.px, self.py, self.index
-        if self.holding and math.hypot(px[i] - x, py[i] - y) <= self.tolerance:
-            self.holding = False
+        if self.holding:
+            ex, ey = px[i] - x, py[i] - y
+            if math.hypot(ex, ey) <= self.tolerance:
+                self.holding = False
+            elif (self.release_passed and yaw is not None and i < self.last
+                  and math.cos(yaw) * ex + math.sin(yaw) * ey < 0.0):
+                self.holding = False
+                i += 1
         if not self.holding:
             while i < self.last and math.hypot(px[i] - x, py[i] - y) < lookahead:
                 i += 1
@@ -240,7 +285,7 @@ class SequentialTarget(_Target):
 
     __slots__ = ()
 
-    def update(self, x, y, lookahead):
+    def update(self, x, y, lookahead, yaw=None):
         i = self.index
         if i < self.last and math.hypot(self.px[i] - x, self.py[i] - y) < lookahead:
             i += 1
@@ -253,11 +298,13 @@ class SequentialTarget(_Target):
 class ContinuousTarget(_Target):
     """Coulter / Nav2 lookahead point: circle-segment intersection ahead of the projection.
 
-    The projection (segment ``seg``, parameter ``u``) descends locally along the path, and the
-    carrot (segment ``index - 1``, parameter ``cu``) never moves backwards.
+    On the first update, and after every :meth:`follow`, the robot's projection is searched over
+    the whole span (as PythonRobotics does once); afterwards it descends locally along the path
+    (Nav2 searches a window around the robot), so from a pose beside a later leg it does not lock
+    onto an earlier one. The carrot (segment ``cseg``, parameter ``cu``) never moves backwards.
     """
 
-    __slots__ = ("seg", "u", "cseg", "cu", "cum", "remaining")
+    __slots__ = ("seg", "u", "cseg", "cu", "cum", "remaining", "searched")
 
     def __init__(self, path):
         super().__init__(path)
@@ -269,6 +316,20 @@ class ContinuousTarget(_Target):
                                             self.py[k + 1] - self.py[k]))
         self.cum = cum
         self.remaining = cum[-1]
+        self.searched = False
+
+    def extend(self, points):
+        n = len(self.px)
+        super().extend(points)
+        for k in range(n, len(self.px)):
+            self.cum.append(self.cum[-1] + math.hypot(self.px[k] - self.px[k - 1],
+                                                      self.py[k] - self.py[k - 1]))
+
+    def follow(self, first, last):
+        super().follow(first, last)
+        self.seg = self.cseg = self.first
+        self.u = self.cu = 0.0
+        self.searched = False
 
     def _project(self, k, x, y):
         ax, ay = self.px[k], self.py[k]
@@ -277,9 +338,29 @@ class ContinuousTarget(_Target):
         u = 0.0 if ab2 == 0.0 else min(1.0, max(0.0, ((x - ax) * bx + (y - ay) * by) / ab2))
         return u, math.hypot(ax + u * bx - x, ay + u * by - y)
 
-    def update(self, x, y, lookahead):
+    def _nearest(self, x, y):
+        """Global search of the span for the robot's projection (segment, parameter)."""
+        best = (math.inf, self.first, 0.0)
+        for k in range(self.first, max(self.first + 1, self.last)):
+            if k + 1 > self.last:
+                break
+            u, d = self._project(k, x, y)
+            if d < best[0]:
+                best = (d, k, u)
+        return best[1], best[2]
+
+    def update(self, x, y, lookahead, yaw=None):
         px, py, last = self.px, self.py, self.last
-        # 1. projection: local descent along the segments, never past the carrot
+        if last == self.first:                              # a one-point span: aim at it
+            self.index, self.tx, self.ty = last, px[last], py[last]
+            self.remaining = 0.0
+            self.at_end = math.hypot(self.tx - x, self.ty - y) < lookahead
+            return
+        # 1. projection: a global search once, then local descent, never past the carrot
+        if not self.searched:
+            self.seg, self.u = self._nearest(x, y)
+            self.cseg, self.cu = self.seg, self.u
+            self.searched = True
         k = self.seg
         u, d = self._project(k, x, y)
         while k + 1 < last:
@@ -288,7 +369,7 @@ class ContinuousTarget(_Target):
                 break
             k, u, d = k + 1, u2, d2
         self.seg, self.u = k, u
-        self.remaining = self.cum[-1] - (self.cum[k] + u * (self.cum[k + 1] - self.cum[k]))
+        self.remaining = self.cum[last] - (self.cum[k] + u * (self.cum[k + 1] - self.cum[k]))
         # 2. carrot: start at the later of the projection and the previous carrot
         if (k, u) > (self.cseg, self.cu):
             self.cseg, self.cu = k, u
@@ -333,7 +414,15 @@ def make_target(path, params: PurePursuitParams):
 
 
 class _Tracker:
-    """Shared goal logic and logged fields of the target-based controllers."""
+    """Shared goal logic, path edits and logged fields of the target-based controllers.
+
+    Path edits (what the replanner changes, seed sections 4.2.11 and 5.4): :meth:`extend`
+    appends local waypoints, :meth:`follow` selects the span to track (the return index is the
+    first index of the span that rejoins the original path), ``lookahead_override`` replaces L
+    for the next ticks (the adaptive L of 5.7; None: ``lookahead``), ``speed`` is the constant
+    linear speed (``velocidad_normal`` / ``velocidad_replan``), and ``release_passed`` lets the
+    seed's held target go once it is behind the robot. The goal stays the original path's end.
+    """
 
     def __init__(self, path, pp: PurePursuitParams, target=None):
         self.pp = pp
@@ -342,13 +431,36 @@ class _Tracker:
         self.target_index, self.target_x, self.target_y = 0, self.gx, self.gy
         self.dy = 0.0
         self.lookahead = pp.lookahead
+        self.lookahead_override = None
         self.goal_reached = False
         self.speed = pp.speed_normal
+
+    @property
+    def release_passed(self) -> bool:
+        return getattr(self.target, "release_passed", False)
+
+    @release_passed.setter
+    def release_passed(self, value: bool):
+        if hasattr(self.target, "release_passed"):
+            self.target.release_passed = bool(value)
+
+    def extend(self, points):
+        """Append local waypoints (k, 2) [m] (``/waypoints_local`` grows)."""
+        self.target.extend(points)
+
+    def follow(self, first, last):
+        """Track local waypoints ``first..last`` from the next tick on."""
+        self.target.follow(first, last)
+
+    @property
+    def base_lookahead(self) -> float:
+        """L before the end-of-path adaptation: the override when set, else ``lookahead``."""
+        return self.pp.lookahead if self.lookahead_override is None else self.lookahead_override
 
     def _locate(self, x, y, yaw, lookahead):
         """Update the target and return its robot-frame offsets (dx, dy) and distance."""
         tg = self.target
-        tg.update(x, y, lookahead)
+        tg.update(x, y, lookahead, yaw)
         self.target_index, self.target_x, self.target_y = tg.index, tg.tx, tg.ty
         c, s = math.cos(yaw), math.sin(yaw)
         ex, ey = tg.tx - x, tg.ty - y
@@ -361,12 +473,12 @@ class _Tracker:
             self.goal_reached = True
         return self.goal_reached
 
-    def _law_lookahead(self, x, y):
+    def _law_lookahead(self, x, y, lookahead):
         """L of the law; the seed's 5.9 end adaptation shrinks it near the last waypoint."""
         if self.pp.adaptive_end_lookahead and self.target.at_end:
             d = math.hypot(self.target_x - x, self.target_y - y)
-            return min(self.pp.lookahead, max(d, self.pp.goal_tolerance, 1e-3))
-        return self.pp.lookahead
+            return min(lookahead, max(d, self.pp.goal_tolerance, 1e-3))
+        return lookahead
 
 
 class PurePursuit(_Tracker):
@@ -375,8 +487,9 @@ class PurePursuit(_Tracker):
     def step(self, x, y, yaw):
         if self._at_goal(x, y):
             return 0.0, 0.0
-        _, dy = self._locate(x, y, yaw, self.pp.lookahead)
-        L = self._law_lookahead(x, y)
+        L0 = self.base_lookahead
+        _, dy = self._locate(x, y, yaw, L0)
+        L = self._law_lookahead(x, y, L0)
         self.lookahead = L
         gain = 2.0 / (L * L)
         if self.pp.law == "textbook":
@@ -397,7 +510,7 @@ class LateralPID(_Tracker):
     def step(self, x, y, yaw):
         if self._at_goal(x, y):
             return 0.0, 0.0
-        _, dy = self._locate(x, y, yaw, self.pp.lookahead)
+        _, dy = self._locate(x, y, yaw, self.base_lookahead)
         self.integral += dy * self.dt
         derivative = 0.0 if self.previous is None else (dy - self.previous) / self.dt
         self.previous = dy
@@ -417,7 +530,9 @@ class RegulatedPurePursuit(_Tracker):
         if self._at_goal(x, y):
             return 0.0, 0.0
         rpp = self.rpp
-        if rpp.use_velocity_scaled_lookahead:
+        if self.lookahead_override is not None:
+            L = self.lookahead_override
+        elif rpp.use_velocity_scaled_lookahead:
             L = min(rpp.max_lookahead, max(rpp.min_lookahead, abs(self.v_last) * rpp.lookahead_time))
         else:
             L = self.pp.lookahead
@@ -442,6 +557,24 @@ class RegulatedPurePursuit(_Tracker):
         return v, v * curvature
 
 
+def _pose_goals(px, py, first, last):
+    """diff_drive pose goals for path points first+1..last: (x, y, heading, index) each, the
+    heading along the next distinct segment (the last goal keeps its incoming heading)."""
+    goals = []
+    for k in range(first + 1, last + 1):
+        if goals and math.hypot(px[k] - goals[-1][0], py[k] - goals[-1][1]) < 1e-9:
+            continue
+        j = k + 1
+        while j <= last and math.hypot(px[j] - px[k], py[j] - py[k]) < 1e-9:
+            j += 1
+        if j <= last:
+            heading = math.atan2(py[j] - py[k], px[j] - px[k])
+        else:
+            heading = math.atan2(py[k] - py[k - 1], px[k] - px[k - 1])
+        goals.append((px[k], py[k], heading, k))
+    return goals
+
+
 class GoToGoal:
     """diff_drive's polar go-to-goal controller driven goal by goal (seed section 5.11's "PID").
 
@@ -449,33 +582,40 @@ class GoToGoal:
     segment (the last one keeps the final segment's heading). ρ, α = wrap(bearing − θ),
     β = −wrap(θ − θ_goal) − α; v = kp·ρ, w = ka·α + kb·β, forward only; within
     ``pid_linear_tolerance`` it turns in place (w = kb·wrap(θ − θ_goal)) until the heading is
-    within ``pid_angular_tolerance``, then takes the next goal.
+    within ``pid_angular_tolerance``, then takes the next goal. It honours the same path edits
+    as pure pursuit (:meth:`extend`, :meth:`follow`, ``speed`` caps its top speed; it has no L).
     """
 
     def __init__(self, path, pid: GoToGoalParams, robot):
-        px = [float(p[0]) for p in path]
-        py = [float(p[1]) for p in path]
-        goals = []
-        for k in range(1, len(px)):
-            if goals and math.hypot(px[k] - goals[-1][0], py[k] - goals[-1][1]) < 1e-9:
-                continue
-            j = k + 1
-            while j < len(px) and math.hypot(px[j] - px[k], py[j] - py[k]) < 1e-9:
-                j += 1
-            if j < len(px):
-                heading = math.atan2(py[j] - py[k], px[j] - px[k])
-            else:
-                heading = math.atan2(py[k] - py[k - 1], px[k] - px[k - 1])
-            goals.append((px[k], py[k], heading, k))
-        require(goals, "the path has no goal distinct from its start; give at least two "
-                       "different points")
-        self.goals, self.goal = goals, 0
+        self.px = [float(p[0]) for p in path]
+        self.py = [float(p[1]) for p in path]
+        self.goals = _pose_goals(self.px, self.py, 0, len(self.px) - 1)
+        require(self.goals, "the path has no goal distinct from its start; give at least two "
+                            "different points")
+        self.final = self.goals[-1]
+        self.goal = 0
         self.p = pid
-        self.vmax = min(pid.pid_max_speed, robot.max_speed)
-        self.wmax = min(pid.pid_max_yaw_rate, robot.max_yaw_rate)
-        gx, gy, _, k = goals[0]
+        self.robot_max_speed, self.wmax = robot.max_speed, min(pid.pid_max_yaw_rate,
+                                                               robot.max_yaw_rate)
+        self.speed = pid.pid_max_speed
+        self.lookahead_override = None
+        self.release_passed = False
+        gx, gy, _, k = self.goals[0]
         self.target_index, self.target_x, self.target_y = k, gx, gy
         self.dy, self.lookahead, self.goal_reached = 0.0, math.nan, False
+
+    def extend(self, points):
+        """Append local waypoints (k, 2) [m]."""
+        self.px.extend(float(p[0]) for p in points)
+        self.py.extend(float(p[1]) for p in points)
+
+    def follow(self, first, last):
+        """Drive to the pose goals of local waypoints ``first+1..last`` from the next tick on."""
+        require(0 <= first <= last < len(self.px),
+                f"span {first}..{last} is outside the {len(self.px)} local waypoints")
+        goals = _pose_goals(self.px, self.py, first, last)
+        self.goals = goals or [(self.px[last], self.py[last], 0.0, last)]
+        self.goal = 0
 
     def step(self, x, y, yaw):
         if self.goal_reached:
@@ -486,11 +626,12 @@ class GoToGoal:
             rho = math.hypot(gx - x, gy - y)
             theta = _wrap(yaw - gyaw)
             if rho < p.pid_linear_tolerance and abs(theta) < p.pid_angular_tolerance:
-                if self.goal + 1 == len(self.goals):
+                if (gx, gy, k) == (self.final[0], self.final[1], self.final[3]):
                     self.goal_reached = True
                     return 0.0, 0.0
-                self.goal += 1
-                continue
+                if self.goal + 1 < len(self.goals):
+                    self.goal += 1
+                    continue
             break
         self.target_index, self.target_x, self.target_y = k, gx, gy
         self.dy = -math.sin(yaw) * (gx - x) + math.cos(yaw) * (gy - y)
@@ -500,8 +641,9 @@ class GoToGoal:
             alpha = _wrap(math.atan2(gy - y, gx - x) - yaw)
             beta = _wrap(-theta - alpha)
             v, w = p.kp * rho, p.ka * alpha + p.kb * beta
-        if abs(v) > self.vmax:
-            ratio = self.vmax / abs(v)
+        vmax = min(self.speed, self.robot_max_speed)
+        if abs(v) > vmax:
+            ratio = vmax / abs(v)
             v, w = v * ratio, w * ratio
         if abs(w) > self.wmax:
             ratio = self.wmax / abs(w)

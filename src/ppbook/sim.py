@@ -19,18 +19,47 @@ from __future__ import annotations
 
 import math
 from dataclasses import asdict, dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 
 from .errors import ParameterError, require
 from .robot import arc_step
 
-COLUMNS = ("t", "x", "y", "yaw", "v", "w", "v_actual", "w_actual", "target_index", "target_x",
-           "target_y", "dy", "lookahead", "mode", "replan", "return_index", "stop", "saturated",
-           "odom_x", "odom_y", "odom_yaw")
+class Tick(NamedTuple):
+    """One control tick of the log (the seed's topics; see :class:`Run`)."""
+
+    t: float
+    x: float
+    y: float
+    yaw: float
+    v: float
+    w: float
+    v_actual: float
+    w_actual: float
+    target_index: int
+    target_x: float
+    target_y: float
+    dy: float
+    lookahead: float
+    mode: int
+    replan: bool
+    return_index: int
+    stop: bool
+    saturated: bool
+    odom_x: float
+    odom_y: float
+    odom_yaw: float
+
+
+COLUMNS = Tick._fields
 _INT_COLUMNS = ("target_index", "mode", "return_index")
 _BOOL_COLUMNS = ("replan", "stop", "saturated")
-STOP_REASONS = ("goal", "time_limit", "collision", "left_map")
+STOP_REASONS = ("goal", "time_limit", "collision", "left_map", "safety_stop", "stopped_obstacle",
+                "goal_blocked", "no_opening", "no_return_point")
+#: stop reasons after which the drive still coasts to rest (and may still collide)
+_SOFT_STOPS = ("goal", "safety_stop", "stopped_obstacle", "goal_blocked", "no_opening",
+               "no_return_point")
 
 
 @dataclass(frozen=True, eq=False)
@@ -45,22 +74,34 @@ class Run:
         stop rows); ``v_actual, w_actual`` applied over the tick (after delay and lag);
         ``target_index`` (local waypoint index of the target), ``target_x, target_y`` [m];
         ``dy`` target's lateral offset in the robot frame [m]; ``lookahead`` L used by the law
-        [m] (nan for ``pid``); ``mode`` (replanner mode, 0), ``replan`` (False),
-        ``return_index`` (-1), ``stop`` (``/parada``); ``saturated`` (command clipped);
-        ``odom_x, odom_y, odom_yaw`` the pose the controller saw (equals the true pose
-        without odometry noise).
+        [m] (nan for ``pid``); ``mode`` (replanner mode 0-3, see :mod:`ppbook.replanner`),
+        ``replan`` (``/replan``), ``return_index`` (``/waypoint_return_index``, -1 when none),
+        ``stop`` (``/parada``); ``saturated`` (command clipped); ``odom_x, odom_y, odom_yaw``
+        the pose the controller saw (equals the true pose without odometry noise).
     metrics : dict
         See :func:`ppbook.metrics.run_metrics`.
     params : ppbook.config.Params
         Every parameter of the run.
     path : np.ndarray (N, 2)
-        The local waypoints followed.
+        The original local waypoints (``/waypoints_local`` before any replanning).
     waypoints : np.ndarray (K, 2) or None
         The planner's global waypoints when the path came from a Plan.
     controller : str
     start_pose : tuple (x, y, yaw)
     time_limit : float [s]
     gridmap : GridMap or None
+    obstacles : tuple of Box / Cylinder
+        The obstacles the planner did not know.
+    local_waypoints : np.ndarray (M, 2)
+        The local-waypoint vector at the end (the original ones, then every appended segment;
+        figure 4.17).
+    segments : tuple of (first, last)
+        Index spans of ``local_waypoints`` appended by the replanner, in order.
+    scans : np.ndarray (ticks, beams) float32 or None
+        Every lidar scan, one per log row (None when the lidar was off).
+    events : pandas.DataFrame
+        The replanner's decisions: ``t, event, mode, angle_deg, x, y, return_index, detail``
+        (events ``sighted, mode1, mode2, mode3, rejoined, stop``).
     """
 
     log: object
@@ -72,6 +113,16 @@ class Run:
     start_pose: tuple = (0.0, 0.0, 0.0)
     time_limit: float = math.inf
     gridmap: object = field(default=None, repr=False)
+    obstacles: tuple = ()
+    local_waypoints: np.ndarray | None = field(default=None, repr=False)
+    segments: tuple = ()
+    scans: np.ndarray | None = field(default=None, repr=False)
+    events: object = field(default=None, repr=False)
+
+    @property
+    def appended(self) -> list:
+        """The replanner's appended segments as arrays (k, 2) [m]."""
+        return [self.local_waypoints[a:b + 1] for a, b in self.segments]
 
     def plot(self, ax=None, **kwargs):
         """The seed's grafica.py figure: global waypoints red, local blue, odometry yellow."""
@@ -109,6 +160,8 @@ def _as_path(path):
     waypoints = getattr(path, "waypoints", None)
     if waypoints is not None and not isinstance(path, np.ndarray):
         return None, np.asarray(waypoints, dtype=float)
+    require(not isinstance(path, (str, bytes, dict)),
+            f"path must be an (N, 2) array of waypoints [m] or a Plan, got {type(path).__name__}")
     try:
         arr = np.asarray(path, dtype=float)
     except (TypeError, ValueError) as exc:
@@ -142,8 +195,50 @@ def default_time_limit(path_xy, speed: float) -> float:
     return 3.0 * float(polyline_lengths(path_xy)[-1]) / speed + 20.0
 
 
-def simulate(path, *, start_pose=None, controller="pure_pursuit", gridmap=None, obstacles=(),
-             replan=False, time_limit=None, params=None, **overrides) -> Run:
+
+
+def _time_limit(time_limit, local, speed):
+    if time_limit is None:
+        return default_time_limit(local, speed)
+    from .errors import is_finite_number
+
+    require(is_finite_number(time_limit) and float(time_limit) > 0,
+            f"time_limit must be a positive number of seconds, got {time_limit!r}")
+    return float(time_limit)
+
+
+def _local_path(path, p):
+    """The original local waypoints and the global ones (a Plan is interpolated on its costmap,
+    so ``method="smooth"`` keeps its clearance guarantee)."""
+    local, waypoints = _as_path(path)
+    if local is None:
+        from .costmap import Costmap
+        from .interpolation import interpolate
+
+        source = getattr(path, "source", None)
+        costmap = source if isinstance(source, Costmap) else None
+        local = np.asarray(interpolate(waypoints, **asdict(p.interpolation), costmap=costmap),
+                           dtype=float)
+    _check_path(local)
+    return local, waypoints
+
+
+def _check_lookahead(p, controller, speed, dt):
+    """Refuse an L the robot covers in less than one tick (the target would sit behind it)."""
+    if controller not in ("pure_pursuit", "lateral_pid"):
+        return
+    r = p.replanner
+    used = [("lookahead", p.pure_pursuit.lookahead)]
+    if p.replan and r.adaptive_lookahead:
+        used += [(f"lookahead_mode{k}", getattr(r, f"lookahead_mode{k}")) for k in (1, 2, 3)]
+    for name, L in used:
+        require(L > speed * dt,
+                f"{name} = {L} m is shorter than one tick of travel (v·dt = {speed * dt:.4f} m): "
+                f"the target would fall behind the robot every tick; use {name} > {speed * dt:.4f}")
+
+
+def simulate(path, *, start_pose=None, controller=None, gridmap=None, obstacles=(),
+             replan=None, time_limit=None, params=None, **overrides) -> Run:
     """Simulate one mission of the Burger along ``path`` at 20 Hz; the seed's whole control side.
 
     Parameters
@@ -151,24 +246,30 @@ def simulate(path, *, start_pose=None, controller="pure_pursuit", gridmap=None, 
     path : array (N, 2) or Plan
         Local waypoints [m] (``/waypoints_local``), or a Plan, whose waypoints are then
         interpolated with :func:`ppbook.interpolation.interpolate` with the parameters'
-        ``points_per_m``, ``interp_dim``, ``method``, ``max_deviation`` (its defaults unless set).
+        ``points_per_m``, ``interp_dim``, ``method``, ``max_deviation`` (and the plan's costmap).
     start_pose : (x, y, yaw), optional
         Default: the first waypoint, heading along the first segment.
-    controller : {"pure_pursuit", "regulated_pure_pursuit", "pid", "lateral_pid"}
-        ``"pid"`` is diff_drive's go-to-goal controller (the seed's ``modo_pid``).
+    controller : {"pure_pursuit", "regulated_pure_pursuit", "pid", "lateral_pid"}, optional
+        ``"pid"`` is diff_drive's go-to-goal controller (the seed's ``modo_pid``). Default: the
+        parameters' ``controller`` (``"pure_pursuit"`` unless ``params`` says otherwise); an
+        explicit value overrides ``params``.
     gridmap : GridMap, optional
-        Checked for collisions with the footprint (``footprint_model``); gives ``min_clearance``.
-    obstacles : tuple
-        Obstacles the planner does not know; only ``()`` in this version.
-    replan : bool
-        The seed's ``modo_replanificar``; the replanner is not available in this version.
+        The walls: checked for collisions with the footprint (``footprint_model``), seen by the
+        lidar, and giving ``min_clearance``.
+    obstacles : sequence of Box / Cylinder
+        Obstacles the planner does not know (:mod:`ppbook.world`), each present from its
+        ``appear_at`` on; checked for collisions and seen by the lidar.
+    replan : bool, optional
+        The seed's ``modo_replanificar``: the lidar replanner (:mod:`ppbook.replanner`) and the
+        collision monitor run every tick. Default: the parameters' ``replan``.
     time_limit : float, optional
         Hard stop [s]; default :func:`default_time_limit`.
     params : Params, dict or YAML path, optional
         Base parameters (e.g. :func:`ppbook.load_params`); ``overrides`` change single fields.
     **overrides
         Any parameter by name (``ppbook.config.parameter_names()``), e.g. ``lookahead=0.35,
-        law="textbook", target="continuous", waypoint_tolerance=0.05, dt=0.05, kp=3.0``.
+        law="textbook", target="continuous", waypoint_tolerance=0.05, dt=0.05, kp=3.0,
+        detect_distance=1.3, mode2_segment_length=1.0``.
 
     Returns
     -------
@@ -176,64 +277,91 @@ def simulate(path, *, start_pose=None, controller="pure_pursuit", gridmap=None, 
     """
     from .config import Params
     from .controllers import make_controller
-    from .metrics import Clearance, run_metrics
-    from .robot import saturate
+    from .world import World, check_obstacles
 
-    p = Params.build(params, **overrides)
-    require(not replan and not p.replan,
-            "replan=True needs the obstacle replanner (SenseAndAvoid, modes 1-3), which is not "
-            "available in this version of ppbook; use replan=False")
-    require(len(tuple(obstacles)) == 0,
-            "obstacles unknown to the planner (Box, Cylinder) are not available in this version "
-            "of ppbook; pass obstacles=() and put static obstacles in the gridmap")
-    local, waypoints = _as_path(path)
-    if local is None:
-        from .interpolation import interpolate
-
-        local = np.asarray(interpolate(waypoints, **asdict(p.interpolation)), dtype=float)
-    _check_path(local)
+    require(params is None or isinstance(params, (Params, dict, str)) or hasattr(params, "__fspath__"),
+            f"params must be a Params, a dict of parameters or a parametros.yaml path, got "
+            f"{type(params).__name__}")
+    top = {k: v for k, v in (("controller", controller), ("replan", replan)) if v is not None}
+    p = Params.build(params, **overrides, **top)
+    controller = p.controller
+    obstacles = check_obstacles(obstacles)
+    local, waypoints = _local_path(path, p)
 
     if start_pose is None:
         start = _default_start(local)
     else:
-        start = tuple(float(c) for c in np.asarray(start_pose, dtype=float).ravel())
+        try:
+            start = tuple(float(c) for c in np.asarray(start_pose, dtype=float).ravel())
+        except (TypeError, ValueError):
+            start = ()
         require(len(start) == 3 and all(math.isfinite(c) for c in start),
                 f"start_pose must be three finite numbers (x, y, yaw), got {start_pose!r}")
 
     robot, dt = p.robot, p.sim.dt
     speed = p.go_to_goal.pid_max_speed if controller == "pid" else p.pure_pursuit.speed_normal
+    _check_lookahead(p, controller, speed, dt)
     ctrl = make_controller(controller, local, p, dt)
-    if time_limit is None:
-        time_limit = default_time_limit(local, min(speed, robot.max_speed))
-    require(math.isfinite(float(time_limit)) and time_limit > 0,
-            f"time_limit must be a positive number of seconds, got {time_limit!r}")
-    time_limit = float(time_limit)
+    time_limit = _time_limit(time_limit, local, min(speed, robot.max_speed,
+                                                    *([p.pure_pursuit.speed_replan] if p.replan else [])))
 
-    clearance = Clearance(gridmap, robot) if gridmap is not None else None
-    if clearance is not None:
-        require(clearance.inside(start[0], start[1]),
-                f"start pose {start[:2]} is outside the map; pick a start inside its extent "
-                f"{gridmap.extent}")
-        require(not clearance.collides(*start),
-                f"start pose {start} puts the robot's footprint on an occupied cell; move the "
-                f"start into free space")
+    world = World(gridmap, obstacles, robot)
+    require(world.inside(start[0], start[1]),
+            f"start pose {start[:2]} is outside the map; pick a start inside its extent "
+            f"{getattr(gridmap, 'extent', None)}")
+    require(world.static is None or not world.static.collides(*start, world.footprint),
+            f"start pose {start} puts the robot's footprint on an occupied cell; move the "
+            f"start into free space")
 
-    log, reason = _loop(ctrl, start, robot, dt, time_limit, clearance, saturate)
+    sensing = None
+    if p.replan:
+        from .lidar import Lidar
+        from .replanner import CollisionMonitor, Replanner
+
+        lidar = Lidar(world, p.lidar)
+        planner = Replanner(local, p.replanner, tolerance=p.pure_pursuit.waypoint_tolerance,
+                            interpolation=p.interpolation, robot=robot, lidar=p.lidar,
+                            lookahead=p.pure_pursuit.lookahead)
+        monitor = CollisionMonitor(p.replanner, robot, p.lidar) if p.replanner.collision_monitor else None
+        sensing = (lidar, planner, monitor)
+    speeds = (speed, min(speed, p.pure_pursuit.speed_replan))
+    rows, reason, scans, chunks = _loop(ctrl, start, robot, dt, time_limit, world, sensing, speeds,
+                                        p.pure_pursuit.release_passed_target)
     import pandas as pd
 
-    data = np.array(log, dtype=float)
-    df = pd.DataFrame(data, columns=COLUMNS)
+    from .metrics import run_metrics
+
+    df = pd.DataFrame(rows, columns=COLUMNS)
     for c in _INT_COLUMNS:
         df[c] = df[c].astype(np.int64)
     for c in _BOOL_COLUMNS:
         df[c] = df[c].astype(bool)
-    metrics = run_metrics(df, local, reason, dt=dt, robot=robot, clearance=clearance)
+    vector = np.vstack([local, *chunks]) if chunks else local
+    spans, first = [], len(local)
+    for c in chunks:
+        spans.append((first, first + len(c) - 1))
+        first += len(c)
+    events = pd.DataFrame(sensing[1].events if sensing else [],
+                          columns=["t", "event", "mode", "angle_deg", "x", "y", "return_index",
+                                   "detail"])
+    metrics = run_metrics(df, local, reason, dt=dt, world=world,
+                          segments=[local, *chunks], events=events)
     return Run(log=df, metrics=metrics, params=p, path=local, waypoints=waypoints,
-               controller=controller, start_pose=start, time_limit=time_limit, gridmap=gridmap)
+               controller=controller, start_pose=start, time_limit=time_limit, gridmap=gridmap,
+               obstacles=obstacles, local_waypoints=vector, segments=tuple(spans),
+               scans=None if scans is None else np.asarray(scans, dtype=np.float32),
+               events=events)
 
 
-def _loop(ctrl, start, robot, dt, time_limit, clearance, saturate):
-    """The per-tick loop; returns (rows, stop_reason). Plain floats only."""
+def _loop(ctrl, start, robot, dt, time_limit, world, sensing, speeds, release_rule):
+    """The per-tick loop; returns (rows, stop_reason, scans or None, appended chunks).
+
+    Per tick: collision and map checks, then (with the replanner) a scan, the replanner's
+    update applied to the controller, the controller's command, the collision monitor, the
+    Burger's limits, the delay line and lag, and the exact arc integration. Plain floats.
+    """
+    from .robot import saturate
+
     x, y, yaw = start
     ox, oy, oyaw = start
     n_max = int(math.floor(time_limit / dt + 1e-9)) + 1
@@ -243,6 +371,12 @@ def _loop(ctrl, start, robot, dt, time_limit, clearance, saturate):
     noisy = robot.odometry_noise_linear > 0 or robot.odometry_noise_angular > 0
     if noisy:
         noise = np.random.default_rng(robot.seed).standard_normal((n_max, 2)).tolist()
+    checks = world.static is not None or bool(world.obstacles)
+    lidar, planner, monitor = sensing if sensing else (None, None, None)
+    scans = [] if lidar else None
+    chunks = []
+    ctrl.release_passed = release_rule == "always"
+    mode, replanning, return_index = 0, False, -1
     va = wa = 0.0
     rows = []
     append = rows.append
@@ -250,15 +384,34 @@ def _loop(ctrl, start, robot, dt, time_limit, clearance, saturate):
     stopped = False
     for k in range(n_max):
         t = k * dt
-        if clearance is not None and not stopped:
-            if not clearance.inside(x, y):
+        if checks and reason in _SOFT_STOPS + ("time_limit",):
+            if not world.inside(x, y):
                 reason, stopped = "left_map", True
-            elif clearance.collides(x, y, yaw):
+            elif world.collides(x, y, yaw, t):
                 reason, stopped = "collision", True
+        if lidar is not None:
+            ranges = lidar.scan((x, y, yaw), t)
+            scans.append(ranges)
+        if not stopped and planner is not None:
+            upd = planner.step(t, (ox, oy, oyaw), ranges)
+            if upd.append is not None:
+                ctrl.extend(upd.append)
+                chunks.append(upd.append)
+            if upd.follow is not None:
+                ctrl.follow(*upd.follow)
+            mode, replanning, return_index = upd.mode, upd.replan, upd.return_index
+            ctrl.lookahead_override = upd.lookahead
+            ctrl.speed = speeds[1] if replanning else speeds[0]
+            ctrl.release_passed = release_rule == "always" or (release_rule == "replan" and replanning)
+            if upd.stop is not None:
+                reason, stopped = upd.stop, True
         if not stopped:
             v, w = ctrl.step(ox, oy, oyaw)
             if ctrl.goal_reached:
                 reason, stopped = "goal", True
+            elif monitor is not None and monitor.triggered(ranges, v):
+                planner.record(t, "stop", detail="safety_stop: scan points inside the monitor zone")
+                reason, stopped = "safety_stop", True
         if stopped:
             v = w = 0.0
             sat = False
@@ -272,10 +425,11 @@ def _loop(ctrl, start, robot, dt, time_limit, clearance, saturate):
             va_cmd, wa_cmd = v, w
         va += alpha * (va_cmd - va)
         wa += alpha * (wa_cmd - wa)
-        append((t, x, y, yaw, v, w, va, wa, ctrl.target_index, ctrl.target_x, ctrl.target_y,
-                ctrl.dy, ctrl.lookahead, 0, 0, -1, stopped, sat, ox, oy, oyaw))
-        if stopped and (reason != "goal" or (abs(va) < 1e-3 and abs(wa) < 1e-3
-                                               and not any(c != (0.0, 0.0) for c in queue))):
+        append(Tick(t, x, y, yaw, v, w, va, wa, ctrl.target_index, ctrl.target_x, ctrl.target_y,
+                    ctrl.dy, ctrl.lookahead, mode, replanning, return_index, stopped, sat,
+                    ox, oy, oyaw))
+        if stopped and (reason not in _SOFT_STOPS or (abs(va) < 1e-3 and abs(wa) < 1e-3
+                                                      and not any(c != (0.0, 0.0) for c in queue))):
             break
         nx, ny, nyaw = arc_step(x, y, yaw, va, wa, dt)
         if noisy:
@@ -287,4 +441,4 @@ def _loop(ctrl, start, robot, dt, time_limit, clearance, saturate):
         else:
             ox, oy, oyaw = nx, ny, nyaw
         x, y, yaw = nx, ny, nyaw
-    return rows, reason
+    return rows, reason, scans, chunks

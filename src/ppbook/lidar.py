@@ -1,0 +1,301 @@
+"""The LDS-01 lidar of the Burger (seed section 4.2.1) and the scan <-> world conversions.
+
+A scan is ``ranges[360]``: beam ``i`` points ``i`` degrees counter-clockwise from the robot's x
+axis; a reading beyond ``range_max`` (3.5 m) is ``inf``; a return closer than ``range_min``
+(0.12 m) is not valid and reads ``nan``. :func:`scan` casts every beam against the static map
+(a compiled grid walk, numba) and against the obstacles present at time t (exact ray-box and
+ray-circle intersections), then adds optional Gaussian noise.
+
+The seed's functions under their ppbook names:
+
+==========================================  =================================
+seed (section 4.2.12)                       ppbook
+==========================================  =================================
+``indice_a_angulo``                         :func:`beam_angles`
+``laser_scan_vector_to_world_coordinates``  :func:`scan_to_world`
+``laser_scan_point_to_world_coordinates``   :func:`scan_point_to_world`
+``ordenar_vector_scan_frontal``             :func:`window_indices`
+==========================================  =================================
+
+>>> import ppbook as pp
+>>> r = scan((0.0, 0.0, 0.0), obstacles=[pp.Box((1.0, 0.0), (0.2, 2.0))])
+>>> round(float(r[0]), 6), bool(np.isinf(r[180]))
+(0.9, True)
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import is_finite_number, require, require_non_negative, require_positive
+
+
+@dataclass(frozen=True)
+class LidarParams:
+    """The LDS-01 as the seed uses it (ROBOTIS e-manual; seed section 4.2.1).
+
+    Parameters
+    ----------
+    lidar_beams : int
+        Readings per scan, evenly spaced over 360° (360: 1° apart).
+    range_min, range_max : float
+        Valid range [m] (0.12, 3.5): beyond ``range_max`` a reading is ``inf``, closer than
+        ``range_min`` it is ``nan`` (no valid return).
+    range_noise : float
+        Standard deviation [m] of Gaussian noise added to each finite reading (0: exact).
+    lidar_seed : int
+        Seed of the noise generator.
+    """
+
+    lidar_beams: int = 360
+    range_min: float = 0.12
+    range_max: float = 3.5
+    range_noise: float = 0.0
+    lidar_seed: int = 0
+
+    def __post_init__(self):
+        require(isinstance(self.lidar_beams, int) and not isinstance(self.lidar_beams, bool)
+                and 4 <= self.lidar_beams <= 3600,
+                f"lidar_beams must be a whole number in 4..3600, got {self.lidar_beams!r}")
+        require_positive(self, "range_max")
+        require_non_negative(self, "range_min", "range_noise")
+        require(self.range_min < self.range_max,
+                f"range_min ({self.range_min}) must be below range_max ({self.range_max})")
+        require(isinstance(self.lidar_seed, int) and not isinstance(self.lidar_seed, bool),
+                f"lidar_seed must be a whole number, got {self.lidar_seed!r}")
+
+
+def beam_angles(n: int = 360) -> np.ndarray:
+    """Angle (n,) [rad] of each beam index in the robot frame, in [-pi, pi): the seed's
+    ``indice_a_angulo`` (index i -> i degrees counter-clockwise, wrapped).
+
+    >>> np.degrees(beam_angles(4)).tolist()
+    [0.0, 90.0, -180.0, -90.0]
+    """
+    from .geometry import wrap_angle
+
+    return wrap_angle(np.arange(n) * (2.0 * math.pi / n))
+
+
+def window_indices(center_deg: float, half_width_deg: float, n: int = 360) -> np.ndarray:
+    """Beam indices of the window ``center ± half_width`` [deg], ordered counter-clockwise.
+
+    The seed's ``ordenar_vector_scan_frontal``: the front window ang_ini = 45, ang_fin = 315
+    is indices 315..359 then 0..45, so that a run of readings across 0° stays contiguous.
+
+    >>> window_indices(0, 2, 360).tolist()
+    [358, 359, 0, 1, 2]
+    """
+    step = 360.0 / n
+    k = int(math.floor(half_width_deg / step + 1e-9))
+    c = int(round(center_deg / step))
+    return (c + np.arange(-k, k + 1)) % n
+
+
+def scan_point_to_world(r, angle, pose) -> np.ndarray:
+    """World point(s) [m] of polar reading(s) (r [m], angle [rad]) taken at ``pose``: the seed's
+    ``laser_scan_point_to_world_coordinates``."""
+    from .geometry import polar_to_points, robot_to_world
+
+    return robot_to_world(polar_to_points(r, angle), pose)
+
+
+def scan_to_world(ranges, pose) -> tuple[np.ndarray, np.ndarray]:
+    """World points (k, 2) of a scan's valid finite readings and their beam indices (k,): the
+    seed's ``laser_scan_vector_to_world_coordinates`` (``obstaculos_x``, ``obstaculos_y``)."""
+    r = np.asarray(ranges, dtype=float)
+    idx = np.flatnonzero(np.isfinite(r))
+    return scan_point_to_world(r[idx], beam_angles(len(r))[idx], pose), idx
+
+
+def _kernel():
+    """The compiled raycaster (built on first use; numba is imported only then)."""
+    global _SCAN
+    if _SCAN is None:
+        from numba import njit
+
+        _SCAN = njit(cache=True, fastmath=False)(_scan_py)
+    return _SCAN
+
+
+_SCAN = None
+
+
+def _scan_py(x, y, yaw, occupied, res, ox, oy, oyaw, boxes, circles, n, rmax, out):
+    """Ray cast ``n`` beams from (x, y, yaw); writes the hit distance [m] (inf: none) into ``out``.
+
+    ``occupied`` is a uint8 grid (1 = wall) in map order, ``boxes`` rows (cx, cy, hx, hy, yaw),
+    ``circles`` rows (cx, cy, r). The grid walk is Amanatides & Woo's: it visits every cell a ray
+    crosses, in order, so the first occupied one is the exact hit.
+    """
+    rows, cols = occupied.shape
+    co, so = math.cos(oyaw), math.sin(oyaw)
+    gx, gy = co * (x - ox) + so * (y - oy), -so * (x - ox) + co * (y - oy)   # metres, map frame
+    for i in range(n):
+        a = yaw + i * (2.0 * math.pi / n)
+        dxw, dyw = math.cos(a), math.sin(a)
+        best = math.inf
+        # --- static map
+        if rows > 0:
+            dx, dy = co * dxw + so * dyw, -so * dxw + co * dyw
+            cx, cy = gx / res, gy / res                          # cells
+            col, row = int(math.floor(cx)), int(math.floor(cy))
+            step_c = 1 if dx > 0 else -1
+            step_r = 1 if dy > 0 else -1
+            inf = math.inf
+            t_dc = abs(1.0 / dx) if dx != 0.0 else inf
+            t_dr = abs(1.0 / dy) if dy != 0.0 else inf
+            if dx > 0:
+                t_c = (col + 1 - cx) * t_dc
+            elif dx < 0:
+                t_c = (cx - col) * t_dc
+            else:
+                t_c = inf
+            if dy > 0:
+                t_r = (row + 1 - cy) * t_dr
+            elif dy < 0:
+                t_r = (cy - row) * t_dr
+            else:
+                t_r = inf
+            t = 0.0
+            tmax = rmax / res
+            while t <= tmax:
+                if 0 <= row < rows and 0 <= col < cols:
+                    if occupied[row, col]:
+                        best = t * res
+                        break
+                elif ((col < 0 and step_c < 0) or (col >= cols and step_c > 0)
+                      or (row < 0 and step_r < 0) or (row >= rows and step_r > 0)):
+                    break                                         # left the map for good
+                if t_c < t_r:
+                    t = t_c
+                    t_c += t_dc
+                    col += step_c
+                else:
+                    t = t_r
+                    t_r += t_dr
+                    row += step_r
+        # --- boxes (slab test in the box frame)
+        for b in range(boxes.shape[0]):
+            bx, by, hx, hy, byaw = boxes[b, 0], boxes[b, 1], boxes[b, 2], boxes[b, 3], boxes[b, 4]
+            cb, sb = math.cos(byaw), math.sin(byaw)
+            px, py = cb * (x - bx) + sb * (y - by), -sb * (x - bx) + cb * (y - by)
+            ux, uy = cb * dxw + sb * dyw, -sb * dxw + cb * dyw
+            t0, t1 = -math.inf, math.inf
+            hit = True
+            if ux == 0.0:
+                hit = abs(px) <= hx
+            else:
+                ta, tb = (-hx - px) / ux, (hx - px) / ux
+                t0, t1 = max(t0, min(ta, tb)), min(t1, max(ta, tb))
+            if uy == 0.0:
+                hit = hit and abs(py) <= hy
+            else:
+                ta, tb = (-hy - py) / uy, (hy - py) / uy
+                t0, t1 = max(t0, min(ta, tb)), min(t1, max(ta, tb))
+            if hit and t0 <= t1 and t1 >= 0.0:
+                d = max(t0, 0.0)
+                if d < best:
+                    best = d
+        # --- cylinders
+        for c in range(circles.shape[0]):
+            qx, qy = x - circles[c, 0], y - circles[c, 1]
+            b2 = qx * dxw + qy * dyw
+            cc = qx * qx + qy * qy - circles[c, 2] * circles[c, 2]
+            disc = b2 * b2 - cc
+            if disc >= 0.0:
+                root = math.sqrt(disc)
+                t0, t1 = -b2 - root, -b2 + root
+                if t1 >= 0.0:
+                    d = max(t0, 0.0)
+                    if d < best:
+                        best = d
+        out[i] = best if best <= rmax else math.inf
+
+
+_EMPTY_GRID = np.zeros((0, 0), dtype=np.uint8)
+
+
+def obstacle_arrays(obstacles, t: float = math.inf):
+    """(boxes (k, 5), circles (m, 3)) float arrays of the obstacles present at ``t`` [s]."""
+    from .world import Box
+
+    boxes = [(*o.center, 0.5 * o.size[0], 0.5 * o.size[1], o.yaw)
+             for o in obstacles if isinstance(o, Box) and o.present(t)]
+    circles = [(*o.center, o.radius) for o in obstacles if not isinstance(o, Box) and o.present(t)]
+    return (np.array(boxes, dtype=float).reshape(-1, 5),
+            np.array(circles, dtype=float).reshape(-1, 3))
+
+
+class Lidar:
+    """A lidar in one world: the static grid prepared once, then :meth:`scan` per tick.
+
+    Parameters
+    ----------
+    world : ppbook.world.World or None
+        Walls and obstacles; None is an empty plane.
+    params : LidarParams, optional
+    compiled : bool
+        False runs the same kernel as plain Python (slow; tests compare the two).
+    """
+
+    def __init__(self, world=None, params: LidarParams | None = None, *, compiled: bool = True):
+        self.params = params if params is not None else LidarParams()
+        self.world = world
+        st = world.static if world is not None else None
+        if st is not None:
+            self.grid = np.ascontiguousarray(st.occupied, dtype=np.uint8)
+            self.res, self.ox, self.oy, self.oyaw = st.res, st.ox, st.oy, st.oyaw
+        else:
+            self.grid, self.res, self.ox, self.oy, self.oyaw = _EMPTY_GRID, 1.0, 0.0, 0.0, 0.0
+        self.obstacles = world.obstacles if world is not None else ()
+        self._kernel = _kernel() if compiled else _scan_py
+        self._rng = np.random.default_rng(self.params.lidar_seed)
+        self._arrays = {}
+        self._no_boxes, self._no_circles = obstacle_arrays(())
+
+    def _present(self, t):
+        if not self.obstacles:
+            return self._no_boxes, self._no_circles
+        key = tuple(o.present(t) for o in self.obstacles)
+        if key not in self._arrays:
+            self._arrays[key] = obstacle_arrays(self.obstacles, t)
+        return self._arrays[key]
+
+    def scan(self, pose, t: float = math.inf) -> np.ndarray:
+        """Ranges (n,) [m] seen from ``pose`` = (x, y, yaw) at time ``t`` [s]."""
+        p = self.params
+        boxes, circles = self._present(t)
+        out = np.empty(p.lidar_beams)
+        self._kernel(float(pose[0]), float(pose[1]), float(pose[2]), self.grid, self.res,
+                     self.ox, self.oy, self.oyaw, boxes, circles, p.lidar_beams, p.range_max, out)
+        if p.range_noise > 0:
+            finite = np.isfinite(out)
+            out[finite] += p.range_noise * self._rng.standard_normal(int(finite.sum()))
+            out[out > p.range_max] = np.inf
+        out[out < p.range_min] = np.nan
+        return out
+
+
+def scan(pose, gridmap=None, obstacles=(), t: float = math.inf, params: LidarParams | None = None,
+         **fields) -> np.ndarray:
+    """One LDS-01 scan (n,) [m] from ``pose`` on ``gridmap`` with ``obstacles`` present at ``t``.
+
+    ``fields`` override :class:`LidarParams` by name (e.g. ``range_noise=0.01``). For many scans
+    in one world build a :class:`Lidar` once (the loop does).
+    """
+    from dataclasses import replace
+
+    from .world import World
+
+    params = replace(params or LidarParams(), **fields) if fields else params
+    require(len(tuple(pose)) == 3 and all(is_finite_number(c) for c in pose),
+            f"pose must be three finite numbers (x, y, yaw), got {pose!r}")
+    return Lidar(World(gridmap, obstacles), params).scan(pose, t)
+
+
+__all__ = ["LidarParams", "Lidar", "scan", "beam_angles", "window_indices", "scan_to_world",
+           "scan_point_to_world", "obstacle_arrays"]

@@ -1,0 +1,487 @@
+"""The seed's lidar replanner (SenseAndAvoid, modes 1-3; section 4.2) as a small state machine.
+
+:meth:`Replanner.step` is called once per control tick with the time, the pose the robot
+believes it has and the latest scan; it returns an :class:`Update` saying what changed (local
+waypoints to append, the span of the local-waypoint vector to track, the lookahead, the stop
+signal) and never drives: the loop applies the update to the controller.
+
+Modes (the log's ``mode`` column):
+
+0 detection (SenseAndAvoid)
+    Scan points in the front 180° that fall on the not-yet-travelled path obstruct it. The
+    seed's rule (``detection="seed"``) counts a point within ``detect_tolerance`` of a local
+    waypoint; ppbook's default (``"footprint"``) counts a point the robot's body would touch,
+    within half its width plus ``detect_margin`` of a waypoint. The first sighting is recorded;
+    mode 1 starts when the obstruction is ``detect_distance`` away, and the robot stops
+    (``/parada``) when the first sighting is already closer than that.
+1 divert (4.2.9)
+    In the front window (±``front_window_deg``, reordered across 0°), the middle of the widest
+    opening gives a direction; a new global waypoint at ``detect_distance`` in that direction is
+    interpolated and appended to the local waypoints.
+2 go round (4.2.10)
+    On reaching it, a lateral scan toward the obstacle's side (taken from the obstacle's
+    bearing) gives the middle of the widest opening; a segment of ``mode2_segment_length`` that
+    way is appended, again and again,
+3 return (4.2.10)
+    until the probe towards that opening meets the original path past the obstruction: the
+    segment to that point is appended and its index published (``return_index``); on reaching
+    it the controller rejoins the original path there and detection resumes.
+
+An opening is a run of beams that see farther than the distance to travel plus ``clearance``,
+narrowed on both sides by the angle ``clearance`` subtends at each blocking reading (the
+"safety bubble" of Follow-the-Gap, which the seed lacks): a gap narrower than the robot is no
+gap. Equal widest openings: the first counter-clockwise from the window's start wins (in mode 1
+that is the right-hand side).
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import ParameterError, require, require_positive
+
+DETECTION_RULES = ("footprint", "seed")
+#: stop reasons the replanner can raise (Run.metrics["stop_reason"])
+REPLANNER_STOPS = ("stopped_obstacle", "goal_blocked", "no_opening", "no_return_point")
+MODE_NAMES = {0: "detection", 1: "divert", 2: "go round", 3: "return"}
+
+
+class ReplannerWarning(UserWarning):
+    """A replanner setting that lets obstacles go unseen (the detection tolerance)."""
+
+
+@dataclass(frozen=True)
+class ReplannerParams:
+    """The obstacle replanner's parameters (seed sections 4.2.7-4.2.13 and 5.7).
+
+    Parameters
+    ----------
+    front_window_deg : float
+        Half-width of the front scan window in mode 1 [deg] (seed ``ang_ini`` 45 /
+        ``ang_fin`` 315, i.e. ±45°).
+    mode2_segment_length : float
+        Length of each mode-2 segment [m] (seed ``longitud_tramos_modo_2``; the seed gives no
+        number, 1.0 is ppbook's choice).
+    detect_distance : float
+        Detection distance d [m] satisfying d·tanα − b > 0.5 (seed section 4.2.8: 1.3); also
+        the length of the mode-1 segment.
+    detection : {"footprint", "seed"}
+        Which scan points obstruct the path (module docstring).
+    detect_tolerance : float
+        The seed rule's coincidence tolerance [m] between a scan point and a waypoint; below
+        half the waypoint spacing an obstacle can slip between waypoints (a warning says so).
+    detect_margin : float
+        The footprint rule's margin [m] beyond the robot's half-width.
+    lateral_window_deg : float
+        Width [deg] of the mode-2 lateral scan, from straight ahead toward the obstacle's side.
+    clearance : float
+        Half the seed's 0.5 m bounding box [m]: openings are narrowed by it and a return point
+        must be this far from every scan point.
+    max_mode2_segments : int
+        Mode-2 segments after which the mission ends with ``"no_return_point"``.
+    adaptive_lookahead : bool
+        The seed's 5.7: L of ``lookahead_mode1/2/3`` in modes 1/2/3; False keeps ``lookahead``.
+    lookahead_mode1, lookahead_mode2, lookahead_mode3 : float
+        L [m] in each mode (larger while diverting and returning, smaller while going round).
+    collision_monitor : bool
+        A last safety layer (as Nav2's Collision Monitor): stop before contact whatever the mode.
+    monitor_time : float
+        The monitor's zone reaches the footprint plus ``v·monitor_time`` [s] ahead.
+    monitor_margin : float
+        Margin [m] of the monitor's zone around the footprint.
+    monitor_min_points : int
+        Scan points inside the zone that trigger the stop (Nav2: 4).
+    """
+
+    front_window_deg: float = 45.0
+    mode2_segment_length: float = 1.0
+    detect_distance: float = 1.3
+    detection: str = "footprint"
+    detect_tolerance: float = 0.05
+    detect_margin: float = 0.1
+    lateral_window_deg: float = 90.0
+    clearance: float = 0.25
+    max_mode2_segments: int = 12
+    adaptive_lookahead: bool = True
+    lookahead_mode1: float = 0.5
+    lookahead_mode2: float = 0.25
+    lookahead_mode3: float = 0.5
+    collision_monitor: bool = True
+    monitor_time: float = 0.5
+    monitor_margin: float = 0.03
+    monitor_min_points: int = 3
+
+    def __post_init__(self):
+        require_positive(self, "front_window_deg", "mode2_segment_length", "detect_distance",
+                         "detect_tolerance", "lateral_window_deg", "lookahead_mode1",
+                         "lookahead_mode2", "lookahead_mode3", "monitor_time")
+        for name in ("detect_margin", "clearance", "monitor_margin"):
+            value = getattr(self, name)
+            require(isinstance(value, (int, float)) and not isinstance(value, bool)
+                    and math.isfinite(value) and value >= 0,
+                    f"{name} must be a finite number >= 0 [m], got {value!r}")
+        require(self.front_window_deg <= 180,
+                f"front_window_deg must be at most 180, got {self.front_window_deg!r}")
+        require(self.lateral_window_deg <= 180,
+                f"lateral_window_deg must be at most 180, got {self.lateral_window_deg!r}")
+        require(self.detection in DETECTION_RULES,
+                f"detection must be one of {DETECTION_RULES}, got {self.detection!r}")
+        for name in ("max_mode2_segments", "monitor_min_points"):
+            value = getattr(self, name)
+            require(isinstance(value, int) and not isinstance(value, bool) and value >= 1,
+                    f"{name} must be a whole number >= 1, got {value!r}")
+
+
+@dataclass
+class Update:
+    """What one replanner tick changed (the seed's topics the controller listens to).
+
+    Attributes
+    ----------
+    append : np.ndarray (k, 2) or None
+        Local waypoints to append (``/waypoints_local`` grows).
+    follow : (first, last) or None
+        The span of local indices the controller must track from now on.
+    lookahead : float or None
+        L override (None: the normal L).
+    mode : int
+    replan : bool
+        ``/replan``.
+    return_index : int
+        ``/waypoint_return_index`` (-1 until a return point is known).
+    stop : str or None
+        A stop reason (``/parada``), one of :data:`REPLANNER_STOPS`.
+    """
+
+    append: np.ndarray | None = None
+    follow: tuple | None = None
+    lookahead: float | None = None
+    mode: int = 0
+    replan: bool = False
+    return_index: int = -1
+    stop: str | None = None
+
+
+def widest_opening(open_beams) -> int | None:
+    """Index (into the window) of the middle of the longest run of True, or None: the seed's
+    ``encuentra_max`` (which looks for the longest run of maximal readings). Ties: the first run.
+
+    >>> widest_opening([False, True, True, True, False, True])
+    2
+    """
+    o = np.asarray(open_beams, dtype=bool)
+    if not o.any():
+        return None
+    edges = np.flatnonzero(np.diff(np.concatenate([[0], o.view(np.int8), [0]])))
+    starts, ends = edges[::2], edges[1::2]
+    k = int(np.argmax(ends - starts))
+    return int((starts[k] + ends[k] - 1) // 2)
+
+
+def open_beams(ranges, angles, reach: float, clearance: float) -> np.ndarray:
+    """Beams (n,) that see past ``reach`` [m], each blocking reading closing the beams within the
+    angle ``clearance`` [m] subtends at its range (Follow-the-Gap's bubble). NaN readings (no
+    valid return) block.
+    """
+    r = np.asarray(ranges, dtype=float)
+    a = np.asarray(angles, dtype=float)
+    blocked = ~(r >= reach)                                  # NaN blocks too
+    free = ~blocked
+    if clearance <= 0 or not blocked.any():
+        return free
+    rb = np.where(np.isfinite(r[blocked]), r[blocked], 0.0)
+    half = np.where(rb > clearance, np.arcsin(np.minimum(1.0, clearance / np.maximum(rb, 1e-9))),
+                    math.pi)
+    diff = np.abs((a[:, None] - a[blocked][None, :] + math.pi) % (2 * math.pi) - math.pi)
+    return free & ~np.any(diff < half[None, :], axis=1)
+
+
+class Replanner:
+    """SenseAndAvoid + ``replanificar`` (modes 1-3) on one mission's original local waypoints.
+
+    Parameters
+    ----------
+    path : array (N, 2)
+        The original local waypoints [m].
+    params : ReplannerParams
+    tolerance : float
+        Distance [m] at which a new global waypoint counts as reached (seed
+        ``tolerancia_wp_replan``).
+    interpolation : InterpolationParams
+        How new global waypoints are densified (the seed's ``interpolar()``).
+    robot : RobotParams
+    lidar : LidarParams
+    lookahead : float
+        The normal L [m].
+    """
+
+    def __init__(self, path, params: ReplannerParams, *, tolerance, interpolation, robot, lidar,
+                 lookahead):
+        from dataclasses import asdict
+
+        from scipy.spatial import cKDTree
+
+        from .lidar import beam_angles
+
+        self.path = np.asarray(path, dtype=float)
+        self.p = params
+        self.tolerance = float(tolerance)
+        self.interp = asdict(interpolation)
+        self.lookahead = float(lookahead)
+        self.range_max = float(lidar.range_max)
+        self.angles = beam_angles(lidar.lidar_beams)
+        self.cos, self.sin = np.cos(self.angles), np.sin(self.angles)
+        self.front = np.abs(self.angles) <= math.pi / 2 + 1e-9
+        self.half_width = 0.5 * robot.footprint_width
+        self.half_length = 0.5 * robot.footprint_length
+        self.tree = cKDTree(self.path)
+        self.last = len(self.path) - 1
+        spacing = float(np.median(np.hypot(*np.diff(self.path, axis=0).T))) if self.last else 0.0
+        if params.detection == "seed":
+            self.radius = params.detect_tolerance
+            if params.detect_tolerance < 0.5 * spacing:
+                warnings.warn(
+                    f"detect_tolerance {params.detect_tolerance} m is below half the waypoint "
+                    f"spacing ({0.5 * spacing:.3f} m): an obstacle can slip between waypoints "
+                    f"unseen; raise it or use detection='footprint'", ReplannerWarning,
+                    stacklevel=3)
+        else:
+            self.radius = self.half_width + params.detect_margin
+        self.return_radius = max(self.tolerance, 0.5 * spacing + 1e-9)
+        self.n_local = len(self.path)
+        self.mode, self.progress, self.return_index = 0, 0, -1
+        self.sighted = None                # (t, range) of the first sighting of the obstruction
+        self.side = 0                      # +1 obstacle on the left of the diversion, -1 right
+        self.wp1 = self.wp2 = None
+        self.segments = 0
+        self.avoided = 0
+        self.events: list[dict] = []
+
+    # ------------------------------------------------------------------ helpers
+    def record(self, t, event, **info):
+        """Append one row to :attr:`events` (the loop records the collision monitor's stop too)."""
+        row = {"t": t, "event": event, "mode": self.mode, "angle_deg": math.nan,
+               "x": math.nan, "y": math.nan, "return_index": self.return_index, "detail": ""}
+        row.update(info)
+        self.events.append(row)
+
+    def _lookahead(self):
+        if self.mode == 0 or not self.p.adaptive_lookahead:
+            return None
+        return (self.p.lookahead_mode1, self.p.lookahead_mode2, self.p.lookahead_mode3)[self.mode - 1]
+
+    def _update(self, **kw) -> Update:
+        return Update(lookahead=self._lookahead(), mode=self.mode, replan=self.mode > 0,
+                      return_index=self.return_index, **kw)
+
+    def _points(self, ranges, pose, mask=None):
+        """World points (k, 2), their ranges and beam indices, of valid finite readings."""
+        r = np.asarray(ranges, dtype=float)
+        ok = np.isfinite(r) if mask is None else np.isfinite(r) & mask
+        idx = np.flatnonzero(ok)
+        x, y, yaw = pose
+        c, s = math.cos(yaw), math.sin(yaw)
+        lx, ly = r[idx] * self.cos[idx], r[idx] * self.sin[idx]
+        return np.column_stack([x + c * lx - s * ly, y + s * lx + c * ly]), r[idx], idx
+
+    def _obstructed(self, points, first):
+        """For each point the obstructed original waypoint index (>= ``first``) or -1."""
+        if len(points) == 0:
+            return np.empty(0, dtype=int)
+        hits = self.tree.query_ball_point(points, self.radius, return_sorted=False)
+        out = np.full(len(points), -1)
+        for k, h in enumerate(hits):
+            ahead = [j for j in h if j >= first]
+            if ahead:
+                out[k] = min(ahead)
+        return out
+
+    def _advance_progress(self, x, y):
+        """Nearest original waypoint in a window ahead of the last one (monotone progress)."""
+        hi = min(self.last + 1, self.progress + 120)
+        seg = self.path[self.progress:hi]
+        self.progress += int(np.argmin(np.hypot(seg[:, 0] - x, seg[:, 1] - y)))
+
+    def _opening(self, ranges, center_deg, half_deg, reach):
+        """Direction [rad, robot frame] of the middle of the widest opening, or None."""
+        from .lidar import window_indices
+
+        win = window_indices(center_deg, half_deg, len(ranges))
+        free = open_beams(np.asarray(ranges, dtype=float)[win], self.angles[win], reach,
+                          self.p.clearance)
+        k = widest_opening(free)
+        return (None, None) if k is None else (float(self.angles[win[k]]), int(win[k]))
+
+    def _segment(self, a, b):
+        from .interpolation import interpolate
+
+        return np.asarray(interpolate(np.array([a, b]), **self.interp), dtype=float)
+
+    def _new_span(self, a, b) -> Update:
+        pts = self._segment(a, b)
+        first = self.n_local
+        self.n_local += len(pts)
+        return self._update(append=pts, follow=(first, self.n_local - 1))
+
+    def _reached(self, pose, target, lookahead):
+        x, y, yaw = pose
+        ex, ey = target[0] - x, target[1] - y
+        d = math.hypot(ex, ey)
+        passed = math.cos(yaw) * ex + math.sin(yaw) * ey < 0.0 and d < lookahead
+        return d <= self.tolerance or passed
+
+    def _stop(self, t, reason, detail=""):
+        self.record(t, "stop", detail=f"{reason}: {detail}" if detail else reason)
+        return self._update(stop=reason)
+
+    # ------------------------------------------------------------------ the tick
+    def step(self, t: float, pose, ranges) -> Update:
+        """One tick: ``pose`` (x, y, yaw) the robot believes it has, ``ranges`` the scan."""
+        if self.mode == 0:
+            return self._detect(t, pose, ranges)
+        L = self._lookahead() or self.lookahead
+        if not self._reached(pose, self.wp2, L):
+            return self._update()
+        if self.mode == 3:
+            self.mode = 0
+            self.progress = self.return_index
+            self.sighted = None
+            self.avoided += 1
+            self.record(t, "rejoined", x=self.wp2[0], y=self.wp2[1])
+            return self._update(follow=(self.return_index, self.last))
+        return self._go_round(t, pose, ranges)
+
+    def _detect(self, t, pose, ranges):
+        x, y, yaw = pose
+        self._advance_progress(x, y)
+        points, r, _ = self._points(ranges, pose, self.front)
+        j = self._obstructed(points, self.progress)
+        hit = j >= 0
+        if not hit.any():
+            self.sighted = None
+            return self._update()
+        near = int(np.argmin(np.where(hit, r, np.inf)))
+        rng, obstruction = float(r[near]), points[near]
+        goal_d = np.hypot(points[:, 0] - self.path[-1, 0], points[:, 1] - self.path[-1, 1])
+        if goal_d.min() <= self.radius:
+            return self._stop(t, "goal_blocked", "an obstacle covers the goal")
+        if self.sighted is None:
+            self.sighted = (t, rng)
+            self.record(t, "sighted", x=obstruction[0], y=obstruction[1],
+                        detail=f"range {rng:.2f} m, waypoint {int(j[near])}")
+            if rng <= self.p.detect_distance:
+                return self._stop(t, "stopped_obstacle",
+                                  f"first seen {rng:.2f} m away, inside detect_distance")
+        if rng > self.p.detect_distance:
+            return self._update()
+        # mode 1: divert toward the middle of the widest front opening
+        d = self.p.detect_distance
+        theta, _ = self._opening(ranges, 0.0, self.p.front_window_deg, d + self.p.clearance)
+        if theta is None:
+            return self._stop(t, "no_opening", "no opening in the front window")
+        self.wp1 = np.array([x, y])
+        self.wp2 = self.wp1 + d * np.array([math.cos(yaw + theta), math.sin(yaw + theta)])
+        u, o = self.wp2 - self.wp1, obstruction - self.wp1
+        self.side = 1 if u[0] * o[1] - u[1] * o[0] > 0 else -1
+        self.mode, self.segments, self.return_index = 1, 0, -1
+        self.record(t, "mode1", angle_deg=math.degrees(theta), x=self.wp2[0], y=self.wp2[1],
+                    detail=f"obstacle on the {'left' if self.side > 0 else 'right'}, "
+                           f"seen at {rng:.2f} m")
+        return self._new_span(self.wp1, self.wp2)
+
+    def _go_round(self, t, pose, ranges):
+        """On reaching a mode-1/2 waypoint: mode 3 if the probe meets the path, else mode 2."""
+        p = self.p
+        seg = p.mode2_segment_length
+        half = 0.5 * p.lateral_window_deg
+        theta, beam = self._opening(ranges, self.side * half, half, seg + p.clearance)
+        if theta is None:
+            return self._stop(t, "no_opening", "no opening in the lateral scan")
+        start = self.wp2
+        x, y, yaw = pose
+        heading = yaw + theta
+        back = self._return_point(pose, ranges, start, heading, beam)
+        if back is not None:
+            self.return_index = back
+            self.wp1, self.wp2 = start, self.path[back].copy()
+            self.mode = 3
+            self.record(t, "mode3", angle_deg=math.degrees(theta), x=self.wp2[0], y=self.wp2[1],
+                        return_index=back)
+            return self._new_span(start, self.wp2)
+        self.segments += 1
+        if self.segments > p.max_mode2_segments:
+            return self._stop(t, "no_return_point",
+                              f"{p.max_mode2_segments} mode-2 segments without meeting the path")
+        self.wp1, self.wp2 = start, start + seg * np.array([math.cos(heading), math.sin(heading)])
+        self.mode = 2
+        self.record(t, "mode2", angle_deg=math.degrees(theta), x=self.wp2[0], y=self.wp2[1],
+                    detail=f"segment {self.segments}")
+        return self._new_span(start, self.wp2)
+
+    def _return_point(self, pose, ranges, start, heading, beam):
+        """Original waypoint index where the probe from ``start`` along ``heading`` meets the path
+        past every obstructed waypoint, clear of every scan point; None if there is none."""
+        reading = float(ranges[beam])
+        length = min(reading, self.range_max) if np.isfinite(reading) else self.range_max
+        points, _, _ = self._points(ranges, pose)
+        obstructed = self._obstructed(points, 0)
+        past = int(obstructed.max()) + 1 if len(obstructed) and obstructed.max() >= 0 else 0
+        past = max(past, self.progress)
+        if past > self.last:
+            return None
+        cand = self.path[past:]
+        u = np.array([math.cos(heading), math.sin(heading)])
+        rel = cand - start
+        along = rel @ u
+        across = np.abs(rel[:, 0] * u[1] - rel[:, 1] * u[0])
+        ok = (along >= 0) & (along <= length) & (across <= self.return_radius)
+        if not ok.any():
+            return None
+        if len(points):
+            from scipy.spatial import cKDTree
+
+            clear = cKDTree(points).query(cand[ok])[0] >= self.p.clearance
+        else:
+            clear = np.ones(int(ok.sum()), dtype=bool)
+        idx = np.flatnonzero(ok)[clear]
+        if len(idx) == 0:
+            return None
+        return past + int(idx[np.argmin(along[idx])])
+
+
+class CollisionMonitor:
+    """The last safety layer (as Nav2's Collision Monitor's ``stop`` polygon): the footprint grown
+    by ``monitor_margin`` and stretched ``v·monitor_time`` ahead; ``monitor_min_points`` scan
+    points inside it stop the robot, whatever the replanner's mode. A reading with no valid return
+    (NaN, closer than the lidar's minimum range) counts as a point at the minimum range.
+    """
+
+    def __init__(self, params: ReplannerParams, robot, lidar):
+        from .lidar import beam_angles
+
+        a = beam_angles(lidar.lidar_beams)
+        self.cos, self.sin = np.cos(a), np.sin(a)
+        self.range_min = float(lidar.range_min)
+        self.hx = 0.5 * robot.footprint_length + params.monitor_margin
+        self.hy = 0.5 * robot.footprint_width + params.monitor_margin
+        self.time = params.monitor_time
+        self.min_points = params.monitor_min_points
+
+    def triggered(self, ranges, v: float) -> bool:
+        """Whether the zone for forward speed ``v`` [m/s] holds enough scan points."""
+        r = np.asarray(ranges, dtype=float)
+        r = np.where(np.isnan(r), self.range_min, r)
+        near = r <= self.hx + max(v, 0.0) * self.time + self.hy
+        if np.count_nonzero(near) < self.min_points:
+            return False
+        x, y = r[near] * self.cos[near], r[near] * self.sin[near]
+        inside = (x >= -self.hx) & (x <= self.hx + max(v, 0.0) * self.time) & (np.abs(y) <= self.hy)
+        return int(np.count_nonzero(inside)) >= self.min_points
+
+
+__all__ = ["ReplannerParams", "Replanner", "Update", "CollisionMonitor", "widest_opening",
+           "open_beams", "REPLANNER_STOPS", "MODE_NAMES", "ReplannerWarning"]
