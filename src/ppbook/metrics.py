@@ -93,7 +93,7 @@ def run_metrics(log, path, stop_reason, *, dt, world=None, segments=None, events
     min_clearance [m] (robot centre to the nearest wall cell or obstacle; nan without either),
     saturated_fraction (share of controlled ticks whose command was clipped), w_sign_reversals
     (of the commanded w, |w| >= 0.01 rad/s), path_length_driven [m], control_effort ∫w²dt
-    [rad²/s], final_goal_distance [m], duration [s], ticks, replans (mode-1 diversions),
+    [rad²/s], final_goal_distance [m], duration [s], ticks, replans (mode-1 diversions or re-plans),
     obstacles_avoided (rejoins of the original path).
     """
     xy = log[["x", "y"]].to_numpy()
@@ -126,6 +126,6 @@ def run_metrics(log, path, stop_reason, *, dt, world=None, segments=None, events
         "final_goal_distance": float(np.hypot(*(xy[-1] - end))),
         "duration": float(t[-1]),
         "ticks": int(len(t)),
-        "replans": int(np.count_nonzero(kinds == "mode1")),
+        "replans": int(np.count_nonzero((kinds == "mode1") | (kinds == "replanned"))),
         "obstacles_avoided": int(np.count_nonzero(kinds == "rejoined")),
     }

@@ -45,8 +45,9 @@ import numpy as np
 from .errors import ParameterError, require, require_positive
 
 DETECTION_RULES = ("footprint", "seed")
+STRATEGIES = ("modes", "costmap")
 #: stop reasons the replanner can raise (Run.metrics["stop_reason"])
-REPLANNER_STOPS = ("stopped_obstacle", "goal_blocked", "no_opening", "no_return_point")
+REPLANNER_STOPS = ("stopped_obstacle", "goal_blocked", "no_opening", "no_return_point", "no_path")
 MODE_NAMES = {0: "detection", 1: "divert", 2: "go round", 3: "return"}
 
 
@@ -60,6 +61,9 @@ class ReplannerParams:
 
     Parameters
     ----------
+    strategy : {"modes", "costmap"}
+        The seed's modes 1-3, or re-planning with Lazy Theta* on a costmap marked with the
+        lidar's hits (:mod:`ppbook.reroute`).
     front_window_deg : float
         Half-width of the front scan window in mode 1 [deg] (seed ``ang_ini`` 45 /
         ``ang_fin`` 315, i.e. ±45°).
@@ -97,6 +101,7 @@ class ReplannerParams:
         Scan points inside the zone that trigger the stop (Nav2: 4).
     """
 
+    strategy: str = "modes"
     front_window_deg: float = 45.0
     mode2_segment_length: float = 1.0
     detect_distance: float = 1.3
@@ -128,6 +133,8 @@ class ReplannerParams:
                 f"front_window_deg must be at most 180, got {self.front_window_deg!r}")
         require(self.lateral_window_deg <= 180,
                 f"lateral_window_deg must be at most 180, got {self.lateral_window_deg!r}")
+        require(self.strategy in STRATEGIES,
+                f"strategy must be one of {STRATEGIES}, got {self.strategy!r}")
         require(self.detection in DETECTION_RULES,
                 f"detection must be one of {DETECTION_RULES}, got {self.detection!r}")
         for name in ("max_mode2_segments", "monitor_min_points"):
@@ -200,8 +207,9 @@ def open_beams(ranges, angles, reach: float, clearance: float) -> np.ndarray:
     return free & ~np.any(diff < half[None, :], axis=1)
 
 
-class Replanner:
-    """SenseAndAvoid + ``replanificar`` (modes 1-3) on one mission's original local waypoints.
+class PathWatch:
+    """What both replanning strategies share: the path ahead, the robot's progress along it, and
+    which scan points obstruct it (SenseAndAvoid's detection, module docstring).
 
     Parameters
     ----------
@@ -223,11 +231,8 @@ class Replanner:
                  lookahead):
         from dataclasses import asdict
 
-        from scipy.spatial import cKDTree
-
         from .lidar import beam_angles
 
-        self.path = np.asarray(path, dtype=float)
         self.p = params
         self.tolerance = float(tolerance)
         self.interp = asdict(interpolation)
@@ -237,10 +242,9 @@ class Replanner:
         self.cos, self.sin = np.cos(self.angles), np.sin(self.angles)
         self.front = np.abs(self.angles) <= math.pi / 2 + 1e-9
         self.half_width = 0.5 * robot.footprint_width
-        self.half_length = 0.5 * robot.footprint_length
-        self.tree = cKDTree(self.path)
-        self.last = len(self.path) - 1
-        spacing = float(np.median(np.hypot(*np.diff(self.path, axis=0).T))) if self.last else 0.0
+        self.goal = np.asarray(path, dtype=float)[-1].copy()
+        self._watch(path)
+        spacing = self.spacing
         if params.detection == "seed":
             self.radius = params.detect_tolerance
             if params.detect_tolerance < 0.5 * spacing:
@@ -248,18 +252,24 @@ class Replanner:
                     f"detect_tolerance {params.detect_tolerance} m is below half the waypoint "
                     f"spacing ({0.5 * spacing:.3f} m): an obstacle can slip between waypoints "
                     f"unseen; raise it or use detection='footprint'", ReplannerWarning,
-                    stacklevel=3)
+                    stacklevel=4)
         else:
             self.radius = self.half_width + params.detect_margin
-        self.return_radius = max(self.tolerance, 0.5 * spacing + 1e-9)
         self.n_local = len(self.path)
-        self.mode, self.progress, self.return_index = 0, 0, -1
-        self.sighted = None                # (t, range) of the first sighting of the obstruction
-        self.side = 0                      # +1 obstacle on the left of the diversion, -1 right
-        self.wp1 = self.wp2 = None
-        self.segments = 0
-        self.avoided = 0
+        self.mode, self.return_index = 0, -1
         self.events: list[dict] = []
+
+    def _watch(self, path, offset: int = 0):
+        """Watch ``path`` (its points are local indices ``offset..``) from its start."""
+        from scipy.spatial import cKDTree
+
+        self.path = np.asarray(path, dtype=float)
+        self.offset = offset
+        self.tree = cKDTree(self.path)
+        self.last = len(self.path) - 1
+        self.spacing = (float(np.median(np.hypot(*np.diff(self.path, axis=0).T)))
+                        if self.last else 0.0)
+        self.progress = 0
 
     # ------------------------------------------------------------------ helpers
     def record(self, t, event, **info):
@@ -338,7 +348,35 @@ class Replanner:
         self.record(t, "stop", detail=f"{reason}: {detail}" if detail else reason)
         return self._update(stop=reason)
 
-    # ------------------------------------------------------------------ the tick
+    def _obstruction(self, points, r):
+        """(range [m], point, waypoint) of the nearest scan point obstructing the path ahead,
+        or None."""
+        j = self._obstructed(points, self.progress)
+        hit = j >= 0
+        if not hit.any():
+            return None
+        near = int(np.argmin(np.where(hit, r, np.inf)))
+        return float(r[near]), points[near], int(j[near])
+
+    def _goal_covered(self, points) -> bool:
+        if len(points) == 0:
+            return False
+        return bool(np.hypot(points[:, 0] - self.goal[0], points[:, 1] - self.goal[1]).min()
+                    <= self.radius)
+
+
+class Replanner(PathWatch):
+    """The seed's SenseAndAvoid + ``replanificar`` (modes 1-3, module docstring)."""
+
+    def __init__(self, path, params: ReplannerParams, **kwargs):
+        super().__init__(path, params, **kwargs)
+        self.return_radius = max(self.tolerance, 0.5 * self.spacing + 1e-9)
+        self.sighted = None                # (t, range) of the first sighting of the obstruction
+        self.side = 0                      # +1 obstacle on the left of the diversion, -1 right
+        self.wp1 = self.wp2 = None
+        self.segments = 0
+        self.avoided = 0
+
     def step(self, t: float, pose, ranges) -> Update:
         """One tick: ``pose`` (x, y, yaw) the robot believes it has, ``ranges`` the scan."""
         if self.mode == 0:
@@ -359,20 +397,17 @@ class Replanner:
         x, y, yaw = pose
         self._advance_progress(x, y)
         points, r, _ = self._points(ranges, pose, self.front)
-        j = self._obstructed(points, self.progress)
-        hit = j >= 0
-        if not hit.any():
+        seen = self._obstruction(points, r)
+        if seen is None:
             self.sighted = None
             return self._update()
-        near = int(np.argmin(np.where(hit, r, np.inf)))
-        rng, obstruction = float(r[near]), points[near]
-        goal_d = np.hypot(points[:, 0] - self.path[-1, 0], points[:, 1] - self.path[-1, 1])
-        if goal_d.min() <= self.radius:
+        rng, obstruction, j = seen
+        if self._goal_covered(points):
             return self._stop(t, "goal_blocked", "an obstacle covers the goal")
         if self.sighted is None:
             self.sighted = (t, rng)
             self.record(t, "sighted", x=obstruction[0], y=obstruction[1],
-                        detail=f"range {rng:.2f} m, waypoint {int(j[near])}")
+                        detail=f"range {rng:.2f} m, waypoint {j}")
             if rng <= self.p.detect_distance:
                 return self._stop(t, "stopped_obstacle",
                                   f"first seen {rng:.2f} m away, inside detect_distance")
@@ -483,5 +518,5 @@ class CollisionMonitor:
         return int(np.count_nonzero(inside)) >= self.min_points
 
 
-__all__ = ["ReplannerParams", "Replanner", "Update", "CollisionMonitor", "widest_opening",
+__all__ = ["ReplannerParams", "PathWatch", "Replanner", "Update", "CollisionMonitor", "widest_opening",
            "open_beams", "REPLANNER_STOPS", "MODE_NAMES", "ReplannerWarning"]

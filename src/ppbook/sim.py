@@ -56,10 +56,10 @@ COLUMNS = Tick._fields
 _INT_COLUMNS = ("target_index", "mode", "return_index")
 _BOOL_COLUMNS = ("replan", "stop", "saturated")
 STOP_REASONS = ("goal", "time_limit", "collision", "left_map", "safety_stop", "stopped_obstacle",
-                "goal_blocked", "no_opening", "no_return_point")
+                "goal_blocked", "no_opening", "no_return_point", "no_path")
 #: stop reasons after which the drive still coasts to rest (and may still collide)
 _SOFT_STOPS = ("goal", "safety_stop", "stopped_obstacle", "goal_blocked", "no_opening",
-               "no_return_point")
+               "no_return_point", "no_path")
 
 
 @dataclass(frozen=True, eq=False)
@@ -223,6 +223,23 @@ def _local_path(path, p):
     return local, waypoints
 
 
+def _mission_costmap(path, gridmap, local):
+    """The costmap re-planning re-uses: the Plan's, else the seed's settings on the gridmap,
+    else on an empty canvas 4 m around the path (an open plane)."""
+    from .costmap import Costmap, seed_costmap
+    from .maps import GridMap
+
+    source = getattr(path, "source", None)
+    if isinstance(source, Costmap):
+        return source
+    if gridmap is None:
+        res, margin = 0.05, 4.0
+        lo = local.min(axis=0) - margin
+        shape = np.ceil((local.max(axis=0) + margin - lo) / res).astype(int)[::-1]
+        gridmap = GridMap(np.zeros(tuple(shape), np.int8), res, (float(lo[0]), float(lo[1]), 0.0))
+    return seed_costmap(gridmap)
+
+
 def _check_lookahead(p, controller, speed, dt):
     """Refuse an L the robot covers in less than one tick (the target would sit behind it)."""
     if controller not in ("pure_pursuit", "lateral_pid"):
@@ -319,9 +336,15 @@ def simulate(path, *, start_pose=None, controller=None, gridmap=None, obstacles=
         from .replanner import CollisionMonitor, Replanner
 
         lidar = Lidar(world, p.lidar)
-        planner = Replanner(local, p.replanner, tolerance=p.pure_pursuit.waypoint_tolerance,
-                            interpolation=p.interpolation, robot=robot, lidar=p.lidar,
-                            lookahead=p.pure_pursuit.lookahead)
+        common = dict(tolerance=p.pure_pursuit.waypoint_tolerance, interpolation=p.interpolation,
+                      robot=robot, lidar=p.lidar, lookahead=p.pure_pursuit.lookahead)
+        if p.replanner.strategy == "costmap":
+            from .reroute import CostmapReplanner
+
+            planner = CostmapReplanner(local, p.replanner, costmap=_mission_costmap(path, gridmap, local),
+                                       cost_weight=getattr(path, "cost_weight", 0.0), **common)
+        else:
+            planner = Replanner(local, p.replanner, **common)
         monitor = CollisionMonitor(p.replanner, robot, p.lidar) if p.replanner.collision_monitor else None
         sensing = (lidar, planner, monitor)
     speeds = (speed, min(speed, p.pure_pursuit.speed_replan))

@@ -1,0 +1,105 @@
+"""The strategy a user would try instead of the seed's modes: mark the lidar's hits into a copy of
+the costmap and re-plan with Lazy Theta* from the current pose (``strategy="costmap"``).
+
+Detection is the seed's (:class:`ppbook.replanner.PathWatch`: scan points on the path ahead).
+When the obstruction is ``detect_distance`` away, every valid hit of the scan is marked as an
+obstacle cell (the marks accumulate over the mission, as costmap_2d's obstacle layer does
+without clearing), the map is re-inflated with the mission's costmap settings, and
+:func:`ppbook.plan` plans from the robot to the goal; the new path is interpolated and
+appended, and watched in turn (a new obstruction re-plans again). ``replan`` (and the slower
+``speed_replan``) stays on until the robot has passed the obstruction by ``clearance`` plus half
+a metre, so both strategies drive at the same speeds near obstacles.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .replanner import PathWatch
+
+#: margin [m] past the obstruction after which the re-planned path counts as normal driving
+RELEASE_AFTER = 0.5
+
+
+class CostmapReplanner(PathWatch):
+    """Re-planning on a costmap marked with lidar hits (module docstring).
+
+    Parameters
+    ----------
+    path, params, **kwargs
+        As :class:`ppbook.replanner.PathWatch`.
+    costmap : Costmap
+        The mission's costmap: its map and inflation settings are re-used for every re-plan.
+    cost_weight : float
+        The planner's cell-cost weight (:func:`ppbook.plan`).
+    """
+
+    def __init__(self, path, params, *, costmap, cost_weight=0.0, **kwargs):
+        super().__init__(path, params, **kwargs)
+        self.costmap = costmap
+        self.base = costmap.gridmap
+        self.marks = np.zeros(self.base.occupancy.shape, dtype=bool)
+        self.cost_weight = float(cost_weight)
+        self.release = -1
+        self.avoided = 0
+
+    def _replan(self, points, start):
+        """A new local path (k, 2) from ``start`` to the goal on the marked costmap, or a reason."""
+        from .costmap import inflate
+        from .errors import NoPathError, PlanningError
+        from .interpolation import interpolate
+        from .maps import GridMap
+        from .planning import plan
+
+        rows, cols = self.base.world_to_cell(points[:, 0], points[:, 1])
+        rows, cols = np.atleast_1d(rows), np.atleast_1d(cols)
+        inside = (rows >= 0) & (rows < self.marks.shape[0]) & (cols >= 0) & (cols < self.marks.shape[1])
+        self.marks[rows[inside], cols[inside]] = True
+        occ = self.base.occupancy.copy()
+        occ[self.marks] = 100
+        cm = self.costmap
+        marked = inflate(GridMap(occ, self.base.resolution, self.base.origin),
+                         cm.inflation_radius, cm.cost_scaling_factor, footprint=cm.footprint)
+        try:
+            route = plan(marked, start, self.goal, cost_weight=self.cost_weight)
+        except (NoPathError, PlanningError) as exc:
+            return None, str(exc).split(";")[0]
+        pts = np.asarray(interpolate(route.waypoints, **{**self.interp, "costmap": marked}), float)
+        return pts, f"{len(route.waypoints)} waypoints, {route.length:.2f} m"
+
+    def step(self, t: float, pose, ranges):
+        """One tick (as :meth:`ppbook.replanner.Replanner.step`)."""
+        x, y, _ = pose
+        self._advance_progress(x, y)
+        if self.mode == 1 and self.progress >= self.release:
+            self.mode = 0
+            self.avoided += 1
+            self.record(t, "rejoined", x=x, y=y, detail="past the obstruction")
+        points, r, _ = self._points(ranges, pose, self.front)
+        seen = self._obstruction(points, r)
+        if seen is None or seen[0] > self.p.detect_distance:
+            return self._update()
+        if self._goal_covered(points):
+            return self._stop(t, "goal_blocked", "an obstacle covers the goal")
+        rng, obstruction, _ = seen
+        self.record(t, "sighted", x=obstruction[0], y=obstruction[1], detail=f"range {rng:.2f} m")
+        hits, _, _ = self._points(ranges, pose)
+        pts, detail = self._replan(hits, (x, y))
+        if pts is None:
+            return self._stop(t, "no_path", detail)
+        first = self.n_local
+        self.n_local += len(pts)
+        self._watch(pts, offset=first)
+        along = np.hypot(pts[:, 0] - obstruction[0], pts[:, 1] - obstruction[1])
+        self.release = int(np.argmin(along)) + int(math.ceil(
+            (self.p.clearance + RELEASE_AFTER) / max(self.spacing, 1e-9)))
+        self.mode = 1
+        self.record(t, "replanned", x=obstruction[0], y=obstruction[1], detail=detail)
+        return self._update(append=pts, follow=(first, self.n_local - 1))
+
+    def _update(self, **kw):
+        from .replanner import Update
+
+        return Update(mode=self.mode, replan=self.mode > 0, return_index=-1, **kw)
