@@ -68,9 +68,11 @@ _LAZY = {
     "Cylinder": "world",
     "World": "world",
     "avoidance_margin": "world",
+    "list_experiments": "experiments",
+    "get_experiment": "experiments",
 }
 _SUBMODULES = {
-    "analysis", "config", "controllers", "costmap", "geometry", "interpolation", "maps",
+    "analysis", "avoidance", "config", "experiments", "controllers", "costmap", "geometry", "interpolation", "maps",
     "files", "findings", "metrics", "world", "planning", "plots", "robot", "sim", "studies", "widgets",
 }
 

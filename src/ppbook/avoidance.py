@@ -197,6 +197,25 @@ def avoidance_geometry(d=1.3, b=0.5, alpha_deg=SEED_ALPHA_DEG, bbox=BOUNDING_BOX
     return AvoidanceGeometry(float(d), float(b), math.radians(alpha_deg), float(bbox), float(clearance))
 
 
+def condition_table(d=(0.8, 1.0, 1.3, 1.6), b=0.5, alpha_deg=SEED_ALPHA_DEG, bbox=BOUNDING_BOX,
+                    clearance=0.25):
+    """Both predictions for a few detection distances ``d`` [m] (and ``b`` [m], scalars or arrays
+    broadcast together), vectorised: e [m], the seed's verdict, ppbook's mode-1 opening [deg], the
+    waypoint's lateral position [m] and ppbook's verdict. Returns a DataFrame."""
+    import pandas as pd
+
+    from .world import avoidance_margin
+
+    d, b = np.broadcast_arrays(np.asarray(d, dtype=float), np.asarray(b, dtype=float))
+    alpha = math.radians(alpha_deg)
+    low, high, mid = mode1_opening(d, b, alpha, clearance)
+    e = avoidance_margin(d, b, alpha)
+    return pd.DataFrame({"d [m]": d, "b [m]": b, "e [m]": e, f"seed: e > {bbox:g} m": e > bbox,
+                         "opening from [deg]": np.degrees(low), "opening to [deg]": np.degrees(high),
+                         "waypoint y [m]": d * np.sin(mid),
+                         "ppbook: window condition": window_condition(d, b, alpha, clearance)})
+
+
 # --------------------------------------------------------------------------- one simulated case
 
 
@@ -471,5 +490,5 @@ def findings_03(study: FeasibilityStudy, geometry: AvoidanceGeometry | None = No
 
 
 __all__ = ["AvoidanceGeometry", "BOUNDING_BOX", "FeasibilityStudy", "OUTCOMES", "avoidance_geometry",
-           "case_obstacle", "case_path", "feasibility_study", "findings_03", "min_detect_distance",
+           "case_obstacle", "case_path", "condition_table", "feasibility_study", "findings_03", "min_detect_distance",
            "mode1_opening", "outcome", "sample_cases", "simulate_case", "window_condition"]
