@@ -102,6 +102,7 @@ class Experiment:
     goal: tuple
     obstacles: tuple = ()
     params: tuple = ()
+    placements: tuple = ()
     _plan: object = field(default=None, repr=False, compare=False, hash=False)
 
     @property
@@ -204,7 +205,25 @@ def get_experiment(name: str) -> Experiment:
     local = np.asarray(interpolate(plan.waypoints), dtype=float)
     obstacles = tuple(p.resolve(local) for p in placements)
     return Experiment(name, section, description, how, map_name, tuple(start), tuple(goal),
-                      obstacles, tuple(params), plan)
+                      obstacles, tuple(params), tuple(placements), plan)
+
+
+def variant(name: str, s=None, size=None, lateral=None) -> Experiment:
+    """Experiment ``name`` with its first obstacle moved to arc length ``s`` [m], resized to a
+    ``size`` [m] square box, and/or shifted ``lateral`` [m] across the path (None keeps each)."""
+    from dataclasses import replace
+
+    from .interpolation import interpolate
+
+    exp = get_experiment(name)
+    require(len(exp.placements) >= 1, f"experiment {name!r} has no obstacle to move")
+    first = exp.placements[0]
+    moved = Placement(first.s if s is None else float(s),
+                      first.size if size is None else (float(size), float(size)),
+                      first.lateral if lateral is None else float(lateral), first.appear_at)
+    local = np.asarray(interpolate(exp.plan.waypoints), dtype=float)
+    placements = (moved, *exp.placements[1:])
+    return replace(exp, obstacles=tuple(p.resolve(local) for p in placements), placements=placements)
 
 
 # --------------------------------------------------------------------------- tables and studies
@@ -350,9 +369,12 @@ def findings_08(table: ExperimentTable, timing=None, segments=None) -> list:
                            f"{collisions} collisions in {2 * len(t)} runs", verdict(collisions == 0)))
     if timing is not None:
         diff = timing["difference [s]"].abs()
+        ours = timing["ppbook [s]"].to_numpy()
+        in_order = bool(np.all(np.diff(ours) > 0))
         out.append(Finding("7.2", "mode transitions at 25 s (detection), 45 s (mode 2), 70 s (return)",
                            ", ".join(f"{k} {v:.1f} s" for k, v in timing["ppbook [s]"].items()),
-                           verdict(bool((diff <= 5).all()), partly=bool((diff <= 15).all()))))
+                           verdict(bool((diff <= 5).all()),
+                                   partly=in_order and bool(diff.iloc[0] <= 5))))
     if segments is not None:
         ok = segments["reached_goal"].astype(bool)
         bad = [f"{k:g}" for k in segments.index[~ok.to_numpy()]]
@@ -364,4 +386,4 @@ def findings_08(table: ExperimentTable, timing=None, segments=None) -> list:
 
 __all__ = ["Experiment", "ExperimentTable", "Placement", "SEED_TIMES_7_2", "experiment_table",
            "findings_08", "get_experiment", "list_experiments", "mode_times",
-           "segment_length_study", "timing_table"]
+           "segment_length_study", "timing_table", "variant"]
