@@ -186,6 +186,19 @@ _SPECS = {
 }
 
 
+def overview():
+    """Every named experiment: seed section, map, start, goal, obstacles, what it reproduces and
+    how it was placed (a DataFrame)."""
+    import pandas as pd
+
+    rows = {}
+    for name in list_experiments():
+        e = get_experiment(name)
+        rows[name] = {"section": e.section, "map": e.map, "start": e.start, "goal": e.goal,
+                      "obstacles": len(e.obstacles), "situation": e.description, "how": e.how}
+    return pd.DataFrame(rows).T
+
+
 def list_experiments() -> list[str]:
     """Names of the named experiments (:func:`get_experiment`)."""
     return list(_SPECS)
@@ -249,6 +262,15 @@ class ExperimentTable:
 
     table: object
     runs: dict
+
+    def summary(self):
+        """The two strategies side by side: success, time [s], path length [m], minimum
+        clearance [m] (columns (metric, strategy))."""
+        cols = ["reached_goal", "stop_reason", "time_to_goal", "path_length_driven", "min_clearance",
+                "obstacles_avoided"]
+        t = self.table.swaplevel(axis=1)
+        strategies = list(dict.fromkeys(self.table.columns.get_level_values(0)))
+        return t[[(c, s) for c in cols for s in strategies]]
 
     def plot(self, name, axes=None):
         """The two strategies' runs of experiment ``name`` side by side (figure 4.12 each)."""
@@ -316,12 +338,17 @@ def timing_table(run):
     return df
 
 
-def segment_length_study(lengths=(0.25, 0.5, 1.0, 1.5, 2.0, 3.0), name="alt1_segment_length", **params):
+def segment_length_study(lengths=None, name="alt1_segment_length", **params):
     """Experiment ``name`` (modes) with each ``mode2_segment_length`` [m]: the effect the seed's
     4.2.13 describes (short: curly, long: the robot strays and is lost, figure 4.17).
+    ``lengths`` [m] default to six values from 0.25 to 3 (three under ``PPBOOK_FAST=1``).
     Returns a DataFrame indexed by the length, and the runs in ``.attrs["runs"]``."""
     import pandas as pd
 
+    from .avoidance import _fast_mode
+
+    if lengths is None:
+        lengths = (0.25, 1.0, 3.0) if _fast_mode() else (0.25, 0.5, 1.0, 1.5, 2.0, 3.0)
     exp = get_experiment(name)
     rows, runs = {}, {}
     for length in lengths:
@@ -384,6 +411,6 @@ def findings_08(table: ExperimentTable, timing=None, segments=None) -> list:
     return out
 
 
-__all__ = ["Experiment", "ExperimentTable", "Placement", "SEED_TIMES_7_2", "experiment_table",
+__all__ = ["Experiment", "ExperimentTable", "Placement", "SEED_TIMES_7_2", "experiment_table", "overview",
            "findings_08", "get_experiment", "list_experiments", "mode_times",
            "segment_length_study", "timing_table", "variant"]
