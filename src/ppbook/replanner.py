@@ -49,6 +49,8 @@ STRATEGIES = ("modes", "costmap")
 #: stop reasons the replanner can raise (Run.metrics["stop_reason"])
 REPLANNER_STOPS = ("stopped_obstacle", "goal_blocked", "no_opening", "no_return_point", "no_path")
 MODE_NAMES = {0: "detection", 1: "divert", 2: "go round", 3: "return"}
+#: ``Replanner.sighted`` after a rejoin: an obstacle in view then was seen before, not suddenly
+KNOWN = "known"
 
 
 class ReplannerWarning(UserWarning):
@@ -110,7 +112,7 @@ class ReplannerParams:
     detect_margin: float = 0.1
     lateral_window_deg: float = 90.0
     clearance: float = 0.25
-    max_mode2_segments: int = 12
+    max_mode2_segments: int = 6
     adaptive_lookahead: bool = True
     lookahead_mode1: float = 0.5
     lookahead_mode2: float = 0.25
@@ -374,6 +376,7 @@ class Replanner(PathWatch):
         self.sighted = None                # (t, range) of the first sighting of the obstruction
         self.side = 0                      # +1 obstacle on the left of the diversion, -1 right
         self.wp1 = self.wp2 = None
+        self.cut = 0                       # first obstructed original waypoint
         self.segments = 0
         self.avoided = 0
 
@@ -387,7 +390,7 @@ class Replanner(PathWatch):
         if self.mode == 3:
             self.mode = 0
             self.progress = self.return_index
-            self.sighted = None
+            self.sighted = KNOWN          # an obstacle already in view is not a sudden one
             self.avoided += 1
             self.record(t, "rejoined", x=self.wp2[0], y=self.wp2[1])
             return self._update(follow=(self.return_index, self.last))
@@ -404,7 +407,9 @@ class Replanner(PathWatch):
         rng, obstruction, j = seen
         if self._goal_covered(points):
             return self._stop(t, "goal_blocked", "an obstacle covers the goal")
-        if self.sighted is None:
+        if self.sighted is KNOWN:
+            self.sighted = (t, rng)
+        elif self.sighted is None:
             self.sighted = (t, rng)
             self.record(t, "sighted", x=obstruction[0], y=obstruction[1],
                         detail=f"range {rng:.2f} m, waypoint {j}")
@@ -414,6 +419,10 @@ class Replanner(PathWatch):
         if rng > self.p.detect_distance:
             return self._update()
         # mode 1: divert toward the middle of the widest front opening
+        self.cut = j
+        all_points, _, _ = self._points(ranges, pose)
+        if not self._clear_after(all_points).any():
+            return self._stop(t, "goal_blocked", "no waypoint past the obstruction is clear of it")
         d = self.p.detect_distance
         theta, _ = self._opening(ranges, 0.0, self.p.front_window_deg, d + self.p.clearance)
         if theta is None:
@@ -439,6 +448,9 @@ class Replanner(PathWatch):
         start = self.wp2
         x, y, yaw = pose
         heading = yaw + theta
+        points, _, _ = self._points(ranges, pose)
+        if not self._clear_after(points).any():
+            return self._stop(t, "goal_blocked", "no waypoint past the obstruction is clear of it")
         back = self._return_point(pose, ranges, start, heading, beam)
         if back is not None:
             self.return_index = back
@@ -457,32 +469,45 @@ class Replanner(PathWatch):
                     detail=f"segment {self.segments}")
         return self._new_span(start, self.wp2)
 
+    def _past(self, points) -> int:
+        """First original waypoint index past this obstacle's obstruction: the end of the run of
+        obstructed indices that starts at the cut, gaps shorter than twice ``clearance`` bridged
+        (a second obstacle further on is a run of its own, avoided after rejoining)."""
+        hit = np.unique(self._obstructed(points, self.cut))
+        hit = hit[hit >= 0]
+        if len(hit) == 0:
+            return self.cut + 1
+        gap = max(1, int(math.ceil(2 * self.p.clearance / max(self.spacing, 1e-9))))
+        breaks = np.flatnonzero(np.diff(hit) > gap)
+        return int(hit[breaks[0]] if len(breaks) else hit[-1]) + 1
+
+    def _clear_after(self, points) -> np.ndarray:
+        """Mask over ``path[past:]``: waypoints at least ``clearance`` from every scan point."""
+        past = self._past(points)
+        cand = self.path[past:]
+        if len(points) == 0 or len(cand) == 0:
+            return np.ones(len(cand), dtype=bool)
+        from scipy.spatial import cKDTree
+
+        return cKDTree(points).query(cand)[0] >= self.p.clearance
+
     def _return_point(self, pose, ranges, start, heading, beam):
         """Original waypoint index where the probe from ``start`` along ``heading`` meets the path
-        past every obstructed waypoint, clear of every scan point; None if there is none."""
+        past the obstruction, clear of every scan point; None if there is none."""
         reading = float(ranges[beam])
         length = min(reading, self.range_max) if np.isfinite(reading) else self.range_max
         points, _, _ = self._points(ranges, pose)
-        obstructed = self._obstructed(points, 0)
-        past = int(obstructed.max()) + 1 if len(obstructed) and obstructed.max() >= 0 else 0
-        past = max(past, self.progress)
-        if past > self.last:
-            return None
+        past = max(self._past(points), self.progress)
+        clear = self._clear_after(points)[max(0, past - self._past(points)):]
         cand = self.path[past:]
+        if len(cand) == 0:
+            return None
         u = np.array([math.cos(heading), math.sin(heading)])
         rel = cand - start
         along = rel @ u
         across = np.abs(rel[:, 0] * u[1] - rel[:, 1] * u[0])
-        ok = (along >= 0) & (along <= length) & (across <= self.return_radius)
-        if not ok.any():
-            return None
-        if len(points):
-            from scipy.spatial import cKDTree
-
-            clear = cKDTree(points).query(cand[ok])[0] >= self.p.clearance
-        else:
-            clear = np.ones(int(ok.sum()), dtype=bool)
-        idx = np.flatnonzero(ok)[clear]
+        idx = np.flatnonzero((along >= 0) & (along <= length) & (across <= self.return_radius)
+                            & clear)
         if len(idx) == 0:
             return None
         return past + int(idx[np.argmin(along[idx])])

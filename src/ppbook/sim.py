@@ -56,7 +56,7 @@ COLUMNS = Tick._fields
 _INT_COLUMNS = ("target_index", "mode", "return_index")
 _BOOL_COLUMNS = ("replan", "stop", "saturated")
 STOP_REASONS = ("goal", "time_limit", "collision", "left_map", "safety_stop", "stopped_obstacle",
-                "goal_blocked", "no_opening", "no_return_point", "no_path")
+                "goal_blocked", "no_opening", "no_return_point", "no_path", "start_blocked")
 #: stop reasons after which the drive still coasts to rest (and may still collide)
 _SOFT_STOPS = ("goal", "safety_stop", "stopped_obstacle", "goal_blocked", "no_opening",
                "no_return_point", "no_path")
@@ -411,7 +411,7 @@ def _loop(ctrl, start, robot, dt, time_limit, world, sensing, speeds, release_ru
             if not world.inside(x, y):
                 reason, stopped = "left_map", True
             elif world.collides(x, y, yaw, t):
-                reason, stopped = "collision", True
+                reason, stopped = ("start_blocked" if k == 0 else "collision"), True
         if lidar is not None:
             ranges = lidar.scan((x, y, yaw), t)
             scans.append(ranges)

@@ -1,0 +1,279 @@
+"""The replanner (SenseAndAvoid, modes 1-3, the stop, the collision monitor) and the loop's seams."""
+
+from __future__ import annotations
+
+import math
+import warnings
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+import ppbook as pp
+from ppbook.config import Params
+from ppbook.errors import PPBookError
+from ppbook.lidar import LidarParams, beam_angles
+from ppbook.replanner import (CollisionMonitor, Replanner, ReplannerParams, ReplannerWarning,
+                              open_beams, widest_opening)
+from ppbook.robot import RobotParams
+
+PATH = pp.interpolate([[0.0, 0.0], [8.0, 0.0]], 60)
+BOX = pp.Box((4.0, 0.0), (0.4, 0.4))
+
+
+def _run(obstacles, path=PATH, **kw):
+    return pp.simulate(path, obstacles=obstacles, replan=True, **kw)
+
+
+def _replanner(path=PATH, **kw):
+    p = Params.build(**kw)
+    return Replanner(path, p.replanner, tolerance=p.pure_pursuit.waypoint_tolerance,
+                     interpolation=p.interpolation, robot=p.robot, lidar=p.lidar,
+                     lookahead=p.pure_pursuit.lookahead)
+
+
+# ---------------------------------------------------------------- the scan's openings
+
+
+def test_widest_opening_is_the_middle_of_the_longest_run_and_ties_go_to_the_first():
+    assert widest_opening([0, 1, 1, 1, 0, 1, 1, 1, 1, 1, 0]) == 7
+    assert widest_opening([1, 1, 0, 1, 1]) == 0
+    assert widest_opening([0, 0, 0]) is None
+
+
+def test_openings_are_narrowed_by_the_clearance_bubble():
+    a = np.radians(np.arange(-45, 46))
+    r = np.full(len(a), np.inf)
+    r[40:51] = 1.0                                   # a blocker straight ahead, 1 m away
+    bare = open_beams(r, a, reach=1.5, clearance=0.0)
+    bubble = open_beams(r, a, reach=1.5, clearance=0.25)
+    assert bare.sum() == len(a) - 11
+    shrink = math.degrees(math.asin(0.25))            # each blocking beam closes ±14.5°
+    assert bubble.sum() == pytest.approx(len(a) - 11 - 2 * int(shrink), abs=2)
+    r_nan = np.full(len(a), np.nan)
+    assert not open_beams(r_nan, a, 1.5, 0.25).any()  # no valid return is not an opening
+
+
+# ---------------------------------------------------------------- state machine on synthetic scans
+
+
+def test_an_all_inf_scan_obstructs_nothing():
+    rp = _replanner()
+    for k in range(20):
+        u = rp.step(0.05 * k, (0.011 * k, 0.0, 0.0), np.full(360, np.inf))
+        assert u.mode == 0 and not u.replan and u.stop is None and u.append is None
+
+
+def test_a_nan_scan_is_neither_an_obstacle_nor_an_opening_and_the_monitor_stops_on_it():
+    rp = _replanner()
+    u = rp.step(0.0, (0.0, 0.0, 0.0), np.full(360, np.nan))
+    assert u.stop is None and u.mode == 0
+    monitor = CollisionMonitor(ReplannerParams(), RobotParams(), LidarParams())
+    assert monitor.triggered(np.full(360, np.nan), 0.22)
+    assert not monitor.triggered(np.full(360, np.inf), 0.22)
+
+
+def _box_scan(pose, box):
+    return pp.lidar.scan(pose, obstacles=[box])
+
+
+def test_modes_follow_the_seed_order_and_append_to_the_local_vector():
+    run = _run([BOX])
+    kinds = run.events["event"].tolist()
+    assert kinds[0] == "sighted" and kinds[1] == "mode1" and kinds[-1] == "rejoined"
+    assert "mode3" in kinds and kinds.index("mode3") > kinds.index("mode1")
+    # each appended segment starts where the previous global waypoint was (piecewise linear)
+    ends = run.events[run.events.event.isin(["mode1", "mode2", "mode3"])][["x", "y"]].to_numpy()
+    for seg, end in zip(run.appended, ends):
+        assert np.allclose(seg[-1], end, atol=1e-9)
+    for a, b in zip(run.appended[:-1], run.appended[1:]):
+        assert np.allclose(a[-1], b[0], atol=1e-9)
+    assert len(run.local_waypoints) == len(PATH) + sum(len(s) for s in run.appended)
+    # log columns come from the replanner's state
+    log = run.log
+    assert set(log["mode"]) == {0, 1, 2, 3} or set(log["mode"]) == {0, 1, 3}
+    assert (log["replan"] == (log["mode"] > 0)).all()
+    ret = int(run.events.loc[run.events.event == "mode3", "return_index"].iloc[0])
+    assert (log.loc[log["mode"] == 3, "return_index"] == ret).all()
+    assert np.allclose(run.path[ret], ends[-1])
+    # the return point is past the obstacle and the robot drives on along the original path
+    assert run.path[ret, 0] > BOX.center[0] + BOX.size[0] / 2
+    after = log[log["t"] > run.events.loc[run.events.event == "rejoined", "t"].iloc[0]]
+    assert (after["target_index"] >= ret).all() and (after["target_index"] < len(PATH)).all()
+
+
+def test_mode1_starts_at_the_detection_distance_and_replanning_is_slower():
+    run = _run([BOX])
+    sight = run.events[run.events.event == "mode1"].iloc[0]
+    start = run.log[run.log["t"] == sight["t"]].iloc[0]
+    face = BOX.center[0] - BOX.size[0] / 2
+    assert face - start["x"] == pytest.approx(1.3, abs=0.22 * 0.05 + 1e-6)
+    assert run.log.loc[run.log["replan"], "v"].max() == pytest.approx(0.1)
+    assert run.log.loc[~run.log["replan"] & ~run.log["stop"], "v"].max() == pytest.approx(0.22)
+
+
+def test_adaptive_lookahead_uses_each_modes_L():
+    run = _run([BOX])
+    log = run.log[~run.log["stop"]]
+    for mode, L in ((1, 0.5), (2, 0.25), (3, 0.5)):
+        used = log.loc[log["mode"] == mode, "lookahead"]
+        if len(used):
+            assert used.max() == pytest.approx(L)
+    off = _run([BOX], adaptive_lookahead=False)
+    assert off.log.loc[~off.log["stop"], "lookahead"].max() == pytest.approx(0.2)
+
+
+@pytest.mark.parametrize("size", [0.3, 0.6, 1.0])
+@pytest.mark.parametrize("law", ["seed", "textbook"])
+def test_single_boxes_are_avoided_and_the_goal_reached(size, law):
+    run = _run([pp.Box((4.0, 0.0), (size, size))], law=law)
+    m = run.metrics
+    assert m["reached_goal"] and not m["collided"] and m["obstacles_avoided"] == 1
+    assert m["min_clearance"] > 0.1
+
+
+def test_two_boxes_in_a_row_are_avoided_one_after_the_other():
+    run = _run([pp.Box((3.0, 0.0), (0.4, 0.4)), pp.Box((5.5, 0.0), (0.4, 0.4))])
+    assert run.metrics["reached_goal"] and run.metrics["obstacles_avoided"] == 2
+    assert not run.metrics["collided"]
+
+
+def test_the_seed_rule_misses_a_grazing_box_and_the_footprint_rule_sees_it():
+    graze = [pp.Box((4.0, 0.25), (0.4, 0.4))]          # edge 0.05 m from the path line
+    seed = _run(graze, detection="seed", collision_monitor=False)
+    assert seed.metrics["collided"] and seed.metrics["replans"] == 0
+    guarded = _run(graze, detection="seed")
+    assert guarded.metrics["stop_reason"] == "safety_stop" and not guarded.metrics["collided"]
+    ours = _run(graze)
+    assert ours.metrics["reached_goal"] and ours.metrics["obstacles_avoided"] == 1
+
+
+def test_a_tolerance_below_half_the_spacing_warns_and_lets_a_thin_obstacle_slip_through():
+    thin = [pp.Cylinder((4.0 + 0.5 / 60, 0.0), 0.003)]  # between two waypoints
+    with pytest.warns(ReplannerWarning, match="spacing"):
+        run = _run(thin, detection="seed", detect_tolerance=0.004, collision_monitor=False)
+    assert run.metrics["replans"] == 0 and run.metrics["collided"]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", ReplannerWarning)
+        ok = _run(thin, detection="seed", detect_tolerance=0.01)
+    assert ok.metrics["replans"] == 1 and not ok.metrics["collided"]
+
+
+def test_the_textbook_law_circles_a_held_target_unless_it_is_released():
+    held = _run([BOX], law="textbook", release_passed_target="never")
+    assert held.metrics["stop_reason"] == "time_limit" and held.metrics["obstacles_avoided"] == 0
+    released = _run([BOX], law="textbook")
+    assert released.metrics["reached_goal"] and released.metrics["obstacles_avoided"] == 1
+
+
+# ---------------------------------------------------------------- stops with a stated reason
+
+
+def test_an_obstacle_appearing_inside_the_detection_distance_stops_the_robot():
+    t_app = 5.0
+    x_then = 0.22 * t_app
+    run = _run([pp.Box((x_then + 0.8 + 0.2, 0.0), (0.4, 0.4), appear_at=t_app)])
+    m = run.metrics
+    assert m["stop_reason"] == "stopped_obstacle" and not m["collided"]
+    assert run.log["t"].iloc[-1] == pytest.approx(t_app, abs=0.2)
+    assert m["min_clearance"] > 0.5
+
+
+@pytest.mark.parametrize("obstacles, reason", [
+    ([pp.Box((0.0, 0.0), (0.4, 0.4))], "start_blocked"),
+    ([pp.Box((8.0, 0.0), (0.4, 0.4))], "goal_blocked"),
+    ([pp.Box((4.0, 0.0), (0.4, 6.0))], "no_opening"),       # closes the way
+    ([pp.Box((4.0, 0.0), (0.4, 2.0))], "no_opening"),       # wider than the window allows
+])
+def test_impossible_missions_end_with_a_stated_reason(obstacles, reason):
+    run = _run(obstacles)
+    assert run.metrics["stop_reason"] == reason
+    assert not run.metrics["collided"]
+    assert reason == "start_blocked" or run.events["event"].iloc[-1] == "stop"
+
+
+def test_an_obstacle_near_the_goal_ends_without_endless_circling():
+    run = _run([pp.Box((7.4, 0.0), (0.4, 0.4))])
+    assert run.metrics["stop_reason"] in ("no_return_point", "goal", "goal_blocked")
+    assert run.metrics["duration"] < run.time_limit
+    assert not run.metrics["collided"]
+
+
+def test_an_opening_narrower_than_the_robot_is_not_taken():
+    # two boxes leave a 0.15 m slit on the path: narrower than the Burger (0.178 m)
+    slit = [pp.Box((4.0, 0.475), (0.4, 0.8)), pp.Box((4.0, -0.475), (0.4, 0.8))]
+    run = _run(slit)
+    assert not run.metrics["collided"]
+    crossed = (run.log["x"] > 3.8) & (run.log["x"] < 4.2) & (run.log["y"].abs() < 0.1)
+    assert not crossed.any()
+
+
+def test_the_collision_monitor_stops_before_contact_when_sensing_is_fooled():
+    # detection off in effect (seed rule, tiny tolerance): only the monitor stands between
+    with pytest.warns(ReplannerWarning):
+        run = _run([BOX], detection="seed", detect_tolerance=0.001)
+    assert run.metrics["stop_reason"] in ("safety_stop", "goal")
+    assert not run.metrics["collided"]
+
+
+# ---------------------------------------------------------------- the loop's seams
+
+
+def test_scans_are_kept_one_per_tick_and_match_a_fresh_scan():
+    run = _run([BOX])
+    assert run.scans.shape == (len(run.log), 360) and run.scans.dtype == np.float32
+    k = len(run.log) // 2
+    row = run.log.iloc[k]
+    fresh = pp.lidar.scan((row.x, row.y, row.yaw), obstacles=[BOX], t=row.t)
+    assert np.allclose(run.scans[k], fresh, equal_nan=True, atol=1e-5)
+    assert pp.simulate(PATH).scans is None
+
+
+@pytest.mark.parametrize("controller", ["pid", "lateral_pid", "regulated_pure_pursuit"])
+def test_every_controller_honours_the_path_edits(controller):
+    run = _run([BOX], controller=controller)
+    assert run.controller == controller and run.params.controller == controller
+    assert run.metrics["reached_goal"] and run.metrics["obstacles_avoided"] == 1
+
+
+def test_simulate_honours_params_controller_and_an_explicit_keyword_overrides_it():
+    p = pp.load_params({"modo_pid": True})
+    run = pp.simulate(PATH[:120], params=p)
+    assert run.controller == "pid" == run.params.controller
+    assert np.isnan(run.log["lookahead"]).all()             # the go-to-goal has no L
+    over = pp.simulate(PATH[:120], params=p, controller="pure_pursuit")
+    assert over.params.controller == "pure_pursuit" and not np.isnan(over.log["lookahead"]).any()
+    assert pp.simulate(PATH[:120], params=pp.load_params({"modo_replanificar": True})).scans is not None
+
+
+@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(x=st.floats(3.0, 5.5), offset=st.floats(-0.15, 0.15), w=st.floats(0.2, 0.6),
+       h=st.floats(0.2, 0.6), yaw=st.floats(0.0, math.pi / 2))
+def test_random_boxes_inside_the_avoidance_condition_are_avoided(x, offset, w, h, yaw):
+    """A box across the path whose half-extent b satisfies d·tan45° − b > 0.5 (b < 0.8 m)."""
+    box = pp.Box((x, offset), (w, h), yaw=yaw)
+    b = np.abs(box.corners()[:, 1]).max()
+    assert float(pp.avoidance_margin(1.3, b, math.pi / 4)) > 0.5
+    run = _run([box])
+    m = run.metrics
+    assert not m["collided"]
+    assert m["reached_goal"] and m["obstacles_avoided"] == 1
+    rejoin = run.events.loc[run.events.event == "rejoined", "t"].iloc[0]
+    after = run.log[run.log["t"] > rejoin + 5.0]
+    assert np.abs(after["y"]).max() < 0.1                   # back on the original path
+
+
+def test_bad_replanner_parameters_raise_clear_errors():
+    for kw, word in [({"strategy": "magic"}, "strategy"), ({"detection": "x"}, "detection"),
+                     ({"max_mode2_segments": 0}, "max_mode2_segments"),
+                     ({"clearance": -1.0}, "clearance"), ({"front_window_deg": 200}, "front_window")]:
+        with pytest.raises(PPBookError, match=word):
+            Params.build(**kw)
+
+
+def test_a_lookahead_shorter_than_one_tick_is_refused():
+    with pytest.raises(PPBookError, match="lookahead"):
+        pp.simulate(PATH, lookahead=0.01)
+    with pytest.raises(PPBookError, match="lookahead_mode2"):
+        pp.simulate(PATH, replan=True, lookahead_mode2=0.005)
