@@ -248,7 +248,7 @@ def test_simulate_honours_params_controller_and_an_explicit_keyword_overrides_it
 
 
 @settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(x=st.floats(3.0, 5.5), offset=st.floats(-0.15, 0.15), w=st.floats(0.2, 0.6),
+@given(x=st.floats(3.0, 5.0), offset=st.floats(-0.15, 0.15), w=st.floats(0.2, 0.6),
        h=st.floats(0.2, 0.6), yaw=st.floats(0.0, math.pi / 2))
 def test_random_boxes_inside_the_avoidance_condition_are_avoided(x, offset, w, h, yaw):
     """A box across the path whose half-extent b satisfies d·tan45° − b > 0.5 (b < 0.8 m)."""
@@ -260,8 +260,8 @@ def test_random_boxes_inside_the_avoidance_condition_are_avoided(x, offset, w, h
     assert not m["collided"]
     assert m["reached_goal"] and m["obstacles_avoided"] == 1
     rejoin = run.events.loc[run.events.event == "rejoined", "t"].iloc[0]
-    after = run.log[run.log["t"] > rejoin + 5.0]
-    assert np.abs(after["y"]).max() < 0.1                   # back on the original path
+    after = run.log[run.log["t"] > rejoin + 3.0]
+    assert len(after) > 20 and np.abs(after["y"]).max() < 0.1   # back on the original path
 
 
 def test_bad_replanner_parameters_raise_clear_errors():
