@@ -124,8 +124,9 @@ def _kernel():
 _SCAN = None
 
 
-def _scan_py(x, y, yaw, occupied, res, ox, oy, oyaw, boxes, circles, n, rmax, out):
-    """Ray cast ``n`` beams from (x, y, yaw); writes the hit distance [m] (inf: none) into ``out``.
+def _scan_py(x, y, yaw, occupied, res, ox, oy, oyaw, boxes, circles, n, rmin, rmax, out):
+    """Ray cast ``n`` beams from (x, y, yaw); writes the hit distance [m] into ``out``: inf beyond
+    ``rmax`` or without a hit, nan closer than ``rmin``.
 
     ``occupied`` is a uint8 grid (1 = wall) in map order, ``boxes`` rows (cx, cy, hx, hy, yaw),
     ``circles`` rows (cx, cy, r). The grid walk is Amanatides & Woo's: it visits every cell a ray
@@ -213,7 +214,7 @@ def _scan_py(x, y, yaw, occupied, res, ox, oy, oyaw, boxes, circles, n, rmax, ou
                     d = max(t0, 0.0)
                     if d < best:
                         best = d
-        out[i] = best if best <= rmax else math.inf
+        out[i] = math.inf if best > rmax else (math.nan if best < rmin else best)
 
 
 _EMPTY_GRID = np.zeros((0, 0), dtype=np.uint8)
@@ -271,12 +272,13 @@ class Lidar:
         boxes, circles = self._present(t)
         out = np.empty(p.lidar_beams)
         self._kernel(float(pose[0]), float(pose[1]), float(pose[2]), self.grid, self.res,
-                     self.ox, self.oy, self.oyaw, boxes, circles, p.lidar_beams, p.range_max, out)
+                     self.ox, self.oy, self.oyaw, boxes, circles, p.lidar_beams, p.range_min,
+                     p.range_max, out)
         if p.range_noise > 0:
             finite = np.isfinite(out)
             out[finite] += p.range_noise * self._rng.standard_normal(int(finite.sum()))
             out[out > p.range_max] = np.inf
-        out[out < p.range_min] = np.nan
+            out[out < p.range_min] = np.nan
         return out
 
 

@@ -268,6 +268,7 @@ class PathWatch:
         self.path = np.asarray(path, dtype=float)
         self.offset = offset
         self.tree = cKDTree(self.path)
+        self._px, self._py = self.path[:, 0].tolist(), self.path[:, 1].tolist()
         self.last = len(self.path) - 1
         self.spacing = (float(np.median(np.hypot(*np.diff(self.path, axis=0).T)))
                         if self.last else 0.0)
@@ -297,26 +298,30 @@ class PathWatch:
         idx = np.flatnonzero(ok)
         x, y, yaw = pose
         c, s = math.cos(yaw), math.sin(yaw)
-        lx, ly = r[idx] * self.cos[idx], r[idx] * self.sin[idx]
-        return np.column_stack([x + c * lx - s * ly, y + s * lx + c * ly]), r[idx], idx
+        ri = r[idx]
+        lx, ly = ri * self.cos[idx], ri * self.sin[idx]
+        pts = np.empty((len(idx), 2))
+        pts[:, 0] = x + c * lx - s * ly
+        pts[:, 1] = y + s * lx + c * ly
+        return pts, ri, idx
 
     def _obstructed(self, points, first):
-        """For each point the obstructed original waypoint index (>= ``first``) or -1."""
+        """For each point the nearest original waypoint index (>= ``first``) it obstructs, or -1."""
         if len(points) == 0:
             return np.empty(0, dtype=int)
-        hits = self.tree.query_ball_point(points, self.radius, return_sorted=False)
-        out = np.full(len(points), -1)
-        for k, h in enumerate(hits):
-            ahead = [j for j in h if j >= first]
-            if ahead:
-                out[k] = min(ahead)
-        return out
+        d, j = self.tree.query(points, distance_upper_bound=self.radius)
+        return np.where((d <= self.radius) & (j >= first), j, -1)
 
     def _advance_progress(self, x, y):
-        """Nearest original waypoint in a window ahead of the last one (monotone progress)."""
-        hi = min(self.last + 1, self.progress + 120)
-        seg = self.path[self.progress:hi]
-        self.progress += int(np.argmin(np.hypot(seg[:, 0] - x, seg[:, 1] - y)))
+        """Nearest original waypoint, searched forward from the last one (monotone progress)."""
+        px, py, k = self._px, self._py, self.progress
+        d = math.hypot(px[k] - x, py[k] - y)
+        while k < self.last:
+            d2 = math.hypot(px[k + 1] - x, py[k + 1] - y)
+            if d2 > d:
+                break
+            k, d = k + 1, d2
+        self.progress = k
 
     def _opening(self, ranges, center_deg, half_deg, reach):
         """Direction [rad, robot frame] of the middle of the widest opening, or None."""
@@ -534,11 +539,12 @@ class CollisionMonitor:
     def triggered(self, ranges, v: float) -> bool:
         """Whether the zone for forward speed ``v`` [m/s] holds enough scan points."""
         r = np.asarray(ranges, dtype=float)
-        r = np.where(np.isnan(r), self.range_min, r)
-        near = r <= self.hx + max(v, 0.0) * self.time + self.hy
+        reach = self.hx + max(v, 0.0) * self.time + self.hy
+        near = (r <= reach) | np.isnan(r)
         if np.count_nonzero(near) < self.min_points:
             return False
-        x, y = r[near] * self.cos[near], r[near] * self.sin[near]
+        rn = np.where(np.isnan(r[near]), self.range_min, r[near])
+        x, y = rn * self.cos[near], rn * self.sin[near]
         inside = (x >= -self.hx) & (x <= self.hx + max(v, 0.0) * self.time) & (np.abs(y) <= self.hy)
         return int(np.count_nonzero(inside)) >= self.min_points
 
