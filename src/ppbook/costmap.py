@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import ParameterError, require
+from .errors import ParameterError, is_finite_number, require
 from .maps import GridMap
 
 FREE_SPACE = 0
@@ -274,16 +274,16 @@ def inflate(gridmap: GridMap, inflation_radius: float, cost_scaling_factor: floa
 
     require(isinstance(gridmap, GridMap), f"inflate needs a GridMap, got {type(gridmap).__name__}",
             ParameterError)
-    require(np.isfinite(inflation_radius) and inflation_radius >= 0,
+    require(is_finite_number(inflation_radius) and inflation_radius >= 0,
             f"inflation_radius must be a finite number >= 0 m, got {inflation_radius!r}",
             ParameterError)
-    require(np.isfinite(cost_scaling_factor) and cost_scaling_factor > 0,
+    require(is_finite_number(cost_scaling_factor) and cost_scaling_factor > 0,
             f"cost_scaling_factor must be a finite number > 0 (1/m), got {cost_scaling_factor!r}",
             ParameterError)
     require(robot_radius is None or footprint is None,
             "give robot_radius or footprint, not both (costmap_2d would silently use the "
             "footprint); drop one of them", ParameterError)
-    require(np.isfinite(footprint_padding) and footprint_padding >= 0,
+    require(is_finite_number(footprint_padding) and footprint_padding >= 0,
             f"footprint_padding must be a finite number >= 0 m, got {footprint_padding!r}",
             ParameterError)
     polygon = footprint_from_radius(0.0 if robot_radius is None else robot_radius) \
@@ -302,6 +302,9 @@ def inflate(gridmap: GridMap, inflation_radius: float, cost_scaling_factor: floa
                                                     return_indices=True)
         d2 = (rows - near_row) ** 2 + (cols - near_col) ** 2  # squared distance [cells^2]
         # the cached_costs_ table of costmap_2d, indexed by squared distance; 0 beyond the cut-off
+        # no cell lies farther than the map's diagonal: cap the table there (a huge radius
+        # would otherwise ask numpy for an array of radius² entries)
+        radius_cells = min(radius_cells, int(np.ceil(np.hypot(*cost.shape))) + 1)
         r2 = radius_cells * radius_cells
         table = inflation_cost(np.sqrt(np.arange(r2 + 2)), res, inscribed, cost_scaling_factor)
         table[-1] = FREE_SPACE

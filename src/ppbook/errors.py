@@ -39,13 +39,20 @@ def require(condition: bool, message: str, error: type[PPBookError] = ParameterE
 
 
 def is_finite_number(value) -> bool:
-    """True when ``value`` converts to a finite float (False for None, strings, NaN, inf)."""
-    import math
+    """True when ``value`` is a finite real number (False for None, strings, bools, NaN, inf).
 
-    try:
-        return math.isfinite(float(value))
-    except (TypeError, ValueError):
+    A string such as ``"0.2"`` is rejected rather than converted: a number typed as text is a
+    mistake the caller should see, not something to guess at.
+
+    >>> is_finite_number(0.2), is_finite_number("0.2"), is_finite_number(float("nan"))
+    (True, False, False)
+    """
+    import math
+    import numbers
+
+    if isinstance(value, (bool, str, bytes)) or not isinstance(value, numbers.Real):
         return False
+    return math.isfinite(float(value))
 
 
 def require_positive(obj, *names: str) -> None:
@@ -53,7 +60,8 @@ def require_positive(obj, *names: str) -> None:
     for name in names:
         value = getattr(obj, name)
         require(is_finite_number(value) and value > 0,
-                f"{name} must be a positive finite number, got {value!r}; pass a value > 0")
+                f"{name} must be a positive finite number, got {value!r} "
+                f"({type(value).__name__}); pass a number > 0")
 
 
 def require_non_negative(obj, *names: str) -> None:
@@ -61,4 +69,39 @@ def require_non_negative(obj, *names: str) -> None:
     for name in names:
         value = getattr(obj, name)
         require(is_finite_number(value) and value >= 0,
-                f"{name} must be a finite number >= 0, got {value!r}; pass 0 to disable it")
+                f"{name} must be a finite number >= 0, got {value!r} "
+                f"({type(value).__name__}); pass 0 to disable it")
+
+
+def require_int(obj, *names: str, minimum: int | None = None) -> None:
+    """Raise ParameterError unless each attribute ``names`` of ``obj`` is an integer (not a bool)
+    and, with ``minimum``, at least ``minimum``."""
+    import numbers
+
+    for name in names:
+        value = getattr(obj, name)
+        ok = isinstance(value, numbers.Integral) and not isinstance(value, bool)
+        require(ok and (minimum is None or value >= minimum),
+                f"{name} must be an integer{'' if minimum is None else f' >= {minimum}'}, "
+                f"got {value!r} ({type(value).__name__})")
+
+
+def check_keywords(given, allowed, where: str) -> None:
+    """Raise ParameterError naming close matches when ``given`` has a name not in ``allowed``.
+
+    For functions that take ``**kwargs`` (python-control's rule: unknown keyword arguments raise).
+
+    >>> check_keywords({"cost_weigth": 1}, ["cost_weight"], "plan")
+    Traceback (most recent call last):
+    ...
+    ppbook.errors.ParameterError: plan got an unknown keyword 'cost_weigth' (did you mean 'cost_weight'?); it accepts cost_weight
+    """
+    import difflib
+
+    allowed = sorted(allowed)
+    for name in given:
+        if name not in allowed:
+            close = difflib.get_close_matches(name, allowed, n=3)
+            hint = f" (did you mean {' or '.join(repr(c) for c in close)}?)" if close else ""
+            raise ParameterError(f"{where} got an unknown keyword {name!r}{hint}; "
+                                 f"it accepts {', '.join(allowed)}")

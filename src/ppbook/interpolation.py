@@ -40,7 +40,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .errors import ParameterError, require
+from .errors import ParameterError, is_finite_number, require
 from .costmap import ObstacleDistance
 from .geometry import point_to_polyline_distance, polyline_lengths, wrap_angle
 
@@ -48,6 +48,20 @@ METHODS = ("seed", "linear", "best_triples", "smooth")
 _DUPLICATE_TOL = 1e-9  # [m] consecutive waypoints closer than this are merged
 _MAX_POINTS = 5_000_000  # guard against a points_per_m typo exhausting memory
 _TABLE = 65  # table samples per span for the first guess of the arc-length inversion
+
+
+def _check_settings(points_per_m, method, interp_dim, max_deviation):
+    require(is_finite_number(points_per_m) and points_per_m > 0,
+            f"points_per_m must be a positive number of points per metre, got {points_per_m!r}; "
+            f"the seed uses about {InterpolationParams.points_per_m:g}")
+    require(isinstance(method, str) and method in METHODS,
+            f"unknown interpolation method {method!r}; use one of {METHODS}")
+    require(not isinstance(interp_dim, bool) and interp_dim in (2, 3),
+            f"interp_dim must be 2 (pairs) or 3 (try triples), got {interp_dim!r}")
+    if max_deviation is not None:
+        require(is_finite_number(max_deviation) and max_deviation >= 0,
+                f"max_deviation must be a non-negative distance [m], got {max_deviation!r}")
+    return float(points_per_m)
 
 
 @dataclass(frozen=True)
@@ -75,6 +89,9 @@ class InterpolationParams:
     interp_dim: int = 3
     method: str = "seed"
     max_deviation: float = 0.10
+
+    def __post_init__(self):
+        _check_settings(self.points_per_m, self.method, self.interp_dim, self.max_deviation)
 
 
 _DEFAULTS = InterpolationParams()
@@ -173,18 +190,6 @@ def clean_waypoints(waypoints) -> np.ndarray:
     return w
 
 
-def _check_settings(points_per_m, method, interp_dim, max_deviation):
-    ppm = float(points_per_m)
-    require(np.isfinite(ppm) and ppm > 0,
-            f"points_per_m must be a positive number of points per metre, got {points_per_m!r}; "
-            f"the seed uses about {_DEFAULTS.points_per_m:g}")
-    require(method in METHODS, f"unknown interpolation method {method!r}; use one of {METHODS}")
-    require(interp_dim in (2, 3), f"interp_dim must be 2 (pairs) or 3 (try triples), got {interp_dim!r}")
-    if max_deviation is not None:
-        dev = float(max_deviation)
-        require(np.isfinite(dev) and dev >= 0,
-                f"max_deviation must be a non-negative distance [m], got {max_deviation!r}")
-    return ppm
 
 
 # ----------------------------------------------------------------------------------------------

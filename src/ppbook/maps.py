@@ -326,6 +326,10 @@ def load_map(name_or_yaml_path, *, mode=None, strict_origin=True) -> GridMap:
     >>> m.resolution, m.occupancy.dtype.name
     (0.05, 'int8')
     """
+    require(isinstance(name_or_yaml_path, (str, os.PathLike)),
+            f"load_map takes a built-in map name (see list_maps()) or the path of a map_server "
+            f".yaml file, got {name_or_yaml_path!r} ({type(name_or_yaml_path).__name__})",
+            ParameterError)
     arg = os.fspath(name_or_yaml_path)
     is_name = isinstance(name_or_yaml_path, str) and not any(c in arg for c in "/\\") \
         and not arg.endswith((".yaml", ".yml"))

@@ -92,7 +92,8 @@ class Plan:
     algorithm : str
         The search used.
     grid_path : GridPlan
-        The lattice path the waypoints come from.
+        The lattice path the waypoints come from, on :func:`centre_lattice` (vertex (x, y) is the
+        centre of cell (x, y)).
     source : GridMap or Costmap
         The map planned on (for plotting).
     cost_weight : float
@@ -566,8 +567,31 @@ def _gridmap_of(costmap_or_gridmap):
     return getattr(costmap_or_gridmap, "gridmap", costmap_or_gridmap)
 
 
+def centre_lattice(blocked) -> np.ndarray:
+    """The cell-centre lattice of a grid, as a grid whose corner lattice :func:`plan_grid` searches.
+
+    Corner (x, y) of the returned grid is the centre of cell (x, y) of ``blocked`` (grid units
+    (x + 0.5, y + 0.5)); its cell (x, y), the square between the centres of cells x..x+1,
+    y..y+1, is blocked when any of those four cells is. A path valid on this lattice never
+    comes closer than half a cell to a blocked cell: the region it may not enter around a
+    blocked cell is the 2 x 2 block of these squares around the cell's centre, whose interior
+    edges are shared by two blocked squares. So the robot's centre never touches a blocked cell,
+    not even along an edge or at a corner (Nav2's planners likewise move between cell centres).
+    A corridor one free cell wide is closed on this lattice (every square along it has a
+    blocked corner).
+
+    >>> import numpy as np
+    >>> centre_lattice(np.array([[0, 0, 0], [0, 1, 0], [0, 0, 0]], bool)).astype(int).tolist()
+    [[1, 1], [1, 1]]
+    """
+    b = _as_blocked(blocked)
+    require(min(b.shape) >= 2, f"a map needs at least 2 x 2 cells to plan on, got {b.shape}", PlanningError)
+    return b[:-1, :-1] | b[:-1, 1:] | b[1:, :-1] | b[1:, 1:]
+
+
 def _snap(gridmap, blocked, point, name) -> tuple[tuple[int, int], np.ndarray]:
-    """Lattice corner for a world point, and the point in grid units; errors say what is wrong."""
+    """The cell containing a world point (its centre is a vertex of :func:`centre_lattice`), and
+    the point in grid units; errors say what is wrong."""
     p = np.asarray(point, dtype=float)
     require(p.shape == (2,) and np.isfinite(p).all(),
             f"{name} must be a world point (x, y) [m] with two finite numbers, got {point!r}", PlanningError)
@@ -583,9 +607,7 @@ def _snap(gridmap, blocked, point, name) -> tuple[tuple[int, int], np.ndarray]:
             f"{name} ({p[0]:.3f}, {p[1]:.3f}) m lies in a blocked cell (row {cy}, col {cx}) of the map "
             f"(x {left:.3f}..{right:.3f} m, y {bottom:.3f}..{top:.3f} m); move it into free space "
             "or lower the inflation", PlanningError)
-    # the nearest corner of the free cell containing the point (rounding picks one of its corners)
-    corner = (min(max(int(np.floor(gx + 0.5)), cx), cx + 1), min(max(int(np.floor(gy + 0.5)), cy), cy + 1))
-    return corner, np.array([gx, gy], float)
+    return (cx, cy), np.array([gx, gy], float)
 
 
 def simplify_polyline(points, tol=1e-9) -> np.ndarray:
@@ -607,11 +629,16 @@ def plan(costmap_or_gridmap, start_xy, goal_xy, algorithm="lazy_theta_star", *, 
     """Plan between two world points on a Costmap or GridMap (the seed's section 3 planner).
 
     The seed's ``planner_ros_node`` with Lazy Theta*: the map's blocked cells (see
-    :func:`blocked_cells`) are searched on the corner lattice; start and goal snap to the
-    nearest corner of the free cell that contains them, and the waypoints keep the exact
-    requested points at the ends (the snapped corner stays as a waypoint only if the direct
-    segment would clip a blocked cell). Only vertices where the heading changes are kept, as
-    the seed's ``/waypoints_planner_global``, start first (the seed had to reverse its vector).
+    :func:`blocked_cells`) are searched on the **cell-centre** lattice (:func:`centre_lattice`),
+    so the robot's centre stays at least half a cell away from every blocked cell (cost >= 253 on
+    a costmap: the centre never enters, touches or runs along the inscribed band). Start and goal
+    snap to the centre of the free cell that contains them, and the waypoints keep the exact
+    requested points at the ends (the centre stays as a waypoint only if the direct segment would
+    come within half a cell of a blocked cell; the leg from the point to its cell's centre lies
+    inside that free cell). Only vertices where the heading changes are kept, as the seed's
+    ``/waypoints_planner_global``, start first (the seed had to reverse its vector).
+    :func:`plan_grid` keeps the corner lattice of the any-angle literature, which the MovingAI
+    benchmark's optimal lengths use.
 
     Parameters
     ----------
@@ -620,8 +647,9 @@ def plan(costmap_or_gridmap, start_xy, goal_xy, algorithm="lazy_theta_star", *, 
         World points (map frame; origin and yaw are handled by the map).
     algorithm : {"astar", "theta_star", "lazy_theta_star"}
     cost_weight : float
-        Edge cost = length * (1 + cost_weight * mean normalised cell cost along it), computed
-        on the cells the line-of-sight walk visits (costs 0..252 map to 0..1); 0 = shortest path.
+        Edge cost = length * (1 + cost_weight * mean normalised cost along it), computed on the
+        lattice squares the line-of-sight walk visits, each costing the mean of its four cells
+        (costs 0..252 map to 0..1); 0 = shortest path.
     blocked_cost : int
         Costmap cells with cost >= this are blocked (253 = INSCRIBED: the robot's centre must not
         enter the inscribed radius).
@@ -649,16 +677,29 @@ def plan(costmap_or_gridmap, start_xy, goal_xy, algorithm="lazy_theta_star", *, 
     weight = _check_weight(cost_weight)
     s, s_grid = _snap(gridmap, blocked, start_xy, "start")
     g, g_grid = _snap(gridmap, blocked, goal_xy, "goal")
-    grid_plan = plan_grid(blocked, s, g, algorithm, cell_cost=cell_cost if weight > 0 else None,
-                          cost_weight=weight, double_corners=double_corners)
-    # exact requested ends; a snapped corner stays only when the direct segment would clip a cell
-    corners = list(grid_plan.path)
+    lattice = centre_lattice(blocked)
+    # a lattice square's cost: the mean of its four cells (the cells the robot's centre crosses)
+    square_cost = 0.25 * (cell_cost[:-1, :-1] + cell_cost[:-1, 1:] + cell_cost[1:, :-1] + cell_cost[1:, 1:])
+    try:
+        grid_plan = plan_grid(lattice, s, g, algorithm, cost_weight=weight,
+                              cell_cost=square_cost if weight > 0 else None, double_corners=double_corners)
+    except PlanningError as exc:
+        if isinstance(exc, NoPathError):
+            raise
+        raise PlanningError(f"{exc}. On the map: the cell of the start or goal has blocked cells on "
+                            "every side, so the robot's centre cannot leave it without touching one; "
+                            "move the point or lower the inflation") from exc
+    # exact requested ends (lattice units = grid units - 0.5); the cell centre the search
+    # started from stays a waypoint only when the direct segment would come within half a cell
+    # of a blocked cell
+    centres = list(grid_plan.path)
+    s_lat, g_lat = s_grid - 0.5, g_grid - 0.5
     mode = dict(double_corners=double_corners)
-    if segment_is_free(blocked, s_grid, corners[1] if len(corners) > 1 else g_grid, **mode):
-        corners = corners[1:]
-    if corners and segment_is_free(blocked, corners[-2] if len(corners) > 1 else s_grid, g_grid, **mode):
-        corners = corners[:-1]
-    grid_points = simplify_polyline(np.vstack([s_grid, *corners, g_grid]))
+    if segment_is_free(lattice, s_lat, centres[1] if len(centres) > 1 else g_lat, **mode):
+        centres = centres[1:]
+    if centres and segment_is_free(lattice, centres[-2] if len(centres) > 1 else s_lat, g_lat, **mode):
+        centres = centres[:-1]
+    grid_points = simplify_polyline(np.vstack([s_grid, *(np.asarray(centres).reshape(-1, 2) + 0.5), g_grid]))
     wx, wy = gridmap.grid_to_world(grid_points[:, 0], grid_points[:, 1])
     waypoints = np.column_stack([wx, wy])
     waypoints[0], waypoints[-1] = np.asarray(start_xy, float), np.asarray(goal_xy, float)

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import is_finite_number, require, require_non_negative, require_positive
+from .errors import is_finite_number, require, require_int, require_non_negative, require_positive
 
 FOOTPRINT_MODELS = ("rectangle", "circle")
 
@@ -59,6 +59,7 @@ class RobotParams:
         require_positive(self, "max_speed", "max_yaw_rate", "footprint_length", "footprint_width")
         require_non_negative(self, "actuator_tau", "command_delay", "odometry_noise_linear",
                              "odometry_noise_angular")
+        require_int(self, "seed", minimum=0)
         require(self.footprint_model in FOOTPRINT_MODELS,
                 f"footprint_model must be one of {FOOTPRINT_MODELS}, got {self.footprint_model!r}")
 
