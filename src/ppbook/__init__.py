@@ -71,7 +71,7 @@ _LAZY = {
 }
 _SUBMODULES = {
     "analysis", "config", "controllers", "costmap", "geometry", "interpolation", "maps",
-    "files", "findings", "metrics", "world", "planning", "plots", "robot", "sim", "studies", "widgets",
+    "files", "findings", "lessons", "metrics", "world", "planning", "plots", "robot", "sim", "studies", "widgets",
 }
 
 __all__ = sorted(

@@ -630,6 +630,47 @@ def compare_methods(waypoints, methods=("seed", "best_triples", "smooth"), *,
     return pd.DataFrame(rows).set_index("method")
 
 
+def compare_on_queries(costmaps: dict, start, goals, methods=("linear", "seed", "best_triples", "smooth"),
+                       *, quantities=("max_heading_jump_deg", "max_deviation_m", "length_m")):
+    """:func:`compare_methods` on several planned queries: one row per (costmap, goal).
+
+    Parameters
+    ----------
+    costmaps : dict
+        Name -> Costmap to plan on (Lazy Theta*, :func:`ppbook.plan`) and to check clearance on.
+    start : (x, y) [m]
+    goals : sequence of (x, y) [m]
+    methods : sequence of str
+    quantities : sequence of str
+        Metrics of :func:`interpolation_metrics` to report, each as ``"<method> <quantity>"``.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns costmap, goal, plan length [m], shortest segment [m], then one column per
+        (method, quantity), plus ``smooth keeps clearance`` (the smooth path's clearance is at
+        least min(inscribed radius, the planner polyline's clearance)).
+    """
+    import pandas as pd
+
+    from .planning import plan
+
+    rows = []
+    for name, cm in costmaps.items():
+        for goal in goals:
+            p = plan(cm, start, goal)
+            table = compare_methods(p.waypoints, methods, costmap=cm)
+            row = {"costmap": name, "goal": tuple(goal), "plan length [m]": p.length,
+                   "shortest segment [m]": float(np.diff(polyline_lengths(p.waypoints)).min())}
+            for q in quantities:
+                row.update({f"{m} {q}": table.loc[m, q] for m in methods})
+            if "smooth" in methods:
+                keep = min(cm.inscribed_radius, table.loc["smooth", "polyline_min_clearance_m"])
+                row["smooth keeps clearance"] = bool(table.loc["smooth", "min_clearance_m"] >= keep - 1e-9)
+            rows.append(row)
+    return pd.DataFrame(rows)
+
+
 # ----------------------------------------------------------------------------------------------
 # small studies the notebook and widgets use
 

@@ -716,6 +716,20 @@ def compare_planners(costmap_or_gridmap, start_xy, goal_xy, *, algorithms=ALGORI
     Each planner runs once to warm up (numba compile or cache load), then ``repeats`` times;
     the time is the best run [ms].
 
+    Parameters
+    ----------
+    costmap_or_gridmap : Costmap or GridMap
+    start_xy, goal_xy : (x, y) [m]
+    algorithms : sequence of str
+        Names from :data:`ALGORITHMS`.
+    cost_weight : float
+        See :func:`plan`.
+    repeats : int
+        Timed runs per planner (the best counts).
+    **plan_options
+        ``blocked_cost``, ``unknown_is_blocked``, ``double_corners`` of :func:`plan`; any other
+        name raises :class:`~ppbook.errors.ParameterError`.
+
     Returns
     -------
     pandas.DataFrame
@@ -725,6 +739,10 @@ def compare_planners(costmap_or_gridmap, start_xy, goal_xy, *, algorithms=ALGORI
 
     import pandas as pd
 
+    from .errors import check_keywords
+
+    check_keywords(plan_options, ("blocked_cost", "unknown_is_blocked", "double_corners"),
+                   "compare_planners")
     rows = []
     for algorithm in algorithms:
         result = plan(costmap_or_gridmap, start_xy, goal_xy, algorithm, cost_weight=cost_weight,
@@ -744,7 +762,7 @@ def cost_weight_study(costmap, start_xy, goal_xy, weights=(0.0, 1.0, 2.0, 5.0, 1
                       algorithm="lazy_theta_star"):
     """What the cost weight buys: path length against clearance from walls, one query.
 
-    The seed's cost-aware planner (``costlazythetastar``, section 3.1) trades length for distance
+    The seed's cost-aware planner (its report's Lazy Theta* on the costmap, section 3.1) trades length for distance
     from obstacles; this measures the trade on a Costmap. Clearance is sampled along the
     waypoint polyline every half cell, from the costmap's lethal cells.
 
@@ -756,16 +774,113 @@ def cost_weight_study(costmap, start_xy, goal_xy, weights=(0.0, 1.0, 2.0, 5.0, 1
     """
     import pandas as pd
 
-    from .costmap import ObstacleDistance
-    from .interpolation import interpolate
-
-    clearance_of = ObstacleDistance(costmap)
     rows = []
     for weight in weights:
         result = plan(costmap, start_xy, goal_xy, algorithm, cost_weight=weight)
-        samples = interpolate(result.waypoints, points_per_m=2.0 / costmap.resolution, method="linear")
-        clearance = clearance_of(samples)
+        clearance = _path_clearance(result, costmap)
         rows.append(dict(cost_weight=float(weight), length_m=result.length,
                          waypoints=len(result.waypoints), min_clearance_m=float(clearance.min()),
                          mean_clearance_m=float(clearance.mean()), expansions=result.expansions))
+    return pd.DataFrame(rows)
+
+
+def _path_clearance(result, costmap):
+    """Clearance [m] from the lethal cells, sampled every half cell along a plan's waypoints."""
+    from .costmap import ObstacleDistance
+    from .interpolation import interpolate
+
+    samples = interpolate(result.waypoints, points_per_m=2.0 / costmap.resolution, method="linear")
+    return ObstacleDistance(costmap)(samples)
+
+
+def plan_inflated(gridmap, start_xy, goal_xy, *, inflation_radius=3.0, cost_scaling_factor=1.2,
+                  cost_weight=5.0, robot_radius=None, footprint=None, footprint_padding=0.05,
+                  algorithm="lazy_theta_star") -> Plan:
+    """Inflate ``gridmap`` with the given settings and plan on it (one call for an explorer).
+
+    Parameters
+    ----------
+    gridmap : GridMap
+    start_xy, goal_xy : (x, y) [m]
+    inflation_radius : float
+        [m], as :func:`ppbook.inflate`.
+    cost_scaling_factor : float
+        [1/m], as :func:`ppbook.inflate`.
+    cost_weight : float
+        As :func:`plan`; 0 ignores the inflated costs (only cost >= 253 blocks).
+    robot_radius, footprint, footprint_padding
+        The footprint, as :func:`ppbook.inflate` takes it (default: the seed's ±0.5 m square,
+        0.05 m padding).
+    algorithm : str
+        One of :data:`ALGORITHMS`.
+
+    Returns
+    -------
+    Plan
+        Its ``source`` is the inflated Costmap.
+    """
+    from .costmap import inflate, square_footprint
+
+    if robot_radius is None and footprint is None:
+        footprint = square_footprint(0.5)
+    costmap = inflate(gridmap, inflation_radius, cost_scaling_factor, robot_radius=robot_radius,
+                      footprint=footprint, footprint_padding=footprint_padding)
+    return plan(costmap, start_xy, goal_xy, algorithm, cost_weight=cost_weight)
+
+
+def inflation_study(gridmap, start_xy, goal_xy, *, inflation_radii=(0.6, 1.0, 2.0, 3.0),
+                    cost_scaling_factors=(1.2, 5.0), cost_weights=(0.0, 5.0),
+                    robot_radius=None, footprint=None, footprint_padding=0.05,
+                    algorithm="lazy_theta_star"):
+    """What the inflation settings do to a plan (the seed's section 3.1): one query planned on
+    costmaps built with each ``inflation_radius`` x ``cost_scaling_factor``, with each
+    ``cost_weight``.
+
+    The inflation settings only shape the costs 1..252 around the inscribed band; the blocked
+    cells (cost >= 253) depend on the footprint alone. So with ``cost_weight = 0`` (the plain
+    shortest path) every setting gives the same path, and only a cost-aware search (weight > 0)
+    turns the settings into distance from the walls.
+
+    Parameters
+    ----------
+    gridmap : GridMap
+    start_xy, goal_xy : (x, y) [m]
+    inflation_radii : sequence of float
+        ``inflation_radius`` values [m].
+    cost_scaling_factors : sequence of float
+        ``cost_scaling_factor`` values [1/m].
+    cost_weights : sequence of float
+        Weights of :func:`plan`.
+    robot_radius, footprint, footprint_padding
+        The footprint, as :func:`ppbook.inflate` takes it (default: the seed's ±0.5 m square
+        with 0.05 m padding).
+    algorithm : str
+        One of :data:`ALGORITHMS`.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per (inflation_radius, cost_scaling_factor, cost_weight): length_m,
+        min_clearance_m and mean_clearance_m (from lethal cells, sampled every half cell), and
+        ``same_as_shortest`` (the waypoints equal those of weight 0 on the same costmap).
+    """
+    import pandas as pd
+
+    rows = []
+    for radius in inflation_radii:
+        for scaling in cost_scaling_factors:
+            shortest = plan_inflated(gridmap, start_xy, goal_xy, inflation_radius=radius,
+                                     cost_scaling_factor=scaling, cost_weight=0.0,
+                                     robot_radius=robot_radius, footprint=footprint,
+                                     footprint_padding=footprint_padding, algorithm=algorithm)
+            costmap = shortest.source
+            for weight in cost_weights:
+                result = plan(costmap, start_xy, goal_xy, algorithm, cost_weight=weight)
+                clearance = _path_clearance(result, costmap)
+                same = (result.waypoints.shape == shortest.waypoints.shape
+                        and np.allclose(result.waypoints, shortest.waypoints))
+                rows.append(dict(inflation_radius=float(radius), cost_scaling_factor=float(scaling),
+                                 cost_weight=float(weight), length_m=result.length,
+                                 min_clearance_m=float(clearance.min()),
+                                 mean_clearance_m=float(clearance.mean()), same_as_shortest=same))
     return pd.DataFrame(rows)

@@ -21,6 +21,20 @@ from . import analysis as an
 from .errors import require
 from .geometry import polyline_length
 
+def fast_mode() -> bool:
+    """True when the environment variable ``PPBOOK_FAST`` is ``"1"`` or ``"true"`` (any case).
+
+    CI sets it to shrink the notebooks' sweeps (fewer lookaheads, fewer trials); it never
+    changes a code path. Anything else, ``"0"``, ``"false"`` or unset included, is False.
+
+    >>> isinstance(fast_mode(), bool)
+    True
+    """
+    import os
+
+    return os.environ.get("PPBOOK_FAST", "").strip().lower() in ("1", "true")
+
+
 L_PATH_WAYPOINTS = ((0.0, 0.0), (2.0, 0.0), (2.0, 2.0))
 """The L-shaped test path: 2 m along x, a 90° left turn, 2 m along y [m]."""
 
@@ -368,6 +382,12 @@ def lag_table(lookahead=0.2, fractions=(0.25, 0.5, 0.9, 0.95, 1.05, 1.2), *, spe
 
 PID_TUNABLES = ("kp", "ka", "kb", "pid_max_speed", "pid_max_yaw_rate", "pid_linear_tolerance")
 PP_TUNABLES = ("lookahead", "waypoint_tolerance", "speed_normal", "goal_tolerance")
+#: top speeds: time to goal scales as 1/v for any controller, so they count only through the error
+SPEED_PARAMETERS = ("speed_normal", "pid_max_speed")
+
+PP_TEXTBOOK = "pure pursuit, textbook law"
+PP_SEED = "pure pursuit, seed's node"
+PID = "go-to-goal PID (diff_drive)"
 
 
 @dataclass(frozen=True, eq=False)
@@ -375,13 +395,16 @@ class ControllerComparison:
     """Pure pursuit (textbook law and the seed's configuration) against diff_drive's go-to-goal.
 
     ``runs``: label -> Run; ``table``: one row per controller (see :func:`compare_controllers`);
-    ``reference``: the local path every cross-track error is measured against.
+    ``reference``: the local path pure pursuit follows; ``given``: label -> the path each
+    controller was given (pure pursuit: the local path; the PID: the polyline through its goals),
+    which its "own path" errors are measured against.
     """
 
     runs: dict
     table: object
     reference: np.ndarray
     waypoints: np.ndarray
+    given: dict = field(default_factory=dict, repr=False)
 
     def plot(self, ax=None):
         """All trajectories on one map (:func:`ppbook.plots.analysis.plot_controller_comparison`)."""
@@ -396,16 +419,23 @@ class ControllerComparison:
         return plot_controller_signals(self, axes=axes)
 
 
-def _behaviour(run, reference, waypoints, speed_cap):
-    """Time, error, effort and the behaviour near the interior waypoints of one run."""
+def _errors(xy, path):
     from .metrics import cross_track
 
+    err = cross_track(xy, path)
+    return 1000 * float(np.sqrt(np.mean(err**2))), 1000 * float(err.max())
+
+
+def _behaviour(run, given, reference, waypoints, speed_cap):
+    """Time, error (against the path the controller was given and against the local path),
+    effort and the behaviour near the interior waypoints of one run."""
     log, m = run.log, run.metrics
     live = ~log["stop"].to_numpy()
     xy = log[["x", "y"]].to_numpy()
     va = log["v_actual"].to_numpy()
     dt = float(log["t"].iat[1] - log["t"].iat[0])
-    err = cross_track(xy[live], reference)
+    rms_own, max_own = _errors(xy[live], given)
+    rms_local, _ = _errors(xy[live], reference)
     inner = np.asarray(waypoints)[1:-1]
     if len(inner):
         near = np.min(np.hypot(xy[:, None, 0] - inner[None, :, 0],
@@ -415,7 +445,7 @@ def _behaviour(run, reference, waypoints, speed_cap):
         near_speed = float("nan")
     return {
         "reached goal": m["reached_goal"], "time to goal [s]": m["time_to_goal"],
-        "RMS [mm]": 1000 * float(np.sqrt(np.mean(err**2))), "max [mm]": 1000 * float(err.max()),
+        "RMS [mm]": rms_own, "max [mm]": max_own, "RMS vs local path [mm]": rms_local,
         "control effort ∫w²dt [rad²/s]": m["control_effort"],
         "w sign reversals": m["w_sign_reversals"],
         "stopped [s]": dt * int(np.count_nonzero(live & (np.abs(va) < 0.01))),
@@ -424,136 +454,259 @@ def _behaviour(run, reference, waypoints, speed_cap):
     }
 
 
+def _linear(waypoints):
+    from .interpolation import interpolate
+
+    return np.asarray(interpolate(np.asarray(waypoints, float), points_per_m=60.0, method="linear"))
+
+
 def compare_controllers(waypoints=L_PATH_WAYPOINTS, *, lookahead=0.2, kp=3.0, ka=8.0, kb=-1.5,
                         local=None, gridmap=None):
     """The seed's section 5.11 on one path: pure pursuit against the "pseudo PID".
 
     Pure pursuit follows the local path (``local``, default: ``waypoints`` interpolated
     linearly at 60 points/m); the go-to-goal PID gets the global ``waypoints`` as pose goals,
-    as diff_drive takes goals. Every error is measured against the same local path.
+    as diff_drive takes goals. Each controller is scored against the path it was given
+    ("RMS [mm]", "max [mm]": the local path for pure pursuit, the straight polyline through
+    its goals for the PID), and all against the local path ("RMS vs local path [mm]").
+
+    Parameters
+    ----------
+    waypoints : array_like (N, 2)
+        Global waypoints [m].
+    lookahead : float
+        Pure pursuit's L [m].
+    kp, ka, kb : float
+        The go-to-goal gains (diff_drive's defaults).
+    local : array_like (M, 2), optional
+        The local path pure pursuit follows [m].
+    gridmap : GridMap, optional
+        The map the runs are drawn over (and checked against).
 
     Returns
     -------
     ControllerComparison
-        Table columns: parameters (count), time to goal [s], RMS / max [mm], control effort,
-        w sign reversals, stopped [s], below half speed [s], min speed near corners [m/s].
+        Table columns: parameters (seed), time to goal [s], RMS / max [mm] (own path), RMS vs
+        local path [mm], control effort, w sign reversals, stopped [s], below half speed [s],
+        min speed near corners [m/s].
     """
     import pandas as pd
 
-    from .interpolation import interpolate
-
     waypoints = np.asarray(waypoints, dtype=float)
-    reference = (np.asarray(interpolate(waypoints, points_per_m=60.0, method="linear"))
-                 if local is None else np.asarray(local, dtype=float))
+    polyline = _linear(waypoints)
+    reference = polyline if local is None else np.asarray(local, dtype=float)
     runs = {
-        "pure pursuit, textbook law": _simulate(reference, lookahead=lookahead, law="textbook",
-                                                target="continuous", gridmap=gridmap),
-        "pure pursuit, seed's node": _simulate(reference, lookahead=lookahead, law="seed",
-                                               target="seed", gridmap=gridmap),
-        "go-to-goal PID (diff_drive)": _simulate(waypoints, controller="pid", kp=kp, ka=ka, kb=kb,
-                                                 gridmap=gridmap),
+        PP_TEXTBOOK: _simulate(reference, lookahead=lookahead, law="textbook", target="continuous",
+                               gridmap=gridmap),
+        PP_SEED: _simulate(reference, lookahead=lookahead, law="seed", target="seed", gridmap=gridmap),
+        PID: _simulate(waypoints, controller="pid", kp=kp, ka=ka, kb=kb, gridmap=gridmap),
     }
     from .config import Params
 
     p = Params.build()
-    caps = {"pure pursuit, textbook law": p.pure_pursuit.speed_normal,
-            "pure pursuit, seed's node": p.pure_pursuit.speed_normal,
-            "go-to-goal PID (diff_drive)": p.go_to_goal.pid_max_speed}
-    nominal = {"pure pursuit, textbook law": "1 (L)", "pure pursuit, seed's node": "1 (L)",
-               "go-to-goal PID (diff_drive)": "3 (kP, kA, kB)"}
+    caps = {PP_TEXTBOOK: p.pure_pursuit.speed_normal, PP_SEED: p.pure_pursuit.speed_normal,
+            PID: p.go_to_goal.pid_max_speed}
+    nominal = {PP_TEXTBOOK: "1 (L)", PP_SEED: "1 (L)", PID: "3 (kP, kA, kB)"}
+    given = {PP_TEXTBOOK: reference, PP_SEED: reference, PID: polyline}
     rows = [{"controller": k, "parameters (seed)": nominal[k],
-             **_behaviour(r, reference, waypoints, caps[k])} for k, r in runs.items()]
+             **_behaviour(r, given[k], reference, waypoints, caps[k])} for k, r in runs.items()]
     return ControllerComparison(runs=runs, table=pd.DataFrame(rows).set_index("controller"),
-                                reference=reference, waypoints=waypoints)
+                                reference=reference, waypoints=waypoints, given=given)
 
 
-def parameter_sensitivity(waypoints=L_PATH_WAYPOINTS, *, change=0.2, threshold=0.01, local=None):
-    """Which parameters change the result: each is scaled by 1 ± ``change`` and a parameter
-    counts when time to goal or RMS moves by more than ``threshold`` (relative).
+def parameter_sensitivity(waypoints=L_PATH_WAYPOINTS, *, change=0.2, threshold=0.01, floor_mm=0.1,
+                          local=None):
+    """Which parameters change the result: each is scaled by 1 ± ``change``; it counts
+    ("matters") when the RMS error against the controller's own path moves by more than
+    ``threshold`` (relative) and ``floor_mm``, or (except for a top speed) the time to goal
+    moves by more than ``threshold``.
 
-    Pure pursuit in the seed's configuration (law and target "seed") against the go-to-goal
-    PID. Returns one row per (controller, parameter) with the largest relative changes.
+    A top speed (``speed_normal``, ``pid_max_speed``) changes the time to goal of every
+    controller as 1/v, so it counts only when it changes the error (the drawn path); it is only
+    scaled down, since the Burger cannot exceed 0.22 m/s (a faster command is clipped, and the
+    textbook law's ω = v·κ would then use a speed the robot does not drive). Three
+    controllers: pure pursuit with the textbook law and a continuous target, pure pursuit in
+    the seed's configuration (law and target "seed"), and the go-to-goal PID.
+
+    Parameters
+    ----------
+    waypoints : array_like (N, 2)
+        Global waypoints [m] (the PID's goals).
+    change : float
+        Relative change applied down and up.
+    threshold : float
+        Relative change of time or RMS above which a parameter counts.
+    floor_mm : float
+        Smallest RMS change that counts [mm] (a 1 % change of a 2 mm error is not a change of
+        the drawn path).
+    local : array_like (M, 2), optional
+        The local path pure pursuit follows (default: ``waypoints`` linearly interpolated).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per (controller, parameter): default, max change of time [%], max change of
+        RMS [%], speed parameter, matters.
     """
     import pandas as pd
 
-    from .interpolation import interpolate
-
-    waypoints = np.asarray(waypoints, dtype=float)
-    reference = (np.asarray(interpolate(waypoints, points_per_m=60.0, method="linear"))
-                 if local is None else np.asarray(local, dtype=float))
     from .config import Params
 
+    waypoints = np.asarray(waypoints, dtype=float)
+    polyline = _linear(waypoints)
+    reference = polyline if local is None else np.asarray(local, dtype=float)
     base = Params.build().flat()
-    cases = [("pure pursuit, seed's node", reference, {"law": "seed", "target": "seed"}, PP_TUNABLES),
-             ("go-to-goal PID (diff_drive)", waypoints, {"controller": "pid"}, PID_TUNABLES)]
+    cases = [(PP_TEXTBOOK, reference, {"law": "textbook", "target": "continuous"}, PP_TUNABLES),
+             (PP_SEED, reference, {"law": "seed", "target": "seed"}, PP_TUNABLES),
+             (PID, waypoints, {"controller": "pid"}, PID_TUNABLES)]
     rows = []
     for label, path, fixed, names in cases:
-        kwargs = dict(fixed)
-        controller = kwargs.pop("controller", "pure_pursuit")
-        ref = _simulate(path, controller=controller, **kwargs).metrics
+        own = polyline if label == PID else reference
+
+        def score(**extra):
+            run = _simulate(path, **fixed, **extra)
+            live = ~run.log["stop"].to_numpy()
+            return run.metrics, _errors(run.log[["x", "y"]].to_numpy()[live], own)[0]
+
+        ref_m, ref_rms = score()
         for name in names:
-            dt_rel = drms_rel = 0.0
-            for factor in (1 - change, 1 + change):
-                m = _simulate(path, controller=controller, **kwargs,
-                              **{name: base[name] * factor}).metrics
-                dt_rel = max(dt_rel, abs(m["time_to_goal"] / ref["time_to_goal"] - 1)
+            dt_rel = drms_rel = drms_mm = 0.0
+            speed = name in SPEED_PARAMETERS
+            for factor in (1 - change,) if speed else (1 - change, 1 + change):
+                m, rms = score(**{name: base[name] * factor})
+                dt_rel = max(dt_rel, abs(m["time_to_goal"] / ref_m["time_to_goal"] - 1)
                              if m["reached_goal"] else math.inf)
-                drms_rel = max(drms_rel, abs(m["rms_cross_track"] / ref["rms_cross_track"] - 1))
+                drms_rel = max(drms_rel, abs(rms / ref_rms - 1))
+                drms_mm = max(drms_mm, abs(rms - ref_rms))
             rows.append({"controller": label, "parameter": name, "default": base[name],
                          "max change of time [%]": 100 * dt_rel,
-                         "max change of RMS [%]": 100 * drms_rel,
-                         "matters": max(dt_rel, drms_rel) > threshold})
+                         "max change of RMS [%]": 100 * drms_rel, "max change of RMS [mm]": drms_mm,
+                         "speed parameter": speed,
+                         "matters": (drms_rel > threshold and drms_mm > floor_mm)
+                         or (not speed and dt_rel > threshold)})
     return pd.DataFrame(rows)
+
+
+def compare_on_both_paths(lookahead=0.2):
+    """Notebook 07's two comparisons: the L path, and the seed's example query planned on the
+    default map (Lazy Theta* on the seed costmap, the seed interpolator for pure pursuit).
+
+    Parameters
+    ----------
+    lookahead : float
+        Pure pursuit's L [m].
+
+    Returns
+    -------
+    (dict, dict)
+        Path name -> :class:`ControllerComparison`, and path name -> :func:`parameter_sensitivity`.
+    """
+    from .costmap import seed_costmap
+    from .interpolation import interpolate
+    from .maps import load_map
+    from .planning import plan
+
+    world = load_map("default")
+    planned = plan(seed_costmap(world), (0.0, 0.0), (1.0, 3.0))
+    local = interpolate(planned.waypoints)
+    comparisons = {"L path": compare_controllers(L_PATH_WAYPOINTS, lookahead=lookahead),
+                   "map path": compare_controllers(planned.waypoints, lookahead=lookahead, local=local,
+                                                   gridmap=world)}
+    sensitivities = {"L path": parameter_sensitivity(L_PATH_WAYPOINTS),
+                     "map path": parameter_sensitivity(planned.waypoints, local=local)}
+    return comparisons, sensitivities
+
+
+def _counted(sensitivity):
+    s = sensitivity
+    return {c: list(s[(s.controller == c) & s.matters].parameter) for c in s.controller.unique()}
+
+
+def findings_07(comparisons, sensitivities):
+    """The seed's four conclusions of section 5.11 as :class:`~ppbook.findings.Finding` rows,
+    decided on every path compared.
+
+    Parameters
+    ----------
+    comparisons : dict
+        Path name -> :class:`ControllerComparison`.
+    sensitivities : dict
+        Path name -> :func:`parameter_sensitivity` table (same keys).
+
+    Returns
+    -------
+    list of Finding
+    """
+    from .config import Params
+    from .findings import Finding, verdict
+
+    p = Params.build()
+    f = []
+    times, ratios = [], []
+    for name, c in comparisons.items():
+        t = c.table
+        r = t.loc[PID, "time to goal [s]"] / t.loc[[PP_TEXTBOOK, PP_SEED], "time to goal [s]"].max()
+        ratios.append(r)
+        times.append(f"{name}: PID {t.loc[PID, 'time to goal [s]']:.1f} s, PP "
+                     f"{t.loc[PP_TEXTBOOK, 'time to goal [s]']:.1f} / {t.loc[PP_SEED, 'time to goal [s]']:.1f} s "
+                     f"(x{r:.2f})")
+    f.append(Finding("5.11", "Pure pursuit reaches the goal in less time than the PID.",
+                     "; ".join(times), verdict(min(ratios) > 1.1, min(ratios) > 1.0)))
+    counts, one_three = [], []
+    for name, s in sensitivities.items():
+        k = _counted(s)
+        one_three.append(len(k.get(PP_TEXTBOOK, [])) == 1 and len(k.get(PP_SEED, [])) == 1
+                         and len(k.get(PID, [])) == 3)
+        counts.append(f"{name}: " + ", ".join(f"{c.split(',')[0] if c == PID else c.split(', ')[1]} "
+                                              f"{len(v)} ({', '.join(v) or '-'})" for c, v in k.items()))
+    textbook_one = all(_counted(s).get(PP_TEXTBOOK, []) == ["lookahead"] for s in sensitivities.values())
+    seed_more = all(len(_counted(s).get(PP_SEED, [])) > 1 for s in sensitivities.values())
+    f.append(Finding("5.11", "Pure pursuit has one parameter (L); the PID has three (kP, kA, kB).",
+                     "parameters that move the error (or, except a top speed, the time) by >1 % under "
+                     "±20 % (top speeds only lowered, and counted only through the error): "
+                     + "; ".join(counts), verdict(all(one_three), textbook_one or not seed_more)))
+    tol_pp = all(bool(s[(s.controller == PP_SEED) & (s.parameter == "waypoint_tolerance")].matters.any())
+                 for s in sensitivities.values())
+    tol_pid = any(bool(s[s.parameter == "pid_linear_tolerance"].matters.any()) for s in sensitivities.values())
+    f.append(Finding("5.11", "The tolerances can be changed in both controllers, and change the run.",
+                     f"seed node's waypoint_tolerance matters on every path: {tol_pp}; the PID's "
+                     f"pid_linear_tolerance matters on any path: {tol_pid}", verdict(tol_pp and tol_pid,
+                                                                                     tol_pp or tol_pid)))
+    parts, holds = [], []
+    for name, c in comparisons.items():
+        t = c.table
+        length = polyline_length(c.reference)
+        cap = length / p.go_to_goal.pid_max_speed - length / p.pure_pursuit.speed_normal
+        gap = t.loc[PID, "time to goal [s]"] - t.loc[PP_TEXTBOOK, "time to goal [s]"]
+        slow = t.loc[PID, "below half speed [s]"]
+        holds.append(0 < slow < gap)
+        parts.append(f"{name}: gap {gap:.1f} s, of which the PID's lower top speed explains "
+                     f"{cap:.1f} s; it spends {slow:.1f} s below half speed")
+    f.append(Finding("5.11", "Pure pursuit does not seek zero error at each waypoint; that is why "
+                     "the PID takes longer.", "; ".join(parts), verdict(False, any(holds))))
+    err = []
+    larger = []
+    for name, c in comparisons.items():
+        t = c.table
+        ratio = t.loc[PID, "RMS [mm]"] / t.loc[PP_TEXTBOOK, "RMS [mm]"]
+        larger.append(ratio)
+        err.append(f"{name}: PID {t.loc[PID, 'RMS [mm]']:.0f} mm vs PP {t.loc[PP_TEXTBOOK, 'RMS [mm]']:.0f} mm "
+                   f"(x{ratio:.1f}), each against the path it was given")
+    f.append(Finding("ppbook", "The PID's tracking error is ten times pure pursuit's.", "; ".join(err),
+                     verdict(min(larger) >= 10, min(larger) > 1)))
+    return f
 
 
 def seed_claims_5_11(comparison: ControllerComparison, sensitivity):
-    """The seed's four conclusions of section 5.11, each against a measurement.
+    """The seed's conclusions of section 5.11 on one path, as a table (section, claim, measured,
+    verdict); see :func:`findings_07`.
 
-    Returns a DataFrame with columns "seed says (5.11)", "measured", "agrees?".
+    Parameters
+    ----------
+    comparison : ControllerComparison
+    sensitivity : pandas.DataFrame
+        :func:`parameter_sensitivity` on the same path.
     """
-    import pandas as pd
+    from .findings import findings_table
 
-    t = comparison.table
-    pp_row, seed_row = t.loc["pure pursuit, textbook law"], t.loc["pure pursuit, seed's node"]
-    pid = t.loc["go-to-goal PID (diff_drive)"]
-    ratio = pid["time to goal [s]"] / pp_row["time to goal [s]"]
-    ratio_seed = pid["time to goal [s]"] / seed_row["time to goal [s]"]
-    s = sensitivity
-    counted = {c: list(s[(s.controller == c) & s.matters].parameter) for c in s.controller.unique()}
-    pp_names, pid_names = counted.get("pure pursuit, seed's node", []), counted.get(
-        "go-to-goal PID (diff_drive)", [])
-    path_len = polyline_length(comparison.reference)
-    from .config import Params
-
-    p = Params.build()
-    cap_time = path_len / p.go_to_goal.pid_max_speed - path_len / p.pure_pursuit.speed_normal
-    gap = pid["time to goal [s]"] - pp_row["time to goal [s]"]
-    slow = pid["below half speed [s]"]
-    tol_pp = bool(s[(s.parameter == "waypoint_tolerance")].matters.any())
-    tol_pid = bool(s[(s.parameter == "pid_linear_tolerance")].matters.any())
-    rows = [
-        {"seed says (5.11)": "Constant linear speed makes pure pursuit reach the goal in much "
-                             "less time than the PID.",
-         "measured": f"PID {pid['time to goal [s]']:.1f} s vs PP {pp_row['time to goal [s]']:.1f} s "
-                     f"(textbook) / {seed_row['time to goal [s]']:.1f} s (seed's node): "
-                     f"PID takes {ratio:.2f}x / {ratio_seed:.2f}x as long",
-         "agrees?": "yes" if min(ratio, ratio_seed) > 1.1 else
-                    ("only slightly" if min(ratio, ratio_seed) > 1.0 else "no")},
-        {"seed says (5.11)": "Pure pursuit has one parameter (L); the PID has three (Kp, Ka, Kb).",
-         "measured": f"parameters that change time or RMS by >1 % under ±20 %: PP {len(pp_names)} "
-                     f"({', '.join(pp_names)}), PID {len(pid_names)} ({', '.join(pid_names)})",
-         "agrees?": "yes" if len(pp_names) == 1 and len(pid_names) == 3 else
-                    f"no: {len(pp_names)} against {len(pid_names)} (the seed's own 5.5 adds the "
-                    "tolerance and the point density to L)"},
-        {"seed says (5.11)": "The tolerances can be changed in both controllers.",
-         "measured": f"waypoint_tolerance changes the PP run: {tol_pp}; pid_linear_tolerance "
-                     f"changes the PID run: {tol_pid}",
-         "agrees?": "yes" if tol_pp and tol_pid else "partly"},
-        {"seed says (5.11)": "Pure pursuit does not seek zero error to the target waypoint; "
-                             "this is a fundamental reason why the PID takes longer.",
-         "measured": f"of the {gap:.1f} s gap, the PID's lower top speed ({p.go_to_goal.pid_max_speed:g} "
-                     f"vs {p.pure_pursuit.speed_normal:g} m/s) explains {cap_time:.1f} s; it spends "
-                     f"{slow:.1f} s below half speed (slowing onto and turning at each goal)",
-         "agrees?": "partly" if 0 < slow < gap else ("yes" if slow >= gap else "no")},
-    ]
-    return pd.DataFrame(rows)
+    return findings_table(findings_07({"this path": comparison}, {"this path": sensitivity}))

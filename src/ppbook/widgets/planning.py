@@ -9,11 +9,11 @@ from __future__ import annotations
 import ipywidgets as W
 
 from ..errors import PPBookError
-from ..planning import ALGORITHMS, compare_planners, plan, plan_grid
+from ..planning import ALGORITHMS, compare_planners, plan, plan_grid, plan_inflated
 from ..plots.paths import plot_expansion_trace
 from ._common import explorer, float_slider, int_slider
 
-__all__ = ["planner_explorer", "compare_planners", "trace_explorer"]
+__all__ = ["planner_explorer", "compare_planners", "trace_explorer", "inflation_planner_explorer"]
 
 
 def planner_explorer(costmap_or_gridmap, start, goal, *, algorithm="lazy_theta_star", cost_weight=0.0,
@@ -62,5 +62,28 @@ def trace_explorer(blocked, start, goal, *, algorithm="lazy_theta_star", height=
     def draw(algorithm, step):
         result = plan_grid(blocked, start, goal, algorithm, trace=True)
         plot_expansion_trace(result, blocked, upto=step)
+
+    return explorer(draw, controls, height=height)
+
+
+def inflation_planner_explorer(gridmap, start, goal, *, inflation_radius=3.0, cost_scaling_factor=1.2,
+                               cost_weight=5.0, height="620px"):
+    """Sliders for inflation_radius [m], cost_scaling_factor [1/m] and the cost weight; each
+    redraw is :func:`ppbook.planning.plan_inflated` (the seed's ±0.5 m footprint) and its
+    ``.plot()``, with the path's length and clearance in the title.
+
+    With the cost weight at 0 the inflation sliders cannot move the path (only cost >= 253
+    blocks); above 0 they do. Returns the explorer VBox (``.refresh()``, ``.controls``).
+    """
+    controls = {
+        "inflation_radius": float_slider(inflation_radius, 0.6, 4.0, 0.1, "inflation_radius [m]"),
+        "cost_scaling_factor": float_slider(cost_scaling_factor, 0.2, 10.0, 0.2,
+                                            "cost_scaling_factor [1/m]", readout_format=".1f"),
+        "cost_weight": float_slider(cost_weight, 0.0, 20.0, 0.5, "cost weight", readout_format=".1f"),
+    }
+
+    def draw(inflation_radius, cost_scaling_factor, cost_weight):
+        plan_inflated(gridmap, start, goal, inflation_radius=inflation_radius,
+                      cost_scaling_factor=cost_scaling_factor, cost_weight=cost_weight).plot()
 
     return explorer(draw, controls, height=height)
