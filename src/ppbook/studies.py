@@ -665,13 +665,17 @@ def findings_07(comparisons, sensitivities):
                      "parameters that move the error (or, except a top speed, the time) by >1 % under "
                      "±20 % (top speeds only lowered, and counted only through the error): "
                      + "; ".join(counts), verdict(all(one_three), textbook_one or not seed_more)))
-    tol_pp = all(bool(s[(s.controller == PP_SEED) & (s.parameter == "waypoint_tolerance")].matters.any())
-                 for s in sensitivities.values())
-    tol_pid = any(bool(s[s.parameter == "pid_linear_tolerance"].matters.any()) for s in sensitivities.values())
+    def _tolerance(controller, name):
+        rows = [s[(s.controller == controller) & (s.parameter == name)].iloc[0] for s in sensitivities.values()]
+        change = max(max(r["max change of RMS [%]"], r["max change of time [%]"]) for r in rows)
+        return all(bool(r.matters) for r in rows), any(bool(r.matters) for r in rows), change
+
+    tol_pp, _, change_pp = _tolerance(PP_SEED, "waypoint_tolerance")
+    _, tol_pid, change_pid = _tolerance(PID, "pid_linear_tolerance")
     f.append(Finding("5.11", "The tolerances can be changed in both controllers, and change the run.",
-                     f"seed node's waypoint_tolerance matters on every path: {tol_pp}; the PID's "
-                     f"pid_linear_tolerance matters on any path: {tol_pid}", verdict(tol_pp and tol_pid,
-                                                                                     tol_pp or tol_pid)))
+                     f"±20 % moves the seed node's run by up to {change_pp:.1f} % (waypoint_tolerance) and "
+                     f"the PID's by up to {change_pid:.1f} % (pid_linear_tolerance)",
+                     verdict(tol_pp and tol_pid, tol_pp or tol_pid)))
     parts, holds = [], []
     for name, c in comparisons.items():
         t = c.table
