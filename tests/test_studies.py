@@ -125,13 +125,31 @@ def test_pp_vs_pid_table_is_deterministic_and_claims_are_checked():
     pp_ = t.loc["pure pursuit, textbook law"]
     assert pid["stopped [s]"] > 0.5 and pp_["stopped [s]"] == 0  # stop-and-turn vs smooth
     assert pid["min speed near corners [m/s]"] < 0.05 < pp_["min speed near corners [m/s]"]
+    # each controller is scored against the path it was given: on the L path both are the
+    # straight legs, so the two error columns agree
+    assert (t["RMS [mm]"] == t["RMS vs local path [mm]"]).all()
     sens = st.parameter_sensitivity()
-    assert set(sens.controller) == {"pure pursuit, seed's node", "go-to-goal PID (diff_drive)"}
-    assert sens.set_index("parameter").loc["lookahead", "matters"]
+    assert set(sens.controller) == {st.PP_TEXTBOOK, st.PP_SEED, st.PID}
+    assert sens[sens.parameter == "lookahead"].matters.all()
+    # a top speed is only lowered and counts only through the error (time ∝ 1/v for any law)
+    speed = sens[sens["speed parameter"]]
+    assert set(speed.parameter) == {"speed_normal", "pid_max_speed"}
+    textbook = sens[(sens.controller == st.PP_TEXTBOOK) & sens.matters]
+    assert list(textbook.parameter) == ["lookahead"]   # the textbook law's drawn path: L only
     claims = st.seed_claims_5_11(a, sens)
-    assert list(claims.columns) == ["seed says (5.11)", "measured", "agrees?"]
-    assert len(claims) == 4
-    assert claims["agrees?"].str.match("yes|no|partly|only slightly").all()
+    assert list(claims.columns) == ["section", "claim", "measured", "verdict"]
+    assert len(claims) == 5
+
+
+def test_map_path_scores_the_pid_against_its_own_polyline():
+    comparisons, _ = st.compare_on_both_paths()
+    t = comparisons["map path"].table
+    pid = t.loc[st.PID]
+    # the seed spline bulges off the polyline the PID was given: scoring the PID against it
+    # inflates its error several times
+    assert pid["RMS vs local path [mm]"] > 3 * pid["RMS [mm]"]
+    pp_ = t.loc[st.PP_TEXTBOOK]
+    assert pp_["RMS [mm]"] == pp_["RMS vs local path [mm]"]
 
 
 def test_straight_path_rejects_bad_length():

@@ -707,11 +707,12 @@ class TripleComparison:
     seed: Interpolation
     smooth: Interpolation
 
-    def plot(self, ax=None):
-        """The three points, the seed's piece(s) coloured by case, the smoothed path dashed."""
+    def plot(self, ax=None, *, name=None):
+        """The seed's pieces by case and the smooth path dashed (:func:`ppbook.plots.interpolation.plot_triple`);
+        ``name`` (e.g. the preset's) goes in the title when it differs from the case."""
         from .plots.interpolation import plot_triple
 
-        return plot_triple(self, ax=ax)
+        return plot_triple(self, ax=ax, name=name)
 
 
 def compare_triple(p0, p1, p2, points_per_m=_DEFAULTS.points_per_m,

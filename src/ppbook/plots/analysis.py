@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._common import axes_for
+from ._common import axes_for, legend_outside
 
 LAW_COLOURS = {"textbook": "tab:blue", "seed": "tab:red"}
 
@@ -29,25 +29,38 @@ def plot_poles(model, ax=None):
 
 
 def plot_pole_map(pole_map, ax=None):
-    """Poles of each law over the L sweep of a :class:`ppbook.analysis.PoleMap` (colour = L)."""
-    ax = axes_for(ax, figsize=(7.0, 4.5), equal=False)
+    """Poles of each law over the L sweep of a :class:`ppbook.analysis.PoleMap` (colour = L).
+
+    Linear axes with equal scales, so the textbook law's poles lie on the drawn 45° lines
+    (ζ = 1/√2, s = (−1 ± j)·v/L); the seed law's real poles spread along the real axis.
+    """
+    if ax is None:
+        import matplotlib.pyplot as plt
+
+        _, ax = plt.subplots(figsize=(10.0, 4.0), layout="constrained")
+    ax.set_aspect("equal")
     table = pole_map.table
     norm = (table["lookahead"].min(), table["lookahead"].max())
     markers = {"textbook": "o", "seed": "s"}
     art = None
     for law, rows in table.groupby("law", sort=False):
         art = ax.scatter(rows["real"], rows["imag"], c=rows["lookahead"], cmap="viridis",
-                         vmin=norm[0], vmax=norm[1], marker=markers.get(law, "o"), s=22,
-                         edgecolors=LAW_COLOURS.get(law, "k"), linewidths=0.8,
+                         vmin=norm[0], vmax=norm[1], marker=markers.get(law, "o"), s=30,
+                         edgecolors=LAW_COLOURS.get(law, "k"), linewidths=1.0, zorder=3,
                          label=f"{law} law")
     if art is not None:
-        ax.figure.colorbar(art, ax=ax, label="lookahead L [m]")
+        ax.figure.colorbar(art, ax=ax, label="lookahead L [m]", fraction=0.03, pad=0.02)
+    reach = float(np.abs(table["imag"]).max()) * 1.4 or 1.0
+    left = float(table["real"].min()) * 1.05
+    r = np.array([0.0, max(-left, reach)])
+    for sign in (1, -1):
+        ax.plot(-r, sign * r, color="tab:blue", ls=":", lw=1.0,
+                label="ζ = 1/√2 (45° lines)" if sign == 1 else None)
     ax.axvline(0.0, color="0.6", lw=0.8)
     ax.axhline(0.0, color="0.6", lw=0.8)
-    ax.set_xscale("symlog", linthresh=1.0)
-    ax.set(xlabel="Re s [rad/s] (symlog)", ylabel="Im s [rad/s]",
+    ax.set(xlim=(left, 0.3), ylim=(-reach, reach), xlabel="Re s [rad/s]", ylabel="Im s [rad/s]",
            title=f"Closed-loop poles over L at v = {pole_map.v:g} m/s")
-    ax.legend(fontsize="small")
+    legend_outside(ax, where="below", ncol=3)
     return ax
 
 
@@ -169,16 +182,20 @@ def plot_controller_comparison(comparison, ax=None):
         lo, hi = xy.min(axis=0) - 0.5, xy.max(axis=0) + 0.5
         ax.set(xlim=(lo[0], hi[0]), ylim=(lo[1], hi[1]))
     ref = comparison.reference
-    ax.plot(ref[:, 0], ref[:, 1], ".", color="tab:blue", ms=2, label="local waypoints")
+    ax.plot(ref[:, 0], ref[:, 1], ".", color="0.45", ms=2, label="local waypoints (pure pursuit's path)")
     wp = comparison.waypoints
     ax.plot(wp[:, 0], wp[:, 1], "o", color="red", ms=5, label="global waypoints (PID goals)")
+    if not np.array_equal(np.asarray(comparison.given.get("go-to-goal PID (diff_drive)", ref)), ref):
+        ax.plot(wp[:, 0], wp[:, 1], "-", color="red", lw=0.8, alpha=0.7,
+                label="polyline through the goals (the PID's path)")
     styles = ["-", "--", "-."]
     for k, (label, run) in enumerate(comparison.runs.items()):
         row = comparison.table.loc[label]
         ax.plot(run.log["x"], run.log["y"], styles[k % 3], lw=2,
-                label=f"{label}: {row['time to goal [s]']:.1f} s, RMS {row['RMS [mm]']:.0f} mm")
+                label=f"{label}: {row['time to goal [s]']:.1f} s, RMS {row['RMS [mm]']:.0f} mm "
+                      "(against its own path)")
     ax.set(xlabel="x [m]", ylabel="y [m]", title="Pure pursuit against diff_drive's go-to-goal")
-    ax.legend(fontsize="small", loc="best")
+    legend_outside(ax, where="below", ncol=1)
     return ax
 
 
@@ -220,5 +237,5 @@ def plot_target_distance(run, ax=None):
                label=f"waypoint tolerance {pp_params.waypoint_tolerance:g} m")
     ax.set(xlabel="t [s]", ylabel="distance [m]",
            title=f"Waypoint supply '{pp_params.target}' (seed fig. 5.5)")
-    ax.legend(fontsize="small", loc="upper right")
+    legend_outside(ax)
     return ax

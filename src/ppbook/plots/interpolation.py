@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
-from ._common import axes_for
+import numpy as np
+
+from ._common import axes_for, legend_outside
 
 #: colour of each piece case (seed figures: global waypoints red, local waypoints blue)
 CASE_COLOURS = {"linear": "tab:blue", "x-monotone": "tab:orange", "y-monotone": "tab:green",
@@ -51,31 +53,58 @@ def plot_interpolation(interp, ax=None, *, by_case=True, show_points=False, labe
     return ax
 
 
-def plot_profile(results: dict, quantity="curvature", ax=None):
-    """Curvature [1/m] or heading jump [deg] against arc length for several interpolations.
+def plot_profile(results: dict, quantity="curvature", ax=None, *, log=False, floor=0.01):
+    """Curvature [1/m] or heading change per step [deg] against arc length for several
+    interpolations.
 
-    ``results`` maps a label to an Interpolation. Returns the Axes.
+    ``results`` maps a label to an Interpolation. With ``log=True`` the y axis is logarithmic
+    from ``floor`` up; smaller values (straight runs, where the change is 0 up to rounding) are
+    drawn at ``floor``, and the axis label says so. Returns the Axes.
     """
     ax = axes_for(ax, figsize=(8.0, 3.5), equal=False)
-    for name, interp in results.items():
+    styles = ["-", "--", ":", "-."]   # curves that coincide somewhere stay visible
+    for k, (name, interp) in enumerate(results.items()):
         m = interp.metrics()
-        y = m["curvature"] if quantity == "curvature" else m["heading_changes_deg"]
-        ax.plot(m["s"], y, lw=1.2, label=name)
+        y = np.abs(m["curvature"]) if quantity == "curvature" else m["heading_changes_deg"]
+        ax.plot(m["s"], np.maximum(y, floor) if log else y, lw=1.6 if k % 4 else 1.2,
+                linestyle=styles[k % 4], label=name)
+    unit = "|curvature| [1/m]" if quantity == "curvature" else "heading change per step [deg]"
     ax.set_xlabel("arc length s [m]")
-    ax.set_ylabel("curvature [1/m]" if quantity == "curvature" else "heading change per step [deg]")
-    ax.legend(fontsize="small")
+    if log:
+        ax.set_yscale("log")
+        ax.set_ylim(bottom=0.5 * floor)
+        unit += f"\n(values below {floor:g} drawn at {floor:g})"
+    ax.set_ylabel(unit)
+    legend_outside(ax)
     return ax
 
 
-def plot_triple(comparison, ax=None):
-    """Three points P1..P3, the seed's interpolation by case and ``"smooth"`` dashed."""
+def plot_triple(comparison, ax=None, *, name=None):
+    """Three points P1..P3, the seed's interpolation by case and ``"smooth"`` dashed.
+
+    Coincident points share one label ("P1 = P2"); ``name`` is added to the title when it is
+    not the case's own name.
+    """
     ax = axes_for(ax, figsize=(5.0, 5.0))
     plot_interpolation(comparison.seed, ax=ax)
     plot_interpolation(comparison.smooth, ax=ax, by_case=False, label="smooth (arc-rounded)",
                        linestyle="--", show_waypoints=False)
-    for k, (x, y) in enumerate(comparison.waypoints, start=1):
-        ax.annotate(f"P{k}", (x, y), textcoords="offset points", xytext=(6, 6))
-    ax.set_title(f"seed case: {comparison.case}")
+    points = np.asarray(comparison.waypoints, float)
+    groups = {}
+    for k, p in enumerate(points, start=1):
+        groups.setdefault(tuple(np.round(p, 9)), []).append(f"P{k}")
+    centre = points.mean(axis=0)
+    for (x, y), labels in groups.items():
+        away = np.array([x, y]) - centre
+        away = away / np.hypot(*away) if np.hypot(*away) > 1e-9 else np.array([0.0, 1.0])
+        ax.annotate(" = ".join(labels), (x, y), textcoords="offset points", xytext=tuple(14 * away),
+                    ha="center", va="center", fontsize="small",
+                    bbox=dict(boxstyle="round,pad=0.15", fc="white", ec="none", alpha=0.8))
+    ax.margins(0.15)
+    legend_outside(ax, where="below", fontsize="x-small")
+    case = comparison.case
+    ax.set_title(f"{name}: seed case {case}" if name and name != case else f"seed case: {case}",
+                 fontsize="medium")
     return ax
 
 

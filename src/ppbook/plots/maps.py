@@ -53,8 +53,9 @@ def costmap_colormap():
     return ListedColormap(colours, name="costmap_2d")
 
 
-def plot_costmap(costmap, ax=None, *, title=None, colorbar=False, **imshow_kwargs):
-    """Draw a costmap's costs (0..255) in world coordinates [m], as RViz's costmap display.
+def plot_costmap(costmap, ax=None, *, title=None, colorbar=True, **imshow_kwargs):
+    """Draw a costmap's costs (0..255) in world coordinates [m], as RViz's costmap display,
+    with a colour bar (``colorbar=False`` to leave it out).
 
     Returns
     -------
@@ -69,7 +70,16 @@ def plot_costmap(costmap, ax=None, *, title=None, colorbar=False, **imshow_kwarg
                  f"inflation {costmap.inflation_radius:g} m, k {costmap.cost_scaling_factor:g}")
     _finish(ax, costmap.gridmap, title)
     if colorbar:
-        ax.figure.colorbar(image, ax=ax, label="cost")
+        import matplotlib as mpl
+        from matplotlib.colors import ListedColormap, Normalize
+
+        # the bar shows the inflated costs; the three special values are named in its label
+        scale = ListedColormap(costmap_colormap()(np.arange(253)))
+        bar = ax.figure.colorbar(mpl.cm.ScalarMappable(Normalize(-0.5, 252.5), scale), ax=ax,
+                                 fraction=0.046, pad=0.03)
+        bar.set_ticks([0, 50, 100, 150, 200, 252])
+        bar.set_label("cost 0..252 (purple 253 inscribed,\nblack 254 lethal, grey 255 unknown)",
+                      fontsize="small")
     return image
 
 

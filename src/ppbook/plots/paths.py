@@ -5,13 +5,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._common import axes_for
+from ._common import axes_for, legend_outside
 
+# colours off the costmap's white-yellow-red-purple-black scale, so a path never hides in it
 PLANNER_STYLE = {
-    "astar": dict(color="tab:blue", label="A* (8-neighbour)", ls="--"),
+    "astar": dict(color="tab:cyan", label="A* (8-neighbour)", ls="--"),
     "theta_star": dict(color="tab:green", label="Theta*", ls="-."),
-    "lazy_theta_star": dict(color="tab:red", label="Lazy Theta*", ls="-"),
-    "visibility_graph": dict(color="black", label="exact optimum", ls=":"),
+    "lazy_theta_star": dict(color="tab:blue", label="Lazy Theta*", ls="-"),
+    "visibility_graph": dict(color="magenta", label="exact optimum", ls=":"),
 }
 
 
@@ -39,11 +40,12 @@ def plot_grid_plan(grid_plan, ax=None, blocked=None, *, label=None, markers=True
     ax = axes_for(ax)
     if blocked is not None:
         plot_blocked(blocked, ax)
-    style = dict(PLANNER_STYLE.get(grid_plan.algorithm, dict(color="tab:red", label=grid_plan.algorithm)))
+    style = dict(PLANNER_STYLE.get(grid_plan.algorithm, dict(color="tab:blue", label=grid_plan.algorithm)))
     style.update(line_kwargs)
     style["label"] = label or f"{style['label']}: {grid_plan.length:.2f}"
     path = grid_plan.path
-    artists = ax.plot(path[:, 0], path[:, 1], lw=2, marker="o" if markers else None, ms=3, **style)
+    style.setdefault("lw", 2)
+    artists = ax.plot(path[:, 0], path[:, 1], marker="o" if markers else None, ms=3, **style)
     artists += ax.plot(*path[0], "o", color="limegreen", ms=8, mec="k", zorder=5)
     artists += ax.plot(*path[-1], "*", color="gold", ms=13, mec="k", zorder=5)
     return artists
@@ -59,9 +61,16 @@ def compare_grid_plans(plans, blocked=None, ax=None, *, title=None):
         plot_blocked(blocked, ax)
     items = plans.items() if isinstance(plans, dict) else ((None, p) for p in plans)
     artists = []
+    drawn = []
     for label, p in items:
-        artists += plot_grid_plan(p, ax, label=label, markers=False)
-    ax.legend(loc="upper left", fontsize="small", framealpha=0.9)
+        same = next((name for name, q in drawn if q.path.shape == p.path.shape
+                     and np.allclose(q.path, p.path)), None)
+        text = label or f"{PLANNER_STYLE.get(p.algorithm, {}).get('label', p.algorithm)}: {p.length:.2f}"
+        if same:
+            text += f" (same path as {same})"
+        artists += plot_grid_plan(p, ax, label=text, markers=False, lw=1.2 if same else 2)
+        drawn.append((text.split(":")[0], p))
+    legend_outside(ax)
     if title:
         ax.set_title(title)
     return artists
@@ -102,9 +111,13 @@ def plot_expansion_trace(grid_plan, blocked=None, ax=None, *, upto=None, parents
     return artists
 
 
-def plot_plan(world_plan, ax=None, *, show_map=True, label=None, color="red"):
-    """A world :class:`~ppbook.planning.Plan` over its map or costmap, the global waypoints in red
-    as in the seed's RViz figure 3.4 (axes in metres).
+def plot_plan(world_plan, ax=None, *, show_map=True, label=None, color=None, legend=True, lw=1.8,
+              linestyle="-"):
+    """A world :class:`~ppbook.planning.Plan` over its map or costmap (with a colour bar), the
+    global waypoints as dots, as in the seed's RViz figure 3.4 (axes in metres).
+
+    The path is drawn in its planner's colour (blue for Lazy Theta*), off the costmap's
+    yellow-red scale (the seed's RViz drew it red on a grey map).
 
     Returns
     -------
@@ -116,27 +129,48 @@ def plot_plan(world_plan, ax=None, *, show_map=True, label=None, color="red"):
     source = world_plan.source
     if show_map and source is not None:
         if hasattr(source, "cost"):
-            plot_costmap(source, ax)
+            plot_costmap(source, ax, colorbar=True)
         else:
             plot_gridmap(source, ax)
     w = world_plan.waypoints
-    label = label or f"{PLANNER_STYLE.get(world_plan.algorithm, {}).get('label', world_plan.algorithm)}: " \
-                     f"{world_plan.length:.2f} m, {len(w)} waypoints"
-    artists = ax.plot(w[:, 0], w[:, 1], "-", color=color, lw=1.5, label=label)
-    artists += ax.plot(w[:, 0], w[:, 1], "o", color=color, ms=4)
-    artists += ax.plot(*w[0], "o", color="limegreen", ms=9, mec="k", zorder=5)
-    artists += ax.plot(*w[-1], "*", color="gold", ms=14, mec="k", zorder=5)
-    ax.legend(loc="upper left", fontsize="small", framealpha=0.9)
+    style = PLANNER_STYLE.get(world_plan.algorithm, {})
+    color = color or style.get("color", "tab:blue")
+    label = label or f"{style.get('label', world_plan.algorithm)}: {world_plan.length:.2f} m, {len(w)} waypoints"
+    artists = ax.plot(w[:, 0], w[:, 1], linestyle=linestyle, color=color, lw=lw, label=label)
+    artists += ax.plot(w[:, 0], w[:, 1], "o", color=color, ms=3.5, mec="k", mew=0.4)
+    artists += ax.plot(*w[0], "o", color="limegreen", ms=9, mec="k", zorder=5, label="start")
+    artists += ax.plot(*w[-1], "*", color="gold", ms=14, mec="k", zorder=5, label="goal")
+    if legend:
+        legend_outside(ax, where="below")
     return artists
 
 
 def compare_plans(plans, ax=None, *, title=None):
-    """Several world plans on one map (the first plan's map is drawn)."""
+    """Several world plans on one map (the first plan's map is drawn). A plan whose waypoints
+    equal an earlier one's is drawn thin and dashed on top and labelled "same path as ...",
+    so it is not hidden under it.
+    """
+    if ax is None:
+        import matplotlib.pyplot as plt
+
+        _, ax = plt.subplots(figsize=(8.5, 8.0), layout="constrained")
     ax = axes_for(ax)
-    colors = {"astar": "tab:blue", "theta_star": "tab:green", "lazy_theta_star": "red"}
-    artists = []
+    artists, drawn = [], []
     for i, p in enumerate(plans):
-        artists += plot_plan(p, ax, show_map=(i == 0), color=colors.get(p.algorithm, f"C{i}"))
+        name = PLANNER_STYLE.get(p.algorithm, {}).get("label", p.algorithm)
+        same = next((n for n, q in drawn if q.waypoints.shape == p.waypoints.shape
+                     and np.allclose(q.waypoints, p.waypoints)), None)
+        label = f"{name}: {p.length:.2f} m, {len(p.waypoints)} waypoints"
+        if same:
+            label += f" (same path as {same})"
+        artists += plot_plan(p, ax, show_map=(i == 0), legend=False, label=label,
+                             lw=1.0 if same else 2.2, linestyle=(0, (4, 3)) if same else "-")
+        drawn.append((name, p))
+    handles, labels = ax.get_legend_handles_labels()
+    keep = {}
+    for h, lab in zip(handles, labels):
+        keep.setdefault(lab, h)
+    legend_outside(ax, where="below", handles=list(keep.values()), labels=list(keep), ncol=1)
     if title:
         ax.set_title(title)
     return artists
