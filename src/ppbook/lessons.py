@@ -251,7 +251,7 @@ def findings_05(law=None, supply=None, delay=None, identity=None, comparison=Non
     s = supply.pivot(index="L [m]", columns="target supply", values="RMS [mm]")
     growth = float(s["sequential"].iloc[-1] / s["sequential"].iloc[0])
     d = {k: g.set_index("delay [s]") for k, g in delay.groupby("law")}
-    t0, t2 = d["textbook"].loc[0.0], d["textbook"].loc[d["textbook"].index.max()]
+    t0, t2 = d["textbook"].loc[0.0], d["textbook"].loc[0.2]   # below its margin
     rms_rise = 100 * (t2["RMS [mm]"] / t0["RMS [mm]"] - 1)
     s0, s1 = d["seed"].loc[0.0], d["seed"].loc[0.1]
     return [

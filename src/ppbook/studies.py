@@ -231,7 +231,7 @@ def lateral_pid_identity(lookahead=0.2, *, target="seed", path=None):
     a, b = pp_run.log, pid_run.log
     n = min(len(a), len(b))
     return pd.DataFrame([{
-        "L [m]": lookahead, "lateral_kp = 2/L² [1/(m·s)]": 2.0 / lookahead**2,
+        "L [m]": lookahead, "lateral_kp = (1 m/s)·2/L² [1/(m·s)]": 2.0 / lookahead**2,
         "ticks": n, "same length": len(a) == len(b),
         "max |Δw| [rad/s]": float(np.max(np.abs(a["w"].to_numpy()[:n] - b["w"].to_numpy()[:n]))),
         "max position gap [m]": float(np.max(np.hypot(a["x"].to_numpy()[:n] - b["x"].to_numpy()[:n],
