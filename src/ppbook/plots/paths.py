@@ -125,7 +125,7 @@ def plot_plan(world_plan, ax=None, *, show_map=True, label=None, color=None, leg
     """
     from .maps import plot_costmap, plot_gridmap
 
-    ax = axes_for(ax)
+    ax = axes_for(ax, figsize=(7.0, 7.0), layout="constrained")
     source = world_plan.source
     if show_map and source is not None:
         if hasattr(source, "cost"):
