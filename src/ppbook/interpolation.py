@@ -40,7 +40,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .errors import ParameterError, require
+from .errors import ParameterError, is_finite_number, require
 from .costmap import ObstacleDistance
 from .geometry import point_to_polyline_distance, polyline_lengths, wrap_angle
 
@@ -48,6 +48,20 @@ METHODS = ("seed", "linear", "best_triples", "smooth")
 _DUPLICATE_TOL = 1e-9  # [m] consecutive waypoints closer than this are merged
 _MAX_POINTS = 5_000_000  # guard against a points_per_m typo exhausting memory
 _TABLE = 65  # table samples per span for the first guess of the arc-length inversion
+
+
+def _check_settings(points_per_m, method, interp_dim, max_deviation):
+    require(is_finite_number(points_per_m) and points_per_m > 0,
+            f"points_per_m must be a positive number of points per metre, got {points_per_m!r}; "
+            f"the seed uses about {InterpolationParams.points_per_m:g}")
+    require(isinstance(method, str) and method in METHODS,
+            f"unknown interpolation method {method!r}; use one of {METHODS}")
+    require(not isinstance(interp_dim, bool) and interp_dim in (2, 3),
+            f"interp_dim must be 2 (pairs) or 3 (try triples), got {interp_dim!r}")
+    if max_deviation is not None:
+        require(is_finite_number(max_deviation) and max_deviation >= 0,
+                f"max_deviation must be a non-negative distance [m], got {max_deviation!r}")
+    return float(points_per_m)
 
 
 @dataclass(frozen=True)
@@ -75,6 +89,9 @@ class InterpolationParams:
     interp_dim: int = 3
     method: str = "seed"
     max_deviation: float = 0.10
+
+    def __post_init__(self):
+        _check_settings(self.points_per_m, self.method, self.interp_dim, self.max_deviation)
 
 
 _DEFAULTS = InterpolationParams()
@@ -173,18 +190,6 @@ def clean_waypoints(waypoints) -> np.ndarray:
     return w
 
 
-def _check_settings(points_per_m, method, interp_dim, max_deviation):
-    ppm = float(points_per_m)
-    require(np.isfinite(ppm) and ppm > 0,
-            f"points_per_m must be a positive number of points per metre, got {points_per_m!r}; "
-            f"the seed uses about {_DEFAULTS.points_per_m:g}")
-    require(method in METHODS, f"unknown interpolation method {method!r}; use one of {METHODS}")
-    require(interp_dim in (2, 3), f"interp_dim must be 2 (pairs) or 3 (try triples), got {interp_dim!r}")
-    if max_deviation is not None:
-        dev = float(max_deviation)
-        require(np.isfinite(dev) and dev >= 0,
-                f"max_deviation must be a non-negative distance [m], got {max_deviation!r}")
-    return ppm
 
 
 # ----------------------------------------------------------------------------------------------
@@ -625,6 +630,47 @@ def compare_methods(waypoints, methods=("seed", "best_triples", "smooth"), *,
     return pd.DataFrame(rows).set_index("method")
 
 
+def compare_on_queries(costmaps: dict, start, goals, methods=("linear", "seed", "best_triples", "smooth"),
+                       *, quantities=("max_heading_jump_deg", "max_deviation_m", "length_m")):
+    """:func:`compare_methods` on several planned queries: one row per (costmap, goal).
+
+    Parameters
+    ----------
+    costmaps : dict
+        Name -> Costmap to plan on (Lazy Theta*, :func:`ppbook.plan`) and to check clearance on.
+    start : (x, y) [m]
+    goals : sequence of (x, y) [m]
+    methods : sequence of str
+    quantities : sequence of str
+        Metrics of :func:`interpolation_metrics` to report, each as ``"<method> <quantity>"``.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns costmap, goal, plan length [m], shortest segment [m], then one column per
+        (method, quantity), plus ``smooth keeps clearance`` (the smooth path's clearance is at
+        least min(inscribed radius, the planner polyline's clearance)).
+    """
+    import pandas as pd
+
+    from .planning import plan
+
+    rows = []
+    for name, cm in costmaps.items():
+        for goal in goals:
+            p = plan(cm, start, goal)
+            table = compare_methods(p.waypoints, methods, costmap=cm)
+            row = {"costmap": name, "goal": tuple(goal), "plan length [m]": p.length,
+                   "shortest segment [m]": float(np.diff(polyline_lengths(p.waypoints)).min())}
+            for q in quantities:
+                row.update({f"{m} {q}": table.loc[m, q] for m in methods})
+            if "smooth" in methods:
+                keep = min(cm.inscribed_radius, table.loc["smooth", "polyline_min_clearance_m"])
+                row["smooth keeps clearance"] = bool(table.loc["smooth", "min_clearance_m"] >= keep - 1e-9)
+            rows.append(row)
+    return pd.DataFrame(rows)
+
+
 # ----------------------------------------------------------------------------------------------
 # small studies the notebook and widgets use
 
@@ -661,11 +707,12 @@ class TripleComparison:
     seed: Interpolation
     smooth: Interpolation
 
-    def plot(self, ax=None):
-        """The three points, the seed's piece(s) coloured by case, the smoothed path dashed."""
+    def plot(self, ax=None, *, name=None):
+        """The seed's pieces by case and the smooth path dashed (:func:`ppbook.plots.interpolation.plot_triple`);
+        ``name`` (e.g. the preset's) goes in the title when it differs from the case."""
         from .plots.interpolation import plot_triple
 
-        return plot_triple(self, ax=ax)
+        return plot_triple(self, ax=ax, name=name)
 
 
 def compare_triple(p0, p1, p2, points_per_m=_DEFAULTS.points_per_m,
