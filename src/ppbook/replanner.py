@@ -278,6 +278,7 @@ class PathWatch:
     def record(self, t, event, **info):
         """Append one row to :attr:`events` (the loop records the collision monitor's stop too)."""
         row = {"t": t, "event": event, "mode": self.mode, "angle_deg": math.nan,
+               "window_center_deg": math.nan, "window_half_deg": math.nan,
                "x": math.nan, "y": math.nan, "return_index": self.return_index, "detail": ""}
         row.update(info)
         self.events.append(row)
@@ -438,6 +439,7 @@ class Replanner(PathWatch):
         self.side = 1 if u[0] * o[1] - u[1] * o[0] > 0 else -1
         self.mode, self.segments, self.return_index = 1, 0, -1
         self.record(t, "mode1", angle_deg=math.degrees(theta), x=self.wp2[0], y=self.wp2[1],
+                    window_center_deg=0.0, window_half_deg=self.p.front_window_deg,
                     detail=f"obstacle on the {'left' if self.side > 0 else 'right'}, "
                            f"seen at {rng:.2f} m")
         return self._new_span(self.wp1, self.wp2)
@@ -462,7 +464,8 @@ class Replanner(PathWatch):
             self.wp1, self.wp2 = start, self.path[back].copy()
             self.mode = 3
             self.record(t, "mode3", angle_deg=math.degrees(theta), x=self.wp2[0], y=self.wp2[1],
-                        return_index=back)
+                        return_index=back, window_center_deg=self.side * half,
+                        window_half_deg=half)
             return self._new_span(start, self.wp2)
         self.segments += 1
         if self.segments > p.max_mode2_segments:
@@ -471,6 +474,7 @@ class Replanner(PathWatch):
         self.wp1, self.wp2 = start, start + seg * np.array([math.cos(heading), math.sin(heading)])
         self.mode = 2
         self.record(t, "mode2", angle_deg=math.degrees(theta), x=self.wp2[0], y=self.wp2[1],
+                    window_center_deg=self.side * half, window_half_deg=half,
                     detail=f"segment {self.segments}")
         return self._new_span(start, self.wp2)
 

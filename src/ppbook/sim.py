@@ -57,6 +57,9 @@ _INT_COLUMNS = ("target_index", "mode", "return_index")
 _BOOL_COLUMNS = ("replan", "stop", "saturated")
 STOP_REASONS = ("goal", "time_limit", "collision", "left_map", "safety_stop", "stopped_obstacle",
                 "goal_blocked", "no_opening", "no_return_point", "no_path", "start_blocked")
+#: columns of Run.events (the replanner's decisions)
+EVENT_COLUMNS = ("t", "event", "mode", "angle_deg", "window_center_deg", "window_half_deg", "x",
+                 "y", "return_index", "detail")
 #: stop reasons after which the drive still coasts to rest (and may still collide)
 _SOFT_STOPS = ("goal", "safety_stop", "stopped_obstacle", "goal_blocked", "no_opening",
                "no_return_point", "no_path")
@@ -100,8 +103,10 @@ class Run:
     scans : np.ndarray (ticks, beams) float32 or None
         Every lidar scan, one per log row (None when the lidar was off).
     events : pandas.DataFrame
-        The replanner's decisions: ``t, event, mode, angle_deg, x, y, return_index, detail``
-        (events ``sighted, mode1, mode2, mode3, rejoined, stop``).
+        The replanner's decisions (:data:`EVENT_COLUMNS`): time, event (``sighted, mode1, mode2,
+        mode3, rejoined, replanned, stop``), mode, the chosen opening's angle and the scan window
+        it was searched in [deg, robot frame], the new global waypoint ``x, y`` [m] (for
+        ``sighted``: the obstruction point), the return index, and a note.
     """
 
     log: object
@@ -365,8 +370,7 @@ def simulate(path, *, start_pose=None, controller=None, gridmap=None, obstacles=
         spans.append((first, first + len(c) - 1))
         first += len(c)
     events = pd.DataFrame(sensing[1].events if sensing else [],
-                          columns=["t", "event", "mode", "angle_deg", "x", "y", "return_index",
-                                   "detail"])
+                          columns=EVENT_COLUMNS)
     metrics = run_metrics(df, local, reason, dt=dt, world=world,
                           segments=[local, *chunks], events=events)
     return Run(log=df, metrics=metrics, params=p, path=local, waypoints=waypoints,

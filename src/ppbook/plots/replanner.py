@@ -103,6 +103,38 @@ def plot_avoidance(run, ax=None, *, show_map=True, legend=True, zoom=True, title
     return ax
 
 
+def plot_decision(run, event: str, k: int = 0, ax=None, **kwargs):
+    """:func:`plot_scan` at the ``k``-th ``event`` (``"mode1"``, ``"mode2"``, ``"mode3"``) of
+    ``run.events``, with the window searched and the opening chosen (figures 4.8, 4.10, 4.11)."""
+    from ..errors import require
+
+    rows = run.events[run.events["event"] == event]
+    require(len(rows) > k, f"the run has {len(rows)} {event!r} events; pick k < {len(rows)}")
+    e = rows.iloc[k]
+    return plot_scan(run, float(e["t"]), ax=ax, window=(e["window_center_deg"], e["window_half_deg"]),
+                     opening_deg=float(e["angle_deg"]), **kwargs)
+
+
+def plot_avoidances(runs, titles, *, ncols=3, width=4.2, height=3.6):
+    """Several runs' :func:`plot_avoidance` side by side (one shared legend). Returns the axes."""
+    import matplotlib.pyplot as plt
+
+    n = len(runs)
+    nrows = -(-n // ncols)
+    fig, axes = plt.subplots(nrows, min(n, ncols), figsize=(width * min(n, ncols), height * nrows),
+                             layout="constrained", squeeze=False)
+    for ax, run, title in zip(axes.ravel(), runs, titles):
+        plot_avoidance(run, ax=ax, legend=False, title=title)
+    for ax in axes.ravel()[n:]:
+        ax.set_visible(False)
+    spans = [(a.get_ylim()[1] - a.get_ylim()[0]) / (a.get_xlim()[1] - a.get_xlim()[0])
+             for a in axes.ravel()[:n]]
+    fig.set_size_inches(width * min(n, ncols), min(height, max(1.6, width * max(spans) + 0.9)) * nrows + 0.7)
+    handles, labels = axes.ravel()[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="outside lower center", ncols=4, fontsize="small", frameon=False)
+    return axes
+
+
 def tick_at(run, t: float) -> int:
     """Row index of the log at time ``t`` [s] (the last tick at or before it)."""
     return int(np.clip(np.searchsorted(run.log["t"].to_numpy(), t + 1e-9) - 1, 0, len(run.log) - 1))
