@@ -72,8 +72,9 @@ _LAZY = {
     "get_experiment": "experiments",
 }
 _SUBMODULES = {
-    "analysis", "avoidance", "config", "experiments", "controllers", "costmap", "geometry", "interpolation", "maps",
-    "files", "findings", "metrics", "world", "planning", "plots", "robot", "sim", "studies", "widgets",
+    "analysis", "avoidance", "config", "controllers", "costmap", "experiments", "geometry",
+    "interpolation", "maps", "files", "findings", "lessons", "metrics", "world", "planning", "plots",
+    "robot", "sim", "studies", "widgets",
 }
 
 __all__ = sorted(

@@ -49,6 +49,8 @@ STRATEGIES = ("modes", "costmap")
 #: stop reasons the replanner can raise (Run.metrics["stop_reason"])
 REPLANNER_STOPS = ("stopped_obstacle", "goal_blocked", "no_opening", "no_return_point", "no_path")
 MODE_NAMES = {0: "detection", 1: "divert", 2: "go round", 3: "return"}
+#: ``Replanner.sighted`` after a rejoin: an obstacle in view then was seen before, not suddenly
+KNOWN = "known"
 
 
 class ReplannerWarning(UserWarning):
@@ -110,7 +112,7 @@ class ReplannerParams:
     detect_margin: float = 0.1
     lateral_window_deg: float = 90.0
     clearance: float = 0.25
-    max_mode2_segments: int = 12
+    max_mode2_segments: int = 6
     adaptive_lookahead: bool = True
     lookahead_mode1: float = 0.5
     lookahead_mode2: float = 0.25
@@ -266,6 +268,7 @@ class PathWatch:
         self.path = np.asarray(path, dtype=float)
         self.offset = offset
         self.tree = cKDTree(self.path)
+        self._px, self._py = self.path[:, 0].tolist(), self.path[:, 1].tolist()
         self.last = len(self.path) - 1
         self.spacing = (float(np.median(np.hypot(*np.diff(self.path, axis=0).T)))
                         if self.last else 0.0)
@@ -275,6 +278,7 @@ class PathWatch:
     def record(self, t, event, **info):
         """Append one row to :attr:`events` (the loop records the collision monitor's stop too)."""
         row = {"t": t, "event": event, "mode": self.mode, "angle_deg": math.nan,
+               "window_center_deg": math.nan, "window_half_deg": math.nan,
                "x": math.nan, "y": math.nan, "return_index": self.return_index, "detail": ""}
         row.update(info)
         self.events.append(row)
@@ -295,26 +299,30 @@ class PathWatch:
         idx = np.flatnonzero(ok)
         x, y, yaw = pose
         c, s = math.cos(yaw), math.sin(yaw)
-        lx, ly = r[idx] * self.cos[idx], r[idx] * self.sin[idx]
-        return np.column_stack([x + c * lx - s * ly, y + s * lx + c * ly]), r[idx], idx
+        ri = r[idx]
+        lx, ly = ri * self.cos[idx], ri * self.sin[idx]
+        pts = np.empty((len(idx), 2))
+        pts[:, 0] = x + c * lx - s * ly
+        pts[:, 1] = y + s * lx + c * ly
+        return pts, ri, idx
 
     def _obstructed(self, points, first):
-        """For each point the obstructed original waypoint index (>= ``first``) or -1."""
+        """For each point the nearest original waypoint index (>= ``first``) it obstructs, or -1."""
         if len(points) == 0:
             return np.empty(0, dtype=int)
-        hits = self.tree.query_ball_point(points, self.radius, return_sorted=False)
-        out = np.full(len(points), -1)
-        for k, h in enumerate(hits):
-            ahead = [j for j in h if j >= first]
-            if ahead:
-                out[k] = min(ahead)
-        return out
+        d, j = self.tree.query(points, distance_upper_bound=self.radius)
+        return np.where((d <= self.radius) & (j >= first), j, -1)
 
     def _advance_progress(self, x, y):
-        """Nearest original waypoint in a window ahead of the last one (monotone progress)."""
-        hi = min(self.last + 1, self.progress + 120)
-        seg = self.path[self.progress:hi]
-        self.progress += int(np.argmin(np.hypot(seg[:, 0] - x, seg[:, 1] - y)))
+        """Nearest original waypoint, searched forward from the last one (monotone progress)."""
+        px, py, k = self._px, self._py, self.progress
+        d = math.hypot(px[k] - x, py[k] - y)
+        while k < self.last:
+            d2 = math.hypot(px[k + 1] - x, py[k + 1] - y)
+            if d2 > d:
+                break
+            k, d = k + 1, d2
+        self.progress = k
 
     def _opening(self, ranges, center_deg, half_deg, reach):
         """Direction [rad, robot frame] of the middle of the widest opening, or None."""
@@ -374,6 +382,7 @@ class Replanner(PathWatch):
         self.sighted = None                # (t, range) of the first sighting of the obstruction
         self.side = 0                      # +1 obstacle on the left of the diversion, -1 right
         self.wp1 = self.wp2 = None
+        self.cut = 0                       # first obstructed original waypoint
         self.segments = 0
         self.avoided = 0
 
@@ -387,7 +396,7 @@ class Replanner(PathWatch):
         if self.mode == 3:
             self.mode = 0
             self.progress = self.return_index
-            self.sighted = None
+            self.sighted = KNOWN          # an obstacle already in view is not a sudden one
             self.avoided += 1
             self.record(t, "rejoined", x=self.wp2[0], y=self.wp2[1])
             return self._update(follow=(self.return_index, self.last))
@@ -404,7 +413,9 @@ class Replanner(PathWatch):
         rng, obstruction, j = seen
         if self._goal_covered(points):
             return self._stop(t, "goal_blocked", "an obstacle covers the goal")
-        if self.sighted is None:
+        if self.sighted is KNOWN:
+            self.sighted = (t, rng)
+        elif self.sighted is None:
             self.sighted = (t, rng)
             self.record(t, "sighted", x=obstruction[0], y=obstruction[1],
                         detail=f"range {rng:.2f} m, waypoint {j}")
@@ -414,6 +425,10 @@ class Replanner(PathWatch):
         if rng > self.p.detect_distance:
             return self._update()
         # mode 1: divert toward the middle of the widest front opening
+        self.cut = j
+        all_points, _, _ = self._points(ranges, pose)
+        if not self._clear_after(all_points).any():
+            return self._stop(t, "goal_blocked", "no waypoint past the obstruction is clear of it")
         d = self.p.detect_distance
         theta, _ = self._opening(ranges, 0.0, self.p.front_window_deg, d + self.p.clearance)
         if theta is None:
@@ -424,6 +439,7 @@ class Replanner(PathWatch):
         self.side = 1 if u[0] * o[1] - u[1] * o[0] > 0 else -1
         self.mode, self.segments, self.return_index = 1, 0, -1
         self.record(t, "mode1", angle_deg=math.degrees(theta), x=self.wp2[0], y=self.wp2[1],
+                    window_center_deg=0.0, window_half_deg=self.p.front_window_deg,
                     detail=f"obstacle on the {'left' if self.side > 0 else 'right'}, "
                            f"seen at {rng:.2f} m")
         return self._new_span(self.wp1, self.wp2)
@@ -439,13 +455,17 @@ class Replanner(PathWatch):
         start = self.wp2
         x, y, yaw = pose
         heading = yaw + theta
+        points, _, _ = self._points(ranges, pose)
+        if not self._clear_after(points).any():
+            return self._stop(t, "goal_blocked", "no waypoint past the obstruction is clear of it")
         back = self._return_point(pose, ranges, start, heading, beam)
         if back is not None:
             self.return_index = back
             self.wp1, self.wp2 = start, self.path[back].copy()
             self.mode = 3
             self.record(t, "mode3", angle_deg=math.degrees(theta), x=self.wp2[0], y=self.wp2[1],
-                        return_index=back)
+                        return_index=back, window_center_deg=self.side * half,
+                        window_half_deg=half)
             return self._new_span(start, self.wp2)
         self.segments += 1
         if self.segments > p.max_mode2_segments:
@@ -454,35 +474,49 @@ class Replanner(PathWatch):
         self.wp1, self.wp2 = start, start + seg * np.array([math.cos(heading), math.sin(heading)])
         self.mode = 2
         self.record(t, "mode2", angle_deg=math.degrees(theta), x=self.wp2[0], y=self.wp2[1],
+                    window_center_deg=self.side * half, window_half_deg=half,
                     detail=f"segment {self.segments}")
         return self._new_span(start, self.wp2)
 
+    def _past(self, points) -> int:
+        """First original waypoint index past this obstacle's obstruction: the end of the run of
+        obstructed indices that starts at the cut, gaps shorter than twice ``clearance`` bridged
+        (a second obstacle further on is a run of its own, avoided after rejoining)."""
+        hit = np.unique(self._obstructed(points, self.cut))
+        hit = hit[hit >= 0]
+        if len(hit) == 0:
+            return self.cut + 1
+        gap = max(1, int(math.ceil(2 * self.p.clearance / max(self.spacing, 1e-9))))
+        breaks = np.flatnonzero(np.diff(hit) > gap)
+        return int(hit[breaks[0]] if len(breaks) else hit[-1]) + 1
+
+    def _clear_after(self, points) -> np.ndarray:
+        """Mask over ``path[past:]``: waypoints at least ``clearance`` from every scan point."""
+        past = self._past(points)
+        cand = self.path[past:]
+        if len(points) == 0 or len(cand) == 0:
+            return np.ones(len(cand), dtype=bool)
+        from scipy.spatial import cKDTree
+
+        return cKDTree(points).query(cand)[0] >= self.p.clearance
+
     def _return_point(self, pose, ranges, start, heading, beam):
         """Original waypoint index where the probe from ``start`` along ``heading`` meets the path
-        past every obstructed waypoint, clear of every scan point; None if there is none."""
+        past the obstruction, clear of every scan point; None if there is none."""
         reading = float(ranges[beam])
         length = min(reading, self.range_max) if np.isfinite(reading) else self.range_max
         points, _, _ = self._points(ranges, pose)
-        obstructed = self._obstructed(points, 0)
-        past = int(obstructed.max()) + 1 if len(obstructed) and obstructed.max() >= 0 else 0
-        past = max(past, self.progress)
-        if past > self.last:
-            return None
+        past = max(self._past(points), self.progress)
+        clear = self._clear_after(points)[max(0, past - self._past(points)):]
         cand = self.path[past:]
+        if len(cand) == 0:
+            return None
         u = np.array([math.cos(heading), math.sin(heading)])
         rel = cand - start
         along = rel @ u
         across = np.abs(rel[:, 0] * u[1] - rel[:, 1] * u[0])
-        ok = (along >= 0) & (along <= length) & (across <= self.return_radius)
-        if not ok.any():
-            return None
-        if len(points):
-            from scipy.spatial import cKDTree
-
-            clear = cKDTree(points).query(cand[ok])[0] >= self.p.clearance
-        else:
-            clear = np.ones(int(ok.sum()), dtype=bool)
-        idx = np.flatnonzero(ok)[clear]
+        idx = np.flatnonzero((along >= 0) & (along <= length) & (across <= self.return_radius)
+                            & clear)
         if len(idx) == 0:
             return None
         return past + int(idx[np.argmin(along[idx])])
@@ -509,11 +543,12 @@ class CollisionMonitor:
     def triggered(self, ranges, v: float) -> bool:
         """Whether the zone for forward speed ``v`` [m/s] holds enough scan points."""
         r = np.asarray(ranges, dtype=float)
-        r = np.where(np.isnan(r), self.range_min, r)
-        near = r <= self.hx + max(v, 0.0) * self.time + self.hy
+        reach = self.hx + max(v, 0.0) * self.time + self.hy
+        near = (r <= reach) | np.isnan(r)
         if np.count_nonzero(near) < self.min_points:
             return False
-        x, y = r[near] * self.cos[near], r[near] * self.sin[near]
+        rn = np.where(np.isnan(r[near]), self.range_min, r[near])
+        x, y = rn * self.cos[near], rn * self.sin[near]
         inside = (x >= -self.hx) & (x <= self.hx + max(v, 0.0) * self.time) & (np.abs(y) <= self.hy)
         return int(np.count_nonzero(inside)) >= self.min_points
 
