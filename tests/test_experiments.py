@@ -79,16 +79,20 @@ def test_timing_against_figure_7_2_2(table):
 
 
 def test_segment_length_study_shows_both_failures():
-    seg = ex.segment_length_study(lengths=(0.25, 1.0, 3.0))
+    seg = ex.segment_length_study(lengths=(0.25, 0.5, 1.0, 3.0))
     ok = seg["reached_goal"].astype(bool).to_dict()
-    assert ok == {0.25: False, 1.0: True, 3.0: False}
-    assert (seg.loc[[0.25, 3.0], "stop_reason"] == "no_opening").all()
+    # near the walls only 0.5 m works: 0.25 m curls in front of the boxes, 1 m heads for the
+    # wall (the collision monitor stops it), 3 m finds no lateral opening that long
+    assert ok == {0.25: False, 0.5: True, 1.0: False, 3.0: False}
+    assert seg.loc[0.25, "stop_reason"] == "no_opening" and seg.loc[3.0, "stop_reason"] == "no_opening"
+    assert seg.loc[1.0, "stop_reason"] == "safety_stop"
     assert not seg["collided"].astype(bool).any()
+    assert len(ex.plot_segment_runs(seg)) == 4
 
 
 def test_findings_08_verdicts(table):
     timing = ex.timing_table(table.runs[("default_obstacle", "modes")])
-    seg = ex.segment_length_study(lengths=(0.25, 1.0, 3.0))
+    seg = ex.segment_length_study(lengths=(0.25, 0.5, 1.0, 3.0))
     found = ex.findings_08(table, timing, seg)
     assert all(f.verdict in VERDICTS for f in found)
     assert [f.verdict for f in found] == ["holds"] * 6 + ["partly", "holds"]
@@ -111,10 +115,10 @@ def _ends_safely(run):
     return m
 
 
-def test_obstacle_on_the_start_pose_is_a_collision_at_once():
+def test_obstacle_on_the_start_pose_ends_at_once():
     run = pp.simulate(PATH, obstacles=[pp.Box((0.0, 0.0), (0.4, 0.4))], replan=True)
-    assert run.metrics["stop_reason"] == "collision"
-    assert run.metrics["ticks"] == 1 and run.metrics["path_length_driven"] == 0.0
+    assert run.metrics["stop_reason"] == "start_blocked"
+    assert run.metrics["path_length_driven"] == 0.0
 
 
 def test_obstacle_just_ahead_of_the_start_stops():
@@ -127,10 +131,6 @@ def test_obstacle_on_the_goal_ends_with_a_stated_reason():
     assert not m["reached_goal"] and m["stop_reason"] != "goal"
 
 
-@pytest.mark.xfail(strict=True, reason="a 0.4 m box centred on the goal is not recognised as "
-                   "covering it (its face is 0.2 m from the goal, beyond half the robot's width "
-                   "plus detect_margin, 0.189 m), so the replanner goes round it and ends with "
-                   "'no_return_point' instead of 'goal_blocked'; reported to the lead")
 def test_obstacle_on_the_goal_is_goal_blocked():
     run = pp.simulate(PATH, obstacles=[pp.Box((8.0, 0.0), (0.4, 0.4))], replan=True)
     assert run.metrics["stop_reason"] == "goal_blocked"

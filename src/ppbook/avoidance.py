@@ -27,7 +27,6 @@ to the obstacle's edge, alpha: half the front window). This module
 from __future__ import annotations
 
 import math
-import os
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -47,12 +46,6 @@ OUTCOMES = ("avoided", "stopped", "collided", "other")
 #: replanner stop reasons that count as "stopped" (the robot halted before the obstacle)
 _STOPPED = ("stopped_obstacle", "safety_stop", "no_opening", "no_return_point", "goal_blocked",
             "no_path")
-
-
-def _fast_mode() -> bool:
-    """Whether ``PPBOOK_FAST=1`` asks for small sizes (CI). Private: main has no shared helper
-    (``ppbook.studies.fast_mode``) yet; the lead may replace this one with it."""
-    return os.environ.get("PPBOOK_FAST") == "1"
 
 
 # --------------------------------------------------------------------------- figure 4.6
@@ -412,9 +405,10 @@ def feasibility_study(n=None, *, b_range=(0.05, 1.3), d_range=(0.5, 2.2), offset
     import pandas as pd
 
     from .replanner import ReplannerParams
+    from .studies import fast_mode
 
     if n is None:
-        n = 24 if _fast_mode() else 160
+        n = 24 if fast_mode() else 160
     b, d, off = sample_cases(n, b_range=b_range, d_range=d_range, offset_range=offset_range,
                              seed=seed)
     alpha = math.radians(alpha_deg)

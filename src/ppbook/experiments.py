@@ -341,14 +341,14 @@ def timing_table(run):
 def segment_length_study(lengths=None, name="alt1_segment_length", **params):
     """Experiment ``name`` (modes) with each ``mode2_segment_length`` [m]: the effect the seed's
     4.2.13 describes (short: curly, long: the robot strays and is lost, figure 4.17).
-    ``lengths`` [m] default to six values from 0.25 to 3 (three under ``PPBOOK_FAST=1``).
+    ``lengths`` [m] default to six values from 0.25 to 3 (four under ``PPBOOK_FAST=1``).
     Returns a DataFrame indexed by the length, and the runs in ``.attrs["runs"]``."""
     import pandas as pd
 
-    from .avoidance import _fast_mode
+    from .studies import fast_mode
 
     if lengths is None:
-        lengths = (0.25, 1.0, 3.0) if _fast_mode() else (0.25, 0.5, 1.0, 1.5, 2.0, 3.0)
+        lengths = (0.25, 0.5, 1.0, 3.0) if fast_mode() else (0.25, 0.5, 1.0, 1.5, 2.0, 3.0)
     exp = get_experiment(name)
     rows, runs = {}, {}
     for length in lengths:
@@ -361,6 +361,30 @@ def segment_length_study(lengths=None, name="alt1_segment_length", **params):
     table.index.name = "mode2_segment_length [m]"
     table.attrs["runs"] = runs
     return table
+
+
+def plot_segment_runs(segments, lengths=None, axes=None):
+    """The runs of :func:`segment_length_study` side by side (figure 4.12 each), titled with the
+    segment length and the stop reason. ``lengths`` default: all of them. Returns the Axes."""
+    import matplotlib.pyplot as plt
+
+    from .plots.replanner import plot_avoidance
+
+    runs = segments.attrs["runs"]
+    lengths = sorted(runs) if lengths is None else list(lengths)
+    if axes is None:
+        cols = min(3, len(lengths))
+        rows = -(-len(lengths) // cols)
+        _, axes = plt.subplots(rows, cols, figsize=(5.2 * cols, 4.4 * rows), layout="constrained",
+                               squeeze=False)
+        for ax in axes.ravel()[len(lengths):]:
+            ax.set_visible(False)
+    flat = np.asarray(axes).ravel()
+    for k, (ax, length) in enumerate(zip(flat, lengths)):
+        run = runs[length]
+        plot_avoidance(run, ax=ax, legend=k == len(lengths) - 1,
+                       title=f"segment {length:g} m: {run.metrics['stop_reason']}")
+    return flat[:len(lengths)]
 
 
 def findings_08(table: ExperimentTable, timing=None, segments=None) -> list:
@@ -413,4 +437,4 @@ def findings_08(table: ExperimentTable, timing=None, segments=None) -> list:
 
 __all__ = ["Experiment", "ExperimentTable", "Placement", "SEED_TIMES_7_2", "experiment_table", "overview",
            "findings_08", "get_experiment", "list_experiments", "mode_times",
-           "segment_length_study", "timing_table", "variant"]
+           "plot_segment_runs", "segment_length_study", "timing_table", "variant"]
