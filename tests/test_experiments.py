@@ -95,7 +95,8 @@ def test_findings_08_verdicts(table):
     seg = ex.segment_length_study(lengths=(0.25, 0.5, 1.0, 3.0))
     found = ex.findings_08(table, timing, seg)
     assert all(f.verdict in VERDICTS for f in found)
-    assert [f.verdict for f in found] == ["holds"] * 6 + ["partly", "holds"]
+    # re-planning is sooner everywhere but in the corridor, where it detours through the rooms
+    assert [f.verdict for f in found] == ["holds"] * 5 + ["partly", "holds", "partly", "holds"]
 
 
 def test_table_plot(table):

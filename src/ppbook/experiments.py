@@ -30,6 +30,8 @@ from .errors import ParameterError, require
 #: columns of :func:`experiment_table` (per strategy)
 TABLE_METRICS = ("reached_goal", "collided", "stop_reason", "time_to_goal", "rms_cross_track",
                  "min_clearance", "obstacles_avoided", "path_length_driven")
+#: the table's column for ``rms_cross_track``, in millimetres (metres would print as 0.00)
+RMS_MM = "rms_cross_track [mm]"
 
 
 @dataclass(frozen=True)
@@ -244,7 +246,9 @@ def variant(name: str, s=None, size=None, lateral=None) -> Experiment:
 
 def _row(run) -> dict:
     m = run.metrics
-    return {k: m[k] for k in TABLE_METRICS} | {"obstacles": len(run.obstacles)}
+    row = {(RMS_MM if k == "rms_cross_track" else k): m[k] for k in TABLE_METRICS}
+    row[RMS_MM] = 1e3 * row[RMS_MM]
+    return row | {"obstacles": len(run.obstacles)}
 
 
 @dataclass(frozen=True, eq=False)
@@ -255,7 +259,7 @@ class ExperimentTable:
     ----------
     table : pandas.DataFrame
         Index: experiment name; columns a MultiIndex (strategy, metric) with the metrics of
-        :data:`TABLE_METRICS` [s, m].
+        :data:`TABLE_METRICS` [s, m; the RMS cross-track error in mm] and ``obstacles``.
     runs : dict
         (name, strategy) -> Run.
     """
@@ -373,7 +377,7 @@ def plot_segment_runs(segments, lengths=None, axes=None):
     runs = segments.attrs["runs"]
     lengths = sorted(runs) if lengths is None else list(lengths)
     if axes is None:
-        cols = min(3, len(lengths))
+        cols = 2 if len(lengths) == 4 else min(3, len(lengths))
         rows = -(-len(lengths) // cols)
         _, axes = plt.subplots(rows, cols, figsize=(5.2 * cols, 4.4 * rows), layout="constrained",
                                squeeze=False)
@@ -415,6 +419,16 @@ def findings_08(table: ExperimentTable, timing=None, segments=None) -> list:
                            "least as many experiments as the seed's modes",
                            f"goal reached: modes {wins['modes']}, costmap {wins['costmap']} of {len(t)}",
                            verdict(wins["costmap"] >= wins["modes"])))
+        obst = t[t["modes", "obstacles"].astype(int) > 0]
+        done = obst[obst[("modes", "reached_goal")].astype(bool) & obst[("costmap", "reached_goal")].astype(bool)]
+        ratio = (done[("costmap", "time_to_goal")].astype(float)
+                 / done[("modes", "time_to_goal")].astype(float))
+        faster = int((ratio < 1).sum())
+        out.append(Finding("ppbook", "re-planning reaches the goal sooner than the seed's modes "
+                           "(experiments with obstacles that both finish)",
+                           f"sooner in {faster} of {len(done)}; time ratio costmap/modes "
+                           f"{ratio.min():.2f}..{ratio.max():.2f} (median {ratio.median():.2f})",
+                           verdict(len(done) > 0 and faster == len(done), partly=faster > len(done) / 2)))
         collisions = int(t[("modes", "collided")].astype(bool).sum() + t[("costmap", "collided")].astype(bool).sum())
         out.append(Finding("ppbook", "neither strategy drives into an obstacle or a wall",
                            f"{collisions} collisions in {2 * len(t)} runs", verdict(collisions == 0)))
