@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 import ppbook as pp
@@ -127,8 +127,7 @@ def test_any_grid_case_inside_the_condition_is_avoided(b_cells, d_cells):
     the explicit KNOWN_FAILURES, for which the measured failure (a stated stop, no contact) is
     asserted instead."""
     b, d = round(0.05 * b_cells, 2), round(0.05 * d_cells, 2)
-    if not d - b > 0.5 + 1e-9:
-        return
+    assume(d - b > 0.5 + 1e-9)
     run = av.simulate_case(b, d)
     if (b, d) in KNOWN_FAILURES:
         assert run.metrics["stop_reason"] == "no_opening" and not run.metrics["collided"]
