@@ -113,13 +113,19 @@ class RegulatedPurePursuitParams:
         Floor [m/s] of the curvature-regulated speed. Nav2's default 0.25 is above the Burger's
         0.22 m/s, which silently disables the regulation; ppbook uses 0.05.
     approach_distance : float
-        Remaining path length [m] below which the speed is scaled down towards the goal (Nav2 0.6).
+        Remaining path length [m] below which the speed is scaled down towards the goal, by the
+        straight-line distance to the path's end over this distance (Nav2's
+        ``approach_velocity_scaling_dist``, 0.6: the trigger integrates the path, the scaling uses
+        the Euclidean distance, "to get smooth scaling, regardless of path density").
     min_approach_speed : float
         Floor [m/s] of the approach slow-down (Nav2 0.05).
     rotate_to_heading_angle : float
         Rotate in place when the carrot is more than this far off the heading [rad] (Nav2 0.785).
     rotate_to_heading_rate : float
         Yaw rate of that rotation [rad/s] (Nav2 1.8).
+    max_angular_accel : float
+        Angular acceleration limit of the rotation [rad/s²] (Nav2 3.2): each tick the yaw rate
+        moves at most ``max_angular_accel·dt`` toward ``rotate_to_heading_rate``.
     """
 
     lookahead_time: float = 1.5
@@ -132,10 +138,12 @@ class RegulatedPurePursuitParams:
     min_approach_speed: float = 0.05
     rotate_to_heading_angle: float = 0.785
     rotate_to_heading_rate: float = 1.8
+    max_angular_accel: float = 3.2
 
     def __post_init__(self):
         require_positive(self, "lookahead_time", "min_lookahead", "max_lookahead",
-                  "regulated_min_radius", "rotate_to_heading_angle", "rotate_to_heading_rate")
+                  "regulated_min_radius", "rotate_to_heading_angle", "rotate_to_heading_rate",
+                  "max_angular_accel")
         require_non_negative(self, "regulated_min_speed", "approach_distance", "min_approach_speed")
         require(self.min_lookahead <= self.max_lookahead,
                 f"min_lookahead ({self.min_lookahead}) must not exceed max_lookahead "
@@ -520,11 +528,12 @@ class LateralPID(_Tracker):
 class RegulatedPurePursuit(_Tracker):
     """Nav2 Regulated Pure Pursuit (velocity-scaled lookahead, curvature and approach regulation)."""
 
-    def __init__(self, path, pp, rpp: RegulatedPurePursuitParams, max_yaw_rate):
+    def __init__(self, path, pp, rpp: RegulatedPurePursuitParams, max_yaw_rate, dt):
         super().__init__(path, pp, ContinuousTarget(path))
         self.rpp = rpp
         self.max_yaw_rate = max_yaw_rate
-        self.v_last = 0.0
+        self.dw = rpp.max_angular_accel * dt
+        self.v_last = self.w_last = 0.0
 
     def step(self, x, y, yaw):
         if self._at_goal(x, y):
@@ -540,8 +549,10 @@ class RegulatedPurePursuit(_Tracker):
         self.lookahead = L
         d2 = dx * dx + dy * dy
         if abs(math.atan2(dy, dx)) > rpp.rotate_to_heading_angle:
-            self.v_last = 0.0
-            return 0.0, math.copysign(min(rpp.rotate_to_heading_rate, self.max_yaw_rate), dy)
+            want = math.copysign(min(rpp.rotate_to_heading_rate, self.max_yaw_rate), dy)
+            w = min(max(want, self.w_last - self.dw), self.w_last + self.dw)
+            self.v_last, self.w_last = 0.0, w
+            return 0.0, w
         curvature = 2.0 * dy / d2 if d2 > 1e-12 else 0.0
         v = self.speed
         if curvature != 0.0:
@@ -549,11 +560,12 @@ class RegulatedPurePursuit(_Tracker):
             if radius < rpp.regulated_min_radius:
                 v *= radius / rpp.regulated_min_radius
         v = max(v, rpp.regulated_min_speed)
-        remaining = self.target.remaining
-        if remaining < rpp.approach_distance and rpp.approach_distance > 0:
-            v = max(min(v, v * remaining / rpp.approach_distance), rpp.min_approach_speed)
+        if self.target.remaining < rpp.approach_distance and rpp.approach_distance > 0:
+            tg = self.target
+            to_end = math.hypot(tg.px[tg.last] - x, tg.py[tg.last] - y)
+            v = min(v, max(v * to_end / rpp.approach_distance, rpp.min_approach_speed))
         v = min(v, self.speed)
-        self.v_last = v
+        self.v_last, self.w_last = v, v * curvature
         return v, v * curvature
 
 
@@ -667,7 +679,7 @@ def make_controller(name, path, params, dt):
         return LateralPID(path, params.pure_pursuit, params.lateral_pid, dt)
     if name == "regulated_pure_pursuit":
         return RegulatedPurePursuit(path, params.pure_pursuit, params.regulated,
-                                    params.robot.max_yaw_rate)
+                                    params.robot.max_yaw_rate, dt)
     if name == "pid":
         return GoToGoal(path, params.go_to_goal, params.robot)
     import difflib
