@@ -6,6 +6,7 @@ Run: ``python benchmarks/bench_replanner.py``. Prints
   Python ray marcher (1 cm steps, the straightforward first version), on the default map;
 * a 60 s mission at 20 Hz with the lidar and the replanner (one box avoided) against the same
   mission without obstacles or lidar, and against the lidar alone (replan on, nothing to avoid);
+  and a planned mission on the default map (walls in view all the way) with and without them;
 * the latency of notebook 04's explorer with the replanner on (simulate + draw + PNG).
 """
 
@@ -80,6 +81,14 @@ def main():
           f"replanner, nothing to avoid {lidar_t * 1e3:.1f} ms ({lidar_t / plain_t:.1f}x); one box "
           f"avoided ({avoid.metrics['stop_reason']}) {avoid_t * 1e3:.1f} ms "
           f"({avoid_t / plain_t:.1f}x the plain mission)")
+
+    cm = pp.seed_costmap(gm)
+    plan = pp.plan(cm, (-5.5, -4.5), (-5.5, 6.2))
+    plain_t, plain = best_of(lambda: pp.simulate(plan, gridmap=gm), repeat=3)
+    lidar_t, run = best_of(lambda: pp.simulate(plan, gridmap=gm, replan=True), repeat=3)
+    print(f"default map, planned mission ({plain.metrics['duration']:.0f} s, walls in view all the "
+          f"way): no lidar {plain_t * 1e3:.1f} ms; lidar + replanner + monitor {lidar_t * 1e3:.1f} ms "
+          f"({lidar_t / plain_t:.1f}x; {run.metrics['stop_reason']})")
 
     try:
         from ppbook.widgets.replanner import replanner_explorer

@@ -124,13 +124,17 @@ def _kernel():
 _SCAN = None
 
 
-def _scan_py(x, y, yaw, occupied, res, ox, oy, oyaw, boxes, circles, n, rmin, rmax, out):
-    """Ray cast ``n`` beams from (x, y, yaw); writes the hit distance [m] into ``out``: inf beyond
-    ``rmax`` or without a hit, nan closer than ``rmin``.
+def _scan_py(x, y, yaw, occupied, skip, res, ox, oy, oyaw, boxes, circles, n, rmin, rmax, out,
+             kind):
+    """Ray cast ``n`` beams from (x, y, yaw); writes the hit distance [m] into ``out`` (inf beyond
+    ``rmax`` or without a hit, nan closer than ``rmin``) and what was hit into ``kind`` (0 none,
+    1 a wall of the map, 2 an obstacle).
 
-    ``occupied`` is a uint8 grid (1 = wall) in map order, ``boxes`` rows (cx, cy, hx, hy, yaw),
-    ``circles`` rows (cx, cy, r). The grid walk is Amanatides & Woo's: it visits every cell a ray
-    crosses, in order, so the first occupied one is the exact hit.
+    ``occupied`` is a uint8 grid (1 = wall) in map order; ``skip`` [cells] is how far a ray may
+    jump from each cell without meeting a wall (the distance transform less √2, see
+    :class:`Lidar`); ``boxes`` rows (cx, cy, hx, hy, yaw), ``circles`` rows (cx, cy, r). Between
+    jumps the grid walk is Amanatides & Woo's: it visits every cell a ray crosses, in order, so
+    the first occupied one is the exact hit.
     """
     rows, cols = occupied.shape
     co, so = math.cos(oyaw), math.sin(oyaw)
@@ -139,6 +143,7 @@ def _scan_py(x, y, yaw, occupied, res, ox, oy, oyaw, boxes, circles, n, rmin, rm
         a = yaw + i * (2.0 * math.pi / n)
         dxw, dyw = math.cos(a), math.sin(a)
         best = math.inf
+        what = 0
         # --- static map
         if rows > 0:
             dx, dy = co * dxw + so * dyw, -so * dxw + co * dyw
@@ -167,7 +172,22 @@ def _scan_py(x, y, yaw, occupied, res, ox, oy, oyaw, boxes, circles, n, rmin, rm
                 if 0 <= row < rows and 0 <= col < cols:
                     if occupied[row, col]:
                         best = t * res
+                        what = 1
                         break
+                    jump = skip[row, col]
+                    if jump > 1.0:                                # free space: leap, then re-walk
+                        t += jump
+                        px, py = cx + t * dx, cy + t * dy
+                        col, row = int(math.floor(px)), int(math.floor(py))
+                        if dx > 0:
+                            t_c = t + (col + 1 - px) * t_dc
+                        elif dx < 0:
+                            t_c = t + (px - col) * t_dc
+                        if dy > 0:
+                            t_r = t + (row + 1 - py) * t_dr
+                        elif dy < 0:
+                            t_r = t + (py - row) * t_dr
+                        continue
                 elif ((col < 0 and step_c < 0) or (col >= cols and step_c > 0)
                       or (row < 0 and step_r < 0) or (row >= rows and step_r > 0)):
                     break                                         # left the map for good
@@ -200,7 +220,7 @@ def _scan_py(x, y, yaw, occupied, res, ox, oy, oyaw, boxes, circles, n, rmin, rm
             if hit and t0 <= t1 and t1 >= 0.0:
                 d = max(t0, 0.0)
                 if d < best:
-                    best = d
+                    best, what = d, 2
         # --- cylinders
         for c in range(circles.shape[0]):
             qx, qy = x - circles[c, 0], y - circles[c, 1]
@@ -213,11 +233,13 @@ def _scan_py(x, y, yaw, occupied, res, ox, oy, oyaw, boxes, circles, n, rmin, rm
                 if t1 >= 0.0:
                     d = max(t0, 0.0)
                     if d < best:
-                        best = d
+                        best, what = d, 2
         out[i] = math.inf if best > rmax else (math.nan if best < rmin else best)
+        kind[i] = what if best <= rmax else 0
 
 
 _EMPTY_GRID = np.zeros((0, 0), dtype=np.uint8)
+_EMPTY_SKIP = np.zeros((0, 0), dtype=float)
 
 
 def obstacle_arrays(obstacles, t: float = math.inf):
@@ -234,6 +256,12 @@ def obstacle_arrays(obstacles, t: float = math.inf):
 class Lidar:
     """A lidar in one world: the static grid prepared once, then :meth:`scan` per tick.
 
+    After each scan :attr:`labels` (n,) uint8 says what each beam hit: 0 nothing, 1 a wall of the
+    map, 2 an obstacle unknown to the planner (what a perfect look-up of the hit in the map tells).
+    Free space is crossed in leaps: from a cell whose centre is D cells from the nearest wall
+    centre, no wall is nearer than D − √2 cells to any point of the cell, so a ray jumps that far
+    and walks cell by cell only near walls.
+
     Parameters
     ----------
     world : ppbook.world.World or None
@@ -249,14 +277,18 @@ class Lidar:
         st = world.static if world is not None else None
         if st is not None:
             self.grid = np.ascontiguousarray(st.occupied, dtype=np.uint8)
+            free = np.where(np.isfinite(st.free_cells), st.free_cells, 1e9)
+            self.skip = np.ascontiguousarray(np.maximum(free - math.sqrt(2.0), 0.0))
             self.res, self.ox, self.oy, self.oyaw = st.res, st.ox, st.oy, st.oyaw
         else:
-            self.grid, self.res, self.ox, self.oy, self.oyaw = _EMPTY_GRID, 1.0, 0.0, 0.0, 0.0
+            self.grid, self.skip = _EMPTY_GRID, _EMPTY_SKIP
+            self.res, self.ox, self.oy, self.oyaw = 1.0, 0.0, 0.0, 0.0
         self.obstacles = world.obstacles if world is not None else ()
         self._kernel = _kernel() if compiled else _scan_py
         self._rng = np.random.default_rng(self.params.lidar_seed)
         self._arrays = {}
         self._no_boxes, self._no_circles = obstacle_arrays(())
+        self.labels = np.zeros(self.params.lidar_beams, dtype=np.uint8)
 
     def _present(self, t):
         if not self.obstacles:
@@ -271,9 +303,10 @@ class Lidar:
         p = self.params
         boxes, circles = self._present(t)
         out = np.empty(p.lidar_beams)
-        self._kernel(float(pose[0]), float(pose[1]), float(pose[2]), self.grid, self.res,
-                     self.ox, self.oy, self.oyaw, boxes, circles, p.lidar_beams, p.range_min,
-                     p.range_max, out)
+        self.labels = np.empty(p.lidar_beams, dtype=np.uint8)
+        self._kernel(float(pose[0]), float(pose[1]), float(pose[2]), self.grid, self.skip,
+                     self.res, self.ox, self.oy, self.oyaw, boxes, circles, p.lidar_beams,
+                     p.range_min, p.range_max, out, self.labels)
         if p.range_noise > 0:
             finite = np.isfinite(out)
             out[finite] += p.range_noise * self._rng.standard_normal(int(finite.sum()))

@@ -82,6 +82,11 @@ class ReplannerParams:
         half the waypoint spacing an obstacle can slip between waypoints (a warning says so).
     detect_margin : float
         The footprint rule's margin [m] beyond the robot's half-width.
+    ignore_map_walls : bool
+        Detection skips scan points on the map's own walls (the planner knew them; a perfect
+        look-up of each hit in the map, :attr:`ppbook.lidar.Lidar.labels`). The seed compared
+        every point; with a costmap-planned path walls are far from it and the result is the same,
+        only faster. Openings, return points and the collision monitor always use every point.
     lateral_window_deg : float
         Width [deg] of the mode-2 lateral scan, from straight ahead toward the obstacle's side.
     clearance : float
@@ -110,6 +115,7 @@ class ReplannerParams:
     detection: str = "footprint"
     detect_tolerance: float = 0.05
     detect_margin: float = 0.1
+    ignore_map_walls: bool = True
     lateral_window_deg: float = 90.0
     clearance: float = 0.25
     max_mode2_segments: int = 6
@@ -356,6 +362,12 @@ class PathWatch:
         self.record(t, "stop", detail=f"{reason}: {detail}" if detail else reason)
         return self._update(stop=reason)
 
+    def _detection_mask(self, labels):
+        """Beams detection looks at: the front 180°, without map walls when they are known."""
+        if labels is None or not self.p.ignore_map_walls:
+            return self.front
+        return self.front & (np.asarray(labels) != 1)
+
     def _obstruction(self, points, r):
         """(range [m], point, waypoint) of the nearest scan point obstructing the path ahead,
         or None."""
@@ -386,10 +398,11 @@ class Replanner(PathWatch):
         self.segments = 0
         self.avoided = 0
 
-    def step(self, t: float, pose, ranges) -> Update:
-        """One tick: ``pose`` (x, y, yaw) the robot believes it has, ``ranges`` the scan."""
+    def step(self, t: float, pose, ranges, labels=None) -> Update:
+        """One tick: ``pose`` (x, y, yaw) the robot believes it has, ``ranges`` the scan and, if
+        known, ``labels`` (what each beam hit: :attr:`ppbook.lidar.Lidar.labels`)."""
         if self.mode == 0:
-            return self._detect(t, pose, ranges)
+            return self._detect(t, pose, ranges, labels)
         L = self._lookahead() or self.lookahead
         if not self._reached(pose, self.wp2, L):
             return self._update()
@@ -402,10 +415,10 @@ class Replanner(PathWatch):
             return self._update(follow=(self.return_index, self.last))
         return self._go_round(t, pose, ranges)
 
-    def _detect(self, t, pose, ranges):
+    def _detect(self, t, pose, ranges, labels):
         x, y, yaw = pose
         self._advance_progress(x, y)
-        points, r, _ = self._points(ranges, pose, self.front)
+        points, r, _ = self._points(ranges, pose, self._detection_mask(labels))
         seen = self._obstruction(points, r)
         if seen is None:
             self.sighted = None

@@ -69,7 +69,7 @@ class CostmapReplanner(PathWatch):
         pts = np.asarray(interpolate(route.waypoints, **{**self.interp, "costmap": marked}), float)
         return pts, f"{len(route.waypoints)} waypoints, {route.length:.2f} m"
 
-    def step(self, t: float, pose, ranges):
+    def step(self, t: float, pose, ranges, labels=None):
         """One tick (as :meth:`ppbook.replanner.Replanner.step`)."""
         x, y, _ = pose
         self._advance_progress(x, y)
@@ -77,7 +77,7 @@ class CostmapReplanner(PathWatch):
             self.mode = 0
             self.avoided += 1
             self.record(t, "rejoined", x=x, y=y, detail="past the obstruction")
-        points, r, _ = self._points(ranges, pose, self.front)
+        points, r, _ = self._points(ranges, pose, self._detection_mask(labels))
         seen = self._obstruction(points, r)
         if seen is None or seen[0] > self.p.detect_distance:
             return self._update()

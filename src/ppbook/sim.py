@@ -420,7 +420,7 @@ def _loop(ctrl, start, robot, dt, time_limit, world, sensing, speeds, release_ru
             ranges = lidar.scan((x, y, yaw), t)
             scans.append(ranges)
         if not stopped and planner is not None:
-            upd = planner.step(t, (ox, oy, oyaw), ranges)
+            upd = planner.step(t, (ox, oy, oyaw), ranges, lidar.labels)
             if upd.append is not None:
                 ctrl.extend(upd.append)
                 chunks.append(upd.append)
