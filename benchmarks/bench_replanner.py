@@ -97,8 +97,12 @@ def main():
     import matplotlib
 
     matplotlib.use("Agg")
-    box_widget = replanner_explorer()
-    latency, _ = best_of(box_widget.refresh, repeat=5)
+    import contextlib
+    import io
+
+    with contextlib.redirect_stdout(io.StringIO()):
+        box_widget = replanner_explorer()
+        latency, _ = best_of(box_widget.refresh, repeat=5)
     print(f"notebook 04 explorer with the replanner on (simulate + draw + PNG): {latency * 1e3:.0f} ms")
 
 

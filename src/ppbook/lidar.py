@@ -276,9 +276,7 @@ class Lidar:
         self.world = world
         st = world.static if world is not None else None
         if st is not None:
-            self.grid = np.ascontiguousarray(st.occupied, dtype=np.uint8)
-            free = np.where(np.isfinite(st.free_cells), st.free_cells, 1e9)
-            self.skip = np.ascontiguousarray(np.maximum(free - math.sqrt(2.0), 0.0))
+            self.grid, self.skip = st.ray_grids()
             self.res, self.ox, self.oy, self.oyaw = st.res, st.ox, st.oy, st.oyaw
         else:
             self.grid, self.skip = _EMPTY_GRID, _EMPTY_SKIP

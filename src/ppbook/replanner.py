@@ -302,6 +302,8 @@ class PathWatch:
         """World points (k, 2), their ranges and beam indices, of valid finite readings."""
         r = np.asarray(ranges, dtype=float)
         ok = np.isfinite(r) if mask is None else np.isfinite(r) & mask
+        if not ok.any():
+            return np.empty((0, 2)), np.empty(0), np.empty(0, dtype=int)
         idx = np.flatnonzero(ok)
         x, y, yaw = pose
         c, s = math.cos(yaw), math.sin(yaw)
@@ -366,7 +368,7 @@ class PathWatch:
         """Beams detection looks at: the front 180°, without map walls when they are known."""
         if labels is None or not self.p.ignore_map_walls:
             return self.front
-        return self.front & (np.asarray(labels) != 1)
+        return self.front & (np.asarray(labels) == 2)
 
     def _obstruction(self, points, r):
         """(range [m], point, waypoint) of the nearest scan point obstructing the path ahead,

@@ -220,6 +220,16 @@ class StaticMap:
                            else np.full(self.occupied.shape, np.inf))
         self._edt_m = (self.free_cells * self.res).tolist()
         self._distance = None
+        self._rays = None
+
+    def ray_grids(self):
+        """(walls uint8, leap [cells]) for the lidar's ray walk, built once: a ray in a cell may
+        leap the cell centre's distance to the nearest wall centre less √2 without meeting a wall."""
+        if self._rays is None:
+            free = np.where(np.isfinite(self.free_cells), self.free_cells, 1e9)
+            self._rays = (np.ascontiguousarray(self.occupied, dtype=np.uint8),
+                          np.ascontiguousarray(np.maximum(free - math.sqrt(2.0), 0.0)))
+        return self._rays
 
     def to_grid(self, x, y):
         """World point -> metres in the map frame (origin at the lower-left cell corner)."""
