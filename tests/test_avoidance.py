@@ -95,6 +95,13 @@ def test_findings_03_verdicts(study):
     assert study.window_agreement > study.agreement
 
 
+def test_off_centre_finding(study):
+    shifted = av.feasibility_study(n=24, offset_range=(0.0, 0.3), seed=1)
+    assert (shifted.table["offset"].abs() > 0).all()
+    found = av.findings_03(study, shifted=shifted)
+    assert len(found) == 7 and found[-1].verdict == "holds"
+
+
 def _rejoined_and_reached(run):
     """The robot rejoined the original path past the obstacle and reached the goal."""
     m = run.metrics

@@ -438,8 +438,10 @@ def feasibility_study(n=None, *, b_range=(0.05, 1.3), d_range=(0.5, 2.2), offset
 # --------------------------------------------------------------------------- findings
 
 
-def findings_03(study: FeasibilityStudy, geometry: AvoidanceGeometry | None = None) -> list:
-    """Notebook 03's findings from a :class:`FeasibilityStudy` (and the seed's numbers).
+def findings_03(study: FeasibilityStudy, geometry: AvoidanceGeometry | None = None,
+                shifted: FeasibilityStudy | None = None) -> list:
+    """Notebook 03's findings from a :class:`FeasibilityStudy` of centred boxes (and the seed's
+    numbers, and optionally a study of off-centre boxes, ``shifted``).
 
     Returns a list of :class:`ppbook.Finding`.
     """
@@ -480,7 +482,13 @@ def findings_03(study: FeasibilityStudy, geometry: AvoidanceGeometry | None = No
         Finding("ppbook", "no case drives into the obstacle (the collision monitor and the "
                 "openings' clearance hold)", f"{collided} collisions in {len(t)} cases",
                 verdict(collided == 0)),
-    ]
+    ] + ([] if shifted is None else [
+        Finding("4.2.8", "off-centre boxes follow the same condition, with b the distance to the "
+                "nearer edge", f"agreement {100 * shifted.agreement:.0f} % over {len(shifted.table)} "
+                f"off-centre cases, {100 * study.agreement:.0f} % centred",
+                verdict(abs(shifted.agreement - study.agreement) <= 0.05,
+                        partly=abs(shifted.agreement - study.agreement) <= 0.15)),
+    ])
 
 
 __all__ = ["AvoidanceGeometry", "BOUNDING_BOX", "FeasibilityStudy", "OUTCOMES", "avoidance_geometry",
