@@ -142,6 +142,19 @@ def test_any_grid_case_inside_the_condition_is_avoided(b_cells, d_cells):
     _rejoined_and_reached(run)
 
 
+@settings(max_examples=20, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(alpha_deg=st.floats(30.0, 60.0), b=st.floats(0.05, 1.0), frac=st.floats(0.01, 1.0))
+def test_other_front_windows_inside_the_condition(alpha_deg, b, frac):
+    """Any window half-width 30..60° (``front_window_deg``) and any d with d·tan(alpha) − b >
+    0.5 m (up to 3.3 m, inside the lidar's 3.5 m): avoided, rejoined, goal reached. (Boxes reach
+    at most 1 m across here; wider ones are the grid test's, with its known failures.)"""
+    d_min = float(av.min_detect_distance(b, math.radians(alpha_deg))) + 0.01
+    assume(d_min < 3.3)
+    d = d_min + frac * (3.3 - d_min)
+    assert pp.avoidance_margin(d, b, math.radians(alpha_deg)) > 0.5
+    _rejoined_and_reached(av.simulate_case(b, d, alpha_deg=alpha_deg))
+
+
 @pytest.mark.parametrize("b, d", sorted(KNOWN_FAILURES))
 def test_known_failures_stop_before_the_box(b, d):
     """Each known counterexample ends with a stated stop in mode 2, in front of the box."""
