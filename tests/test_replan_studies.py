@@ -31,7 +31,8 @@ def test_findings_04_verdicts(findings):
 
 def test_segment_length_extremes_fail_in_the_ways_the_seed_names():
     t = rs.segment_length_study(lengths=(0.25, 1.0, 3.0)).set_index("mode2_segment_length")
-    assert t.loc[0.25, "stop_reason"] == "safety_stop" and not t.loc[0.25, "collided"]
+    assert not t.loc[0.25, "reached_goal"] and not t.loc[0.25, "collided"]
+    assert t.loc[0.25, "w_sign_reversals"] > t.loc[1.0, "w_sign_reversals"]
     assert t.loc[1.0, "reached_goal"]
     assert t.loc[3.0, "stop_reason"] == "no_return_point"
     assert t.loc[3.0, "max_deviation_original"] > 3 * t.loc[1.0, "max_deviation_original"]

@@ -160,13 +160,17 @@ def findings_04(walk=None, pair=None, segments=None, lookahead=None, detection=N
 
     ok_rows = segments[segments["reached_goal"]]
     short, long_ = segments.iloc[0], segments.iloc[-1]
-    good = bool(len(ok_rows)) and not short["reached_goal"] and not long_["reached_goal"]
-    out.append(Finding("4.2.13", "a short mode-2 segment hugs the obstacle and a long one loses the "
-                       "path; a middle length works",
-                       f"{short['mode2_segment_length']} m: {short['stop_reason']} (clearance "
-                       f"{short['min_clearance']:.2f} m); {long_['mode2_segment_length']} m: "
+    middle = ok_rows.iloc[len(ok_rows) // 2] if len(ok_rows) else None
+    curvier = middle is not None and short["w_sign_reversals"] > middle["w_sign_reversals"]
+    good = curvier and not short["reached_goal"] and not long_["reached_goal"]
+    out.append(Finding("4.2.13", "a short mode-2 segment makes the detour curvier and at the extreme "
+                       "fails; a long one straighter and at the extreme loses the path",
+                       f"{short['mode2_segment_length']} m: {short['w_sign_reversals']} w reversals, "
+                       f"{short['stop_reason']}; {long_['mode2_segment_length']} m: "
                        f"{long_['stop_reason']} (deviation {long_['max_deviation_original']:.1f} m); "
-                       f"goal reached for {', '.join(f'{v:g}' for v in ok_rows['mode2_segment_length'])} m",
+                       + (f"{middle['mode2_segment_length']} m: {middle['w_sign_reversals']} reversals; "
+                          if middle is not None else "")
+                       + f"goal reached for {', '.join(f'{v:g}' for v in ok_rows['mode2_segment_length'])} m",
                        verdict(good, bool(len(ok_rows)))))
 
     lk = lookahead.set_index(["law", "adaptive_lookahead", "release_passed_target"])

@@ -517,7 +517,8 @@ class Replanner(PathWatch):
 
     def _return_point(self, pose, ranges, start, heading, beam):
         """Original waypoint index where the probe from ``start`` along ``heading`` meets the path
-        past the obstruction, clear of every scan point; None if there is none."""
+        past the obstruction, the waypoint and the segment to it ``clearance`` away from every
+        scan point; None if there is none."""
         reading = float(ranges[beam])
         length = min(reading, self.range_max) if np.isfinite(reading) else self.range_max
         points, _, _ = self._points(ranges, pose)
@@ -532,9 +533,21 @@ class Replanner(PathWatch):
         across = np.abs(rel[:, 0] * u[1] - rel[:, 1] * u[0])
         idx = np.flatnonzero((along >= 0) & (along <= length) & (across <= self.return_radius)
                             & clear)
-        if len(idx) == 0:
-            return None
-        return past + int(idx[np.argmin(along[idx])])
+        for k in idx[np.argsort(along[idx])]:
+            if _segment_clearance(start, cand[k], points) >= self.p.clearance:
+                return past + int(k)
+        return None
+
+
+def _segment_clearance(a, b, points) -> float:
+    """Smallest distance [m] from ``points`` (k, 2) to the segment a-b (inf without points)."""
+    if len(points) == 0:
+        return math.inf
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    ab = b - a
+    den = float(ab @ ab)
+    u = np.clip(((points - a) @ ab) / den, 0.0, 1.0) if den > 0 else np.zeros(len(points))
+    return float(np.hypot(*(a + u[:, None] * ab - points).T).min())
 
 
 class CollisionMonitor:
