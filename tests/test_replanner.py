@@ -277,3 +277,22 @@ def test_a_lookahead_shorter_than_one_tick_is_refused():
         pp.simulate(PATH, lookahead=0.01)
     with pytest.raises(PPBookError, match="lookahead_mode2"):
         pp.simulate(PATH, replan=True, lookahead_mode2=0.005)
+
+
+# ---------------------------------------------------------------- the second strategy
+
+
+def test_costmap_replanning_avoids_boxes_and_keeps_the_costmap_clearance():
+    run = _run([pp.Box((3.0, 0.0), (0.4, 0.4)), pp.Box((5.5, 0.0), (0.4, 0.4))], strategy="costmap")
+    m = run.metrics
+    assert m["reached_goal"] and not m["collided"] and m["replans"] >= 2
+    assert (run.events["event"] == "replanned").sum() == m["replans"]
+    # every appended path is a Lazy Theta* plan: it ends at the goal
+    for seg in run.appended:
+        assert np.allclose(seg[-1], PATH[-1])
+    assert m["min_clearance"] > 0.3
+
+
+def test_costmap_replanning_stops_when_no_path_is_left():
+    run = _run([pp.Box((4.0, 0.0), (0.4, 30.0))], strategy="costmap")
+    assert run.metrics["stop_reason"] == "no_path" and not run.metrics["collided"]

@@ -267,12 +267,11 @@ class PathWatch:
         self.mode, self.return_index = 0, -1
         self.events: list[dict] = []
 
-    def _watch(self, path, offset: int = 0):
-        """Watch ``path`` (its points are local indices ``offset..``) from its start."""
+    def _watch(self, path):
+        """Watch ``path`` from its start."""
         from scipy.spatial import cKDTree
 
         self.path = np.asarray(path, dtype=float)
-        self.offset = offset
         self.tree = cKDTree(self.path)
         self._px, self._py = self.path[:, 0].tolist(), self.path[:, 1].tolist()
         self.last = len(self.path) - 1
@@ -289,14 +288,8 @@ class PathWatch:
         row.update(info)
         self.events.append(row)
 
-    def _lookahead(self):
-        if self.mode == 0 or not self.p.adaptive_lookahead:
-            return None
-        return (self.p.lookahead_mode1, self.p.lookahead_mode2, self.p.lookahead_mode3)[self.mode - 1]
-
     def _update(self, **kw) -> Update:
-        return Update(lookahead=self._lookahead(), mode=self.mode, replan=self.mode > 0,
-                      return_index=self.return_index, **kw)
+        return Update(mode=self.mode, replan=self.mode > 0, return_index=self.return_index, **kw)
 
     def _points(self, ranges, pose, mask=None):
         """World points (k, 2), their ranges and beam indices, of valid finite readings."""
@@ -331,34 +324,6 @@ class PathWatch:
                 break
             k, d = k + 1, d2
         self.progress = k
-
-    def _opening(self, ranges, center_deg, half_deg, reach):
-        """Direction [rad, robot frame] of the middle of the widest opening, or None."""
-        from .lidar import window_indices
-
-        win = window_indices(center_deg, half_deg, len(ranges))
-        free = open_beams(np.asarray(ranges, dtype=float)[win], self.angles[win], reach,
-                          self.p.clearance)
-        k = widest_opening(free)
-        return (None, None) if k is None else (float(self.angles[win[k]]), int(win[k]))
-
-    def _segment(self, a, b):
-        from .interpolation import interpolate
-
-        return np.asarray(interpolate(np.array([a, b]), **self.interp), dtype=float)
-
-    def _new_span(self, a, b) -> Update:
-        pts = self._segment(a, b)
-        first = self.n_local
-        self.n_local += len(pts)
-        return self._update(append=pts, follow=(first, self.n_local - 1))
-
-    def _reached(self, pose, target, lookahead):
-        x, y, yaw = pose
-        ex, ey = target[0] - x, target[1] - y
-        d = math.hypot(ex, ey)
-        passed = math.cos(yaw) * ex + math.sin(yaw) * ey < 0.0 and d < lookahead
-        return d <= self.tolerance or passed
 
     def _stop(self, t, reason, detail=""):
         self.record(t, "stop", detail=f"{reason}: {detail}" if detail else reason)
@@ -399,6 +364,43 @@ class Replanner(PathWatch):
         self.cut = 0                       # first obstructed original waypoint
         self.segments = 0
         self.avoided = 0
+
+    def _update(self, **kw) -> Update:
+        return Update(lookahead=self._lookahead(), mode=self.mode, replan=self.mode > 0,
+                      return_index=self.return_index, **kw)
+
+    def _lookahead(self):
+        if self.mode == 0 or not self.p.adaptive_lookahead:
+            return None
+        return (self.p.lookahead_mode1, self.p.lookahead_mode2, self.p.lookahead_mode3)[self.mode - 1]
+
+    def _opening(self, ranges, center_deg, half_deg, reach):
+        """Direction [rad, robot frame] of the middle of the widest opening, or None."""
+        from .lidar import window_indices
+
+        win = window_indices(center_deg, half_deg, len(ranges))
+        free = open_beams(np.asarray(ranges, dtype=float)[win], self.angles[win], reach,
+                          self.p.clearance)
+        k = widest_opening(free)
+        return (None, None) if k is None else (float(self.angles[win[k]]), int(win[k]))
+
+    def _segment(self, a, b):
+        from .interpolation import interpolate
+
+        return np.asarray(interpolate(np.array([a, b]), **self.interp), dtype=float)
+
+    def _new_span(self, a, b) -> Update:
+        pts = self._segment(a, b)
+        first = self.n_local
+        self.n_local += len(pts)
+        return self._update(append=pts, follow=(first, self.n_local - 1))
+
+    def _reached(self, pose, target, lookahead):
+        x, y, yaw = pose
+        ex, ey = target[0] - x, target[1] - y
+        d = math.hypot(ex, ey)
+        passed = math.cos(yaw) * ex + math.sin(yaw) * ey < 0.0 and d < lookahead
+        return d <= self.tolerance or passed
 
     def step(self, t: float, pose, ranges, labels=None) -> Update:
         """One tick: ``pose`` (x, y, yaw) the robot believes it has, ``ranges`` the scan and, if

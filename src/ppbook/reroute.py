@@ -91,15 +91,10 @@ class CostmapReplanner(PathWatch):
             return self._stop(t, "no_path", detail)
         first = self.n_local
         self.n_local += len(pts)
-        self._watch(pts, offset=first)
+        self._watch(pts)
         along = np.hypot(pts[:, 0] - obstruction[0], pts[:, 1] - obstruction[1])
         self.release = int(np.argmin(along)) + int(math.ceil(
             (self.p.clearance + RELEASE_AFTER) / max(self.spacing, 1e-9)))
         self.mode = 1
         self.record(t, "replanned", x=obstruction[0], y=obstruction[1], detail=detail)
         return self._update(append=pts, follow=(first, self.n_local - 1))
-
-    def _update(self, **kw):
-        from .replanner import Update
-
-        return Update(mode=self.mode, replan=self.mode > 0, return_index=-1, **kw)
