@@ -15,7 +15,8 @@ LOCAL_COLOR = "tab:blue"
 ODOM_COLOR = "gold"
 
 
-def plot_run(run, ax=None, *, waypoints=None, show_map=True, title=None):
+def plot_run(run, ax=None, *, waypoints=None, show_map=True, title=None, odometry=True,
+             legend="best"):
     """The seed's grafica.py figure: global waypoints red, local blue, odometry yellow.
 
     Parameters
@@ -26,6 +27,11 @@ def plot_run(run, ax=None, *, waypoints=None, show_map=True, title=None):
         Global waypoints to draw; default ``run.waypoints`` (the Plan's), if any.
     show_map : bool
         Draw ``run.gridmap`` underneath when the run has one.
+    odometry : bool
+        Draw the whole odometry trace (the animation draws its own growing trail instead).
+    legend : str or None
+        Legend location (matplotlib ``loc``); ``"outside"`` puts it right of the axes, None
+        draws none.
 
     Returns
     -------
@@ -40,13 +46,18 @@ def plot_run(run, ax=None, *, waypoints=None, show_map=True, title=None):
     if wp is not None:
         ax.plot(wp[:, 0], wp[:, 1], "o", color=GLOBAL_COLOR, ms=5, label="global waypoints")
     log = run.log
-    ax.plot(log["x"], log["y"], "-", color=ODOM_COLOR, lw=2, label="odometry")
+    if odometry:
+        ax.plot(log["x"], log["y"], "-", color=ODOM_COLOR, lw=2, label="odometry")
     m = run.metrics
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     ax.set_title(title if title is not None else
                  f"{run.controller}: {m['stop_reason']}, RMS {1000 * m['rms_cross_track']:.1f} mm")
-    ax.legend(loc="best", fontsize="small")
+    if legend == "outside":
+        ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize="small",
+                  borderaxespad=0.0)
+    elif legend is not None:
+        ax.legend(loc=legend, fontsize="small")
     return ax
 
 
@@ -76,78 +87,295 @@ def plot_response(run, axes=None, *, title=None):
     return axes
 
 
-def animate_run(run, *, stride: int = 4, ax=None, interval: int | None = None, trail=True):
-    """A FuncAnimation of the run: footprint, lookahead circle, target point, odometry trail.
+MAX_FRAMES = 150
+"""Default frame budget of an animation: a 60 s mission at 20 Hz (1200 ticks) shows every 8th."""
+
+
+def animation_frames(n_ticks: int, stride: int = 4, max_frames: int = MAX_FRAMES) -> list[int]:
+    """The log rows an animation shows: every ``stride``-th, widened to fit ``max_frames``.
+
+    The stride grows to ``ceil(n_ticks / max_frames)`` when ``n_ticks / stride`` would exceed
+    the budget, so a long mission stays small; the last tick is always shown.
+
+    >>> animation_frames(10, stride=4)
+    [0, 4, 8, 9]
+    >>> len(animation_frames(1200, stride=1, max_frames=150))
+    151
+    """
+    from ..errors import require
+
+    require(int(stride) >= 1, f"stride must be a positive integer, got {stride!r}")
+    require(int(max_frames) >= 2, f"max_frames must be at least 2, got {max_frames!r}")
+    step = max(int(stride), -(-int(n_ticks) // int(max_frames)))
+    frames = list(range(0, int(n_ticks), step))
+    if frames[-1] != n_ticks - 1:
+        frames.append(int(n_ticks) - 1)
+    return frames
+
+
+def scan_points(scan, pose) -> np.ndarray:
+    """World points (M, 2) [m] of a lidar scan's hits seen from ``pose`` = (x, y, yaw).
+
+    ``scan`` holds one range [m] per beam, beam ``i`` at ``i · 360 / len(scan)`` degrees
+    counter-clockwise from the robot's x axis; ``inf`` or nan (no return) is left out.
+
+    >>> scan_points([1.0, float("inf"), float("inf"), float("inf")], (1.0, 2.0, 0.0)).tolist()
+    [[2.0, 2.0]]
+    """
+    r = np.asarray(scan, dtype=float)
+    angles = pose[2] + np.arange(r.size) * (2.0 * np.pi / r.size)
+    hit = np.isfinite(r)
+    return np.column_stack([pose[0] + r[hit] * np.cos(angles[hit]),
+                            pose[1] + r[hit] * np.sin(angles[hit])])
+
+
+def _scene(run, ax=None, *, trail=True, figsize=(7.6, 5.6), dpi=100):
+    """Figure and ``draw(k)`` of the animation: everything but the moving parts is drawn once.
+
+    Returns (figure, draw, artists); ``draw(k)`` moves the robot to log row ``k``.
+    """
+    import matplotlib.pyplot as plt
+    from matplotlib.collections import LineCollection
+    from matplotlib.patches import Circle, Polygon
+
+    if ax is None:
+        fig = plt.figure(figsize=figsize, dpi=dpi)
+        ax = fig.add_axes((0.09, 0.09, 0.62, 0.84))
+    ax = plot_run(run, ax=ax, odometry=False, legend=None)
+    fig = ax.figure
+    log = run.log
+    x, y, yaw = (log[c].to_numpy() for c in ("x", "y", "yaw"))
+    tx, ty, la = (log[c].to_numpy() for c in ("target_x", "target_y", "lookahead"))
+    t = log["t"].to_numpy()
+    mode = log["mode"].to_numpy() if "mode" in log else np.zeros(len(log), int)
+    stop = log["stop"].to_numpy() if "stop" in log else np.zeros(len(log), bool)
+    scans = getattr(run, "scans", None)
+    robot = run.params.robot
+    # the view covers the whole mission, whatever moves where (no rescaling between frames)
+    pad = robot.footprint_length + np.nanmax(np.where(np.isfinite(la), la, 0.0), initial=0.0)
+    xs = np.concatenate([x, np.asarray(run.path)[:, 0]])
+    ys = np.concatenate([y, np.asarray(run.path)[:, 1]])
+    if run.gridmap is None:
+        ax.set_xlim(xs.min() - pad, xs.max() + pad)
+        ax.set_ylim(ys.min() - pad, ys.max() + pad)
+
+    (path_line,) = ax.plot([], [], "-", color=ODOM_COLOR, lw=2, zorder=3,
+                           label="trail (true pose so far)")
+    body = Polygon(robot.footprint((x[0], y[0], yaw[0])), closed=True, fc="tab:green",
+                   ec="k", alpha=0.7, zorder=5, label="robot footprint")
+    circle = Circle((x[0], y[0]), 0.0, fill=False, ec="tab:purple", ls="--", zorder=4,
+                    label="lookahead circle L")
+    ax.add_patch(body)
+    ax.add_patch(circle)
+    (target,) = ax.plot([], [], "x", color="tab:purple", ms=9, mew=2, zorder=6, label="target")
+    moving = [path_line, body, circle, target]
+    if scans is not None:
+        scans = np.asarray(scans, dtype=float)
+        rays = LineCollection([], colors="tab:red", linewidths=0.4, alpha=0.35, zorder=2)
+        ax.add_collection(rays)
+        (hits,) = ax.plot([], [], ".", color="tab:red", ms=3, zorder=6, label="lidar hits")
+        moving += [rays, hits]
+    label = ax.text(0.02, 0.98, "", transform=ax.transAxes, va="top", fontsize="small",
+                    bbox=dict(fc="white", ec="0.7", alpha=0.85), zorder=7)
+    moving.append(label)
+    ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize="small", borderaxespad=0.0)
+
+    def draw(k):
+        pose = (x[k], y[k], yaw[k])
+        body.set_xy(robot.footprint(pose))
+        circle.center = pose[:2]
+        circle.set_radius(la[k] if np.isfinite(la[k]) else 0.0)
+        target.set_data([tx[k]], [ty[k]])
+        path_line.set_data(x[: k + 1] if trail else [], y[: k + 1] if trail else [])
+        if scans is not None:
+            pts = scan_points(scans[min(k, len(scans) - 1)], pose)
+            rays.set_segments([[pose[:2], p] for p in pts])
+            hits.set_data(pts[:, 0], pts[:, 1])
+        state = "stopped" if stop[k] else "driving"
+        label.set_text(f"t = {t[k]:5.2f} s   mode {int(mode[k])}   {state}")
+        return moving
+
+    return fig, draw, moving
+
+
+def animate_run(run, *, stride: int = 4, max_frames: int = MAX_FRAMES, ax=None,
+                interval: int | None = None, trail=True):
+    """A FuncAnimation of the run: the robot's footprint, the lookahead circle and its target,
+    the trail driven so far, the local (and global) waypoints, the map, the replanner's mode
+    as text, and the lidar's rays and hits when the run has ``scans``.
 
     Parameters
     ----------
     stride : int
-        Show every ``stride``-th tick (>= 1).
+        Show every ``stride``-th tick (>= 1), or more sparsely to fit ``max_frames``.
+    max_frames : int
+        Frame budget (see :func:`animation_frames`), so a 60 s mission stays small.
     interval : int, optional
-        Milliseconds between frames; default real time (stride · dt).
+        Milliseconds between frames; default real time (shown ticks · dt).
+    trail : bool
+        Draw the trail (true pose up to the current frame).
 
     Returns
     -------
     matplotlib.animation.FuncAnimation
     """
     from matplotlib.animation import FuncAnimation
-    from matplotlib.patches import Circle, Polygon
 
-    from ..errors import require
-
-    require(int(stride) >= 1, f"stride must be a positive integer, got {stride!r}")
-    stride = int(stride)
-    ax = plot_run(run, ax=ax)
-    fig = ax.figure
-    log = run.log
-    frames = list(range(0, len(log), stride))
-    if frames[-1] != len(log) - 1:
-        frames.append(len(log) - 1)
-    x, y, yaw = (log[c].to_numpy() for c in ("x", "y", "yaw"))
-    tx, ty, la = (log[c].to_numpy() for c in ("target_x", "target_y", "lookahead"))
-    robot = run.params.robot
-    body = Polygon(robot.footprint((x[0], y[0], yaw[0])), closed=True, fc="tab:green",
-                   ec="k", alpha=0.7, zorder=5)
-    circle = Circle((x[0], y[0]), 0.0, fill=False, ec="tab:purple", ls="--", zorder=4)
-    ax.add_patch(body)
-    ax.add_patch(circle)
-    (target,) = ax.plot([], [], "x", color="tab:purple", ms=9, mew=2, zorder=6)
-    (path_line,) = ax.plot([], [], "-", color="darkorange", lw=2, zorder=3)
-    label = ax.text(0.02, 0.98, "", transform=ax.transAxes, va="top", fontsize="small")
-
-    def draw(k):
-        body.set_xy(robot.footprint((x[k], y[k], yaw[k])))
-        circle.center = (x[k], y[k])
-        circle.set_radius(la[k] if np.isfinite(la[k]) else 0.0)
-        target.set_data([tx[k]], [ty[k]])
-        if trail:
-            path_line.set_data(x[: k + 1], y[: k + 1])
-        label.set_text(f"t = {log['t'].iat[k]:.2f} s")
-        return body, circle, target, path_line, label
-
+    frames = animation_frames(len(run.log), stride, max_frames)
+    fig, draw, _ = _scene(run, ax=ax, trail=trail)
+    step = frames[1] - frames[0] if len(frames) > 1 else 1
     dt = run.params.sim.dt
     return FuncAnimation(fig, draw, frames=frames, blit=False,
-                         interval=interval if interval is not None else int(1000 * dt * stride))
+                         interval=interval if interval is not None else int(1000 * dt * step))
 
 
-def animation_html(run, *, stride: int = 4, **kwargs) -> str:
-    """The animation as an HTML/JavaScript player (``FuncAnimation.to_jshtml``)."""
+def _frame_images(run, frames, trail=True, ax=None):
+    """Pillow RGB images of each frame and the figure's (width, height) [px].
+
+    The still parts (map, waypoints, axes, legend) are rendered once; each frame restores that
+    background and draws only the moving artists (matplotlib blitting), ~10x faster than a
+    full render per frame. The figure is closed.
+    """
     import matplotlib.pyplot as plt
+    import numpy as np
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from PIL import Image
 
-    anim = animate_run(run, stride=stride, **kwargs)
-    html = anim.to_jshtml()
-    plt.close(anim._fig)
-    return html
-
-
-def save_gif(run, path, *, stride: int = 4, fps: int = 10, **kwargs) -> Path:
-    """Write the animation as a GIF with PillowWriter; atomic (temp file + os.replace)."""
-    import matplotlib.pyplot as plt
-    from matplotlib.animation import PillowWriter
-
-    anim = animate_run(run, stride=stride, **kwargs)
+    fig, draw, moving = _scene(run, ax=ax, trail=trail)
     try:
-        return atomic_write(path, lambda tmp: anim.save(tmp, writer=PillowWriter(fps=fps)),
-                            suffix=".gif")
+        canvas = FigureCanvasAgg(fig)
+        for artist in moving:
+            artist.set_animated(True)
+        canvas.draw()
+        background = canvas.copy_from_bbox(fig.bbox)
+        images = []
+        for k in frames:
+            draw(k)
+            canvas.restore_region(background)
+            for artist in moving:
+                artist.axes.draw_artist(artist)
+            rgba = np.asarray(canvas.buffer_rgba())
+            images.append(Image.fromarray(rgba[..., :3].copy()))
+        return images, canvas.get_width_height()
     finally:
-        plt.close(anim._fig)
+        plt.close(fig)
+
+
+_PLAYER = """<div id="{id}" class="ppbook-animation" style="width:{w}px;max-width:none">
+<img src="{first}" width="{w}" height="{h}" alt="animation of the run"
+ style="display:block;width:{w}px;height:{h}px;max-width:none">
+<div style="display:flex;align-items:center;gap:6px;width:{w}px;font:13px sans-serif">
+<button type="button" data-act="play" title="play / pause">&#9654; play</button>
+<button type="button" data-act="prev" title="previous frame">&#9664;&#9646;</button>
+<button type="button" data-act="next" title="next frame">&#9646;&#9654;</button>
+<input type="range" min="0" max="{last}" value="0" step="1" style="flex:1" aria-label="frame">
+<span data-role="time">t = {t0:.2f} s</span>
+</div></div>
+<script>
+(function () {{
+  var frames = {frames_json};
+  var times = {times_json};
+  var interval = {interval};
+  function parts() {{  // looked up on every use: the player never depends on being on screen
+    var root = document.getElementById("{id}");
+    return root && {{img: root.querySelector("img"), range: root.querySelector("input"),
+                     time: root.querySelector("[data-role=time]"),
+                     play: root.querySelector("[data-act=play]")}};
+  }}
+  var state = {{k: 0, timer: null}};
+  function show(k) {{
+    var p = parts(); if (!p) return;
+    state.k = Math.max(0, Math.min(frames.length - 1, k));
+    p.img.src = frames[state.k]; p.range.value = state.k;
+    p.time.textContent = "t = " + times[state.k].toFixed(2) + " s";
+  }}
+  function stop() {{
+    if (state.timer) {{ clearInterval(state.timer); state.timer = null; }}
+    var p = parts(); if (p) p.play.innerHTML = "&#9654; play";
+  }}
+  function play() {{
+    if (state.timer) {{ stop(); return; }}
+    if (state.k >= frames.length - 1) show(0);
+    var p = parts(); if (p) p.play.innerHTML = "&#10074;&#10074; pause";
+    state.timer = setInterval(function () {{
+      if (!parts() || state.k >= frames.length - 1) {{ stop(); return; }}
+      show(state.k + 1);
+    }}, interval);
+  }}
+  document.addEventListener("click", function (e) {{
+    var b = e.target.closest && e.target.closest("#{id} button"); if (!b) return;
+    var act = b.getAttribute("data-act");
+    if (act === "play") play(); else {{ stop(); show(state.k + (act === "next" ? 1 : -1)); }}
+  }});
+  document.addEventListener("input", function (e) {{
+    if (e.target.closest && e.target.closest("#{id}")) {{ stop(); show(+e.target.value); }}
+  }});
+}})();
+</script>
+"""
+
+
+def animation_html(run, *, stride: int = 4, max_frames: int = MAX_FRAMES, interval=None,
+                   trail=True, ax=None) -> str:
+    """The animation as a self-contained HTML player (play/pause, step, a frame slider).
+
+    The first frame is the ``<img>``'s own source, with explicit width and height, so the
+    player is visible without running any script and before it is ever on screen (JupyterLab's
+    default ``windowingMode: "contentVisibility"`` left matplotlib's ``to_jshtml`` player 0×0:
+    its image had no size until a script set it). Frames are PNGs at their own pixel size.
+    Works in JupyterLab, Notebook, VS Code and the static HTML export (``nbconvert --to html``);
+    with scripts disabled the first frame still shows.
+
+    Parameters
+    ----------
+    stride, max_frames, trail, ax
+        As in :func:`animate_run` (``ax``: draw into this Axes' figure instead of a new one).
+    interval : int, optional
+        Milliseconds between frames; default real time.
+
+    Returns
+    -------
+    str
+        HTML for ``IPython.display.HTML``.
+    """
+    import base64
+    import io
+    import json
+    import uuid
+
+    frames = animation_frames(len(run.log), stride, max_frames)
+    images, (w, h) = _frame_images(run, frames, trail=trail, ax=ax)
+    uris = []
+    for image in images:
+        buffer = io.BytesIO()
+        image.save(buffer, format="PNG")
+        uris.append("data:image/png;base64," + base64.b64encode(buffer.getvalue()).decode("ascii"))
+    times = [round(float(run.log["t"].iat[k]), 3) for k in frames]
+    step = frames[1] - frames[0] if len(frames) > 1 else 1
+    if interval is None:
+        interval = int(1000 * run.params.sim.dt * step)
+    return _PLAYER.format(id=f"ppbook-anim-{uuid.uuid4().hex}", w=w, h=h, first=uris[0],
+                          last=len(uris) - 1, t0=times[0], frames_json=json.dumps(uris),
+                          times_json=json.dumps(times), interval=int(interval))
+
+
+def save_gif(run, path, *, stride: int = 4, fps: int = 10, max_frames: int = MAX_FRAMES,
+             trail=True, ax=None) -> Path:
+    """Write the animation as a GIF (Pillow), atomically (temp file + ``os.replace``).
+
+    ``fps`` frames per second; ``stride``, ``max_frames``, ``trail`` and ``ax`` as in
+    :func:`animation_html`.
+    Returns the path.
+    """
+    from ..errors import require
+
+    require(fps > 0, f"fps must be positive, got {fps!r}")
+    frames = animation_frames(len(run.log), stride, max_frames)
+    images, _ = _frame_images(run, frames, trail=trail, ax=ax)
+    images = [image.quantize(colors=128) for image in images]
+
+    def write(tmp):
+        images[0].save(tmp, format="GIF", save_all=True, append_images=images[1:],
+                       duration=int(round(1000 / fps)), loop=0, optimize=True)
+
+    return atomic_write(path, write, suffix=".gif")
