@@ -1,8 +1,19 @@
-"""A person's view: JupyterLab in headless Chromium opens notebook 00, runs all cells, moves a
-slider and sees the figure change, with no error output on the page.
+"""A person's view of every numbered notebook: JupyterLab (default settings, so the default
+``windowingMode: "contentVisibility"``) in Debian's headless Chromium at 1400×1000 opens the
+notebook, runs all cells, and then
 
-Needs Debian's ``chromium`` (never ``playwright install``). Outside CI the test is skipped when
-Chromium is missing; in CI (``CI`` set) a missing Chromium is a failure, not a skip.
+- no error output and no "Error displaying widget" anywhere on the page;
+- every explorer's figure is crisp (image natural width >= its displayed width) and fits the
+  window with its controls;
+- every animation's image has a non-zero size on screen;
+- in every explorer, one slider is moved with the keyboard and the figure must change; the time
+  from the key press to the new image is measured (printed, and kept under a generous bound);
+- screenshots go to the pytest tmp folder (``PPBOOK_UPDATE_SCREENSHOT=1`` also refreshes
+  ``docs/workbook_jupyterlab.png``, the README's screenshot).
+
+One JupyterLab server and one browser serve all notebooks (``PPBOOK_FAST=1``). Needs Debian's
+``chromium`` (never ``playwright install``). Outside CI the test is skipped when Chromium is
+missing; in CI (``CI`` set) a missing Chromium is a failure, not a skip.
 """
 
 from __future__ import annotations
@@ -20,8 +31,11 @@ from pathlib import Path
 import pytest
 
 REPO = Path(__file__).resolve().parents[1]
-NOTEBOOK = REPO / "notebooks" / "00_overview.ipynb"
+NOTEBOOKS = sorted((REPO / "notebooks").glob("[0-9][0-9]_*.ipynb"))
 CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
+VIEWPORT = {"width": 1400, "height": 1000}
+SLIDER_LATENCY_LIMIT_S = 5.0  # a broken callback never answers; a slow machine still does
+README_SHOT = REPO / "docs" / "workbook_jupyterlab.png"
 
 pytestmark = pytest.mark.browser
 
@@ -31,7 +45,8 @@ def _chromium_or_skip():
         return CHROMIUM
     if os.environ.get("CI"):
         pytest.fail("CI must install Debian's chromium for the browser test (apt-get install chromium)")
-    pytest.skip("Debian's chromium is not installed (apt-get install chromium)")
+    pytest.skip("Debian's chromium is not installed (apt-get install chromium); "
+                "the browser test needs it (never `playwright install`)")
 
 
 def _free_port() -> int:
@@ -40,25 +55,26 @@ def _free_port() -> int:
         return s.getsockname()[1]
 
 
-@pytest.fixture
-def lab(tmp_path):
-    """A JupyterLab server on loopback serving a scratch copy of notebook 00."""
-    work = tmp_path / "work"
-    work.mkdir()
-    shutil.copy(NOTEBOOK, work / NOTEBOOK.name)  # Run All must never write into the repo
-    settings = tmp_path / "settings" / "@jupyterlab" / "apputils-extension"
+@pytest.fixture(scope="module")
+def lab(tmp_path_factory):
+    """One JupyterLab server on loopback serving a scratch copy of notebooks/; yields URL maker."""
+    _chromium_or_skip()
+    tmp = tmp_path_factory.mktemp("lab")
+    work = tmp / "work"
+    shutil.copytree(REPO / "notebooks", work)  # Run All must never write into the repo
+    settings = tmp / "settings" / "@jupyterlab" / "apputils-extension"
     settings.mkdir(parents=True)
     (settings / "notification.jupyterlab-settings").write_text(
         json.dumps({"fetchNews": "false", "checkForUpdates": False}))
     port, token = _free_port(), "ppbook-browser-test"
-    env = dict(os.environ, JUPYTER_RUNTIME_DIR=str(tmp_path / "runtime"),
-               JUPYTERLAB_SETTINGS_DIR=str(tmp_path / "settings"),
-               JUPYTERLAB_WORKSPACES_DIR=str(tmp_path / "workspaces"), MPLBACKEND="",
+    env = dict(os.environ, JUPYTER_RUNTIME_DIR=str(tmp / "runtime"),
+               JUPYTERLAB_SETTINGS_DIR=str(tmp / "settings"),
+               JUPYTERLAB_WORKSPACES_DIR=str(tmp / "workspaces"), MPLBACKEND="",
                PPBOOK_FAST="1")
     cmd = [sys.executable, "-m", "jupyterlab", "--no-browser", "--allow-root", f"--port={port}",
            "--ip=127.0.0.1", f"--IdentityProvider.token={token}", f"--ServerApp.root_dir={work}",
-           f"--LabApp.workspaces_dir={tmp_path / 'workspaces'}", "--ServerApp.open_browser=False"]
-    log = (tmp_path / "lab.log").open("w")
+           f"--LabApp.workspaces_dir={tmp / 'workspaces'}", "--ServerApp.open_browser=False"]
+    log = (tmp / "lab.log").open("w")
     proc = subprocess.Popen(cmd, env=env, stdout=log, stderr=subprocess.STDOUT)
     base = f"http://127.0.0.1:{port}"
     try:
@@ -69,8 +85,8 @@ def lab(tmp_path):
             except OSError:
                 time.sleep(0.5)
         else:
-            pytest.fail(f"JupyterLab did not start: {(tmp_path / 'lab.log').read_text()[-2000:]}")
-        yield f"{base}/lab/tree/{NOTEBOOK.name}?token={token}"
+            pytest.fail(f"JupyterLab did not start: {(tmp / 'lab.log').read_text()[-2000:]}")
+        yield lambda name: f"{base}/lab/tree/{name}?token={token}"
     finally:
         proc.terminate()
         try:
@@ -80,45 +96,135 @@ def lab(tmp_path):
         log.close()
 
 
-def _figure_sources(page):
-    return page.eval_on_selector_all(".jp-OutputArea-output img", "els => els.map(e => e.src)")
-
-
-def test_run_all_then_move_a_slider_changes_the_figure(lab, tmp_path):
-    executable = _chromium_or_skip()
+@pytest.fixture(scope="module")
+def browser(lab):
     from playwright.sync_api import sync_playwright
 
     args = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
             "--disable-background-networking", "--disable-component-update", "--disable-sync",
             "--disable-dev-shm-usage"]
     with sync_playwright() as p:
-        browser = p.chromium.launch(executable_path=executable, args=args)
-        page = browser.new_page(viewport={"width": 1400, "height": 1000})
-        page.set_default_timeout(120_000)
-        page.goto(lab)
-        page.wait_for_selector(".jp-Notebook")
-        page.wait_for_selector(".jp-Toolbar-kernelName:has-text('Python')")
-        page.wait_for_selector(".jp-Notebook-ExecutionIndicator[data-status='idle']")
-        page.click("text=Run")
-        page.click("li.lm-Menu-item:has-text('Run All Cells')")
-        slider = page.wait_for_selector(".widget-slider .noUi-handle, .widget-slider .slider-handle",
-                                        timeout=240_000)
-        page.wait_for_function("() => document.querySelectorAll('.jp-OutputArea-output img.widget-image').length > 0",
-                               timeout=240_000)
-        page.wait_for_selector(".jp-Notebook-ExecutionIndicator[data-status='idle']", timeout=300_000)
-        before = page.eval_on_selector_all(".jp-OutputArea-output img.widget-image", "els => els.map(e => e.src)")
-        slider.scroll_into_view_if_needed()
-        slider.focus()
-        for _ in range(4):
-            page.keyboard.press("ArrowRight")
-        page.wait_for_function(
-            "(before) => { const now = [...document.querySelectorAll('.jp-OutputArea-output img.widget-image')].map(e => e.src);"
-            " return now.length > 0 && now.some((s, i) => s !== before[i]); }",
-            arg=before, timeout=120_000)
-        page.screenshot(path=str(tmp_path / "after_slider.png"))
-        errors = page.eval_on_selector_all(
-            ".jp-OutputArea-output[data-mime-type='application/vnd.jupyter.stderr']",
-            "els => els.map(e => e.innerText).filter(t => t.includes('Traceback') || t.includes('Error'))")
-        assert not errors, errors[:2]
-        assert not page.query_selector_all(".jp-RenderedText[data-mime-type='application/vnd.jupyter.error']")
-        browser.close()
+        chromium = p.chromium.launch(executable_path=_chromium_or_skip(), args=args)
+        yield chromium
+        chromium.close()
+
+
+@pytest.fixture(scope="module")
+def shots(tmp_path_factory):
+    return tmp_path_factory.mktemp("screenshots")
+
+
+_ALL_RAN = """() => {
+  const cells = [...document.querySelectorAll('.jp-Notebook .jp-CodeCell')];
+  return cells.length > 0 && cells.every(c => /\\[\\d+\\]/.test(
+      (c.querySelector('.jp-InputPrompt') || {}).textContent || ''));
+}"""
+
+_ERRORS = """() => {
+  const out = [];
+  for (const e of document.querySelectorAll(
+      ".jp-OutputArea-output[data-mime-type='application/vnd.jupyter.stderr'], "
+      + ".jp-OutputArea-output[data-mime-type='application/vnd.jupyter.error']")) {
+    const t = e.textContent;
+    if (t.includes('Traceback') || t.includes('Error')) out.push(t.slice(0, 400));
+  }
+  for (const e of document.querySelectorAll('.jp-OutputArea-output')) {
+    if (e.textContent.includes('Error displaying widget')) out.push('Error displaying widget');
+  }
+  return out;
+}"""
+
+# every explorer: an output holding a slider and a widget image; its images' sizes
+_EXPLORERS = """() => [...document.querySelectorAll('.jp-OutputArea-output')]
+  .filter(o => o.querySelector('.widget-slider') && o.querySelector('img.widget-image'))
+  .map((o, i) => { o.dataset.ppbookExplorer = i;
+    const box = o.querySelector('.widget-vbox').getBoundingClientRect();
+    return {index: i, height: Math.round(box.height),
+            images: [...o.querySelectorAll('img.widget-image')].map(img => {
+              const r = img.getBoundingClientRect();
+              return {natural: img.naturalWidth, shown: r.width, shownHeight: r.height}; })}; })"""
+
+_ANIMATIONS = """() => [...document.querySelectorAll('.ppbook-animation img, img[id^=_anim_img]')]
+  .map(img => { const r = img.getBoundingClientRect();
+                return {width: r.width, height: r.height, natural: img.naturalWidth}; })"""
+
+_WATCH = """(i) => {
+  const o = document.querySelector(`[data-ppbook-explorer="${i}"]`);
+  window.__ppbookChanged = null;
+  const imgs = [...o.querySelectorAll('img.widget-image')];
+  const before = imgs.map(img => img.src);
+  const watch = new MutationObserver(() => {
+    const now = [...o.querySelectorAll('img.widget-image')].map(img => img.src);
+    if (now.length !== before.length || now.some((s, k) => s !== before[k])) {
+      window.__ppbookChanged = performance.now(); watch.disconnect(); }
+  });
+  watch.observe(o, {attributes: true, subtree: true, childList: true, attributeFilter: ['src']});
+  return performance.now();
+}"""
+
+
+def _run_all(page, url):
+    page.goto(url)
+    page.wait_for_selector(".jp-Notebook")
+    page.wait_for_selector(".jp-Toolbar-kernelName:has-text('Python')")
+    page.wait_for_selector(".jp-Notebook-ExecutionIndicator[data-status='idle']")
+    page.click("text=Run")
+    page.click("li.lm-Menu-item:has-text('Run All Cells')")
+    page.wait_for_function(_ALL_RAN, timeout=600_000, polling=500)
+    page.wait_for_selector(".jp-Notebook-ExecutionIndicator[data-status='idle']", timeout=120_000)
+
+
+def _move_slider(page, index):
+    """Press ArrowRight on the explorer's first slider; return seconds until its image changed."""
+    out = page.locator(f"[data-ppbook-explorer='{index}']")
+    handle = out.locator(".widget-slider .noUi-handle, .widget-slider .slider-handle").first
+    handle.scroll_into_view_if_needed()
+    page.wait_for_timeout(300)  # let the scroll settle
+    handle.focus()
+    t0 = page.evaluate(_WATCH, index)
+    page.keyboard.press("ArrowRight")
+    page.wait_for_function("() => window.__ppbookChanged !== null",
+                           timeout=int(1000 * SLIDER_LATENCY_LIMIT_S) + 1000, polling="raf")
+    return (page.evaluate("() => window.__ppbookChanged") - t0) / 1000.0
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])
+def test_notebook_in_jupyterlab(path, lab, browser, shots):
+    page = browser.new_page(viewport=VIEWPORT)
+    page.set_default_timeout(120_000)
+    try:
+        start = time.perf_counter()
+        _run_all(page, lab(path.name))
+        ran = time.perf_counter() - start
+        errors = page.evaluate(_ERRORS)
+        assert not errors, f"{path.name}: error output after Run All: {errors[:2]}"
+
+        explorers = page.evaluate(_EXPLORERS)
+        for explorer in explorers:
+            for image in explorer["images"]:
+                assert image["shown"] > 0, f"{path.name}: an explorer figure is not shown: {image}"
+                assert image["natural"] >= image["shown"] - 0.5, (
+                    f"{path.name}: explorer figure enlarged (blurry): {image}")
+                assert image["shownHeight"] <= VIEWPORT["height"] - 300, (
+                    f"{path.name}: explorer figure too tall for the window: {image}")
+        for anim in page.evaluate(_ANIMATIONS):
+            assert anim["width"] > 0 and anim["height"] > 0, (
+                f"{path.name}: an animation is blank on screen: {anim}")
+
+        latencies = []
+        for explorer in explorers:
+            latencies.append(_move_slider(page, explorer["index"]))
+            if explorer["index"] == 0:
+                page.wait_for_timeout(300)
+                page.screenshot(path=str(shots / f"{path.stem}_explorer.png"))
+                if path.stem.startswith("00") and os.environ.get("PPBOOK_UPDATE_SCREENSHOT"):
+                    page.screenshot(path=str(README_SHOT))
+        assert not page.evaluate(_ERRORS), f"{path.name}: error output after moving sliders"
+        page.screenshot(path=str(shots / f"{path.stem}_end.png"))
+        print(f"\n{path.name}: Run All {ran:.1f} s; {len(explorers)} explorers, slider -> new image "
+              + ", ".join(f"{1000 * t:.0f} ms" for t in latencies)
+              + f"; screenshots in {shots}")
+        if explorers or "widgets" in path.read_text():
+            assert explorers, f"{path.name}: uses ppbook.widgets but no explorer was found on the page"
+    finally:
+        page.close()

@@ -123,7 +123,10 @@ def plot_pursuit_geometry(geometry, ax=None):
     Drawn in the robot frame with x forward (up the page is +y, to the robot's left). The
     labels give both namings: ROS ``(x forward, y left)`` and the seed's (lateral Δx, forward Δy).
     """
+    own_figure = ax is None
     ax = axes_for(ax, figsize=(8.5, 5.5), equal=True)
+    if own_figure:  # room on the right for the legend (no tight bbox: one render per redraw)
+        ax.set_position((0.09, 0.09, 0.46, 0.83))
     g = geometry
     L, (tx, ty) = g.lookahead, g.target
     arc = g.arc()
@@ -149,7 +152,7 @@ def plot_pursuit_geometry(geometry, ax=None):
     ax.annotate("", (0.0, 0.35 * L), (0.0, 0.0), arrowprops={"arrowstyle": "-|>", "lw": 1, "color": "0.4"})
     ax.text(0.37 * L, -0.06 * L, "x (forward)", fontsize="small")
     ax.text(0.02 * L, 0.37 * L, "y (left)", fontsize="small")
-    ax.set(xlim=(-0.8 * L, 1.3 * L), ylim=(-1.3 * L, 1.6 * L),
+    ax.set(xlim=(-1.1 * L, 1.3 * L), ylim=(-1.3 * L, 1.6 * L),  # the whole circle of radius L
            xlabel="x, robot frame [m]", ylabel="y, robot frame [m]",
            title=f"Pure pursuit geometry (fig. 5.3): bearing {np.degrees(g.bearing):.0f}°")
     ax.legend(fontsize="small", loc="upper left", bbox_to_anchor=(1.02, 1.0))

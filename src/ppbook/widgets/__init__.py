@@ -6,6 +6,6 @@ and that same compute function is called in a plain notebook cell and in pytest,
 exception inside an ipywidgets callback does not fail ``nbconvert --execute``.
 """
 
-from ._common import explorer, float_slider, int_slider
+from ._common import dropdown, explorer, float_slider, int_slider
 
-__all__ = ["explorer", "float_slider", "int_slider"]
+__all__ = ["dropdown", "explorer", "float_slider", "int_slider"]

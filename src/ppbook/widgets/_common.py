@@ -1,39 +1,91 @@
-"""The slider factory and explorer frame every widget of ppbook uses (written once here)."""
+"""The slider factory and explorer frame every widget of ppbook uses (written once here).
+
+Layout, as a student sees it in JupyterLab at 1400×1000: the controls sit in a grid above the
+figure (two columns of 440 px wide sliders with a 180 px label, so a long label such as
+``cost_scaling_factor [1/m]`` still leaves a ~200 px track), the figure below at its own pixel
+size (never stretched to the output width), capped to :data:`MAX_WIDTH` × :data:`MAX_HEIGHT`
+CSS pixels so controls and figure fit a 1000 px-high window. The figure area keeps the
+largest height it has had, so a redraw never makes the page jump.
+"""
 
 from __future__ import annotations
 
+import contextlib
+import html
 import io
 
 import ipywidgets as W
 
+CONTROL_WIDTH = "440px"
+"""Minimum width of one control in the controls grid (label + track + readout)."""
+DESCRIPTION_WIDTH = "180px"
+"""Width of every control's label: long enough for ``cost_scaling_factor [1/m]``."""
+MAX_WIDTH = 920
+"""Largest figure width [CSS px]: JupyterLab's output area at 1400 px with the side bar open."""
+MAX_HEIGHT = 640
+"""Largest figure height [CSS px]: with the controls it fits a 1000 px-high window."""
+PIXEL_RATIO = 1
+"""PNG pixels per CSS pixel (2 for HiDPI screens: sharper, about 3x slower to render)."""
+
+
+def _style(kwargs):
+    kwargs.setdefault("style", {"description_width": DESCRIPTION_WIDTH})
+    kwargs.setdefault("layout", W.Layout(width="auto", min_width=CONTROL_WIDTH))
+    return kwargs
+
 
 def float_slider(value, min, max, step, description, *, readout_format=".2f", **kwargs):
-    """A FloatSlider that fires only on release (``continuous_update=False``), for simulations."""
+    """A FloatSlider that fires only on release (``continuous_update=False``), for simulations.
+
+    ``description`` carries the unit in brackets, e.g. ``"L [m]"``.
+    """
     return W.FloatSlider(value=value, min=min, max=max, step=step, description=description,
                          continuous_update=False, readout_format=readout_format,
-                         style={"description_width": "initial"}, **kwargs)
+                         **_style(kwargs))
 
 
 def int_slider(value, min, max, step, description, **kwargs):
     """An IntSlider that fires only on release (``continuous_update=False``)."""
     return W.IntSlider(value=value, min=min, max=max, step=step, description=description,
-                       continuous_update=False, style={"description_width": "initial"}, **kwargs)
+                       continuous_update=False, **_style(kwargs))
 
 
-def figure_png(fig) -> bytes:
-    """A matplotlib figure rendered to PNG bytes (one render: the figures use constrained layout)."""
+def dropdown(options, value, description, **kwargs):
+    """A Dropdown laid out like the sliders (same label width)."""
+    return W.Dropdown(options=list(options), value=value, description=description,
+                      **_style(kwargs))
+
+
+def figure_png(fig, *, max_width=MAX_WIDTH, max_height=MAX_HEIGHT, pixel_ratio=PIXEL_RATIO):
+    """A figure rendered to PNG at its displayed size: (png bytes, css width, css height) [px].
+
+    The figure is drawn at its own dpi, or smaller so that it fits ``max_width`` ×
+    ``max_height`` CSS pixels; the PNG has ``pixel_ratio`` image pixels per CSS pixel, so the
+    browser never enlarges it (crisp). One render (the figures use no tight bounding box).
+    """
+    width_in, height_in = fig.get_size_inches()
+    css_dpi = min(fig.dpi, max_width / width_in, max_height / height_in)
     buffer = io.BytesIO()
-    fig.savefig(buffer, format="png")
-    return buffer.getvalue()
+    fig.savefig(buffer, format="png", dpi=css_dpi * pixel_ratio)
+    return buffer.getvalue(), round(width_in * css_dpi), round(height_in * css_dpi)
 
 
-def explorer(draw, controls: dict, *, height="520px"):
-    """Lay out ``controls`` above a fixed-height area where ``draw(**values)`` redraws.
+def _show(image, png, width, height):
+    """Put a PNG into an Image widget at ``width`` × ``height`` CSS px (layout only if changed)."""
+    size = (f"{width}px", f"{height}px")
+    if (image.layout.width, image.layout.height) != size:
+        image.layout.width, image.layout.height = size
+    image.value = png
 
-    The figures ``draw`` creates are rendered to PNG into ``ipywidgets.Image`` widgets (and
-    closed); text it prints goes to an Output widget below them. Figures are not captured
-    through an Output widget on purpose: nbclient (and so ``nbconvert --execute``) stalls until
-    its cell timeout when a large image is routed into an Output widget.
+
+def explorer(draw, controls: dict, *, height=None, pixel_ratio=PIXEL_RATIO):
+    """Lay out ``controls`` in a grid above the area where ``draw(**values)`` redraws.
+
+    The figures ``draw`` creates are rendered to PNG into ``ipywidgets.Image`` widgets at their
+    own pixel size (and closed); text it prints goes to a text widget under them (replaced in
+    one update, so it never blinks); a traceback goes to an Output widget. Figures are not
+    captured through an Output widget on purpose: nbclient (and so ``nbconvert --execute``)
+    stalls until its cell timeout when a large image is routed into an Output widget.
 
     Parameters
     ----------
@@ -43,8 +95,11 @@ def explorer(draw, controls: dict, *, height="520px"):
         exception there fails the cell (so CI sees it).
     controls : dict
         Keyword -> ipywidget with a ``value``.
-    height : str
-        CSS minimum height of the figure area, so the page does not jump while redrawing.
+    height : str, optional
+        CSS minimum height of the figure area; default the first figure's height. The area
+        then keeps the largest height it has had, so redraws never make the page jump.
+    pixel_ratio : int
+        PNG pixels per CSS pixel (see :data:`PIXEL_RATIO`).
 
     Returns
     -------
@@ -55,36 +110,60 @@ def explorer(draw, controls: dict, *, height="520px"):
     """
     import matplotlib.pyplot as plt
 
-    figures = W.VBox(layout=W.Layout(min_height=height))
+    figures = W.Box(layout=W.Layout(display="flex", flex_flow="row wrap", align_items="flex-start",
+                                    justify_content="flex-start",
+                                    min_height=height or "0px"))
+    text = W.HTML(layout=W.Layout(margin="0px"))
     messages = W.Output()
+    state = {"error_shown": False, "tallest": 0}
 
     def refresh(*_, raise_errors=False):
         """Redraw with the controls' current values; with ``raise_errors`` re-raise a failure."""
         error = None
+        printed = io.StringIO()
         before = set(plt.get_fignums())
         with messages:
-            messages.clear_output()
+            if state["error_shown"]:
+                messages.clear_output()
+                state["error_shown"] = False
             try:
-                draw(**{k: w.value for k, w in controls.items()})
+                with contextlib.redirect_stdout(printed):
+                    draw(**{k: w.value for k, w in controls.items()})
             except Exception as exc:  # the traceback is shown in the Output widget
                 error = exc
+                state["error_shown"] = True
                 raise
             finally:
                 box.last_error = error
                 new = [plt.figure(n) for n in plt.get_fignums() if n not in before]
-                pngs = [figure_png(fig) for fig in new] if error is None else []
+                pngs = ([figure_png(fig, pixel_ratio=pixel_ratio) for fig in new]
+                        if error is None else [])
                 for fig in new:
                     plt.close(fig)
                 images = list(figures.children[:len(pngs)])
-                images += [W.Image(format="png") for _ in range(len(pngs) - len(images))]
-                for image, png in zip(images, pngs):
-                    image.value = png
-                figures.children = images
+                images += [W.Image(format="png", layout=W.Layout(object_fit="contain",
+                                                                  max_width="none", flex="none"))
+                           for _ in range(len(pngs) - len(images))]
+                for image, (png, width, height_px) in zip(images, pngs):
+                    _show(image, png, width, height_px)
+                if len(images) != len(figures.children):
+                    figures.children = images
+                tallest = max((h for _, _, h in pngs), default=0)
+                if height is None and tallest > state["tallest"]:
+                    state["tallest"] = tallest
+                    figures.layout.min_height = f"{tallest}px"
+                out = printed.getvalue().rstrip()
+                value = (f"<pre style='margin:2px 0;font-size:12px;line-height:1.3'>"
+                         f"{html.escape(out)}</pre>") if out else ""
+                if text.value != value:
+                    text.value = value
         if error is not None and raise_errors:
             raise error
 
-    box = W.VBox([W.HBox(list(controls.values()), layout=W.Layout(flex_flow="row wrap")),
-                  figures, messages])
+    grid = W.GridBox(list(controls.values()), layout=W.Layout(
+        grid_template_columns=f"repeat(auto-fill, minmax({CONTROL_WIDTH}, 1fr))",
+        grid_gap="0px 16px", width="100%"))
+    box = W.VBox([grid, figures, text, messages])
     box.refresh = refresh
     box.controls = controls
     box.figures = figures

@@ -9,17 +9,11 @@ from __future__ import annotations
 
 import math
 
-import ipywidgets as W
-
+from ._common import dropdown as _dropdown
 from ._common import explorer, float_slider
 
 
-def _dropdown(options, value, description):
-    return W.Dropdown(options=list(options), value=value, description=description,
-                      style={"description_width": "initial"})
-
-
-def geometry_explorer(bearing_deg=35.0, lookahead=0.2, *, height="460px"):
+def geometry_explorer(bearing_deg=35.0, lookahead=0.2, *, height=None):
     """Figure 5.3 live: the target's bearing [deg] and L [m] -> the arc and κ = 2y/L².
 
     Seed section 5.2.
@@ -42,13 +36,14 @@ def geometry_explorer(bearing_deg=35.0, lookahead=0.2, *, height="460px"):
 
 
 def law_explorer(path, *, gridmap=None, lookahead=0.2, speed=0.22, law="seed", target="seed",
-                 start_pose=None, height="560px"):
+                 start_pose=None, height=None):
     """Simulate pure pursuit on ``path`` with sliders for L [m], speed [m/s], law and supply.
 
     Each redraw is ``simulate(path, gridmap=gridmap, lookahead=L, speed_normal=speed, law=law,
     target=target)`` followed by ``Run.plot()``, titled with the run's time and RMS error.
     ``path`` is local waypoints (N, 2) or a Plan; ``gridmap`` is drawn under the run and used for
-    collisions and clearance. Seed sections 5.4–5.6.
+    collisions and clearance. The speed slider reaches 0.30 m/s, above the Burger's 0.22 m/s:
+    there the command saturates (``Robot.max_speed``). Seed sections 5.4–5.6.
     """
     from ..controllers import LAWS, TARGETS
     from ..sim import simulate
@@ -62,7 +57,7 @@ def law_explorer(path, *, gridmap=None, lookahead=0.2, speed=0.22, law="seed", t
 
     controls = {
         "lookahead": float_slider(lookahead, 0.05, 1.5, 0.01, "L [m]"),
-        "speed": float_slider(speed, 0.02, 0.22, 0.01, "speed [m/s]"),
+        "speed": float_slider(speed, 0.02, 0.30, 0.01, "speed_normal [m/s]"),
         "law": _dropdown(LAWS, law, "law"),
         "target": _dropdown(TARGETS, target, "waypoint supply"),
     }
@@ -70,8 +65,12 @@ def law_explorer(path, *, gridmap=None, lookahead=0.2, speed=0.22, law="seed", t
 
 
 def gains_explorer(waypoints, *, lookahead=0.2, kp=3.0, ka=8.0, kb=-1.5, local=None,
-                   height="600px"):
-    """Pure pursuit's L against the go-to-goal PID's kP, kA, kB on the same path (seed 5.11)."""
+                   height=None):
+    """Pure pursuit's L against the go-to-goal PID's kP, kA, kB on the same path (seed 5.11).
+
+    The PID's gains are rates: v = kP·ρ [m/s] for a distance ρ [m], w = kA·α + kB·β [rad/s]
+    for angles α, β [rad], so kP, kA and kB are in 1/s.
+    """
     from ..studies import compare_controllers
 
     def draw(lookahead, kp, ka, kb):
@@ -80,9 +79,9 @@ def gains_explorer(waypoints, *, lookahead=0.2, kp=3.0, ka=8.0, kb=-1.5, local=N
 
     controls = {
         "lookahead": float_slider(lookahead, 0.05, 1.5, 0.01, "L [m]"),
-        "kp": float_slider(kp, 0.1, 10.0, 0.1, "kP"),
-        "ka": float_slider(ka, 0.5, 20.0, 0.5, "kA"),
-        "kb": float_slider(kb, -8.0, 0.0, 0.1, "kB"),
+        "kp": float_slider(kp, 0.1, 10.0, 0.1, "kP [1/s]", readout_format=".1f"),
+        "ka": float_slider(ka, 0.5, 20.0, 0.5, "kA [1/s]", readout_format=".1f"),
+        "kb": float_slider(kb, -8.0, 0.0, 0.1, "kB [1/s]", readout_format=".1f"),
     }
     return explorer(draw, controls, height=height)
 

@@ -6,13 +6,11 @@ Each callback is one compute call (:func:`ppbook.interpolation.compare_triple`,
 
 from __future__ import annotations
 
-import ipywidgets as W
-
 from ..interpolation import InterpolationParams, compare_triple, lookahead_density, triple_presets
-from ._common import explorer, float_slider
+from ._common import dropdown, explorer, float_slider
 
 
-def triple_explorer(preset="increasing x", *, height="560px"):
+def triple_explorer(preset="increasing x", *, height=None):
     """Sliders for three points P1..P3 (and a preset per case): the seed's case and spline.
 
     Choosing a preset moves the sliders; moving a slider redraws. Returns the explorer VBox
@@ -22,9 +20,9 @@ def triple_explorer(preset="increasing x", *, height="560px"):
     start = presets[preset]
     controls = {}
     for k, (x, y) in enumerate(start):
-        controls[f"x{k}"] = float_slider(x, -1.0, 3.0, 0.05, f"P{k + 1} x")
-        controls[f"y{k}"] = float_slider(y, -1.0, 3.0, 0.05, f"P{k + 1} y")
-    choice = W.Dropdown(options=list(presets), value=preset, description="case")
+        controls[f"x{k}"] = float_slider(x, -1.0, 3.0, 0.05, f"P{k + 1} x [m]")
+        controls[f"y{k}"] = float_slider(y, -1.0, 3.0, 0.05, f"P{k + 1} y [m]")
+    choice = dropdown(presets, preset, "case")
 
     muted = {"on": False}  # while a preset moves the six sliders, draw once at the end
 
@@ -44,12 +42,13 @@ def triple_explorer(preset="increasing x", *, height="560px"):
         box.refresh()
 
     choice.observe(apply, names="value")
-    box.children = (choice, *box.children)
+    grid = box.children[0]
+    grid.children = (choice, *grid.children)
     box.preset = choice
     return box
 
 
-def density_explorer(waypoints, *, method="seed", height="520px"):
+def density_explorer(waypoints, *, method="seed", height=None):
     """Sliders for points_per_m, the lookahead L and the place on the path: points per L.
 
     Parameters
@@ -61,9 +60,10 @@ def density_explorer(waypoints, *, method="seed", height="520px"):
     """
     default = InterpolationParams().points_per_m
     controls = {
-        "points_per_m": float_slider(default, 5.0, 120.0, 5.0, "points per m", readout_format=".0f"),
+        "points_per_m": float_slider(default, 5.0, 120.0, 5.0, "points_per_m [1/m]",
+                                     readout_format=".0f"),
         "lookahead": float_slider(0.2, 0.05, 1.0, 0.01, "L [m]"),
-        "at": float_slider(0.5, 0.0, 1.0, 0.01, "place on path"),
+        "at": float_slider(0.5, 0.0, 1.0, 0.01, "place on path [fraction]"),
     }
 
     def draw(points_per_m, lookahead, at):

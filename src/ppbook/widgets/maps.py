@@ -8,7 +8,7 @@ from ._common import explorer, float_slider
 
 
 def costmap_explorer(gridmap=None, *, inflation_radius=3.0, cost_scaling_factor=1.2,
-                     half_side=0.5, footprint_padding=0.05, height="560px"):
+                     half_side=0.5, footprint_padding=0.05, height=None):
     """Sliders for inflation_radius [m], cost_scaling_factor [1/m], the square footprint's
     half side [m] and footprint_padding [m]; redraws :func:`ppbook.inflate` of ``gridmap``.
 

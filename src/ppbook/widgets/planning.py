@@ -6,29 +6,30 @@ The callback is one compute call (:func:`ppbook.planning.plan`) plus its ``.plot
 
 from __future__ import annotations
 
-import ipywidgets as W
-
 from ..errors import PPBookError
 from ..planning import ALGORITHMS, compare_planners, plan, plan_grid
 from ..plots.paths import plot_expansion_trace
-from ._common import explorer, float_slider, int_slider
+from ._common import dropdown, explorer, float_slider, int_slider
 
 __all__ = ["planner_explorer", "compare_planners", "trace_explorer"]
 
 
-def planner_explorer(costmap_or_gridmap, start, goal, *, algorithm="lazy_theta_star", cost_weight=0.0,
-                     height="620px"):
+def planner_explorer(costmap_or_gridmap, start, goal, *, algorithm="lazy_theta_star", cost_weight=1.0,
+                     height=None):
     """Dropdown for the algorithm, a cost_weight slider and start/goal sliders [m].
 
-    A start or goal moved into a blocked cell prints the planner's message instead of a figure.
+    ``cost_weight`` starts at 1 (the seed's cost-aware search), inside the slider's 0–20, so it
+    can be moved both ways; 0 is the plain search. A start or goal moved into a blocked cell
+    prints the planner's message instead of a figure.
     Returns the explorer VBox (``.refresh()`` redraws, ``.controls`` holds the widgets).
     """
     gridmap = getattr(costmap_or_gridmap, "gridmap", costmap_or_gridmap)
     left, right, bottom, top = gridmap.extent
     step = gridmap.resolution
     controls = {
-        "algorithm": W.Dropdown(options=list(ALGORITHMS), value=algorithm, description="algorithm"),
-        "cost_weight": float_slider(cost_weight, 0.0, 20.0, 0.5, "cost weight", readout_format=".1f"),
+        "algorithm": dropdown(ALGORITHMS, algorithm, "algorithm"),
+        "cost_weight": float_slider(cost_weight, 0.0, 20.0, 0.5, "cost_weight [-]",
+                                    readout_format=".1f"),
         "start_x": float_slider(start[0], left, right, step, "start x [m]"),
         "start_y": float_slider(start[1], bottom, top, step, "start y [m]"),
         "goal_x": float_slider(goal[0], left, right, step, "goal x [m]"),
@@ -47,7 +48,7 @@ def planner_explorer(costmap_or_gridmap, start, goal, *, algorithm="lazy_theta_s
     return explorer(draw, controls, height=height)
 
 
-def trace_explorer(blocked, start, goal, *, algorithm="lazy_theta_star", height="520px"):
+def trace_explorer(blocked, start, goal, *, algorithm="lazy_theta_star", height=None):
     """Replay a search step by step: a slider over the expansion count, a dropdown for the algorithm.
 
     Each redraw is ``plan_grid(blocked, start, goal, algorithm, trace=True)`` and
@@ -55,8 +56,8 @@ def trace_explorer(blocked, start, goal, *, algorithm="lazy_theta_star", height=
     """
     total = plan_grid(blocked, start, goal, "astar").expansions
     controls = {
-        "algorithm": W.Dropdown(options=list(ALGORITHMS), value=algorithm, description="algorithm"),
-        "step": int_slider(max(1, total // 3), 1, total, 1, "expansions"),
+        "algorithm": dropdown(ALGORITHMS, algorithm, "algorithm"),
+        "step": int_slider(max(1, total // 3), 1, total, 1, "expansions [count]"),
     }
 
     def draw(algorithm, step):

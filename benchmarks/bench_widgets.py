@@ -1,0 +1,115 @@
+"""Latency of every explorer of the workbook: a slider move -> the new PNG in the Image widget.
+
+For each explorer (built as its notebook builds it), one slider is moved back and forth and
+the callback is timed (median of ``REPEAT`` moves; ``continuous_update=False``, so one move is
+one callback). The baseline, timed in the same process and the same callbacks, is the bare
+matplotlib render of the same figure (``savefig`` to PNG, what any figure costs to show); the
+ratio says how much the explorer adds on top (compute + plot + widget update).
+
+The browser adds the PNG's trip over the websocket and its decode (a few ms for 50-100 kB);
+tests/test_browser.py measures key press -> new image in Chromium.
+
+Run: ``python benchmarks/bench_widgets.py``.
+"""
+
+from __future__ import annotations
+
+import os
+import statistics
+import sys
+import time
+
+os.environ.setdefault("MPLBACKEND", "Agg")
+
+import ppbook as pp  # noqa: E402
+from ppbook import studies as st  # noqa: E402
+from ppbook.widgets import _common  # noqa: E402
+from ppbook.widgets import control, interpolation, maps, planning  # noqa: E402
+
+REPEAT = 7
+TARGET_MS = 150.0
+
+
+def explorers():
+    """(notebook, name, explorer VBox, control key to move) for every explorer of the workbook."""
+    gridmap = pp.load_map("default")
+    costmap = pp.seed_costmap(gridmap)
+    plan00 = pp.plan(costmap, (-5.5, -4.5), (-5.5, 6.2))
+    plan02 = pp.plan(costmap, (0.0, 0.0), (1.0, 3.0))
+    small = pp.planning.random_grid((16, 24), 0.2, seed=3, kind="rectangles")
+    local07 = pp.interpolate(plan02.waypoints)
+    yield "00", "law_explorer (plan on map)", control.law_explorer(plan00, gridmap=gridmap), "lookahead"
+    yield "01", "costmap_explorer", maps.costmap_explorer(gridmap), "inflation_radius"
+    yield "01", "planner_explorer", planning.planner_explorer(costmap, (-5.5, -4.5), (6.5, 7.0)), "cost_weight"
+    yield "01", "trace_explorer", planning.trace_explorer(small, (0, 0), (24, 16)), "step"
+    yield "02", "triple_explorer", interpolation.triple_explorer(), "y1"
+    yield "02", "density_explorer", interpolation.density_explorer(plan02.waypoints), "lookahead"
+    yield "05", "geometry_explorer", control.geometry_explorer(), "bearing_deg"
+    yield "05", "law_explorer (L path)", control.law_explorer(st.l_path()), "lookahead"
+    yield "07", "gains_explorer", control.gains_explorer(st.L_PATH_WAYPOINTS), "kp"
+    yield "07", "law_explorer (map path)", control.law_explorer(local07), "lookahead"
+
+
+def _two_values(widget):
+    """Two values one slider step either side of the default (a real move each time)."""
+    value = widget.value
+    step = getattr(widget, "step", None)
+    if step is None:  # a dropdown: flip between its first two options
+        options = [o[1] if isinstance(o, tuple) else o for o in widget.options]
+        return options[0], options[1]
+    up = min(widget.max, value + step)
+    return value, (up if up != value else max(widget.min, value - step))
+
+
+def measure(box, key):
+    """(median callback [ms], median render [ms], PNG kB, CSS size) over REPEAT moves."""
+    renders = []
+    original = _common.figure_png
+
+    def timed(fig, **kwargs):
+        t0 = time.perf_counter()
+        out = original(fig, **kwargs)
+        renders.append(time.perf_counter() - t0)
+        return out
+
+    widget = box.controls[key]
+    a, b = _two_values(widget)
+    totals, per_call = [], []
+    _common.figure_png = timed
+    try:
+        for i in range(REPEAT):
+            renders.clear()
+            t0 = time.perf_counter()
+            widget.value = b if i % 2 == 0 else a
+            totals.append(time.perf_counter() - t0)
+            per_call.append(sum(renders))
+            if box.last_error is not None:
+                raise box.last_error
+    finally:
+        _common.figure_png = original
+    image = box.figures.children[0]
+    size = f"{image.layout.width} x {image.layout.height}"
+    return (1e3 * statistics.median(totals), 1e3 * statistics.median(per_call),
+            len(image.value) / 1e3, size)
+
+
+def main() -> int:
+    rows = []
+    for notebook, name, box, key in explorers():
+        total, render, kb, size = measure(box, key)
+        rows.append((notebook, name, key, total, render, total / render, kb, size))
+    print(f"explorer latency: slider move -> new PNG (median of {REPEAT}); baseline = bare "
+          f"matplotlib render of the same figure, same process; pixel ratio {_common.PIXEL_RATIO}")
+    print(f"{'nb':<3} {'explorer':<28} {'slider':<17} {'callback ms':>11} {'render ms':>10} "
+          f"{'ratio':>6} {'PNG kB':>7}  {'CSS size':<16} {'<150 ms':<7}")
+    for notebook, name, key, total, render, ratio, kb, size in rows:
+        ok = "yes" if total < TARGET_MS else "NO"
+        print(f"{notebook:<3} {name:<28} {key:<17} {total:>11.0f} {render:>10.0f} {ratio:>6.2f} "
+              f"{kb:>7.0f}  {size:<16} {ok:<7}")
+    slow = [r for r in rows if r[3] >= TARGET_MS]
+    print(f"{len(rows) - len(slow)} of {len(rows)} explorers answer under {TARGET_MS:.0f} ms")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
