@@ -70,7 +70,7 @@ _LAZY = {
     "avoidance_margin": "world",
 }
 _SUBMODULES = {
-    "analysis", "config", "controllers", "costmap", "geometry", "interpolation", "maps",
+    "analysis", "bag", "config", "controllers", "costmap", "geometry", "interpolation", "maps",
     "files", "findings", "metrics", "world", "planning", "plots", "robot", "sim", "studies", "widgets",
 }
 
