@@ -60,3 +60,75 @@ def test_law_explorer_with_a_map_redraws_on_every_control():
     assert box.last_error is None
     run = pp.simulate(path, lookahead=0.3, law="textbook", target="seed")
     assert run.metrics["reached_goal"]
+
+
+def _all_explorers():
+    """Every explorer of the workbook, built on small inputs."""
+    from ppbook import studies as st
+    from ppbook.widgets import control, interpolation, maps, planning
+
+    gridmap = pp.load_map("default")
+    costmap = pp.seed_costmap(gridmap)
+    plan = pp.plan(costmap, (0.0, 0.0), (1.0, 3.0))
+    small = pp.planning.random_grid((16, 24), 0.2, seed=3, kind="rectangles")
+    return {
+        "law": control.law_explorer(plan, gridmap=gridmap),
+        "geometry": control.geometry_explorer(),
+        "gains": control.gains_explorer(st.L_PATH_WAYPOINTS),
+        "costmap": maps.costmap_explorer(gridmap),
+        "planner": planning.planner_explorer(costmap, (0.0, 0.0), (1.0, 3.0)),
+        "trace": planning.trace_explorer(small, (0, 0), (24, 16)),
+        "triple": interpolation.triple_explorer(),
+        "density": interpolation.density_explorer(plan.waypoints),
+    }
+
+
+def test_every_slider_has_a_unit_and_a_default_inside_its_range_and_room_to_move():
+    from ppbook.widgets import _common
+
+    for name, box in _all_explorers().items():
+        assert box.last_error is None, name
+        for key, w in box.controls.items():
+            if not hasattr(w, "step"):
+                continue  # a dropdown
+            assert w.description.endswith("]") and "[" in w.description, (name, w.description)
+            assert w.min < w.value < w.max, (name, key, w.min, w.value, w.max)
+            assert not w.continuous_update, (name, key)
+            assert w.style.description_width == _common.DESCRIPTION_WIDTH, (name, key)
+
+
+def test_explorer_figures_are_shown_at_their_own_pixel_size_and_fit_the_window():
+    from PIL import Image
+    import io
+
+    from ppbook.widgets import _common
+
+    for name, box in _all_explorers().items():
+        for image in box.figures.children:
+            png = Image.open(io.BytesIO(bytes(image.value)))
+            width, height = (int(image.layout.width[:-2]), int(image.layout.height[:-2]))
+            assert png.size == (width * _common.PIXEL_RATIO, height * _common.PIXEL_RATIO), name
+            assert width <= _common.MAX_WIDTH and height <= _common.MAX_HEIGHT, (name, width, height)
+        assert box.figures.layout.min_height == f"{max(int(i.layout.height[:-2]) for i in box.figures.children)}px"
+
+
+def test_a_redraw_reuses_the_first_layout_and_never_shrinks_the_area():
+    from ppbook.widgets.maps import costmap_explorer
+
+    box = costmap_explorer(pp.load_map("default"))
+    height = box.figures.layout.min_height
+    box.controls["inflation_radius"].value = 1.0
+    assert box.last_error is None and box.figures.layout.min_height == height
+    assert bytes(box.figures.children[0].value).startswith(b"\x89PNG")
+
+
+def test_printed_text_is_shown_under_the_figure():
+    def chatty(a):
+        _draw(a)
+        print(f"a = {a:.1f} <m>")
+
+    box = explorer(chatty, {"a": float_slider(1.0, 0.0, 2.0, 0.1, "a [m]")})
+    text = box.children[2]
+    assert "a = 1.0 &lt;m&gt;" in text.value
+    box.controls["a"].value = 1.5
+    assert "a = 1.5" in text.value

@@ -61,13 +61,45 @@ def figure_png(fig, *, max_width=MAX_WIDTH, max_height=MAX_HEIGHT, pixel_ratio=P
 
     The figure is drawn at its own dpi, or smaller so that it fits ``max_width`` ×
     ``max_height`` CSS pixels; the PNG has ``pixel_ratio`` image pixels per CSS pixel, so the
-    browser never enlarges it (crisp). One render (the figures use no tight bounding box).
+    browser never enlarges it (crisp). One render (the figures use no tight bounding box);
+    fast zlib level 1, since the PNG only travels to the browser.
     """
     width_in, height_in = fig.get_size_inches()
     css_dpi = min(fig.dpi, max_width / width_in, max_height / height_in)
     buffer = io.BytesIO()
-    fig.savefig(buffer, format="png", dpi=css_dpi * pixel_ratio)
+    fig.savefig(buffer, format="png", dpi=css_dpi * pixel_ratio,
+                pil_kwargs={"compress_level": 1})
     return buffer.getvalue(), round(width_in * css_dpi), round(height_in * css_dpi)
+
+
+class _LayoutCache:
+    """Axes positions a layout engine found for an explorer's figures, reused on redraws.
+
+    A redraw makes a new figure of the same structure (same size, same axes); constrained
+    layout would measure every label again (about half of a two-panel figure's render). The
+    first figure is laid out by its engine; later figures with the same size and number of
+    axes get its positions and no engine, so each redraw is one plain render.
+    """
+
+    def __init__(self):
+        self.positions = {}
+
+    @staticmethod
+    def _key(fig):
+        return tuple(fig.get_size_inches().round(3)), len(fig.axes)
+
+    def apply(self, index, fig):
+        saved = self.positions.get(index)
+        if saved is None or fig.get_layout_engine() is None or saved[0] != self._key(fig):
+            return
+        fig.set_layout_engine("none")
+        for ax, position in zip(fig.axes, saved[1]):
+            ax.set_position(position, which="both")
+
+    def remember(self, index, fig):
+        if index not in self.positions and fig.get_layout_engine() is not None:
+            self.positions[index] = (self._key(fig),
+                                     [ax.get_position(original=True) for ax in fig.axes])
 
 
 def _show(image, png, width, height):
@@ -116,6 +148,7 @@ def explorer(draw, controls: dict, *, height=None, pixel_ratio=PIXEL_RATIO):
     text = W.HTML(layout=W.Layout(margin="0px"))
     messages = W.Output()
     state = {"error_shown": False, "tallest": 0}
+    layouts = _LayoutCache()
 
     def refresh(*_, raise_errors=False):
         """Redraw with the controls' current values; with ``raise_errors`` re-raise a failure."""
@@ -136,8 +169,11 @@ def explorer(draw, controls: dict, *, height=None, pixel_ratio=PIXEL_RATIO):
             finally:
                 box.last_error = error
                 new = [plt.figure(n) for n in plt.get_fignums() if n not in before]
-                pngs = ([figure_png(fig, pixel_ratio=pixel_ratio) for fig in new]
-                        if error is None else [])
+                pngs = []
+                for index, fig in enumerate(new if error is None else []):
+                    layouts.apply(index, fig)
+                    pngs.append(figure_png(fig, pixel_ratio=pixel_ratio))
+                    layouts.remember(index, fig)
                 for fig in new:
                     plt.close(fig)
                 images = list(figures.children[:len(pngs)])
