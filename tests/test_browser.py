@@ -86,7 +86,7 @@ def lab(tmp_path_factory):
                 time.sleep(0.5)
         else:
             pytest.fail(f"JupyterLab did not start: {(tmp / 'lab.log').read_text()[-2000:]}")
-        yield lambda name: f"{base}/lab/tree/{name}?token={token}"
+        yield {"base": base, "token": token}
     finally:
         proc.terminate()
         try:
@@ -163,12 +163,33 @@ _WATCH = """(i) => {
 }"""
 
 
+def _open_url(lab, path):
+    """The notebook in a workspace of its own, reset (no tabs restored from an earlier one)."""
+    return f"{lab['base']}/lab/workspaces/{path.stem}/tree/{path.name}?reset&token={lab['token']}"
+
+
+def _shut_down_kernels(lab):
+    """Shut down every kernel of the server (one notebook at a time: the 2 cores stay free)."""
+    auth = {"Authorization": f"token {lab['token']}"}
+    request = urllib.request.Request(f"{lab['base']}/api/sessions", headers=auth)
+    for session in json.loads(urllib.request.urlopen(request, timeout=10).read()):
+        urllib.request.urlopen(urllib.request.Request(
+            f"{lab['base']}/api/sessions/{session['id']}", method="DELETE", headers=auth),
+            timeout=30)
+
+
+_SCROLL_TO_TOP = """(e) => {
+  const outer = e.closest('.jp-WindowedPanel-outer') || e.closest('.jp-Notebook');
+  outer.scrollTop += e.getBoundingClientRect().top - outer.getBoundingClientRect().top - 8;
+}"""
+
+
 def _run_all(page, url):
     page.goto(url)
     page.wait_for_selector(".jp-Notebook")
     page.wait_for_selector(".jp-Toolbar-kernelName:has-text('Python')")
     page.wait_for_selector(".jp-Notebook-ExecutionIndicator[data-status='idle']")
-    page.click("text=Run")
+    page.click(".lm-MenuBar-itemLabel:text-is('Run')")
     page.click("li.lm-Menu-item:has-text('Run All Cells')")
     page.wait_for_function(_ALL_RAN, timeout=600_000, polling=500)
     page.wait_for_selector(".jp-Notebook-ExecutionIndicator[data-status='idle']", timeout=120_000)
@@ -178,9 +199,9 @@ def _move_slider(page, index):
     """Press ArrowRight on the explorer's first slider; return seconds until its image changed."""
     out = page.locator(f"[data-ppbook-explorer='{index}']")
     handle = out.locator(".widget-slider .noUi-handle, .widget-slider .slider-handle").first
-    handle.scroll_into_view_if_needed()
-    page.wait_for_timeout(300)  # let the scroll settle
     handle.focus()
+    out.evaluate(_SCROLL_TO_TOP)  # the explorer's controls and figure in view, as a student has it
+    page.wait_for_timeout(300)  # let the scroll settle
     t0 = page.evaluate(_WATCH, index)
     page.keyboard.press("ArrowRight")
     page.wait_for_function("() => window.__ppbookChanged !== null",
@@ -194,7 +215,7 @@ def test_notebook_in_jupyterlab(path, lab, browser, shots):
     page.set_default_timeout(120_000)
     try:
         start = time.perf_counter()
-        _run_all(page, lab(path.name))
+        _run_all(page, _open_url(lab, path))
         ran = time.perf_counter() - start
         errors = page.evaluate(_ERRORS)
         assert not errors, f"{path.name}: error output after Run All: {errors[:2]}"
@@ -228,3 +249,4 @@ def test_notebook_in_jupyterlab(path, lab, browser, shots):
             assert explorers, f"{path.name}: uses ppbook.widgets but no explorer was found on the page"
     finally:
         page.close()
+        _shut_down_kernels(lab)

@@ -138,7 +138,8 @@ def _scene(run, ax=None, *, trail=True, figsize=(7.6, 5.6), dpi=100):
     from matplotlib.collections import LineCollection
     from matplotlib.patches import Circle, Polygon
 
-    if ax is None:
+    own_figure = ax is None
+    if own_figure:  # room on the right for the legend, off the data
         fig = plt.figure(figsize=figsize, dpi=dpi)
         ax = fig.add_axes((0.09, 0.09, 0.62, 0.84))
     ax = plot_run(run, ax=ax, odometry=False, legend=None)
@@ -178,7 +179,11 @@ def _scene(run, ax=None, *, trail=True, figsize=(7.6, 5.6), dpi=100):
     label = ax.text(0.02, 0.98, "", transform=ax.transAxes, va="top", fontsize="small",
                     bbox=dict(fc="white", ec="0.7", alpha=0.85), zorder=7)
     moving.append(label)
-    ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize="small", borderaxespad=0.0)
+    if own_figure:
+        ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize="small",
+                  borderaxespad=0.0)
+    else:  # someone else's figure: keep the legend inside it
+        ax.legend(loc="lower right", fontsize="x-small")
 
     def draw(k):
         pose = (x[k], y[k], yaw[k])
