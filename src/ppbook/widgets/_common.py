@@ -56,20 +56,41 @@ def dropdown(options, value, description, **kwargs):
                       **_style(kwargs))
 
 
-def figure_png(fig, *, max_width=MAX_WIDTH, max_height=MAX_HEIGHT, pixel_ratio=PIXEL_RATIO):
+def figure_png(fig, *, max_width=MAX_WIDTH, max_height=MAX_HEIGHT, pixel_ratio=PIXEL_RATIO,
+               margin=6):
     """A figure rendered to PNG at its displayed size: (png bytes, css width, css height) [px].
 
     The figure is drawn at its own dpi, or smaller so that it fits ``max_width`` ×
     ``max_height`` CSS pixels; the PNG has ``pixel_ratio`` image pixels per CSS pixel, so the
-    browser never enlarges it (crisp). One render (the figures use no tight bounding box);
-    fast zlib level 1, since the PNG only travels to the browser.
+    browser never enlarges it (crisp). Blank bands (rows or columns of the figure's background
+    colour, e.g. around an equal-aspect map in a square figure) are cut off the rendered pixels,
+    leaving ``margin`` CSS px: no blank bands, and no second render as a tight bounding box
+    would need. PNG with fast zlib level 1, since it only travels to the browser.
     """
+    import numpy as np
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.colors import to_rgba
+    from PIL import Image
+
     width_in, height_in = fig.get_size_inches()
     css_dpi = min(fig.dpi, max_width / width_in, max_height / height_in)
+    fig.set_dpi(css_dpi * pixel_ratio)
+    canvas = FigureCanvasAgg(fig)
+    canvas.draw()
+    rgb = np.asarray(canvas.buffer_rgba())[..., :3]
+    background = np.round(255 * np.asarray(to_rgba(fig.get_facecolor())[:3])).astype(np.uint8)
+    ink = (rgb != background).any(axis=-1)
+    rows, cols = np.flatnonzero(ink.any(axis=1)), np.flatnonzero(ink.any(axis=0))
+    if rows.size:
+        pad = int(margin * pixel_ratio)
+        top, bottom = max(rows[0] - pad, 0), min(rows[-1] + 1 + pad, rgb.shape[0])
+        left, right = max(cols[0] - pad, 0), min(cols[-1] + 1 + pad, rgb.shape[1])
+        rgb = rgb[top:bottom, left:right]
     buffer = io.BytesIO()
-    fig.savefig(buffer, format="png", dpi=css_dpi * pixel_ratio,
-                pil_kwargs={"compress_level": 1})
-    return buffer.getvalue(), round(width_in * css_dpi), round(height_in * css_dpi)
+    Image.fromarray(np.ascontiguousarray(rgb)).save(buffer, format="PNG", compress_level=1)
+    height, width = rgb.shape[:2]
+    return (buffer.getvalue(), int(round(width / pixel_ratio)),
+            int(round(height / pixel_ratio)))
 
 
 class _LayoutCache:

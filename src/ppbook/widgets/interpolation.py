@@ -6,8 +6,10 @@ Each callback is one compute call (:func:`ppbook.interpolation.compare_triple`,
 
 from __future__ import annotations
 
+import ipywidgets as W
+
 from ..interpolation import InterpolationParams, compare_triple, lookahead_density, triple_presets
-from ._common import dropdown, explorer, float_slider
+from ._common import CONTROL_WIDTH, dropdown, explorer, float_slider
 
 
 def triple_explorer(preset="increasing x", *, height=None):
@@ -22,7 +24,8 @@ def triple_explorer(preset="increasing x", *, height=None):
     for k, (x, y) in enumerate(start):
         controls[f"x{k}"] = float_slider(x, -1.0, 3.0, 0.05, f"P{k + 1} x [m]")
         controls[f"y{k}"] = float_slider(y, -1.0, 3.0, 0.05, f"P{k + 1} y [m]")
-    choice = dropdown(presets, preset, "case")
+    choice = dropdown(presets, preset, "case",  # a row of its own, above the x | y pairs
+                      layout=W.Layout(width=CONTROL_WIDTH, grid_column="1 / -1"))
 
     muted = {"on": False}  # while a preset moves the six sliders, draw once at the end
 
