@@ -70,8 +70,9 @@ _LAZY = {
     "avoidance_margin": "world",
 }
 _SUBMODULES = {
-    "analysis", "config", "controllers", "costmap", "geometry", "interpolation", "maps",
-    "files", "findings", "lessons", "metrics", "world", "planning", "plots", "robot", "sim", "studies", "widgets",
+    "analysis", "bag", "config", "controllers", "costmap", "files", "findings", "geometry",
+    "interpolation", "lessons", "lidar", "maps", "metrics", "planning", "plots", "replan_studies",
+    "replanner", "reroute", "robot", "sim", "studies", "widgets", "world",
 }
 
 __all__ = sorted(
