@@ -68,10 +68,16 @@ _LAZY = {
     "Cylinder": "world",
     "World": "world",
     "avoidance_margin": "world",
+    "Scenario": "scenario",
+    "list_scenarios": "scenario",
+    "get_scenario": "scenario",
+    "register_scenario": "scenario",
+    "sweep": "sweeps",
 }
 _SUBMODULES = {
     "analysis", "config", "controllers", "costmap", "geometry", "interpolation", "maps",
     "files", "findings", "metrics", "world", "planning", "plots", "robot", "sim", "studies", "widgets",
+    "scenario", "sweeps", "motion_metrics", "lookahead_studies",
 }
 
 __all__ = sorted(

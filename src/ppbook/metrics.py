@@ -182,4 +182,12 @@ def run_metrics(log, path, stop_reason, *, dt, robot=None, clearance=None) -> di
         "final_goal_distance": float(np.hypot(*(xy[-1] - end))),
         "duration": float(t[-1]),
         "ticks": int(len(t)),
+        **_motion_metrics(log, path),   # oscillation, loops, stagnation, past the goal (notebook 06)
     }
+
+
+def _motion_metrics(log, path) -> dict:
+    """The parameter studies' metrics (:func:`ppbook.motion_metrics.motion_metrics`)."""
+    from .motion_metrics import motion_metrics
+
+    return motion_metrics(log, path)

@@ -1,0 +1,194 @@
+"""Motion metrics the parameter studies need (seed sections 5.5, 5.9, 5.10; notebook 06).
+
+Each function takes plain arrays of a run's log and answers one question the seed asked by
+watching videos: does the robot oscillate (ω sign reversals per metre, overshoot across the
+path), loop around a missed waypoint (figure 5.10's "movimientos circulares"), stall without
+progress along the path (5.5, "estancamiento"), or roll past the goal after the stop (5.9)?
+:func:`motion_metrics` gathers them for :func:`ppbook.metrics.run_metrics`.
+
+>>> import numpy as np
+>>> t = np.arange(0, 10, 0.05)
+>>> loops_per_target(np.zeros(len(t), int), 1.0 * t)       # yaw turns 10 rad on one target
+1
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+#: progress along the path below this [m] counts as no progress (stagnation)
+PROGRESS_EPS = 0.02
+#: a stall at least this long [s] sets ``stagnated``
+STAGNATION_S = 5.0
+#: |signed error| below this [m] is treated as on the path when splitting lobes (overshoot)
+LOBE_DEADBAND = 0.002
+
+
+def _samples(path, spacing=0.01):
+    """Path densified to ``spacing`` [m]: points (S, 2), arc length (S,), unit tangent (S, 2)."""
+    q = np.asarray(path, dtype=float)
+    d = np.diff(q, axis=0)
+    seg = np.hypot(d[:, 0], d[:, 1])
+    keep = seg > 0
+    a, d, seg = q[:-1][keep], d[keep], seg[keep]
+    if len(seg) == 0:
+        return q[:1], np.zeros(1), np.array([[1.0, 0.0]])
+    pieces = np.maximum(1, np.ceil(seg / spacing).astype(int))
+    which = np.repeat(np.arange(len(seg)), pieces)
+    frac = (np.arange(len(which)) - np.repeat(np.cumsum(pieces) - pieces, pieces)) / np.repeat(
+        pieces, pieces)
+    points = a[which] + frac[:, None] * d[which]
+    cum = np.concatenate([[0.0], np.cumsum(seg)])
+    s = cum[which] + frac * seg[which]
+    tangent = d[which] / seg[which, None]
+    end = q[-1:]
+    return (np.vstack([points, end]), np.append(s, cum[-1]),
+            np.vstack([tangent, tangent[-1:]]))
+
+
+def path_projection(points, path):
+    """Arc length [m] of each point's nearest path sample and its signed offset [m] (left +).
+
+    The path is densified to 1 cm; the sign is that of the cross product of the local tangent
+    with the point's offset (positive on the path's left, as the robot frame's y).
+    """
+    from scipy.spatial import cKDTree
+
+    p = np.atleast_2d(np.asarray(points, dtype=float))
+    samples, s, tangent = _samples(path)
+    dist, idx = cKDTree(samples).query(p)
+    off = p - samples[idx]
+    side = np.sign(tangent[idx, 0] * off[:, 1] - tangent[idx, 1] * off[:, 0])
+    return s[idx], np.where(side == 0, 1.0, side) * dist
+
+
+def reversals_per_metre(reversals: int, driven: float) -> float:
+    """ω sign reversals per metre driven [1/m] (0 when nothing was driven).
+
+    >>> reversals_per_metre(6, 3.0)
+    2.0
+    """
+    return float(reversals) / driven if driven > 0 else 0.0
+
+
+def overshoot(signed_error, deadband: float = LOBE_DEADBAND) -> float:
+    """Largest excursion [m] past the path after crossing it: the peak |e| of every lobe of the
+    signed cross-track error but the first.
+
+    The error is split into lobes at its sign changes (samples with |e| < ``deadband`` belong
+    to no lobe). The first lobe is the approach (or the corner cut); each later lobe exists only
+    because the robot crossed the path and swung to the other side, which is what an
+    oscillating or under-damped tracker does. 0 when the robot never crossed the path.
+
+    >>> e = [0.0, 0.05, 0.1, 0.05, -0.02, -0.04, -0.01, 0.008, 0.0]
+    >>> overshoot(e)
+    0.04
+    """
+    e = np.asarray(signed_error, dtype=float)
+    e = e[np.abs(e) >= deadband]
+    if len(e) < 2:
+        return 0.0
+    starts = np.flatnonzero(np.sign(e[1:]) != np.sign(e[:-1])) + 1
+    if len(starts) == 0:
+        return 0.0
+    return float(np.max(np.abs(e[starts[0]:])))
+
+
+def loops_per_target(target_index, yaw) -> int:
+    """Full turns of the heading while one target is held (figure 5.10's circles) [count].
+
+    For each stretch of consecutive ticks with the same ``target_index``, the heading's net
+    turn (unwrapped ``yaw`` [rad], last minus first) is divided by 2π and rounded down; the
+    stretches' counts are summed. Tracking a path turns the heading by the path's own bends,
+    which a held target spans only when it is less than one turn, so a count > 0 means the
+    robot circled a waypoint it could not reach.
+    """
+    idx = np.asarray(target_index)
+    if len(idx) == 0:
+        return 0
+    psi = np.unwrap(np.asarray(yaw, dtype=float))
+    cut = np.flatnonzero(idx[1:] != idx[:-1]) + 1
+    first = np.concatenate([[0], cut])
+    last = np.concatenate([cut - 1, [len(idx) - 1]])
+    turns = np.abs(psi[last] - psi[first]) / (2.0 * math.pi)
+    return int(np.sum(np.floor(turns + 1e-9)))
+
+
+def longest_stall(t, progress, moving=None, eps: float = PROGRESS_EPS) -> float:
+    """Longest time [s] during which the best progress along the path grew by less than ``eps``.
+
+    ``progress`` [m] is the arc length of the robot's projection on the path; its running
+    maximum is used, so driving back and forth does not count as progress. ``moving`` (bool per
+    tick, e.g. not stopped) restricts the count to controlled ticks. The seed's 5.5: with L
+    large against the waypoints ahead the robot "se queda atascado" (progress stops).
+
+    >>> t = np.arange(0, 10.0, 1.0)
+    >>> longest_stall(t, [0, 1, 2, 2, 2, 2, 2.01, 3, 4, 5])   # stalled from t = 2 s to 7 s
+    5.0
+    """
+    t = np.asarray(t, dtype=float)
+    best = np.maximum.accumulate(np.asarray(progress, dtype=float))
+    if moving is not None:
+        keep = np.asarray(moving, dtype=bool)
+        t, best = t[keep], best[keep]
+    if len(t) < 2:
+        return 0.0
+    longest, anchor = 0.0, 0
+    # anchor: first tick of the current stall; a stall ends when progress exceeds anchor + eps
+    for k in np.flatnonzero(np.diff(best) > 0) + 1:
+        if best[k] - best[anchor] >= eps:
+            longest = max(longest, t[k] - t[anchor])
+            anchor = k
+    return float(max(longest, t[-1] - t[anchor]))
+
+
+def past_goal(xy_final, path) -> float:
+    """Signed distance [m] of the final position beyond the goal, along the path's last
+    direction (> 0: the robot rolled past the goal; the seed's 5.9 "distancia extra").
+
+    >>> past_goal([2.1, 0.02], [[0, 0], [2, 0]])
+    0.1
+    """
+    q = np.asarray(path, dtype=float)
+    d = np.diff(q, axis=0)
+    seg = np.hypot(d[:, 0], d[:, 1])
+    k = np.flatnonzero(seg > 0)[-1]
+    u = d[k] / seg[k]
+    return round(float(np.dot(np.asarray(xy_final, dtype=float) - q[-1], u)), 12)
+
+
+def motion_metrics(log, path) -> dict:
+    """The studies' metrics of one run (keys below); :func:`ppbook.metrics.run_metrics` adds them.
+
+    w_reversals_per_m [1/m] (ω sign reversals per metre driven), overshoot [m]
+    (:func:`overshoot`), loops (:func:`loops_per_target`), stagnation_time [s]
+    (:func:`longest_stall` over controlled ticks), stagnated (stagnation_time >=
+    :data:`STAGNATION_S`), stop_travel [m] (distance driven after the stop signal, 0 when it
+    never came), past_goal [m] (:func:`past_goal`).
+    """
+    from .geometry import polyline_length
+    from .metrics import sign_reversals
+
+    xy = log[["x", "y"]].to_numpy()
+    stop = log["stop"].to_numpy()
+    t = log["t"].to_numpy()
+    reversals = sign_reversals(log["w"].to_numpy()[~stop])
+    progress, signed = path_projection(xy, path)
+    stall = longest_stall(t, progress, ~stop)
+    if stop.any():
+        after = xy[int(np.argmax(stop)):]
+        travel = float(np.sum(np.hypot(*np.diff(after, axis=0).T))) if len(after) > 1 else 0.0
+    else:
+        travel = 0.0
+    return {
+        "w_reversals_per_m": reversals_per_metre(reversals, polyline_length(xy)),
+        "overshoot": overshoot(signed[~stop]),
+        "loops": loops_per_target(log["target_index"].to_numpy()[~stop],
+                                  log["yaw"].to_numpy()[~stop]),
+        "stagnation_time": stall,
+        "stagnated": bool(stall >= STAGNATION_S),
+        "stop_travel": travel,
+        "past_goal": past_goal(xy[-1], path),
+    }
