@@ -123,7 +123,7 @@ def _write_cache(path: Path, key: str, scenario, params, result) -> None:
     doc = {"format": CACHE_FORMAT, "key": key, "version": __version__, "scenario": scenario.name,
            "params": {k: repr(v) for k, v in params.items()}, "result": result,
            "checksum": _checksum(result)}
-    text = json.dumps(doc, sort_keys=True)
+    text = json.dumps(doc)   # keys in the metrics' own order (the table's columns)
     atomic_write(path, lambda tmp: tmp.write_text(text, encoding="utf-8"))
 
 
@@ -214,28 +214,35 @@ def sweep(grid, scenarios=None, *, executor=None, cache_dir=None, progress=True)
     bar = tqdm(total=len(tasks), initial=counts["cached"], disable=not progress, desc="sweep",
                unit="run")
     futures = {}
+
+    def collect(future):
+        i = futures.pop(future)
+        scenario, params, key = tasks[i]
+        try:
+            result = future.result()
+        except Exception as exc:  # noqa: BLE001 - the executor failed this run: report it
+            result = {"metrics": None, "error": f"{type(exc).__name__}: {exc}"}
+        results[i] = result
+        if result["error"] is None:
+            counts["computed"] += 1
+            if cache is not None:
+                _write_cache(cache / f"{key}.json", key, scenario, params, result)
+        else:
+            counts["failed"] += 1
+        bar.update(1)
+
     try:
         for i in todo:
             scenario, params, _ = tasks[i]
-            futures[executor.submit(run_one, scenario, params)] = i
-        for future in cf.as_completed(futures):
-            i = futures[future]
-            scenario, params, key = tasks[i]
-            try:
-                result = future.result()
-            except Exception as exc:  # noqa: BLE001 - the executor failed this run: report it
-                result = {"metrics": None, "error": f"{type(exc).__name__}: {exc}"}
-            results[i] = result
-            if result["error"] is None:
-                counts["computed"] += 1
-                if cache is not None:
-                    _write_cache(cache / f"{key}.json", key, scenario, params, result)
-            else:
-                counts["failed"] += 1
-            bar.update(1)
+            future = executor.submit(run_one, scenario, params)
+            futures[future] = i
+            if future.done():          # an inline executor: collect (and cache) at once
+                collect(future)
+        for future in cf.as_completed(list(futures)):
+            collect(future)
     finally:
         bar.close()
-        for future in futures:
+        for future in list(futures):
             future.cancel()
         if own:
             executor.shutdown(wait=True, cancel_futures=True)

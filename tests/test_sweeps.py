@@ -1,0 +1,135 @@
+"""Sweeps: the grid product on any Executor, errors in rows, the on-disk cache and resume."""
+
+from __future__ import annotations
+
+import json
+import warnings
+from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
+
+import pandas as pd
+import pytest
+
+import ppbook as pp
+from ppbook import sweeps
+from ppbook.sweeps import InlineExecutor, SweepCacheWarning
+
+GRID = {"lookahead": [0.14, 0.2, 0.35], "waypoint_tolerance": [0.05, 0.1]}
+
+
+def _metrics(df):
+    return df.drop(columns=["error"]).reset_index(drop=True)
+
+
+@pytest.fixture(scope="module")
+def reference():
+    return pp.sweep(GRID, executor=InlineExecutor(), progress=False)
+
+
+def test_one_row_per_run_in_grid_order(reference):
+    df = reference
+    assert len(df) == 6 and list(df.columns[:3]) == ["scenario", "lookahead", "waypoint_tolerance"]
+    assert df[["lookahead", "waypoint_tolerance"]].values.tolist() == [
+        [0.14, 0.05], [0.14, 0.1], [0.2, 0.05], [0.2, 0.1], [0.35, 0.05], [0.35, 0.1]]
+    run = pp.get_scenario("l_path").simulate(lookahead=0.35, waypoint_tolerance=0.1)
+    assert df.iloc[5]["rms_cross_track"] == run.metrics["rms_cross_track"]
+    assert (df["error"] == "").all()
+
+
+def test_several_scenarios_and_seed_names():
+    df = pp.sweep({"L": [0.2, 0.3]}, ["l_path", "simple"], executor=InlineExecutor(),
+                  progress=False)
+    assert df["scenario"].tolist() == ["l_path", "l_path", "simple", "simple"]
+    assert "L" in df.columns and df["reached_goal"].all()
+
+
+def test_any_executor_gives_the_same_table(reference):
+    with ThreadPoolExecutor(2) as ex:
+        threads = pp.sweep(GRID, executor=ex, progress=False)
+    with ProcessPoolExecutor(2) as ex:
+        processes = pp.sweep(GRID, executor=ex, progress=False)
+    default = pp.sweep(GRID, progress=False)                # the default process pool
+    for df in (threads, processes, default):
+        pd.testing.assert_frame_equal(_metrics(df), _metrics(reference))
+
+
+def test_dask_distributed_executor(reference):
+    distributed = pytest.importorskip("distributed")
+    with distributed.Client(processes=False, n_workers=1, threads_per_worker=2,
+                            dashboard_address=None) as client:
+        df = pp.sweep(GRID, executor=client.get_executor(), progress=False)
+    pd.testing.assert_frame_equal(_metrics(df), _metrics(reference))
+
+
+def test_bad_grids_raise():
+    with pytest.raises(pp.ParameterError, match="grid is empty"):
+        pp.sweep({})
+    with pytest.raises(pp.ParameterError, match="'lookahead'"):
+        pp.sweep({"lookahed": [0.2]})
+    with pytest.raises(pp.ParameterError, match="no values"):
+        pp.sweep({"lookahead": []})
+
+
+def test_a_failing_run_is_reported_and_the_rest_kept(tmp_path):
+    df = pp.sweep({"lookahead": [0.2, -1.0, 0.35]}, executor=InlineExecutor(),
+                  cache_dir=tmp_path, progress=False)
+    assert df["error"].tolist()[0] == "" and df["error"].tolist()[2] == ""
+    assert "lookahead" in df["error"].iloc[1] and "positive" in df["error"].iloc[1]
+    assert df["reached_goal"].iloc[[0, 2]].all()
+    assert df.attrs["failed"] == 1 and df.attrs["computed"] == 2
+    assert len(list(tmp_path.glob("*.json"))) == 2          # the good runs are cached
+
+
+def test_interrupted_sweep_resumes_where_it_stopped(tmp_path, monkeypatch, reference):
+    real = sweeps.run_one
+    calls = []
+
+    def interrupted(scenario, params):
+        if len(calls) == 4:
+            raise KeyboardInterrupt
+        calls.append(params)
+        return real(scenario, params)
+
+    monkeypatch.setattr(sweeps, "run_one", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        pp.sweep(GRID, executor=InlineExecutor(), cache_dir=tmp_path, progress=False)
+    assert len(list(tmp_path.glob("*.json"))) == 4          # each finished run was written
+
+    calls.clear()
+    monkeypatch.setattr(sweeps, "run_one", lambda s, p: (calls.append(p), real(s, p))[1])
+    df = pp.sweep(GRID, executor=InlineExecutor(), cache_dir=tmp_path, progress=False)
+    assert len(calls) == 2 and df.attrs["cached"] == 4 and df.attrs["computed"] == 2
+    pd.testing.assert_frame_equal(_metrics(df), _metrics(reference))
+    again = pp.sweep(GRID, executor=InlineExecutor(), cache_dir=tmp_path, progress=False)
+    assert again.attrs["cached"] == 6 and len(calls) == 2
+
+
+@pytest.mark.parametrize("damage", ["truncate", "edit", "garbage"])
+def test_a_damaged_cache_file_is_recomputed_and_reported(tmp_path, damage, reference):
+    pp.sweep(GRID, executor=InlineExecutor(), cache_dir=tmp_path, progress=False)
+    victim = sorted(tmp_path.glob("*.json"))[0]
+    text = victim.read_text()
+    if damage == "truncate":
+        victim.write_text(text[: len(text) // 2])
+    elif damage == "edit":                                   # valid JSON, wrong numbers
+        doc = json.loads(text)
+        doc["result"]["metrics"]["rms_cross_track"] = 123.0
+        victim.write_text(json.dumps(doc))
+    else:
+        victim.write_bytes(b"\xff\x00\x13")
+    with pytest.warns(SweepCacheWarning, match=victim.name):
+        df = pp.sweep(GRID, executor=InlineExecutor(), cache_dir=tmp_path, progress=False)
+    assert df.attrs["recomputed"] == 1 and df.attrs["cached"] == 5
+    pd.testing.assert_frame_equal(_metrics(df), _metrics(reference))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")                       # repaired: no warning now
+        pp.sweep(GRID, executor=InlineExecutor(), cache_dir=tmp_path, progress=False)
+
+
+def test_the_cache_key_separates_scenarios_parameters_and_versions(monkeypatch):
+    s = pp.get_scenario("l_path")
+    k = sweeps.run_key(s, {"lookahead": 0.2})
+    assert k == sweeps.run_key(s, {"lookahead": 0.2})
+    assert k != sweeps.run_key(s, {"lookahead": 0.21})
+    assert k != sweeps.run_key(pp.get_scenario("simple"), {"lookahead": 0.2})
+    monkeypatch.setattr(pp, "__version__", "9.9.9")
+    assert k != sweeps.run_key(s, {"lookahead": 0.2})
