@@ -1,0 +1,182 @@
+"""The command line, in-process (cli.main) and as a subprocess (python -m ppbook)."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pandas as pd
+import pytest
+
+import ppbook as pp
+from ppbook import cli
+
+
+def _files(path):
+    return sorted(p.name for p in path.iterdir())
+
+
+def _no_leftovers(parent):
+    return [p.name for p in parent.iterdir() if p.name.startswith(".")]
+
+
+def test_run_writes_log_metrics_figures_and_animation(tmp_path):
+    out = tmp_path / "query"
+    code = cli.main(["run", "--map", "default", "--start", "0,0", "--goal", "1,3",
+                     "--set", "lookahead=0.3", "--gif-frames", "5", "--quiet", "--out", str(out)])
+    assert code == 0
+    expected = {"log.csv", "metrics.json", "params.yaml", "run.png", "response.png", "run.gif"}
+    assert expected <= set(_files(out))
+    metrics = json.loads((out / "metrics.json").read_text())
+    direct = pp.get_scenario("seed_query").simulate(lookahead=0.3).metrics
+    assert metrics["reached_goal"] and metrics["rms_cross_track"] == direct["rms_cross_track"]
+    log = pd.read_csv(out / "log.csv")
+    assert len(log) == direct["ticks"] and {"t", "x", "y", "v", "w"} <= set(log.columns)
+    if pytest.importorskip("pyarrow"):
+        assert pd.read_parquet(out / "log.parquet").shape == log.shape
+    assert pp.load_params(out / "params.yaml").pure_pursuit.lookahead == 0.3
+    assert (out / "run.gif").read_bytes()[:6] == b"GIF89a"
+    assert _no_leftovers(tmp_path) == []
+
+
+def test_experiment_with_seed_parameter_file(tmp_path):
+    params = tmp_path / "parametros.yaml"
+    params.write_text("L: 0.35\nwp_tolerancia: 0.1\nmodo_pid: false\n")
+    code = cli.main(["experiment", "curvy", "--params", str(params), "--gif-frames", "0",
+                     "--quiet", "--out", str(tmp_path / "c")])
+    assert code == 0 and "run.gif" not in _files(tmp_path / "c")
+    m = json.loads((tmp_path / "c" / "metrics.json").read_text())
+    assert m["rms_cross_track"] == pytest.approx(
+        pp.get_scenario("curvy").simulate(lookahead=0.35, waypoint_tolerance=0.1)
+        .metrics["rms_cross_track"])
+
+
+def test_experiment_list(capsys):
+    assert cli.main(["experiment", "--list"]) == 0
+    out = capsys.readouterr().out
+    assert all(name in out for name in pp.list_scenarios())
+
+
+def test_sweep_writes_one_row_per_run(tmp_path):
+    code = cli.main(["sweep", "--grid", "lookahead=0.14,0.2,0.35", "--grid",
+                     "waypoint_tolerance=0.05,0.1", "--scenario", "l_path", "--workers", "1",
+                     "--quiet", "--out", str(tmp_path / "s")])
+    assert code == 0
+    df = pd.read_csv(tmp_path / "s" / "sweep.csv")
+    assert len(df) == 6 and df["reached_goal"].all()
+    assert sorted(set(df["lookahead"])) == [0.14, 0.2, 0.35]
+
+
+def _unreachable_map(tmp_path):
+    occ = np.zeros((40, 60), np.int8)
+    occ[:, 28:32] = 100                          # a wall from bottom to top: two regions
+    occ[0, :] = occ[-1, :] = occ[:, 0] = occ[:, -1] = 100
+    return pp.save_map(pp.GridMap(occ, 0.05), tmp_path / "split.yaml")
+
+
+@pytest.mark.parametrize("case, args, words", [
+    ("no map", ["run", "--map", "nowhere", "--start", "0,0", "--goal", "1,3"], "nowhere"),
+    ("bad coordinates", ["run", "--map", "default", "--start", "0;0", "--goal", "1,3"], "X,Y"),
+    ("missing goal", ["run", "--map", "default", "--start", "0,0"], "--goal"),
+    ("outside", ["run", "--map", "default", "--start", "0,0", "--goal", "50,3"], "outside"),
+    ("bad obstacle", ["run", "--map", "default", "--start", "0,0", "--goal", "1,3",
+                      "--obstacle", "box:1,2"], "box:X,Y,W,H"),
+    ("bad parameter", ["experiment", "l_path", "--set", "lookahed=0.2"], "'lookahead'"),
+    ("unknown experiment", ["experiment", "curvi"], "'curvy'"),
+    ("empty grid", ["sweep", "--scenario", "l_path"], "--grid"),
+])
+def test_bad_input_exits_2_with_one_line(tmp_path, capsys, case, args, words):
+    out = tmp_path / "out"
+    code = cli.main([*args, "--quiet", "--out", str(out)])
+    err = capsys.readouterr().err.strip()
+    assert code == 2, case
+    assert len(err.splitlines()) == 1 and err.startswith("ppbook: error:") and words in err, err
+    assert not out.exists() and _no_leftovers(tmp_path) == []
+
+
+def test_unreachable_goal_and_malformed_yaml(tmp_path, capsys):
+    split = _unreachable_map(tmp_path)
+    code = cli.main(["run", "--map", str(split), "--start", "0.5,1", "--goal", "2.5,1",
+                     "--no-costmap", "--quiet", "--out", str(tmp_path / "u")])
+    err = capsys.readouterr().err.strip()
+    assert code == 2 and "no path" in err and "choose" in err and len(err.splitlines()) == 1
+    bad = tmp_path / "parametros.yaml"
+    bad.write_text("L: [0.2\nwp_tolerancia: 0.05\n")
+    code = cli.main(["experiment", "l_path", "--params", str(bad), "--quiet",
+                     "--out", str(tmp_path / "y")])
+    err = capsys.readouterr().err.strip()
+    assert code == 2 and "YAML" in err and len(err.splitlines()) == 1
+    assert not (tmp_path / "u").exists() and not (tmp_path / "y").exists()
+
+
+def test_an_existing_non_empty_folder_is_refused_and_kept(tmp_path, capsys):
+    out = tmp_path / "taken"
+    out.mkdir()
+    (out / "mine.txt").write_text("keep me")
+    code = cli.main(["experiment", "l_path", "--quiet", "--out", str(out)])
+    assert code == 2 and "not empty" in capsys.readouterr().err
+    assert _files(out) == ["mine.txt"]
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    assert cli.main(["experiment", "l_path", "--gif-frames", "0", "--quiet",
+                     "--out", str(empty)]) == 0
+    assert "metrics.json" in _files(empty)
+
+
+def test_a_failure_while_writing_leaves_nothing(tmp_path, monkeypatch):
+    def broken(*a, **k):
+        raise RuntimeError("disk full")
+
+    monkeypatch.setattr(cli, "write_run", broken)
+    with pytest.raises(RuntimeError):
+        cli.main(["experiment", "l_path", "--quiet", "--out", str(tmp_path / "x")])
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_obstacle_parsing():
+    assert cli.parse_obstacle("box:1,2,0.5,0.4") == pp.Box((1, 2), (0.5, 0.4))
+    assert cli.parse_obstacle("box:1,2,0.5,0.4,0.3@12") == pp.Box((1, 2), (0.5, 0.4), 0.3, 12.0)
+    assert cli.parse_obstacle("Cylinder:-1,0.5,0.2") == pp.Cylinder((-1, 0.5), 0.2)
+    for bad in ("box:1,2,3", "sphere:1,2,3", "cylinder:1,2,-0.2", "box:1,2,0.5,0.4@soon",
+                "cylinder:1,nan,0.2"):
+        with pytest.raises(cli.BadInput):
+            cli.parse_obstacle(bad)
+
+
+def test_obstacles_and_replan_reach_the_scenario(tmp_path, monkeypatch):
+    seen = {}
+
+    def capture(scenario, args):
+        seen["scenario"] = scenario
+        return 0
+
+    monkeypatch.setattr(cli, "_run_scenario", capture)
+    assert cli.main(["run", "--map", "alt1", "--start", "-4,-4", "--goal", "4,4", "--obstacle",
+                     "box:0,0,0.5,0.5", "--obstacle", "cylinder:1,1,0.3", "--replan",
+                     "--out", str(tmp_path / "o")]) == 0
+    s = seen["scenario"]
+    assert s.obstacles == (pp.Box((0, 0), (0.5, 0.5)), pp.Cylinder((1, 1), 0.3)) and s.replan
+
+
+def test_help_reads_like_a_manual():
+    text = cli.build_parser().format_help()
+    assert "examples:" in text and "ppbook run --map default" in text and "Exit status" in text
+    for command in ("run", "experiment", "sweep"):
+        with pytest.raises(SystemExit) as exc:
+            cli.main([command, "--help"])
+        assert exc.value.code == 0
+
+
+def test_python_dash_m_ppbook_subprocess(tmp_path):
+    out = tmp_path / "l"
+    done = subprocess.run([sys.executable, "-m", "ppbook", "experiment", "l_path", "--gif-frames",
+                           "0", "--out", str(out)], capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    assert "l_path: goal" in done.stdout and "metrics.json" in _files(out)
+    bad = subprocess.run([sys.executable, "-m", "ppbook", "run", "--map", "default", "--start",
+                          "0,0", "--goal", "1,x", "--out", str(tmp_path / "b")],
+                         capture_output=True, text=True, timeout=300)
+    assert bad.returncode == 2 and bad.stderr.strip().count("\n") == 0
+    assert not (tmp_path / "b").exists()
