@@ -1,0 +1,52 @@
+"""Explorer of notebook 06: pick a cell of a sweep and see its run (seed section 5.10).
+
+The callback is one compute call (:func:`ppbook.lookahead_studies.cell_run`, also called in a
+plain notebook cell and in pytest) plus one plot call (``Run.plot``).
+"""
+
+from __future__ import annotations
+
+import ipywidgets as W
+
+from ._common import explorer
+
+
+def _dropdown(options, value, description):
+    return W.Dropdown(options=list(options), value=value, description=description,
+                      style={"description_width": "initial"}, layout=W.Layout(width="210px"))
+
+
+def cell_explorer(df, *, kind_parameter="waypoint_tolerance", height="480px"):
+    """Dropdowns over a sweep table's scenario, law, supply, L and ``kind_parameter``
+    (waypoint tolerance [m] or points per metre [1/m]); each choice re-simulates that cell and
+    draws the seed's figure, titled with the cell's metrics."""
+    from ..lookahead_studies import cell_run
+
+    def values(name):
+        return sorted(df[name].unique().tolist())
+
+    def draw(scenario, law, target, lookahead, second):
+        run = cell_run(scenario, law=law, target=target, lookahead=lookahead,
+                       **{kind_parameter: second})
+        m = run.metrics
+        run.plot(title=f"{scenario}: L = {lookahead:g} m, {kind_parameter} = {second:g}; "
+                       f"RMS {1e3 * m['rms_cross_track']:.1f} mm, loops {m['loops']}, "
+                       f"{m['stop_reason']}")
+        print(f"time to goal {m['time_to_goal']:.2f} s, max error {1e3 * m['max_cross_track']:.1f}"
+              f" mm, w reversals {m['w_reversals_per_m']:.2f} /m, saturated "
+              f"{100 * m['saturated_fraction']:.1f} %, longest stall {m['stagnation_time']:.1f} s")
+
+    ls, seconds = values("lookahead"), values(kind_parameter)
+    unit = "[m]" if kind_parameter == "waypoint_tolerance" else "[1/m]"
+    controls = {
+        "scenario": _dropdown(values("scenario"), values("scenario")[0], "path"),
+        "law": _dropdown(values("law"), "seed", "law"),
+        "target": _dropdown(values("target"), "seed", "supply"),
+        "lookahead": _dropdown(ls, ls[len(ls) // 2], "L [m]"),
+        "second": _dropdown(seconds, seconds[len(seconds) // 2],
+                            f"{kind_parameter.replace('_', ' ')} {unit}"),
+    }
+    return explorer(draw, controls, height=height)
+
+
+__all__ = ["cell_explorer"]
