@@ -339,8 +339,8 @@ def curvature_lookahead(path, l_max=0.5, l_min=0.1, gain=1.0) -> np.ndarray:
     not in it). ``gain`` = 0 gives a fixed L = l_max.
 
     >>> L = curvature_lookahead([[0, 0], [1, 0], [2, 0], [2, 1], [2, 2]], 0.5, 0.1, 1.0)
-    >>> bool(L[0] == 0.5), bool(L[1] < 0.5)
-    (True, True)
+    >>> L.round(3).tolist()          # the corner (index 2) gets a shorter L
+    [0.5, 0.5, 0.293, 0.5, 0.5]
     """
     require(0 < l_min <= l_max, f"need 0 < l_min <= l_max, got {l_min!r}, {l_max!r}")
     require(gain >= 0, f"gain must be >= 0, got {gain!r}")
@@ -411,6 +411,30 @@ def simulate_scheduled(scenario, *, l_max=0.5, l_min=0.1, gain=1.0, **params):
     metrics = run_metrics(df, local, reason, dt=dt, robot=robot, clearance=clearance)
     return sim.Run(log=df, metrics=metrics, params=p, path=local, waypoints=waypoints,
                    start_pose=start, time_limit=limit, gridmap=gridmap)
+
+
+def adaptive_vs_fixed(paths=None, *, l_max=0.35, l_min=0.1, gain=2.0, tolerance=0.05):
+    """The curvature-adaptive L against a fixed L = ``l_max`` and L = ``l_min`` on each path
+    (the seed's node, tolerance ``tolerance`` [m]): reached, loops, RMS [mm], time [s]."""
+    import pandas as pd
+
+    from .scenario import get_scenario
+
+    paths = list(PATHS) + held_out_scenarios() if paths is None else paths
+    rows = []
+    for s in map(get_scenario, paths):
+        kw = {**SEED_NODE, "waypoint_tolerance": tolerance}
+        runs = {f"fixed L = {l_max:g} m": s.simulate(lookahead=l_max, **kw),
+                f"fixed L = {l_min:g} m": s.simulate(lookahead=l_min, **kw),
+                f"adaptive {l_min:g}..{l_max:g} m, gain {gain:g}": simulate_scheduled(
+                    s, l_max=l_max, l_min=l_min, gain=gain, **kw)}
+        for label, run in runs.items():
+            m = run.metrics
+            rows.append({"path": s.name, "lookahead": label, "reached": m["reached_goal"],
+                         "loops": m["loops"], "RMS [mm]": 1e3 * m["rms_cross_track"],
+                         "max [mm]": 1e3 * m["max_cross_track"], "time [s]": m["time_to_goal"],
+                         "w reversals / m": m["w_reversals_per_m"]})
+    return pd.DataFrame(rows)
 
 
 # ---------------------------------------------------------------------- the automatic tuner
@@ -728,4 +752,5 @@ __all__ = ["cell_run", "SEED_NODE", "SEED_PAIRS", "PATHS", "grids", "run_studies
            "SeedFigures", "oscillation_table", "sampled_stability_limit", "loop_explanation",
            "curvature_shortfall", "min_loop_free_tolerance", "path_curvature",
            "curvature_lookahead", "simulate_scheduled", "tune", "Tuned", "cost",
-           "held_out_scenarios", "held_out_comparison", "findings", "stopping_table"]
+           "held_out_scenarios", "held_out_comparison", "findings", "stopping_table",
+           "adaptive_vs_fixed"]

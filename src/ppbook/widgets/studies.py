@@ -16,6 +16,10 @@ def _dropdown(options, value, description):
                       style={"description_width": "initial"}, layout=W.Layout(width="210px"))
 
 
+def _prefer(options, value):
+    return value if value in options else options[0]
+
+
 def cell_explorer(df, *, kind_parameter="waypoint_tolerance", height="480px"):
     """Dropdowns over a sweep table's scenario, law, supply, L and ``kind_parameter``
     (waypoint tolerance [m] or points per metre [1/m]); each choice re-simulates that cell and
@@ -40,8 +44,8 @@ def cell_explorer(df, *, kind_parameter="waypoint_tolerance", height="480px"):
     unit = "[m]" if kind_parameter == "waypoint_tolerance" else "[1/m]"
     controls = {
         "scenario": _dropdown(values("scenario"), values("scenario")[0], "path"),
-        "law": _dropdown(values("law"), "seed", "law"),
-        "target": _dropdown(values("target"), "seed", "supply"),
+        "law": _dropdown(values("law"), _prefer(values("law"), "seed"), "law"),
+        "target": _dropdown(values("target"), _prefer(values("target"), "seed"), "supply"),
         "lookahead": _dropdown(ls, ls[len(ls) // 2], "L [m]"),
         "second": _dropdown(seconds, seconds[len(seconds) // 2],
                             f"{kind_parameter.replace('_', ' ')} {unit}"),
