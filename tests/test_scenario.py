@@ -75,6 +75,8 @@ def test_obstacles_and_replan_flow_into_simulate(monkeypatch):
     assert s.simulate(waypoint_tolerance=0.1) == "run"
     assert seen["obstacles"] == (box,) and seen["replan"] is True
     assert seen["lookahead"] == 0.3 and seen["waypoint_tolerance"] == 0.1
+    s.simulate(**pp.load_params({"modo_replanificar": False, "modo_pid": True}).flat())
+    assert seen["replan"] is False and seen["controller"] == "pid"   # a parametros.yaml's modes
 
 
 def test_register_scenario_hook(monkeypatch):

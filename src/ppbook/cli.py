@@ -338,6 +338,8 @@ def cmd_sweep(args):
 
 def build_parser() -> argparse.ArgumentParser:
     """The argparse parser of ``ppbook`` (its help text is the manual)."""
+    from .controllers import CONTROLLERS
+
     fmt = argparse.RawDescriptionHelpFormatter
     parser = _Parser(prog="ppbook", description=MANUAL, formatter_class=fmt)
     from . import __version__
@@ -352,8 +354,7 @@ def build_parser() -> argparse.ArgumentParser:
                        help="a parametros.yaml (the seed's names or ppbook's)")
         p.add_argument("--set", metavar="NAME=VALUE", action="append",
                        help="one parameter, e.g. --set lookahead=0.35 (repeatable)")
-        p.add_argument("--controller", choices=("pure_pursuit", "regulated_pure_pursuit", "pid",
-                                                "lateral_pid"),
+        p.add_argument("--controller", choices=CONTROLLERS,
                        help="controller (default pure_pursuit; pid is the seed's diff_drive PID)")
         p.add_argument("--quiet", action="store_true", help="no progress bar")
         if mission:

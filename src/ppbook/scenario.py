@@ -232,16 +232,18 @@ class Scenario:
     def simulate(self, **params):
         """Simulate the mission with ``params`` overriding the scenario's; returns a Run.
 
-        ``controller`` may be given as a parameter; everything else goes to
-        :func:`ppbook.simulate` by name.
+        ``controller`` and ``replan`` (e.g. from a parametros.yaml's ``modo_pid`` and
+        ``modo_replanificar``) may be given as parameters and override the scenario's;
+        everything else goes to :func:`ppbook.simulate` by name.
         """
         from .sim import simulate
 
         merged = {**dict(self.params), **params}
         controller = merged.pop("controller", "pure_pursuit")
+        replan = merged.pop("replan", self.replan)
         return simulate(_PlanLike(self.global_waypoints), start_pose=self.start_pose,
                         controller=controller, gridmap=self.gridmap, obstacles=self.obstacles,
-                        replan=self.replan, time_limit=self.time_limit, **merged)
+                        replan=replan, time_limit=self.time_limit, **merged)
 
     def with_params(self, **params) -> Scenario:
         """A copy whose base parameters are updated with ``params``."""
