@@ -100,4 +100,5 @@ def test_findings_verdicts(fast_findings):
     for section, verdict in expected.items():
         assert got[section] == [verdict], (section, got[section])
     assert got["5.9"] == ["partly", "holds"]          # misses the end / rolls past the stop
-    assert got["ppbook (5.10 idea)"] == ["does not hold", "does not hold"]
+    # adaptive L vs fixed (both with the margin), plain tuning transfers, tuning with a margin
+    assert got["ppbook (5.10 idea)"] == ["does not hold", "does not hold", "holds"]

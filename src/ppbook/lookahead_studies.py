@@ -476,13 +476,20 @@ class Tuned:
                                   l_min=v.get("l_min", 0.1), **kw)
 
 
-def tune(scenarios, kind="fixed", *, start=None, maxiter=60, executor=None, fast=None):
+#: the robust tuner's perturbations: (factor on L or l_max, factor on the tolerance)
+MARGINS = ((1.0, 1.0), (0.85, 1.0), (1.0, 0.5))
+
+
+def tune(scenarios, kind="fixed", *, start=None, maxiter=60, executor=None, fast=None,
+         robust=False):
     """Pick L and tolerance (``kind="fixed"``) or l_max, gain and tolerance (``"adaptive"``)
     minimising the mean :func:`cost` over ``scenarios`` (the seed's node, 5.10's closing idea).
 
     A coarse :func:`ppbook.sweep` over L × tolerance finds the starting point (``fixed``; the
     adaptive tuner starts from the fixed optimum with gain 1), then
     ``scipy.optimize.minimize`` (Nelder–Mead, in log L) polishes it with direct runs.
+    ``robust=True`` scores each setting by its worst cost under :data:`MARGINS` (L 15 % shorter,
+    half the tolerance), so the optimum keeps a margin from the looping region.
     """
     from scipy.optimize import minimize
 
@@ -501,7 +508,13 @@ def tune(scenarios, kind="fixed", *, start=None, maxiter=60, executor=None, fast
             evaluations += len(df)
             df["cost"] = [cost(r) if e == "" else 2.0 for r, e in
                           zip(df.to_dict("records"), df["error"])]
-            best = df.groupby(["lookahead", "waypoint_tolerance"])["cost"].mean().idxmin()
+            means = df.groupby(["lookahead", "waypoint_tolerance"])["cost"].mean()
+            if robust:       # a cell counts as its worst neighbour towards smaller L or tolerance
+                table = means.unstack()
+                worst = np.maximum(table, np.maximum(table.shift(1, axis=0).fillna(2.0),
+                                                     table.shift(1, axis=1).fillna(2.0)))
+                means = worst.stack()
+            best = means.idxmin()
             start = {"lookahead": best[0], "waypoint_tolerance": best[1]}
         names = ["lookahead", "waypoint_tolerance"]
     else:
@@ -524,47 +537,55 @@ def tune(scenarios, kind="fixed", *, start=None, maxiter=60, executor=None, fast
         values = unpack(z)
         if values.get("lookahead", values.get("l_max")) < 0.06:
             return 2.0
-        setting = Tuned(kind, values, math.nan, 0)
         scores = []
         for s in scenarios:
-            try:
-                scores.append(cost(setting.simulate(s).metrics))
-            except Exception:  # noqa: BLE001 - a refused setting scores as a failure
-                scores.append(2.0)
-        evaluations += len(scenarios)
+            worst = 0.0
+            for f_l, f_tol in (MARGINS if robust else MARGINS[:1]):
+                v = dict(values, waypoint_tolerance=values["waypoint_tolerance"] * f_tol)
+                for n in ("lookahead", "l_max"):
+                    if n in v:
+                        v[n] *= f_l
+                try:
+                    worst = max(worst, cost(Tuned(kind, v, math.nan, 0).simulate(s).metrics))
+                except Exception:  # noqa: BLE001 - a refused setting scores as a failure
+                    worst = 2.0
+                evaluations += 1
+            scores.append(worst)
         return float(np.mean(scores))
 
     z0 = [math.log(start[n]) if n in ("lookahead", "l_max") else start[n] for n in names]
     res = minimize(objective, z0, method="Nelder-Mead",
-                   options={"maxiter": maxiter // (3 if fast else 1), "xatol": 1e-3,
+                   options={"maxiter": maxiter // (6 if fast else 1), "xatol": 1e-3,
                             "fatol": 1e-5})
     return Tuned(kind, unpack(res.x), float(res.fun), evaluations)
 
 
 def held_out_comparison(train=PATHS, held_out=None, *, fast=None):
     """Tuned on ``train``, scored on ``held_out``: the seed's pair (0.2, 0.05), the best fixed
-    pair, the tuned curvature-adaptive L, and (a bound) the fixed pair tuned on each held-out
-    path itself. Returns (table, settings)."""
+    pair, the same tuned with a margin (``robust``), the tuned curvature-adaptive L, and (a
+    bound) the fixed pair tuned on each held-out path itself. Returns (table, settings)."""
     import pandas as pd
 
     held_out = held_out_scenarios() if held_out is None else held_out
     fixed = tune(train, "fixed", fast=fast)
-    adaptive = tune(train, "adaptive", fast=fast,
-                    start={"l_max": max(fixed.values["lookahead"], 0.15), "gain": 1.0,
-                           "waypoint_tolerance": fixed.values["waypoint_tolerance"]})
+    robust = tune(train, "fixed", fast=fast, robust=True)
+    adaptive = tune(train, "adaptive", fast=fast, robust=True,
+                    start={"l_max": max(robust.values["lookahead"], 0.15), "gain": 1.0,
+                           "waypoint_tolerance": robust.values["waypoint_tolerance"]})
     seed = Tuned("fixed", {"lookahead": 0.2, "waypoint_tolerance": 0.05}, math.nan, 0)
     rows = []
     for s in held_out:
         own = tune([s], "fixed", fast=fast)
         for label, setting in (("seed's pair", seed), ("best fixed (trained)", fixed),
-                               ("adaptive L (trained)", adaptive),
+                               ("robust fixed (trained)", robust),
+                               ("adaptive L, robust (trained)", adaptive),
                                ("fixed, tuned on this path", own)):
             m = setting.simulate(s).metrics
             rows.append({"held-out path": s.name, "setting": label,
                          "values": ", ".join(f"{k}={v:.3g}" for k, v in setting.values.items()),
                          "reached": m["reached_goal"], "loops": m["loops"],
                          "RMS [mm]": 1e3 * m["rms_cross_track"], "cost": cost(m)})
-    return pd.DataFrame(rows), {"fixed": fixed, "adaptive": adaptive}
+    return pd.DataFrame(rows), {"fixed": fixed, "robust": robust, "adaptive": adaptive}
 
 
 # ---------------------------------------------------------------------- findings
@@ -729,22 +750,33 @@ def findings(studies: Studies, figures: SeedFigures, oscillation, loops, end_tab
         mean = c.groupby("setting")["cost"].mean()
         seeds = "seed's pair"
         failed = c[c["cost"] >= 1.0].groupby("setting").size()
-        out.append(Finding("ppbook (5.10 idea)", "Tuned on the seed's three paths, the "
-                           "curvature-adaptive L scores better on held-out paths than the best "
-                           "fixed pair.",
-                           f"mean held-out cost [m]: adaptive {mean['adaptive L (trained)']:.4f}, "
-                           f"best fixed {mean['best fixed (trained)']:.4f}",
-                           verdict(mean["adaptive L (trained)"] < mean["best fixed (trained)"])))
+        out.append(Finding("ppbook (5.10 idea)", "Tuned on the seed's three paths with the same "
+                           "margin, the curvature-adaptive L scores better on held-out paths "
+                           "than a fixed pair.",
+                           f"mean held-out cost [m]: adaptive "
+                           f"{mean['adaptive L, robust (trained)']:.4f}, robust fixed "
+                           f"{mean['robust fixed (trained)']:.4f}",
+                           verdict(mean["adaptive L, robust (trained)"]
+                                   < mean["robust fixed (trained)"])))
         n_fixed = int(failed.get("best fixed (trained)", 0))
-        out.append(Finding("ppbook (5.10 idea)", "A pair tuned on some paths transfers to paths "
-                           "the tuner did not see at least as well as the seed's hand-picked "
-                           "pair (0.2 m, 0.05 m).",
-                           f"held-out runs that missed or looped: best fixed {n_fixed}, seed's "
+        out.append(Finding("ppbook (5.10 idea)", "A pair tuned for the smallest error on some "
+                           "paths transfers to paths the tuner did not see at least as well as "
+                           "the seed's hand-picked pair (0.2 m, 0.05 m).",
+                           f"held-out runs that missed or looped: tuned {n_fixed}, seed's "
                            f"pair {int(failed.get(seeds, 0))} of {c['held-out path'].nunique()}; "
-                           f"mean cost {mean['best fixed (trained)']:.4f} vs {mean[seeds]:.4f} m "
-                           f"(tuned per path: {mean['fixed, tuned on this path']:.4f} m)",
+                           f"mean cost {mean['best fixed (trained)']:.4f} vs {mean[seeds]:.4f} m",
                            verdict(mean["best fixed (trained)"] <= mean[seeds],
                                    partly=n_fixed == 0)))
+        rob = c[c["setting"] == "robust fixed (trained)"].set_index("held-out path")["cost"]
+        ref = c[c["setting"] == seeds].set_index("held-out path")["cost"]
+        wins = int((rob < ref).sum())
+        out.append(Finding("ppbook (5.10 idea)", "Tuned with a margin (L 15 % shorter and half "
+                           "the tolerance must still work), the pair beats the seed's on every "
+                           "held-out path.",
+                           f"better on {wins} of {len(ref)} held-out paths; mean cost "
+                           f"{mean['robust fixed (trained)']:.4f} vs {mean[seeds]:.4f} m "
+                           f"(tuned per path: {mean['fixed, tuned on this path']:.4f} m)",
+                           verdict(wins == len(ref), partly=wins > len(ref) / 2)))
     return out
 
 
