@@ -68,11 +68,17 @@ _LAZY = {
     "Cylinder": "world",
     "World": "world",
     "avoidance_margin": "world",
+    "Scenario": "scenario",
+    "list_scenarios": "scenario",
+    "get_scenario": "scenario",
+    "register_scenario": "scenario",
+    "sweep": "sweeps",
 }
 _SUBMODULES = {
-    "analysis", "bag", "config", "controllers", "costmap", "files", "findings", "geometry",
-    "interpolation", "lessons", "lidar", "maps", "metrics", "planning", "plots", "replan_studies",
-    "replanner", "reroute", "robot", "sim", "studies", "widgets", "world",
+    "analysis", "bag", "cli", "config", "controllers", "costmap", "files", "findings", "geometry",
+    "interpolation", "lessons", "lidar", "lookahead_studies", "maps", "metrics", "motion_metrics",
+    "planning", "plots", "replan_studies", "replanner", "reroute", "robot", "scenario", "sim",
+    "studies", "sweeps", "widgets", "world",
 }
 
 __all__ = sorted(

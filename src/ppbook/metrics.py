@@ -128,4 +128,12 @@ def run_metrics(log, path, stop_reason, *, dt, world=None, segments=None, events
         "ticks": int(len(t)),
         "replans": int(np.count_nonzero((kinds == "mode1") | (kinds == "replanned"))),
         "obstacles_avoided": int(np.count_nonzero(kinds == "rejoined")),
+        **_motion_metrics(log, path),   # oscillation, loops, stagnation, past the goal (notebook 06)
     }
+
+
+def _motion_metrics(log, path) -> dict:
+    """The parameter studies' metrics (:func:`ppbook.motion_metrics.motion_metrics`)."""
+    from .motion_metrics import motion_metrics
+
+    return motion_metrics(log, path)
