@@ -188,14 +188,25 @@ def test_bad_delay_and_lag():
         an.pursuit_geometry(math.pi, 0.2)
 
 
-def test_plots_return_axes():
+def test_plots_draw_the_data():
     m = an.pure_pursuit_linear_model(0.22, 0.2, "seed")
-    assert m.plot() is not None
-    assert an.pole_map(0.22, [0.2, 0.4]).plot() is not None
+    ax = m.plot()
+    assert np.allclose(np.sort(ax.lines[0].get_xdata()), np.sort(m.poles.real))
+    pm = an.pole_map(0.22, [0.2, 0.4])
+    ax = pm.plot()
+    offsets = np.vstack([c.get_offsets() for c in ax.collections])
+    assert np.allclose(np.sort(offsets[:, 0]), np.sort(pm.table["real"]))
+    assert ax.get_xscale() == "linear" and ax.get_aspect() == 1.0   # the 45° lines are at 45°
+    assert any("45°" in line.get_label() for line in ax.lines)
     assert len(an.stability_margins(m).plot()) == 2
-    assert an.discretise(m, 0.05, 0.1).plot() is not None
-    assert m.response().plot() is not None
-    assert an.pursuit_geometry(0.5, 0.2).plot() is not None
+    zax = an.discretise(m, 0.05, 0.1).plot()
+    assert np.allclose(np.sort(zax.lines[-1].get_xdata()), np.sort(an.discretise(m, 0.05, 0.1).poles.real))
+    r = m.response()
+    rax = r.plot()
+    assert np.allclose(rax.lines[0].get_ydata(), r.e / r.offset)
+    g = an.pursuit_geometry(0.5, 0.2)
+    gax = g.plot()
+    assert np.allclose(gax.lines[0].get_xydata(), g.arc())
 
 
 def test_public_contract():

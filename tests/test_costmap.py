@@ -295,7 +295,6 @@ def test_cost_profile_plot_matches_the_costmap():
 
 
 def test_costmap_explorer_refresh():
-    pytest.importorskip("ipywidgets")
     import matplotlib.pyplot as plt
 
     from ppbook.widgets.maps import costmap_explorer

@@ -286,7 +286,6 @@ def test_lookahead_density_counts_points_per_lookahead():
 
 
 def test_plots_and_widgets_run():
-    pytest.importorskip("ipywidgets")
     from ppbook.widgets.interpolation import density_explorer, triple_explorer
 
     r = interpolate_pieces([[0, 0], [1, 1], [2, 0], [2, -1]], 30)

@@ -388,20 +388,19 @@ def test_compare_planners_table():
     assert (table["time_ms"] > 0).all()
 
 
-def test_default_map_plans_fast():
-    import time
+def test_default_map_plan_across_the_map():
+    """Corner to corner of the built-in map: a valid path, not shorter than the straight line and
+    with a waypoint only where the heading changes (timing is the benchmark's job)."""
+    from ppbook.geometry import heading_changes
 
-    try:
-        gm = pp.load_map("default")
-    except Exception as exc:  # noqa: BLE001 - the built-in map is another module's work
-        pytest.skip(f"built-in map not available: {exc}")
+    gm = pp.load_map("default")
     free = np.argwhere(gm.occupancy == 0)
     start, goal = gm.cell_to_world(*free[0]), gm.cell_to_world(*free[-1])
-    plan(gm, start, goal)  # compile or load the cache
-    t0 = time.perf_counter()
     result = plan(gm, start, goal)
-    assert time.perf_counter() - t0 < 0.2
-    assert result.length > 0
+    assert result.length >= np.hypot(*(np.subtract(goal, start))) - 1e-9
+    gx, gy = gm.world_to_grid(*result.waypoints.T)
+    assert path_is_free(gm.occupancy >= 100, np.round(np.column_stack([gx, gy]), 9))
+    assert (heading_changes(result.waypoints) > 1e-9).all()
 
 
 # --------------------------------------------------------------------------------------------
@@ -414,14 +413,23 @@ def test_plots_and_widget():
     grid = random_grid((15, 15), 0.2, seed=4)
     grid[0, 0] = grid[-1, -1] = False
     plans = [plan_grid(grid, (0, 0), (15, 15), a, trace=True) for a in ALGORITHMS]
-    assert plans[0].plot(blocked=grid)
-    assert paths.compare_grid_plans(plans, grid)
-    assert paths.plot_expansion_trace(plans[2], grid, upto=10)
+    line = plans[0].plot(blocked=grid)[0]
+    assert np.allclose(line.get_xydata(), plans[0].path)
+    lines = paths.compare_grid_plans(plans, grid)
+    drawn = [a for a in lines if len(a.get_xydata()) > 1]
+    assert len(drawn) == len(plans)
+    same = np.allclose(plans[1].path, plans[2].path) if plans[1].path.shape == plans[2].path.shape else False
+    assert ("same path as" in drawn[2].get_label()) == same       # an identical path is named
+    trace = paths.plot_expansion_trace(plans[2], grid, upto=10)
+    assert len(trace[-1].get_offsets()) == 10                      # the first 10 expansions
     with pytest.raises(ParameterError, match="trace=True"):
         paths.plot_expansion_trace(plan_grid(grid, (0, 0), (15, 15)), grid)
     gm = _world()
     world = plan(gm, gm.grid_to_world(10, 20), gm.grid_to_world(50, 21))
-    assert world.plot()
+    artists = world.plot()
+    assert np.allclose(artists[0].get_xydata(), world.waypoints)     # the path is drawn as planned
+    assert artists[0].get_color() not in ("red", "tab:red", "#d62728")  # not in the costmap's red
+    assert len(artists[0].axes.get_images()) == 1                    # over its map
     from ppbook.widgets.planning import planner_explorer
 
     box = planner_explorer(gm, gm.grid_to_world(10, 20), gm.grid_to_world(50, 21))
@@ -447,3 +455,30 @@ def test_lazy_theta_star_near_optimal_on_random_grids():
         ratios.append(lazy / optimum)
     assert len(ratios) >= 20
     assert np.mean(ratios) < 1.005
+
+
+def test_inflation_settings_move_only_the_cost_aware_plan():
+    """The seed's 3.1: inflation settings shape costs 1..252, so only a cost-aware search sees them."""
+    gm = pp.load_map("default")
+    start, goal = (-5.5, -4.5), (6.5, 7.0)
+    study = pp.planning.inflation_study(gm, start, goal, inflation_radii=(0.6, 3.0),
+                                        cost_scaling_factors=(1.2, 5.0), cost_weights=(0.0, 5.0))
+    plain, aware = study[study.cost_weight == 0], study[study.cost_weight > 0]
+    assert plain.same_as_shortest.all() and plain.length_m.nunique() == 1
+    assert not aware.same_as_shortest.any()
+    assert (aware.min_clearance_m.to_numpy() > plain.min_clearance_m.to_numpy()).all()
+    assert aware.length_m.nunique() > 1                               # the settings now matter
+    from ppbook.widgets.planning import inflation_planner_explorer
+
+    box = inflation_planner_explorer(gm, start, goal)
+    box.controls["cost_weight"].value = 0.0
+    box.refresh(raise_errors=True)
+    assert box.last_error is None and len(box.figures.children) == 1
+
+
+def test_compare_planners_rejects_unknown_keywords():
+    gm = _world()
+    with pytest.raises(ParameterError, match="cost_weigth.*did you mean 'cost_weight'"):
+        compare_planners(gm, gm.grid_to_world(10, 20), gm.grid_to_world(50, 21), cost_weigth=1.0)
+    with pytest.raises(ParameterError, match="did you mean 'blocked_cost'"):
+        compare_planners(gm, gm.grid_to_world(10, 20), gm.grid_to_world(50, 21), blocked_cots=250)

@@ -85,7 +85,9 @@ def test_default_time_limit_stops_a_run_that_cannot_finish():
                       waypoint_tolerance=0.0, goal_tolerance=0.0)
     limit = 3 * 4.0 / 0.22 + 20
     assert run.time_limit == pytest.approx(limit)
+    assert run.metrics["stop_reason"] == "time_limit" and not run.metrics["reached_goal"]
     assert run.log.t.iloc[-1] <= limit + 1e-9
+    assert run.log.t.iloc[-1] >= limit - 0.05 - 1e-9     # it ran until the limit, not less
 
 
 @pytest.mark.parametrize("controller", ["pure_pursuit", "lateral_pid", "regulated_pure_pursuit",
@@ -217,23 +219,27 @@ def test_circle_footprint_is_more_conservative_than_the_rectangle():
     assert circ.log.t.iloc[-1] < rect.log.t.iloc[-1]
 
 
-def test_clearance_distances_match_brute_force():
-    gm = _walled_map(1.0)
-    cl = Clearance(gm, RobotParams())
-    pts = np.random.default_rng(0).uniform([-1, -1.5], [3, 1.5], (200, 2))
+def _brute_clearance(gm, pts):
+    """Distance [m] from each point to the nearest occupied cell square of a _walled_map, by brute force."""
     rr, cc = np.nonzero(gm.occupancy >= 65)
     lo = np.column_stack([-1 + cc * 0.05, -1.5 + rr * 0.05])
     hi = lo + 0.05
     e = np.maximum(np.maximum(lo[None] - pts[:, None], pts[:, None] - hi[None]), 0)
-    brute = np.hypot(e[..., 0], e[..., 1]).min(axis=1)
-    assert np.allclose(cl.distances(pts), brute, atol=1e-12)
+    return np.hypot(e[..., 0], e[..., 1]).min(axis=1)
+
+
+def test_clearance_distances_match_brute_force():
+    gm = _walled_map(1.0)
+    cl = Clearance(gm, RobotParams())
+    pts = np.random.default_rng(0).uniform([-1, -1.5], [3, 1.5], (200, 2))
+    assert np.allclose(cl.distances(pts), _brute_clearance(gm, pts), atol=1e-12)
 
 
 def test_free_map_run_has_clearance_and_no_collision():
     gm = _walled_map(2.9)
     run = pp.simulate(DENSE_L * [0.5, 0.5], gridmap=gm, target="continuous")
     assert run.metrics["reached_goal"] and not run.metrics["collided"]
-    expected = np.min(Clearance(gm, RobotParams()).distances(run.log[["x", "y"]].to_numpy()))
+    expected = _brute_clearance(gm, run.log[["x", "y"]].to_numpy()).min()   # not the same class
     assert run.metrics["min_clearance"] == pytest.approx(expected)
     assert math.isnan(pp.simulate(DENSE_L).metrics["min_clearance"])
 
@@ -294,7 +300,13 @@ def test_run_log_has_the_contract_columns():
                 "max_cross_track", "min_clearance", "saturated_fraction", "w_sign_reversals",
                 "path_length_driven", "control_effort"):
         assert key in run.metrics
-    assert run.metrics["control_effort"] == pytest.approx((run.log.w**2).sum() * 0.05)
+    # ∫w²dt against a bound it must meet (Cauchy-Schwarz: ∫w² ≥ (∫|w|)²/T ≥ (net turn)²/T) and
+    # zero on a straight line driven from on the line
+    turned = abs(run.log.yaw.iloc[-1] - run.log.yaw.iloc[0])
+    assert run.metrics["control_effort"] >= turned**2 / run.log.t.iloc[-1] - 1e-9
+    assert turned == pytest.approx(np.pi / 2, abs=0.2)
+    straight = pp.simulate([[0, 0], [1.0, 0]], target="continuous")
+    assert straight.metrics["control_effort"] == pytest.approx(0.0, abs=1e-12)
     assert run.params["lookahead"] == 0.2
 
 
@@ -322,8 +334,6 @@ def test_animation_and_gif(tmp_path):
 
 
 def test_plan_input_is_interpolated():
-    pytest.importorskip("ppbook.interpolation")
-
     class FakePlan:
         waypoints = np.array(L_PATH)
 

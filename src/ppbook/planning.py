@@ -741,8 +741,8 @@ def compare_planners(costmap_or_gridmap, start_xy, goal_xy, *, algorithms=ALGORI
 
     from .errors import check_keywords
 
-    check_keywords(plan_options, ("blocked_cost", "unknown_is_blocked", "double_corners"),
-                   "compare_planners")
+    check_keywords(plan_options, ("blocked_cost", "unknown_is_blocked", "double_corners", "algorithms",
+                                  "cost_weight", "repeats"), "compare_planners")
     rows = []
     for algorithm in algorithms:
         result = plan(costmap_or_gridmap, start_xy, goal_xy, algorithm, cost_weight=cost_weight,
