@@ -49,6 +49,15 @@ def law_gains(v, lookahead, law="textbook"):
 
     Section 5.2 (figure 5.3) and 5.4 (figure 5.9) of the seed.
 
+    Parameters
+    ----------
+    v : float
+        Forward speed [m/s].
+    lookahead : float
+        Lookahead distance L [m].
+    law : {"textbook", "seed"}
+        ω = v·2y/L² (Coulter) or ω = 2y/L² (the seed's node).
+
     >>> [round(k, 9) for k in law_gains(0.2, 0.2, "seed")]
     [50.0, 10.0]
     """
@@ -209,6 +218,13 @@ def with_actuator_lag(model: LinearModel, tau: float) -> LinearModel:
     The characteristic polynomial ``tau·s³ + s² + k_psi·s + k_e·v`` is stable iff
     ``tau < k_psi/(k_e·v) = L/v`` for both laws (Routh–Hurwitz).
 
+    Parameters
+    ----------
+    model : LinearModel
+        The closed loop (:func:`pure_pursuit_linear_model`).
+    tau : float
+        First-order lag time constant on ω [s], >= 0.
+
     >>> m = pure_pursuit_linear_model(0.22, 0.2)
     >>> with_actuator_lag(m, 0.9 * 0.2 / 0.22).stable, with_actuator_lag(m, 1.1 * 0.2 / 0.22).stable
     (True, False)
@@ -218,7 +234,13 @@ def with_actuator_lag(model: LinearModel, tau: float) -> LinearModel:
 
 
 def lag_stability_limit(model: LinearModel) -> float:
-    """The largest stable first-order actuator lag, ``L/v`` [s] (Routh–Hurwitz, both laws)."""
+    """The largest stable first-order actuator lag, ``L/v`` [s] (Routh–Hurwitz, both laws).
+
+    Parameters
+    ----------
+    model : LinearModel
+        The closed loop (:func:`pure_pursuit_linear_model`).
+    """
     k_e, k_psi = model.gains
     return k_psi / (k_e * model.v)
 
@@ -258,6 +280,11 @@ class Margins:
 def stability_margins(model: LinearModel) -> Margins:
     """Gain, phase and delay margins of ``model.loop`` (``control.stability_margins``).
 
+    Parameters
+    ----------
+    model : LinearModel
+        The closed loop (:func:`pure_pursuit_linear_model`).
+
     >>> round(stability_margins(pure_pursuit_linear_model(0.22, 0.14)).delay_margin, 3)
     0.331
     """
@@ -274,6 +301,11 @@ def delay_margin(model: LinearModel) -> float:
     """The largest pure time delay [s] the continuous loop tolerates (phase margin / crossover).
 
     Textbook law: ``0.52·L/v``; seed law at L = 0.14 m, v = 0.22 m/s: about 0.10 s.
+
+    Parameters
+    ----------
+    model : LinearModel
+        The closed loop (:func:`pure_pursuit_linear_model`).
     """
     return stability_margins(model).delay_margin
 
@@ -368,6 +400,15 @@ def discretise(model: LinearModel, dt=0.05, delay=0.0) -> DiscreteModel:
     sampled-data loop moves its poles, the more the larger ``|p|·dt`` (the seed law's fast
     pole first), and the hold acts like a delay of about ``dt/2``.
 
+    Parameters
+    ----------
+    model : LinearModel
+        The closed loop (:func:`pure_pursuit_linear_model`).
+    dt : float
+        Control period [s] (the seed's 20 Hz: 0.05).
+    delay : float
+        Command delay [s], rounded to whole ticks.
+
     >>> d = discretise(pure_pursuit_linear_model(0.22, 0.2), 0.05)
     >>> d.stable, d.zeta < 1 / 2**0.5
     (True, True)
@@ -414,6 +455,15 @@ def sampled_delay_margin(model: LinearModel, dt=0.05, max_steps=400) -> float:
     """The largest delay [s], in whole periods ``dt``, that keeps the sampled loop stable.
 
     NaN when even the undelayed sampled loop is unstable.
+
+    Parameters
+    ----------
+    model : LinearModel
+        The closed loop (:func:`pure_pursuit_linear_model`).
+    dt : float
+        Control period [s] (the seed's 20 Hz: 0.05).
+    max_steps : int
+        Largest delay tried [ticks].
     """
     if not discretise(model, dt).stable:
         return float("nan")
@@ -513,6 +563,11 @@ def predicted_undershoot(model: LinearModel) -> float:
     Computed from the python-control response of ``model.sys``; for the textbook law it is
     ``exp(−π) = 4.3 %``, for an overdamped loop (seed law at v < 0.5 m/s) zero.
 
+    Parameters
+    ----------
+    model : LinearModel
+        The closed loop (:func:`pure_pursuit_linear_model`).
+
     >>> round(predicted_undershoot(pure_pursuit_linear_model(0.22, 0.2)), 4)
     0.0432
     """
@@ -541,6 +596,15 @@ def pole_map(v=0.22, lookaheads=None, law=LAWS) -> PoleMap:
 
     Textbook poles are ``(−1 ± j)·v/L`` (zeta constant); seed-law poles are
     ``(−1 ± √(1 − 2v))/L``.
+
+    Parameters
+    ----------
+    v : float
+        Forward speed [m/s].
+    lookaheads : sequence of float, optional
+        L values [m] (a default sweep when None).
+    law : str, optional
+        One law only (both when None).
     """
     import pandas as pd
 
@@ -561,6 +625,15 @@ def minimum_lookahead_for_saturation(v=0.22, w_max=2.84, law="textbook") -> floa
 
     The target lies within L of the robot, so |y| ≤ L and |w| ≤ 2g/L with g = v (textbook)
     or 1 (seed law): L ≥ 2v/w_max (0.155 m on a Burger) or L ≥ 2/w_max (0.70 m).
+
+    Parameters
+    ----------
+    v : float
+        Forward speed [m/s].
+    w_max : float
+        Yaw-rate limit [rad/s] (Burger: 2.84).
+    law : {"textbook", "seed"}
+        ω = v·2y/L² (Coulter) or ω = 2y/L² (the seed's node).
 
     >>> round(minimum_lookahead_for_saturation(0.22, 2.84), 4)
     0.1549
@@ -633,6 +706,13 @@ def pursuit_geometry(bearing=0.6, lookahead=0.2) -> PursuitGeometry:
     """The arc pure pursuit commands towards a target at ``bearing`` [rad] and distance L [m].
 
     Seed section 5.2, figure 5.3: ``1/r = 2·Δ/L²`` with Δ the target's lateral offset.
+
+    Parameters
+    ----------
+    bearing : float
+        Bearing of the target from the heading [rad], |bearing| < π.
+    lookahead : float
+        Lookahead distance L [m].
 
     >>> g = pursuit_geometry(math.pi / 2, 0.2)   # target straight to the left: a semicircle
     >>> round(g.radius, 6), round(g.curvature, 6)

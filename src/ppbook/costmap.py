@@ -132,6 +132,11 @@ def _finite_polygon(footprint) -> np.ndarray:
 def footprint_from_radius(radius: float) -> np.ndarray:
     """The 16-gon costmap_2d uses for ``robot_radius`` (``makeFootprintFromRadius``) [m].
 
+    Parameters
+    ----------
+    radius : float
+        Robot radius [m].
+
     >>> footprint_from_radius(1.0).shape
     (16, 2)
     """
@@ -142,7 +147,13 @@ def footprint_from_radius(radius: float) -> np.ndarray:
 
 
 def square_footprint(half_side: float) -> np.ndarray:
-    """A square footprint of side ``2 * half_side`` [m], vertices in the seed's order (Fig. 3.3)."""
+    """A square footprint of side ``2 * half_side`` [m], vertices in the seed's order (Fig. 3.3).
+
+    Parameters
+    ----------
+    half_side : float
+        Half the square's side [m] (the seed's vertices ±0.5 m).
+    """
     h = float(half_side)
     require(np.isfinite(h) and h > 0, f"half_side must be > 0 m, got {half_side!r}",
             ParameterError)
@@ -153,6 +164,13 @@ def pad_footprint(footprint, padding: float) -> np.ndarray:
     """Move every vertex outward by ``padding`` [m] in x and in y (costmap_2d ``padFootprint``).
 
     A vertex coordinate that is exactly 0 is not moved in that axis.
+
+    Parameters
+    ----------
+    footprint : array_like (N, 2)
+        Robot polygon [m] in the robot frame.
+    padding : float
+        ``footprint_padding`` [m], added outward.
     """
     poly = _finite_polygon(footprint)
     require(np.isfinite(padding) and padding >= 0,
@@ -164,6 +182,11 @@ def footprint_radii(footprint) -> tuple[float, float]:
     """(inscribed, circumscribed) radius [m]: min distance from the robot origin to the
     polygon's edges and vertices, and max distance to its vertices
     (costmap_2d ``calculateMinAndMaxDistances``).
+
+    Parameters
+    ----------
+    footprint : array_like (N, 2)
+        Robot polygon [m] in the robot frame.
 
     >>> footprint_radii([[0.5, 0.5], [0.5, -0.5], [-0.5, -0.5], [-0.5, 0.5]])
     (0.5, 0.7071067811865476)
@@ -183,7 +206,15 @@ def footprint_radii(footprint) -> tuple[float, float]:
 # --------------------------------------------------------------------------- inflation
 
 def cell_inflation_radius(inflation_radius: float, resolution: float) -> int:
-    """Inflation radius in cells: ``ceil(inflation_radius / resolution)`` (cellDistance)."""
+    """Inflation radius in cells: ``ceil(inflation_radius / resolution)`` (cellDistance).
+
+    Parameters
+    ----------
+    inflation_radius : float
+        costmap_2d ``inflation_radius`` [m].
+    resolution : float
+        Cell size [m].
+    """
     return int(max(0.0, math.ceil(inflation_radius / resolution)))
 
 
@@ -193,6 +224,17 @@ def inflation_cost(distance_cells, resolution, inscribed_radius, cost_scaling_fa
     254 at distance 0; 253 if ``distance_cells * resolution <= inscribed_radius``; else
     ``floor(252 * exp(-cost_scaling_factor * (distance_cells * resolution - inscribed_radius)))``.
     No cut-off is applied here (see :func:`cell_inflation_radius`).
+
+    Parameters
+    ----------
+    distance_cells : array_like
+        Distance to the nearest lethal cell [cells].
+    resolution : float
+        Cell size [m].
+    inscribed_radius : float
+        Footprint's inscribed radius [m].
+    cost_scaling_factor : float
+        costmap_2d ``cost_scaling_factor`` [1/m].
 
     >>> inflation_cost(np.array([0, 2, 3, 4, 6, 10]), 0.05, 0.1, 5.0).tolist()
     [254, 253, 196, 152, 92, 34]
@@ -211,6 +253,15 @@ def static_layer_cost(gridmap: GridMap, *, lethal_threshold: int = 100,
 
     As in ROS, the occupancy is compared as an unsigned byte (raw values 128..255 count as
     128..255).
+
+    Parameters
+    ----------
+    gridmap : GridMap
+        The occupancy grid.
+    lethal_threshold : int
+        Occupancy at or above which a cell is lethal (254).
+    track_unknown : bool
+        Unknown cells (-1) cost 255 (else 0, free).
     """
     require(0 < lethal_threshold <= 255 and float(lethal_threshold).is_integer(),
             f"lethal_threshold must be an integer in 1..255, got {lethal_threshold!r}",
@@ -324,6 +375,11 @@ def seed_costmap(gridmap: GridMap) -> Costmap:
     (±0.5, ±0.5) describe a 1.0 m square; costmap_2d uses the vertices, so the inscribed radius is
     0.55 m with the padding, and ``robot_radius: 0.20`` is ignored when a footprint is given.
 
+    Parameters
+    ----------
+    gridmap : GridMap
+        The occupancy grid.
+
     >>> round(seed_costmap(GridMap(np.zeros((40, 40), np.int8), 0.05)).inscribed_radius, 3)
     0.55
     """
@@ -377,5 +433,13 @@ class ObstacleDistance:
 
 
 def clearance_at(grid, points) -> np.ndarray:
-    """Clearance [m] of world points (m, 2) on a Costmap or GridMap (see :class:`ObstacleDistance`)."""
+    """Clearance [m] of world points (m, 2) on a Costmap or GridMap (see :class:`ObstacleDistance`).
+
+    Parameters
+    ----------
+    grid : GridMap or Costmap
+        The map whose obstacle cells the distance is measured to.
+    points : array_like (N, 2)
+        World points [m].
+    """
     return ObstacleDistance(grid)(points)

@@ -33,7 +33,17 @@ class ParameterError(PPBookError):
 
 
 def require(condition: bool, message: str, error: type[PPBookError] = ParameterError) -> None:
-    """Raise ``error(message)`` unless ``condition`` holds (a one-line guard for inputs)."""
+    """Raise ``error(message)`` unless ``condition`` holds (a one-line guard for inputs).
+
+    Parameters
+    ----------
+    condition : bool
+        What must hold.
+    message : str
+        What was wrong and how to fix it.
+    error : type
+        The PPBookError subclass to raise.
+    """
     if not condition:
         raise error(message)
 
@@ -43,6 +53,11 @@ def is_finite_number(value) -> bool:
 
     A string such as ``"0.2"`` is rejected rather than converted: a number typed as text is a
     mistake the caller should see, not something to guess at.
+
+    Parameters
+    ----------
+    value : object
+        Anything.
 
     >>> is_finite_number(0.2), is_finite_number("0.2"), is_finite_number(float("nan"))
     (True, False, False)
@@ -56,7 +71,15 @@ def is_finite_number(value) -> bool:
 
 
 def require_positive(obj, *names: str) -> None:
-    """Raise ParameterError unless each attribute ``names`` of ``obj`` is a finite number > 0."""
+    """Raise ParameterError unless each attribute ``names`` of ``obj`` is a finite number > 0.
+
+    Parameters
+    ----------
+    obj : object
+        The object (usually a parameter dataclass) whose attributes are checked.
+    *names : str
+        Attribute names to check.
+    """
     for name in names:
         value = getattr(obj, name)
         require(is_finite_number(value) and value > 0,
@@ -65,7 +88,15 @@ def require_positive(obj, *names: str) -> None:
 
 
 def require_non_negative(obj, *names: str) -> None:
-    """Raise ParameterError unless each attribute ``names`` of ``obj`` is a finite number >= 0."""
+    """Raise ParameterError unless each attribute ``names`` of ``obj`` is a finite number >= 0.
+
+    Parameters
+    ----------
+    obj : object
+        The object (usually a parameter dataclass) whose attributes are checked.
+    *names : str
+        Attribute names to check.
+    """
     for name in names:
         value = getattr(obj, name)
         require(is_finite_number(value) and value >= 0,
@@ -75,7 +106,17 @@ def require_non_negative(obj, *names: str) -> None:
 
 def require_int(obj, *names: str, minimum: int | None = None) -> None:
     """Raise ParameterError unless each attribute ``names`` of ``obj`` is an integer (not a bool)
-    and, with ``minimum``, at least ``minimum``."""
+    and, with ``minimum``, at least ``minimum``.
+
+    Parameters
+    ----------
+    obj : object
+        The object (usually a parameter dataclass) whose attributes are checked.
+    *names : str
+        Attribute names to check.
+    minimum : int, optional
+        Smallest allowed value.
+    """
     import numbers
 
     for name in names:
@@ -90,6 +131,15 @@ def check_keywords(given, allowed, where: str) -> None:
     """Raise ParameterError naming close matches when ``given`` has a name not in ``allowed``.
 
     For functions that take ``**kwargs`` (python-control's rule: unknown keyword arguments raise).
+
+    Parameters
+    ----------
+    given : mapping or iterable of str
+        The keyword names passed.
+    allowed : iterable of str
+        The names the function accepts.
+    where : str
+        The function's name, for the message.
 
     >>> check_keywords({"cost_weigth": 1}, ["cost_weight"], "plan")
     Traceback (most recent call last):

@@ -13,6 +13,15 @@ def atomic_write(path, write, *, suffix: str = ".tmp") -> Path:
     A reader never sees a half-written file, and a failure leaves any old file untouched.
     ``suffix`` is the temporary file's ending (writers that infer the format from it, such as
     Pillow's, need the real one). Parent folders are created. Returns ``path``.
+
+    Parameters
+    ----------
+    path : str or path-like
+        Destination file.
+    write : callable
+        ``write(tmp_path)`` writes the content to a temporary file in the same folder.
+    suffix : str
+        Suffix of the temporary file (some writers choose the format from it).
     """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)

@@ -24,7 +24,15 @@ VERDICTS = ("holds", "partly", "does not hold")
 
 
 def verdict(holds: bool, partly: bool = False) -> str:
-    """``"holds"`` when ``holds``, else ``"partly"`` when ``partly``, else ``"does not hold"``."""
+    """``"holds"`` when ``holds``, else ``"partly"`` when ``partly``, else ``"does not hold"``.
+
+    Parameters
+    ----------
+    holds : bool
+        The claim holds as stated.
+    partly : bool
+        It holds in part (used when ``holds`` is False).
+    """
     if holds:
         return VERDICTS[0]
     return VERDICTS[1] if partly else VERDICTS[2]
@@ -57,7 +65,13 @@ class Finding:
 
 
 def findings_table(findings):
-    """A pandas DataFrame (section, claim, measured, verdict), one row per :class:`Finding`."""
+    """A pandas DataFrame (section, claim, measured, verdict), one row per :class:`Finding`.
+
+    Parameters
+    ----------
+    findings : iterable of Finding
+        The rows, in order.
+    """
     import pandas as pd
 
     rows = list(findings)

@@ -12,6 +12,11 @@ import numpy as np
 def wrap_angle(angle):
     """Wrap an angle or array of angles (rad) into [-pi, pi).
 
+    Parameters
+    ----------
+    angle : float or array_like
+        Angle(s) [rad].
+
     >>> float(wrap_angle(3 * np.pi / 2))
     -1.5707963267948966
     """
@@ -22,6 +27,13 @@ def world_to_robot(points, pose):
     """Express world points (…, 2) [m] in the frame of a robot at ``pose`` = (x, y, yaw).
 
     Replaces the seed's ``TF_world_to_robot`` (section 5.4: waypoints into the robot frame).
+
+    Parameters
+    ----------
+    points : array_like (N, 2)
+        Points [m] (or grid units where stated).
+    pose : (x, y, yaw)
+        Robot pose [m, m, rad].
 
     >>> world_to_robot([0.0, 1.0], (1.0, 0.0, np.pi / 2)).round(12).tolist()
     [1.0, 1.0]
@@ -38,6 +50,13 @@ def robot_to_world(points, pose):
 
     Replaces the seed's ``TF_robot_to_world`` (section 4.2.3: lidar points into the map).
 
+    Parameters
+    ----------
+    points : array_like (N, 2)
+        Points [m] (or grid units where stated).
+    pose : (x, y, yaw)
+        Robot pose [m, m, rad].
+
     >>> robot_to_world([1.0, 0.0], (1.0, 0.0, np.pi / 2)).round(12).tolist()
     [1.0, 1.0]
     """
@@ -48,14 +67,28 @@ def robot_to_world(points, pose):
 
 
 def polar_to_points(ranges, angles):
-    """Robot-frame points (n, 2) [m] of polar readings; replaces ``laser_scan_point_to_world_coordinates``'s first half."""
+    """Robot-frame points (n, 2) [m] of polar readings; replaces ``laser_scan_point_to_world_coordinates``'s first half.
+
+    Parameters
+    ----------
+    ranges : array_like
+        Distances [m].
+    angles : array_like
+        Bearings [rad], same shape as ``ranges``.
+    """
     r = np.asarray(ranges, dtype=float)
     a = np.asarray(angles, dtype=float)
     return np.stack([r * np.cos(a), r * np.sin(a)], axis=-1)
 
 
 def polyline_lengths(points):
-    """Cumulative arc length (n,) [m] along a polyline (n, 2), starting at 0."""
+    """Cumulative arc length (n,) [m] along a polyline (n, 2), starting at 0.
+
+    Parameters
+    ----------
+    points : array_like (N, 2)
+        Polyline vertices.
+    """
     p = np.asarray(points, dtype=float)
     seg = np.hypot(*np.diff(p, axis=0).T)
     return np.concatenate([[0.0], np.cumsum(seg)])
@@ -63,6 +96,11 @@ def polyline_lengths(points):
 
 def polyline_length(points) -> float:
     """Total length [m] of a polyline (n, 2); 0 for a single point.
+
+    Parameters
+    ----------
+    points : array_like (N, 2)
+        Polyline vertices.
 
     >>> polyline_length([[0, 0], [3, 4], [3, 5]])
     6.0
@@ -74,6 +112,13 @@ def point_to_polyline_distance(points, polyline):
     """Distance (m,) [m] from each of ``points`` (m, 2) to the nearest point of ``polyline`` (n, 2).
 
     Vectorised over points and segments; the cross-track error of a run uses it.
+
+    Parameters
+    ----------
+    points : array_like (N, 2)
+        Points [m] (or grid units where stated).
+    polyline : array_like (M, 2)
+        Polyline vertices [m].
 
     >>> float(point_to_polyline_distance([[0.5, 0.3]], [[0, 0], [1, 0]])[0])
     0.3
@@ -93,7 +138,13 @@ def point_to_polyline_distance(points, polyline):
 
 
 def heading_changes(points):
-    """Absolute heading change (n-2,) [rad] at each interior vertex of a polyline (n, 2)."""
+    """Absolute heading change (n-2,) [rad] at each interior vertex of a polyline (n, 2).
+
+    Parameters
+    ----------
+    points : array_like (N, 2)
+        Polyline vertices [m], N >= 3.
+    """
     p = np.asarray(points, dtype=float)
     d = np.diff(p, axis=0)
     heading = np.arctan2(d[:, 1], d[:, 0])

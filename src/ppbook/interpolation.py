@@ -133,6 +133,8 @@ class Interpolation:
         In path order.
     method, points_per_m, interp_dim, max_deviation
         The settings used.
+    costmap : Costmap or None
+        The costmap the smooth arcs were checked against (and :meth:`metrics` measures clearance on).
     """
 
     points: np.ndarray
@@ -171,6 +173,11 @@ def clean_waypoints(waypoints) -> np.ndarray:
     Raises :class:`~ppbook.ParameterError` for a wrong shape, NaN/inf, or fewer than two distinct
     points. Consecutive points closer than 1e-9 m are merged into one (the first is kept).
 
+    Parameters
+    ----------
+    waypoints : array_like (N, 2)
+        Global waypoints [m]; consecutive duplicates are removed.
+
     >>> clean_waypoints([[0, 0], [0, 0], [1, 0]]).tolist()
     [[0.0, 0.0], [1.0, 0.0]]
     """
@@ -203,6 +210,11 @@ def monotonicity_case(p0, p1, p2) -> str:
     else ``"y-monotone"`` when the y coordinates are strictly monotone (fit x = f(y)), else
     ``"neither"`` (the seed falls back to straight lines). Equal coordinates (vertical or
     horizontal segments, repeated points) are not strictly monotone.
+
+    Parameters
+    ----------
+    p0, p1, p2 : (x, y)
+        Three consecutive global waypoints [m].
 
     >>> monotonicity_case((0, 0), (1, 2), (2, 1))
     'x-monotone'
@@ -533,6 +545,21 @@ def interpolate(waypoints, points_per_m=_DEFAULTS.points_per_m, method=_DEFAULTS
 
     Same parameters as :func:`interpolate_pieces`, which also returns the pieces and their cases.
 
+    Parameters
+    ----------
+    waypoints : array_like (N, 2)
+        Global waypoints [m].
+    points_per_m : float
+        Local waypoints per metre [1/m] (seed ``escala_npoints``).
+    method : {"seed", "linear", "best_triples", "smooth"}
+        Interpolation method.
+    interp_dim : {2, 3}
+        Seed ``interp_dim``: 2 joins pairs only, 3 tries triples first.
+    costmap : Costmap, optional
+        Costmap whose lethal cells the clearance is measured from (and, for ``"smooth"``, kept).
+    max_deviation : float, optional
+        For ``"smooth"``: largest corner cut [m] (default 0.10).
+
     >>> interpolate([[0, 0], [1, 0]], points_per_m=4).tolist()
     [[0.0, 0.0], [0.25, 0.0], [0.5, 0.0], [0.75, 0.0], [1.0, 0.0]]
     """
@@ -617,7 +644,21 @@ def interpolation_metrics(points, waypoints, costmap=None, *, joints=None) -> di
 
 def compare_methods(waypoints, methods=("seed", "best_triples", "smooth"), *,
                     points_per_m=_DEFAULTS.points_per_m, costmap=None, max_deviation=None):
-    """One row of :func:`interpolation_metrics` per method (a pandas DataFrame, scalars only)."""
+    """One row of :func:`interpolation_metrics` per method (a pandas DataFrame, scalars only).
+
+    Parameters
+    ----------
+    waypoints : array_like (N, 2)
+        Global waypoints [m].
+    methods : sequence of str
+        Interpolation methods to compare.
+    points_per_m : float
+        Local waypoints per metre [1/m] (seed ``escala_npoints``).
+    costmap : Costmap, optional
+        Costmap whose lethal cells the clearance is measured from (and, for ``"smooth"``, kept).
+    max_deviation : float, optional
+        For ``"smooth"``: largest corner cut [m] (default 0.10).
+    """
     import pandas as pd
 
     rows = []
@@ -718,6 +759,15 @@ class TripleComparison:
 def compare_triple(p0, p1, p2, points_per_m=_DEFAULTS.points_per_m,
                    max_deviation=_DEFAULTS.max_deviation) -> TripleComparison:
     """Which case the seed applies to three points, and what its spline and ``"smooth"`` do.
+
+    Parameters
+    ----------
+    p0, p1, p2 : (x, y)
+        Three consecutive global waypoints [m].
+    points_per_m : float
+        Local waypoints per metre [1/m].
+    max_deviation : float, optional
+        For ``"smooth"``: largest corner cut [m] (default 0.10).
 
     >>> compare_triple((0, 0), (1, 1), (2, 0)).case
     'x-monotone'

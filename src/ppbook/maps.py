@@ -40,6 +40,8 @@ class GridMap:
         World pose [m, m, rad] of the lower-left corner of cell (0, 0).
     name : str
         A label (the built-in map's name or the YAML file's stem).
+    meta : dict
+        The YAML settings the map was read with (see :func:`load_map`); empty when built in code.
     """
 
     occupancy: np.ndarray
@@ -500,6 +502,11 @@ def load_movingai(path) -> np.ndarray:
     The header is ``type <name>``, ``height H``, ``width W``, ``map``, followed by H lines of
     W characters: '.', 'G', 'S' passable; '@', 'O', 'T', 'W' blocked.
 
+    Parameters
+    ----------
+    path : str or path-like
+        A MovingAI ``.map`` file.
+
     Returns
     -------
     np.ndarray of bool, shape (H, W)
@@ -554,6 +561,15 @@ def save_movingai(blocked, path, *, map_type="octile") -> Path:
     """Write a bool array ``blocked[y, x]`` as a MovingAI ``.map`` file ('.' free, '@' blocked).
 
     The inverse of :func:`load_movingai`; written atomically.
+
+    Parameters
+    ----------
+    blocked : array_like of bool (rows, cols)
+        True = blocked cell; ``blocked[y, x]`` is cell (x, y).
+    path : str or path-like
+        Destination ``.map`` file (written atomically).
+    map_type : str
+        The header's ``type`` line (MovingAI uses "octile").
     """
     grid = np.asarray(blocked)
     require(grid.ndim == 2 and grid.size > 0 and grid.dtype == bool,

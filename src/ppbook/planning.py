@@ -288,6 +288,8 @@ def segments_are_free(blocked, p, q, *, double_corners="pass") -> np.ndarray:
     ----------
     blocked : array_like of bool (rows, cols)
     p, q : array_like (N, 2) or (2,)
+    double_corners : {"pass", "block"}
+        See :func:`plan_grid`.
 
     Returns
     -------
@@ -356,6 +358,15 @@ def segment_is_free(blocked, p, q, *, double_corners="pass") -> bool:
     The exact check the tests hold every planner to, independent of the planner's own line of
     sight; see :func:`segments_are_free`.
 
+    Parameters
+    ----------
+    blocked : array_like of bool (rows, cols)
+        True = blocked cell; ``blocked[y, x]`` is cell (x, y).
+    p, q : (x, y)
+        Segment ends [cells].
+    double_corners : {"pass", "block"}
+        Whether a path may pass through a corner where two blocked cells touch diagonally.
+
     >>> import numpy as np
     >>> blocked = np.array([[False, True], [True, False]])   # a double corner at (1, 1)
     >>> segment_is_free(blocked, (0, 2), (2, 0)), segment_is_free(blocked, (0, 0), (2, 1))
@@ -370,7 +381,17 @@ def segment_is_free(blocked, p, q, *, double_corners="pass") -> bool:
 
 def path_is_free(blocked, path, *, double_corners="pass") -> bool:
     """True when every segment of a polyline (K, 2) [cells] passes :func:`segment_is_free`
-    (with ``double_corners="block"``, interior vertices at double corners fail too)."""
+    (with ``double_corners="block"``, interior vertices at double corners fail too).
+
+    Parameters
+    ----------
+    blocked : array_like of bool (rows, cols)
+        True = blocked cell; ``blocked[y, x]`` is cell (x, y).
+    path : array_like (K, 2)
+        Polyline [cells].
+    double_corners : {"pass", "block"}
+        Whether a path may pass through a corner where two blocked cells touch diagonally.
+    """
     pts = np.asarray(path, dtype=float)
     if len(pts) < 2:
         return bool(segments_are_free(blocked, pts[:1], pts[:1])[0])
@@ -400,6 +421,15 @@ def visibility_graph_path(blocked, start, goal, *, double_corners="pass") -> Gri
 
     Returns a :class:`GridPlan` with ``algorithm="visibility_graph"``, ``expansions`` = graph
     vertices and ``los_checks`` = segments checked.
+
+    Parameters
+    ----------
+    blocked : array_like of bool (rows, cols)
+        True = blocked cell; ``blocked[y, x]`` is cell (x, y).
+    start, goal : (x, y) integers
+        Lattice corners.
+    double_corners : {"pass", "block"}
+        Whether a path may pass through a corner where two blocked cells touch diagonally.
     """
     from scipy.sparse import coo_matrix
     from scipy.sparse.csgraph import dijkstra
@@ -478,7 +508,15 @@ def random_grid(shape, blocked_fraction, *, seed, kind="cells") -> np.ndarray:
 
 
 def random_free_corner(blocked, rng) -> tuple[int, int]:
-    """A uniformly random lattice corner that touches at least one free cell."""
+    """A uniformly random lattice corner that touches at least one free cell.
+
+    Parameters
+    ----------
+    blocked : array_like of bool (rows, cols)
+        True = blocked cell; ``blocked[y, x]`` is cell (x, y).
+    rng : numpy.random.Generator
+        The random generator.
+    """
     grid = _as_blocked(blocked)
     pad = _padded(grid, True, bool)
     ok = ~(pad[:-1, :-1] & pad[:-1, 1:] & pad[1:, :-1] & pad[1:, 1:])
@@ -495,6 +533,17 @@ def path_length_study(shapes=((10, 10), (20, 20), (30, 30)), fractions=(0.05, 0.
     In the manner of Nash, Koenig and Tovey (AAAI 2010): random grids with independently blocked
     cells, random reachable start and goal corners; the optimum is
     :func:`visibility_graph_path`.
+
+    Parameters
+    ----------
+    shapes : sequence of (rows, cols)
+        Grid sizes.
+    fractions : sequence of float
+        Blocked fractions.
+    n_trials : int
+        Random grids per size and fraction.
+    seed : int
+        Seed of the random generator.
 
     Returns
     -------
@@ -545,6 +594,15 @@ def blocked_cells(costmap_or_gridmap, *, blocked_cost=253, unknown_is_blocked=Tr
     too unless ``unknown_is_blocked=False`` (then they count as free space, cost 0). A GridMap's
     cells are blocked when occupied (occupancy >= 100) or, with ``unknown_is_blocked``, unknown
     (-1); its cell cost is occupancy / 100 (non-zero only in map_server mode "scale").
+
+    Parameters
+    ----------
+    costmap_or_gridmap : Costmap or GridMap
+        The map to plan on.
+    blocked_cost : int
+        Costmap cells with cost >= this are blocked (253 = inscribed).
+    unknown_is_blocked : bool
+        Whether unknown cells are blocked.
     """
     from .costmap import NO_INFORMATION, Costmap
     from .maps import GridMap
@@ -580,6 +638,11 @@ def centre_lattice(blocked) -> np.ndarray:
     A corridor one free cell wide is closed on this lattice (every square along it has a
     blocked corner).
 
+    Parameters
+    ----------
+    blocked : array_like of bool (rows, cols)
+        True = blocked cell; ``blocked[y, x]`` is cell (x, y).
+
     >>> import numpy as np
     >>> centre_lattice(np.array([[0, 0, 0], [0, 1, 0], [0, 0, 0]], bool)).astype(int).tolist()
     [[1, 1], [1, 1]]
@@ -611,7 +674,15 @@ def _snap(gridmap, blocked, point, name) -> tuple[tuple[int, int], np.ndarray]:
 
 
 def simplify_polyline(points, tol=1e-9) -> np.ndarray:
-    """Drop repeated points and interior vertices where the heading does not change [rad] > tol."""
+    """Drop repeated points and interior vertices where the heading does not change [rad] > tol.
+
+    Parameters
+    ----------
+    points : array_like (N, 2)
+        Polyline vertices.
+    tol : float
+        Smallest heading change kept [rad].
+    """
     from .geometry import heading_changes
 
     pts = np.asarray(points, dtype=float)
@@ -765,6 +836,17 @@ def cost_weight_study(costmap, start_xy, goal_xy, weights=(0.0, 1.0, 2.0, 5.0, 1
     The seed's cost-aware planner (its report's Lazy Theta* on the costmap, section 3.1) trades length for distance
     from obstacles; this measures the trade on a Costmap. Clearance is sampled along the
     waypoint polyline every half cell, from the costmap's lethal cells.
+
+    Parameters
+    ----------
+    costmap : Costmap
+        The costmap to plan on.
+    start_xy, goal_xy : (x, y)
+        World points [m].
+    weights : sequence of float
+        Cost weights to try.
+    algorithm : {"astar", "theta_star", "lazy_theta_star"}
+        The search.
 
     Returns
     -------

@@ -43,14 +43,28 @@ BURGER_SPEED = 0.22
 
 
 def straight_path(length=5.0, points_per_m=60.0) -> np.ndarray:
-    """Local waypoints (M, 2) [m] of a straight line from the origin along +x."""
+    """Local waypoints (M, 2) [m] of a straight line from the origin along +x.
+
+    Parameters
+    ----------
+    length : float
+        Line length [m].
+    points_per_m : float
+        Local waypoints per metre [1/m] (seed ``escala_npoints``).
+    """
     require(np.isfinite(length) and length > 0, f"length must be positive [m], got {length!r}")
     n = max(2, int(math.ceil(length * points_per_m)) + 1)
     return np.column_stack([np.linspace(0.0, length, n), np.zeros(n)])
 
 
 def l_path(points_per_m=60.0) -> np.ndarray:
-    """Local waypoints (M, 2) [m] of the L-shaped path, linearly interpolated (seed ``escala_npoints``)."""
+    """Local waypoints (M, 2) [m] of the L-shaped path, linearly interpolated (seed ``escala_npoints``).
+
+    Parameters
+    ----------
+    points_per_m : float
+        Local waypoints per metre [1/m] (seed ``escala_npoints``).
+    """
     from .interpolation import interpolate
 
     return np.asarray(interpolate(np.array(L_PATH_WAYPOINTS), points_per_m=points_per_m,
@@ -166,6 +180,17 @@ def law_table(lookaheads=(0.14, 0.2, 0.35, 0.7, 1.0), *, speed=BURGER_SPEED,
     L-path tracking (RMS / max cross-track [mm], time to goal [s], saturated share).
 
     Seed sections 5.4 (the seed's law has no v) and 5.5 (the effect of L).
+
+    Parameters
+    ----------
+    lookaheads : sequence of float
+        Lookahead distances L [m].
+    speed : float
+        ``speed_normal`` [m/s].
+    target : {"seed", "sequential", "continuous"}
+        Waypoint supply (seed 5.3, seed 5.8, Coulter's lookahead point).
+    offset : float
+        Initial offset of the straight-line response [m].
     """
     import pandas as pd
 
@@ -197,6 +222,17 @@ def speed_table(speeds=(0.05, 0.1, 0.22), lookahead=0.2, *, target="continuous",
 
     The textbook law's closed loop depends on L only in space (ζ = 1/√2, ωn/v = √2/L), so its
     drawn path barely changes with speed; the seed law's damping 1/√(2v) does.
+
+    Parameters
+    ----------
+    speeds : sequence of float
+        ``speed_normal`` values [m/s].
+    lookahead : float
+        Lookahead distance L [m].
+    target : {"seed", "sequential", "continuous"}
+        Waypoint supply (seed 5.3, seed 5.8, Coulter's lookahead point).
+    path : array_like (N, 2), optional
+        Local waypoints [m]; default the L-shaped test path (:func:`l_path`).
     """
     import pandas as pd
 
@@ -220,6 +256,15 @@ def lateral_pid_identity(lookahead=0.2, *, target="seed", path=None):
     ``lateral_kp = 2/L²`` against pure pursuit with the seed's law, tick by tick.
 
     Returns a one-row DataFrame: max |Δw| [rad/s], max position gap [m], both RMS [mm].
+
+    Parameters
+    ----------
+    lookahead : float
+        Lookahead distance L [m].
+    target : {"seed", "sequential", "continuous"}
+        Waypoint supply (seed 5.3, seed 5.8, Coulter's lookahead point).
+    path : array_like (N, 2), optional
+        Local waypoints [m]; default the L-shaped test path (:func:`l_path`).
     """
     import pandas as pd
 
@@ -244,7 +289,17 @@ def lateral_pid_identity(lookahead=0.2, *, target="seed", path=None):
 def supply_table(lookaheads=(0.2, 0.5, 1.0), *, law="seed", path=None):
     """The seed's 5.8: the "erroneous" sequential supply against its 5.3 supply and the
     continuous lookahead point, over L: RMS / max error [mm], time, distinct targets, and the
-    mean distance robot -> target (the lookahead actually used) [m]."""
+    mean distance robot -> target (the lookahead actually used) [m].
+
+    Parameters
+    ----------
+    lookaheads : sequence of float
+        Lookahead distances L [m].
+    law : {"textbook", "seed"}
+        The control law.
+    path : array_like (N, 2), optional
+        Local waypoints [m]; default the L-shaped test path (:func:`l_path`).
+    """
     import pandas as pd
 
     path = l_path() if path is None else path
@@ -266,7 +321,19 @@ def supply_table(lookaheads=(0.2, 0.5, 1.0), *, law="seed", path=None):
 
 def end_of_path_table(lookaheads=(0.2, 0.5, 1.0, 1.5), *, law="seed", target="seed", path=None):
     """The seed's 5.9: with large L the robot may stop short of the goal; the adaptive end
-    lookahead (``adaptive_end_lookahead``) lets it finish. Reached / final distance [m] / time."""
+    lookahead (``adaptive_end_lookahead``) lets it finish. Reached / final distance [m] / time.
+
+    Parameters
+    ----------
+    lookaheads : sequence of float
+        Lookahead distances L [m].
+    law : {"textbook", "seed"}
+        ω = v·2y/L² (Coulter) or ω = 2y/L² (the seed's node).
+    target : {"seed", "sequential", "continuous"}
+        Waypoint supply (seed 5.3, seed 5.8, Coulter's lookahead point).
+    path : array_like (N, 2), optional
+        Local waypoints [m]; default the L-shaped test path (:func:`l_path`).
+    """
     import pandas as pd
 
     path = l_path() if path is None else path
@@ -290,6 +357,19 @@ def saturation_table(lookaheads=(0.1, 0.14, 0.155, 0.2, 0.35, 0.7, 1.0), *, spee
     The robot starts ``start_offset`` [m] beside the L path's first leg. The bound assumes
     the target is at most L away, which fails when the robot is farther than L from the path
     (the table's last column shows the farthest target).
+
+    Parameters
+    ----------
+    lookaheads : sequence of float
+        Lookahead distances L [m].
+    speed : float
+        ``speed_normal`` [m/s].
+    start_offset : float
+        Start beside the first leg [m].
+    target : {"seed", "sequential", "continuous"}
+        Waypoint supply (seed 5.3, seed 5.8, Coulter's lookahead point).
+    path : array_like (N, 2), optional
+        Local waypoints [m]; default the L-shaped test path (:func:`l_path`).
     """
     import pandas as pd
 
@@ -320,6 +400,21 @@ def delay_table(lookahead=0.14, delays=(0.0, 0.05, 0.1, 0.15, 0.2, 0.3), *, spee
     Predicted: continuous delay margin, the sampled loop's margin (whole ticks, includes the
     hold) and whether the sampled loop with that delay is stable. Measured on the L path:
     ω sign reversals, saturated share, RMS. Seed section 5.6 (the Burger's limits) and FACTS.
+
+    Parameters
+    ----------
+    lookahead : float
+        Lookahead distance L [m].
+    delays : sequence of float
+        Command delays [s].
+    speed : float
+        ``speed_normal`` [m/s].
+    target : {"seed", "sequential", "continuous"}
+        Waypoint supply (seed 5.3, seed 5.8, Coulter's lookahead point).
+    path : array_like (N, 2), optional
+        Local waypoints [m]; default the L-shaped test path (:func:`l_path`).
+    dt : float
+        Control period [s] (the seed's 20 Hz: 0.05).
     """
     import pandas as pd
 
@@ -351,6 +446,23 @@ def lag_table(lookahead=0.2, fractions=(0.25, 0.5, 0.9, 0.95, 1.05, 1.2), *, spe
     max|e| (last third) / max|e| (middle third) and the late max|e| / e0; the run counts as
     stable when both are below 1 (saturation turns a divergence into a limit cycle, whose
     growth is about 1 but whose amplitude exceeds the initial offset).
+
+    Parameters
+    ----------
+    lookahead : float
+        Lookahead distance L [m].
+    fractions : sequence of float
+        τ as fractions of the stability limit L/v.
+    speed : float
+        ``speed_normal`` [m/s].
+    law : {"textbook", "seed"}
+        The control law.
+    target : {"seed", "sequential", "continuous"}
+        Waypoint supply (seed 5.3, seed 5.8, Coulter's lookahead point).
+    offset : float
+        Initial lateral offset from the line [m].
+    dt : float
+        Control period [s] (the seed's 20 Hz: 0.05).
     """
     import pandas as pd
 

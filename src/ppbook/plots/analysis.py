@@ -15,7 +15,15 @@ LAW_COLOURS = {"textbook": "tab:blue", "seed": "tab:red"}
 
 
 def plot_poles(model, ax=None):
-    """The closed-loop poles of a :class:`ppbook.analysis.LinearModel` in the s-plane."""
+    """The closed-loop poles of a :class:`ppbook.analysis.LinearModel` in the s-plane.
+
+    Parameters
+    ----------
+    model : LinearModel
+        The closed loop (:func:`pure_pursuit_linear_model`).
+    ax : matplotlib Axes, optional
+        Axes to draw on; a new figure when None.
+    """
     ax = axes_for(ax, figsize=(5.0, 4.0), equal=False)
     p = model.poles
     ax.plot(p.real, p.imag, "x", ms=10, mew=2, color=LAW_COLOURS.get(model.law, "k"),
@@ -33,6 +41,13 @@ def plot_pole_map(pole_map, ax=None):
 
     Linear axes with equal scales, so the textbook law's poles lie on the drawn 45° lines
     (ζ = 1/√2, s = (−1 ± j)·v/L); the seed law's real poles spread along the real axis.
+
+    Parameters
+    ----------
+    pole_map : PoleMap
+        From :func:`ppbook.analysis.pole_map`.
+    ax : matplotlib Axes, optional
+        Axes to draw on; a new figure when None.
     """
     if ax is None:
         import matplotlib.pyplot as plt
@@ -65,7 +80,15 @@ def plot_pole_map(pole_map, ax=None):
 
 
 def plot_z_poles(discrete, ax=None):
-    """Sampled-loop poles against ``exp(p·dt)`` in the z-plane (:class:`~ppbook.analysis.DiscreteModel`)."""
+    """Sampled-loop poles against ``exp(p·dt)`` in the z-plane (:class:`~ppbook.analysis.DiscreteModel`).
+
+    Parameters
+    ----------
+    discrete : DiscreteModel
+        From :func:`ppbook.analysis.discretise`.
+    ax : matplotlib Axes, optional
+        Axes to draw on; a new figure when None.
+    """
     ax = axes_for(ax, figsize=(4.5, 4.5), equal=True)
     a = np.linspace(0.0, 2.0 * np.pi, 200)
     ax.plot(np.cos(a), np.sin(a), color="0.6", lw=0.8)
@@ -80,7 +103,19 @@ def plot_z_poles(discrete, ax=None):
 
 
 def plot_error_response(response, ax=None, *, normalise=True, **style):
-    """Lateral error e/e0 (or e [m]) against the distance travelled [m]."""
+    """Lateral error e/e0 (or e [m]) against the distance travelled [m].
+
+    Parameters
+    ----------
+    response : ErrorResponse
+        The lateral error against time.
+    ax : matplotlib Axes, optional
+        Axes to draw on; a new figure when None.
+    normalise : bool
+        Plot e/e0 instead of e [m].
+    **style
+        Passed to :meth:`matplotlib.axes.Axes.plot` (which rejects unknown names).
+    """
     ax = axes_for(ax, figsize=(7.0, 3.5), equal=False)
     y = response.e / response.offset if normalise else response.e
     ax.plot(response.distance, y, label=response.label, **style)
@@ -91,7 +126,15 @@ def plot_error_response(response, ax=None, *, normalise=True, **style):
 
 
 def plot_error_responses(responses, ax=None):
-    """Several :class:`~ppbook.analysis.ErrorResponse` overlaid (e.g. linear against simulated)."""
+    """Several :class:`~ppbook.analysis.ErrorResponse` overlaid (e.g. linear against simulated).
+
+    Parameters
+    ----------
+    responses : sequence of ErrorResponse
+        Responses to overlay.
+    ax : matplotlib Axes, optional
+        Axes to draw on; a new figure when None.
+    """
     ax = axes_for(ax, figsize=(7.0, 3.5), equal=False)
     styles = [{"lw": 2.5, "alpha": 0.6}, {"ls": "--"}, {"ls": ":"}, {"ls": "-."}]
     for k, r in enumerate(responses):
@@ -104,6 +147,13 @@ def plot_margins(margins, ax=None):
     """Bode magnitude and phase of the loop with the crossover and phase margin marked.
 
     ``ax``: None or a pair of axes (magnitude, phase). Returns the pair.
+
+    Parameters
+    ----------
+    margins : StabilityMargins
+        From :func:`ppbook.analysis.stability_margins`.
+    ax : pair of matplotlib Axes, optional
+        Magnitude and phase axes; a new figure when None.
     """
     import matplotlib.pyplot as plt
 
@@ -135,6 +185,13 @@ def plot_pursuit_geometry(geometry, ax=None):
 
     Drawn in the robot frame with x forward (up the page is +y, to the robot's left). The
     labels give both namings: ROS ``(x forward, y left)`` and the seed's (lateral Δx, forward Δy).
+
+    Parameters
+    ----------
+    geometry : PursuitGeometry
+        From :func:`ppbook.analysis.pursuit_geometry`.
+    ax : matplotlib Axes, optional
+        Axes to draw on; a new figure when None.
     """
     ax = axes_for(ax, figsize=(8.5, 5.5), equal=True)
     g = geometry
@@ -171,7 +228,15 @@ def plot_pursuit_geometry(geometry, ax=None):
 
 def plot_controller_comparison(comparison, ax=None):
     """Trajectories of a :class:`ppbook.studies.ControllerComparison` over its reference path
-    (and the map, when the runs had one)."""
+    (and the map, when the runs had one).
+
+    Parameters
+    ----------
+    comparison : ControllerComparison
+        From :func:`ppbook.studies.compare_controllers`.
+    ax : matplotlib Axes, optional
+        Axes to draw on; a new figure when None.
+    """
     ax = axes_for(ax, figsize=(6.5, 6.0), equal=True)
     first = next(iter(comparison.runs.values()))
     if first.gridmap is not None:
@@ -204,6 +269,13 @@ def plot_controller_signals(comparison, axes=None):
 
     Shows go-to-goal's stop-and-turn at each goal against pure pursuit's constant speed.
     Returns the two axes.
+
+    Parameters
+    ----------
+    comparison : ControllerComparison
+        From :func:`ppbook.studies.compare_controllers`.
+    axes : pair of matplotlib Axes, optional
+        Axes to draw on; a new figure when None.
     """
     import matplotlib.pyplot as plt
 
@@ -226,6 +298,13 @@ def plot_target_distance(run, ax=None):
 
     With the seed's supply the distance starts at L when a target is taken and shrinks to
     the waypoint tolerance before the next one; the continuous supply keeps it at L.
+
+    Parameters
+    ----------
+    run : Run
+        A simulated run (:func:`ppbook.simulate`).
+    ax : matplotlib Axes, optional
+        Axes to draw on; a new figure when None.
     """
     ax = axes_for(ax, figsize=(8.0, 3.2), equal=False)
     log = run.log[~run.log["stop"]]

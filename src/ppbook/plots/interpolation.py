@@ -60,6 +60,19 @@ def plot_profile(results: dict, quantity="curvature", ax=None, *, log=False, flo
     ``results`` maps a label to an Interpolation. With ``log=True`` the y axis is logarithmic
     from ``floor`` up; smaller values (straight runs, where the change is 0 up to rounding) are
     drawn at ``floor``, and the axis label says so. Returns the Axes.
+
+    Parameters
+    ----------
+    results : dict
+        Label -> Interpolation.
+    quantity : {"curvature", "heading"}
+        What to plot.
+    ax : matplotlib Axes, optional
+        Axes to draw on; a new figure when None.
+    log : bool
+        Logarithmic y axis.
+    floor : float
+        With ``log``: values below it are drawn at it.
     """
     ax = axes_for(ax, figsize=(8.0, 3.5), equal=False)
     styles = ["-", "--", ":", "-."]   # curves that coincide somewhere stay visible
@@ -84,6 +97,15 @@ def plot_triple(comparison, ax=None, *, name=None):
 
     Coincident points share one label ("P1 = P2"); ``name`` is added to the title when it is
     not the case's own name.
+
+    Parameters
+    ----------
+    comparison : TripleComparison
+        From :func:`ppbook.interpolation.compare_triple`.
+    ax : matplotlib Axes, optional
+        Axes to draw on; a new figure when None.
+    name : str, optional
+        The example's name, added to the title when it differs from the case.
     """
     ax = axes_for(ax, figsize=(5.0, 5.0))
     plot_interpolation(comparison.seed, ax=ax)
@@ -109,7 +131,15 @@ def plot_triple(comparison, ax=None, *, name=None):
 
 
 def plot_density(check, ax=None):
-    """Path, local points, lookahead circle at the robot's place and the points within L."""
+    """Path, local points, lookahead circle at the robot's place and the points within L.
+
+    Parameters
+    ----------
+    check : DensityCheck
+        From :func:`ppbook.interpolation.lookahead_density`.
+    ax : matplotlib Axes, optional
+        Axes to draw on; a new figure when None.
+    """
     import matplotlib.patches as mpatches
 
     ax = axes_for(ax, figsize=(6.0, 5.0))

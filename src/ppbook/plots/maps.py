@@ -24,6 +24,17 @@ def plot_gridmap(gridmap, ax=None, *, title=None, **imshow_kwargs):
     Free cells are white, occupied black, unknown (-1) grey 205 as in map_server images;
     scale values 1..99 are shades of grey.
 
+    Parameters
+    ----------
+    gridmap : GridMap
+        The occupancy grid.
+    ax : matplotlib Axes, optional
+        Axes to draw on; a new figure when None.
+    title : str, optional
+        Axes title (a default from the data when None; "" for none).
+    **imshow_kwargs
+        Passed to :meth:`matplotlib.axes.Axes.imshow` (which rejects unknown names).
+
     Returns
     -------
     matplotlib.image.AxesImage
@@ -57,6 +68,19 @@ def plot_costmap(costmap, ax=None, *, title=None, colorbar=True, **imshow_kwargs
     """Draw a costmap's costs (0..255) in world coordinates [m], as RViz's costmap display,
     with a colour bar (``colorbar=False`` to leave it out).
 
+    Parameters
+    ----------
+    costmap : Costmap
+        The costmap to draw.
+    ax : matplotlib Axes, optional
+        Axes to draw on; a new figure when None.
+    title : str, optional
+        Axes title (a default from the data when None; "" for none).
+    colorbar : bool
+        Add a colour bar of the costs.
+    **imshow_kwargs
+        Passed to :meth:`matplotlib.axes.Axes.imshow` (which rejects unknown names).
+
     Returns
     -------
     matplotlib.image.AxesImage
@@ -88,6 +112,15 @@ def plot_cost_profile(costmap, ax=None, *, max_distance=None):
 
     Marks the inscribed, circumscribed and inflation radii.
 
+    Parameters
+    ----------
+    costmap : Costmap
+        Its settings give the profile.
+    ax : matplotlib Axes, optional
+        Axes to draw on; a new figure when None.
+    max_distance : float, optional
+        Right end of the distance axis [m].
+
     Returns
     -------
     list of matplotlib artists
@@ -114,6 +147,13 @@ def plot_cost_profile(costmap, ax=None, *, max_distance=None):
 
 def plot_costmap_and_profile(costmap, *, figsize=(11.0, 4.8)):
     """The costmap explorer's figure: the costmap (left) and its cost profile (right).
+
+    Parameters
+    ----------
+    costmap : Costmap
+        The costmap to draw.
+    figsize : (float, float)
+        Figure size [in].
 
     Returns
     -------

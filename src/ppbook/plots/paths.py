@@ -17,7 +17,15 @@ PLANNER_STYLE = {
 
 
 def plot_blocked(blocked, ax=None):
-    """Draw a boolean grid on its corner lattice: cell (x, y) = [x, x+1] x [y, y+1], blocked black."""
+    """Draw a boolean grid on its corner lattice: cell (x, y) = [x, x+1] x [y, y+1], blocked black.
+
+    Parameters
+    ----------
+    blocked : array_like of bool (rows, cols)
+        True = blocked cell; ``blocked[y, x]`` is cell (x, y).
+    ax : matplotlib Axes, optional
+        Axes to draw on; a new figure when None.
+    """
     ax = axes_for(ax)
     grid = np.asarray(blocked, bool)
     rows, cols = grid.shape
@@ -32,6 +40,21 @@ def plot_blocked(blocked, ax=None):
 
 def plot_grid_plan(grid_plan, ax=None, blocked=None, *, label=None, markers=True, **line_kwargs):
     """Draw a :class:`~ppbook.planning.GridPlan` path (over ``blocked`` when given).
+
+    Parameters
+    ----------
+    grid_plan : GridPlan
+        The lattice path.
+    ax : matplotlib Axes, optional
+        Axes to draw on; a new figure when None.
+    blocked : array_like of bool, optional
+        The grid drawn underneath.
+    label : str, optional
+        Legend label (algorithm and length when None).
+    markers : bool
+        Mark the path's vertices.
+    **line_kwargs
+        Passed to :meth:`matplotlib.axes.Axes.plot` (which rejects unknown names).
 
     Returns
     -------
@@ -55,6 +78,17 @@ def compare_grid_plans(plans, blocked=None, ax=None, *, title=None):
     """Several lattice plans over one grid with a legend (e.g. A*, Theta*, Lazy Theta*, optimum).
 
     ``plans`` is an iterable of GridPlan, or a dict label -> GridPlan.
+
+    Parameters
+    ----------
+    plans : iterable of GridPlan or dict
+        The plans (label -> GridPlan for custom labels).
+    blocked : array_like of bool, optional
+        The grid drawn underneath.
+    ax : matplotlib Axes, optional
+        Axes to draw on; a new figure when None.
+    title : str, optional
+        Axes title (a default from the data when None; "" for none).
     """
     ax = axes_for(ax)
     if blocked is not None:
@@ -82,6 +116,21 @@ def plot_expansion_trace(grid_plan, blocked=None, ax=None, *, upto=None, parents
     Needs ``plan_grid(..., trace=True)``. ``upto`` shows only the first ``upto`` expansions (a
     snapshot of the search in progress); ``parents`` draws each expanded vertex's parent link at
     expansion time (the any-angle "shortcuts" of Theta* and Lazy Theta*).
+
+    Parameters
+    ----------
+    grid_plan : GridPlan
+        Planned with ``trace=True``.
+    blocked : array_like of bool, optional
+        The grid drawn underneath.
+    ax : matplotlib Axes, optional
+        Axes to draw on; a new figure when None.
+    upto : int, optional
+        Show the first ``upto`` expansions only.
+    parents : bool
+        Draw each expanded vertex's parent link.
+    cmap : str
+        Colour map of the expansion order.
     """
     from ..errors import ParameterError, require
 
@@ -119,6 +168,25 @@ def plot_plan(world_plan, ax=None, *, show_map=True, label=None, color=None, leg
     The path is drawn in its planner's colour (blue for Lazy Theta*), off the costmap's
     yellow-red scale (the seed's RViz drew it red on a grey map).
 
+    Parameters
+    ----------
+    world_plan : Plan
+        From :func:`ppbook.plan`.
+    ax : matplotlib Axes, optional
+        Axes to draw on; a new figure when None.
+    show_map : bool
+        Draw the plan's map or costmap underneath.
+    label : str, optional
+        Legend label (algorithm, length and waypoint count when None).
+    color : str, optional
+        Line colour (the planner's colour when None).
+    legend : bool
+        Draw the legend (below the axes).
+    lw : float
+        Line width [pt].
+    linestyle : str or tuple
+        Matplotlib line style.
+
     Returns
     -------
     list of matplotlib artists
@@ -149,6 +217,15 @@ def compare_plans(plans, ax=None, *, title=None):
     """Several world plans on one map (the first plan's map is drawn). A plan whose waypoints
     equal an earlier one's is drawn thin and dashed on top and labelled "same path as ...",
     so it is not hidden under it.
+
+    Parameters
+    ----------
+    plans : sequence of Plan
+        World plans on the same map.
+    ax : matplotlib Axes, optional
+        Axes to draw on; a new figure when None.
+    title : str, optional
+        Axes title (a default from the data when None; "" for none).
     """
     if ax is None:
         import matplotlib.pyplot as plt

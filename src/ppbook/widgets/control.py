@@ -23,6 +23,15 @@ def geometry_explorer(bearing_deg=35.0, lookahead=0.2, *, height="460px"):
     """Figure 5.3 live: the target's bearing [deg] and L [m] -> the arc and κ = 2y/L².
 
     Seed section 5.2.
+
+    Parameters
+    ----------
+    bearing_deg : float
+        Bearing of the target from the robot's heading [deg].
+    lookahead : float
+        Lookahead distance L [m].
+    height : str
+        CSS minimum height of the explorer's figure area.
     """
     from ..analysis import pursuit_geometry
 
@@ -49,6 +58,25 @@ def law_explorer(path, *, gridmap=None, lookahead=0.2, speed=0.22, law="seed", t
     target=target)`` followed by ``Run.plot()``, titled with the run's time and RMS error.
     ``path`` is local waypoints (N, 2) or a Plan; ``gridmap`` is drawn under the run and used for
     collisions and clearance. Seed sections 5.4–5.6.
+
+    Parameters
+    ----------
+    path : array_like (N, 2) or Plan
+        Local waypoints [m] or a plan.
+    gridmap : GridMap, optional
+        Map drawn under the run and used for collisions.
+    lookahead : float
+        Lookahead distance L [m].
+    speed : float
+        ``speed_normal`` [m/s].
+    law : {"textbook", "seed"}
+        ω = v·2y/L² (Coulter) or ω = 2y/L² (the seed's node).
+    target : str
+        Initial waypoint supply.
+    start_pose : (x, y, yaw), optional
+        Start pose [m, m, rad] (the path's start when None).
+    height : str
+        CSS minimum height of the explorer's figure area.
     """
     from ..controllers import LAWS, TARGETS
     from ..sim import simulate
@@ -71,7 +99,21 @@ def law_explorer(path, *, gridmap=None, lookahead=0.2, speed=0.22, law="seed", t
 
 def gains_explorer(waypoints, *, lookahead=0.2, kp=3.0, ka=8.0, kb=-1.5, local=None,
                    height="600px"):
-    """Pure pursuit's L against the go-to-goal PID's kP, kA, kB on the same path (seed 5.11)."""
+    """Pure pursuit's L against the go-to-goal PID's kP, kA, kB on the same path (seed 5.11).
+
+    Parameters
+    ----------
+    waypoints : array_like (N, 2)
+        Global waypoints [m] (the PID's goals).
+    lookahead : float
+        Lookahead distance L [m].
+    kp, ka, kb : float
+        Go-to-goal gains (diff_drive's defaults 3, 8, -1.5).
+    local : array_like (M, 2), optional
+        Local path pure pursuit follows [m].
+    height : str
+        CSS minimum height of the explorer's figure area.
+    """
     from ..studies import compare_controllers
 
     def draw(lookahead, kp, ka, kb):

@@ -17,6 +17,13 @@ def triple_explorer(preset="increasing x", *, height="560px"):
 
     Choosing a preset moves the sliders; moving a slider redraws. Returns the explorer VBox
     (``.refresh()`` redraws, ``.controls`` holds the widgets).
+
+    Parameters
+    ----------
+    preset : str
+        Initial example (a key of :func:`ppbook.interpolation.triple_presets`).
+    height : str
+        CSS minimum height of the explorer's figure area.
     """
     presets = triple_presets()
     start = presets[preset]
@@ -58,6 +65,8 @@ def density_explorer(waypoints, *, method="seed", height="520px"):
         Global waypoints [m] (e.g. ``plan.waypoints``).
     method : str
         Interpolation method.
+    height : str
+        CSS minimum height of the explorer's figure area.
     """
     default = InterpolationParams().points_per_m
     controls = {

@@ -16,6 +16,21 @@ def costmap_explorer(gridmap=None, *, inflation_radius=3.0, cost_scaling_factor=
     followed by :func:`ppbook.plots.maps.plot_costmap_and_profile`. Defaults are the seed's
     settings; ``gridmap`` defaults to the built-in "default" map.
 
+    Parameters
+    ----------
+    gridmap : GridMap, optional
+        The map (the built-in "default" when None).
+    inflation_radius : float
+        costmap_2d ``inflation_radius`` [m].
+    cost_scaling_factor : float
+        costmap_2d ``cost_scaling_factor`` [1/m].
+    half_side : float
+        Half side of the square footprint [m].
+    footprint_padding : float
+        ``footprint_padding`` [m].
+    height : str
+        CSS minimum height of the explorer's figure area.
+
     Returns
     -------
     ipywidgets.VBox

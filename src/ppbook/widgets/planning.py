@@ -22,6 +22,19 @@ def planner_explorer(costmap_or_gridmap, start, goal, *, algorithm="lazy_theta_s
 
     A start or goal moved into a blocked cell prints the planner's message instead of a figure.
     Returns the explorer VBox (``.refresh()`` redraws, ``.controls`` holds the widgets).
+
+    Parameters
+    ----------
+    costmap_or_gridmap : Costmap or GridMap
+        The map to plan on.
+    start, goal : (x, y)
+        Start and goal (lattice corners for grids, world points [m] for maps).
+    algorithm : {"astar", "theta_star", "lazy_theta_star"}
+        The search.
+    cost_weight : float
+        Weight of the cell costs (:func:`ppbook.plan`); 0 = shortest path.
+    height : str
+        CSS minimum height of the explorer's figure area.
     """
     gridmap = getattr(costmap_or_gridmap, "gridmap", costmap_or_gridmap)
     left, right, bottom, top = gridmap.extent
@@ -52,6 +65,17 @@ def trace_explorer(blocked, start, goal, *, algorithm="lazy_theta_star", height=
 
     Each redraw is ``plan_grid(blocked, start, goal, algorithm, trace=True)`` and
     :func:`ppbook.plots.paths.plot_expansion_trace` of its first ``step`` expansions.
+
+    Parameters
+    ----------
+    blocked : array_like of bool (rows, cols)
+        True = blocked cell; ``blocked[y, x]`` is cell (x, y).
+    start, goal : (x, y) integers
+        Lattice corners.
+    algorithm : {"astar", "theta_star", "lazy_theta_star"}
+        The search.
+    height : str
+        CSS minimum height of the explorer's figure area.
     """
     total = plan_grid(blocked, start, goal, "astar").expansions
     controls = {
@@ -74,6 +98,21 @@ def inflation_planner_explorer(gridmap, start, goal, *, inflation_radius=3.0, co
 
     With the cost weight at 0 the inflation sliders cannot move the path (only cost >= 253
     blocks); above 0 they do. Returns the explorer VBox (``.refresh()``, ``.controls``).
+
+    Parameters
+    ----------
+    gridmap : GridMap
+        The map to inflate and plan on.
+    start, goal : (x, y)
+        Start and goal (lattice corners for grids, world points [m] for maps).
+    inflation_radius : float
+        costmap_2d ``inflation_radius`` [m].
+    cost_scaling_factor : float
+        costmap_2d ``cost_scaling_factor`` [1/m].
+    cost_weight : float
+        Weight of the cell costs (:func:`ppbook.plan`); 0 = shortest path.
+    height : str
+        CSS minimum height of the explorer's figure area.
     """
     controls = {
         "inflation_radius": float_slider(inflation_radius, 0.6, 4.0, 0.1, "inflation_radius [m]"),
