@@ -172,3 +172,13 @@ def test_explorers_refresh():
     assert boxes[0].controls["lookahead"].value == pytest.approx(0.2)
     g = an.pursuit_geometry(math.radians(boxes[0].controls["bearing_deg"].value), 0.2)
     assert g.curvature == pytest.approx(2 * g.target[1] / 0.04)
+
+
+@pytest.mark.parametrize("value, expected", [("1", True), ("true", True), ("TRUE", True), ("0", False),
+                                             ("false", False), ("", False), (None, False)])
+def test_fast_mode_reads_the_variable_one_way(monkeypatch, value, expected):
+    if value is None:
+        monkeypatch.delenv("PPBOOK_FAST", raising=False)
+    else:
+        monkeypatch.setenv("PPBOOK_FAST", value)
+    assert st.fast_mode() is expected
