@@ -399,7 +399,7 @@ def delay_table(lookahead=0.14, delays=(0.0, 0.05, 0.1, 0.15, 0.2, 0.3), *, spee
 
     Predicted: continuous delay margin, the sampled loop's margin (whole ticks, includes the
     hold) and whether the sampled loop with that delay is stable. Measured on the L path:
-    ω sign reversals, saturated share, RMS. Seed section 5.6 (the Burger's limits) and FACTS.
+    ω sign reversals, saturated share, RMS. Seed section 5.6 (the Burger's limits).
 
     Parameters
     ----------
