@@ -37,5 +37,5 @@ def test_points_nowhere_outside_the_repository(path):
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])
 def test_fast_mode_is_read_one_way(path):
     text = "\n".join(s for kind, s in _cells(path) if kind == "code")
-    assert "PPBOOK_FAST" not in text and "os.environ" not in text, \
+    assert "os.environ" not in text and "getenv" not in text, \
         f"{path.name}: read the fast mode with ppbook.studies.fast_mode()"
