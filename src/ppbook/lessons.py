@@ -115,7 +115,7 @@ def findings_01(costmap=None, planners=None, inflation=None, study=None):
     study : pandas.DataFrame, optional
         :func:`ppbook.planning.path_length_study` (3 trials per size and fraction when None).
     """
-    from .planning import (_path_clearance, compare_planners, inflation_study, path_length_study,
+    from .planning import (path_clearance, compare_planners, inflation_study, path_length_study,
                            plan)
 
     costmap = _seed_costmap() if costmap is None else costmap
@@ -126,7 +126,7 @@ def findings_01(costmap=None, planners=None, inflation=None, study=None):
     if study is None:
         study = path_length_study(shapes=((20, 20), (30, 30)), n_trials=3, seed=0)
     ratio = costmap.inscribed_radius / BURGER_HALF_WIDTH
-    clearance = min(float(_path_clearance(plan(costmap, *q), costmap).min()) for q in (QUERY_01, SEED_QUERY))
+    clearance = min(float(path_clearance(plan(costmap, *q), costmap).min()) for q in (QUERY_01, SEED_QUERY))
     t = planners.set_index("algorithm")
     plain = inflation[inflation.cost_weight == 0]
     aware = inflation[inflation.cost_weight > 0]

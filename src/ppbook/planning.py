@@ -859,15 +859,29 @@ def cost_weight_study(costmap, start_xy, goal_xy, weights=(0.0, 1.0, 2.0, 5.0, 1
     rows = []
     for weight in weights:
         result = plan(costmap, start_xy, goal_xy, algorithm, cost_weight=weight)
-        clearance = _path_clearance(result, costmap)
+        clearance = path_clearance(result, costmap)
         rows.append(dict(cost_weight=float(weight), length_m=result.length,
                          waypoints=len(result.waypoints), min_clearance_m=float(clearance.min()),
                          mean_clearance_m=float(clearance.mean()), expansions=result.expansions))
     return pd.DataFrame(rows)
 
 
-def _path_clearance(result, costmap):
-    """Clearance [m] from the lethal cells, sampled every half cell along a plan's waypoints."""
+def path_clearance(result, costmap):
+    """Clearance [m] from the lethal cells, sampled every half cell along a plan's waypoints.
+
+    Parameters
+    ----------
+    result : Plan
+        A world plan.
+    costmap : Costmap or GridMap
+        The map whose obstacle cells (occupancy >= 100) the distance is measured to
+        (:class:`ppbook.costmap.ObstacleDistance`).
+
+    Returns
+    -------
+    np.ndarray
+        Distance [m] of each sample to the nearest obstacle cell's square.
+    """
     from .costmap import ObstacleDistance
     from .interpolation import interpolate
 
@@ -958,7 +972,7 @@ def inflation_study(gridmap, start_xy, goal_xy, *, inflation_radii=(0.6, 1.0, 2.
             costmap = shortest.source
             for weight in cost_weights:
                 result = plan(costmap, start_xy, goal_xy, algorithm, cost_weight=weight)
-                clearance = _path_clearance(result, costmap)
+                clearance = path_clearance(result, costmap)
                 same = (result.waypoints.shape == shortest.waypoints.shape
                         and np.allclose(result.waypoints, shortest.waypoints))
                 rows.append(dict(inflation_radius=float(radius), cost_scaling_factor=float(scaling),
