@@ -17,6 +17,15 @@ def geometry_explorer(bearing_deg=35.0, lookahead=0.2, *, height=None):
     """Figure 5.3 live: the target's bearing [deg] and L [m] -> the arc and κ = 2y/L².
 
     Seed section 5.2.
+
+    Parameters
+    ----------
+    bearing_deg : float
+        Bearing of the target from the robot's heading [deg].
+    lookahead : float
+        Lookahead distance L [m].
+    height : str
+        CSS minimum height of the explorer's figure area.
     """
     from ..analysis import pursuit_geometry
 
@@ -44,6 +53,25 @@ def law_explorer(path, *, gridmap=None, lookahead=0.2, speed=0.22, law="seed", t
     ``path`` is local waypoints (N, 2) or a Plan; ``gridmap`` is drawn under the run and used for
     collisions and clearance. The speed slider reaches 0.30 m/s, above the Burger's 0.22 m/s:
     there the command saturates (``Robot.max_speed``). Seed sections 5.4–5.6.
+
+    Parameters
+    ----------
+    path : array_like (N, 2) or Plan
+        Local waypoints [m] or a plan.
+    gridmap : GridMap, optional
+        Map drawn under the run and used for collisions.
+    lookahead : float
+        Lookahead distance L [m].
+    speed : float
+        ``speed_normal`` [m/s].
+    law : {"textbook", "seed"}
+        ω = v·2y/L² (Coulter) or ω = 2y/L² (the seed's node).
+    target : str
+        Initial waypoint supply.
+    start_pose : (x, y, yaw), optional
+        Start pose [m, m, rad] (the path's start when None).
+    height : str or None
+        CSS height of the explorer's figure area (None: the figure's own size).
     """
     from ..controllers import LAWS, TARGETS
     from ..sim import simulate
@@ -70,6 +98,19 @@ def gains_explorer(waypoints, *, lookahead=0.2, kp=3.0, ka=8.0, kb=-1.5, local=N
 
     The PID's gains are rates: v = kP·ρ [m/s] for a distance ρ [m], w = kA·α + kB·β [rad/s]
     for angles α, β [rad], so kP, kA and kB are in 1/s.
+
+    Parameters
+    ----------
+    waypoints : array_like (N, 2)
+        Global waypoints [m] (the PID's goals).
+    lookahead : float
+        Lookahead distance L [m].
+    kp, ka, kb : float
+        Go-to-goal gains (diff_drive's defaults 3, 8, -1.5).
+    local : array_like (M, 2), optional
+        Local path pure pursuit follows [m].
+    height : str or None
+        CSS height of the explorer's figure area (None: the figure's own size).
     """
     from ..studies import compare_controllers
 

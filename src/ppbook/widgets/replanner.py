@@ -14,7 +14,7 @@ from ._common import explorer, float_slider
 
 
 def replanner_explorer(*, x=4.0, offset=0.0, size=0.6, front_window_deg=45.0,
-                       mode2_segment_length=1.0, adaptive=True, law="seed", height="470px"):
+                       mode2_segment_length=1.0, adaptive=True, law="seed", height=None):
     """Sliders for the obstacle (x [m], lateral offset [m], side [m]), the front window
     (± [deg]), the mode-2 segment length [m], the adaptive L of 5.7 and the law.
 

@@ -20,7 +20,7 @@ def _prefer(options, value):
     return value if value in options else options[0]
 
 
-def cell_explorer(df, *, kind_parameter="waypoint_tolerance", height="480px"):
+def cell_explorer(df, *, kind_parameter="waypoint_tolerance", height=None):
     """Dropdowns over a sweep table's scenario, law, supply, L and ``kind_parameter``
     (waypoint tolerance [m] or points per metre [1/m]); each choice re-simulates that cell and
     draws the seed's figure, titled with the cell's metrics."""
