@@ -24,23 +24,9 @@ import pytest
 import ppbook
 from ppbook.errors import ParameterError
 
-# Modules and names whose owner fixes them at merge (the lead's files: sim, controllers, config).
-# The lead empties this list when they pass; every other public function must pass now.
-NOT_YET_CHECKED_MODULES = {
-    "ppbook.sim",          # lead
-    "ppbook.controllers",  # lead
-    "ppbook.config",       # lead
-    "ppbook.world",        # lead
-    "ppbook.metrics",      # lead
-    "ppbook.robot",        # lead (loop code)
-    "ppbook.widgets._common",   # another helper
-    "ppbook.plots.runs",        # another helper
-}
-NOT_YET_CHECKED_NAMES = {
-    "simulate", "Run", "Params", "SimParams", "PurePursuitParams", "RegulatedPurePursuitParams",
-    "GoToGoalParams", "LateralPIDParams", "load_params", "save_params", "RobotParams", "Box",
-    "Cylinder", "World", "avoidance_margin",
-}
+# Every public module is checked (the list the lessons branch left for the lead is empty now).
+NOT_YET_CHECKED_MODULES: set = set()
+NOT_YET_CHECKED_NAMES: set = set()
 SKIP_PARAMS = {"self", "cls"}
 
 
