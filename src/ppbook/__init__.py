@@ -68,13 +68,19 @@ _LAZY = {
     "Cylinder": "world",
     "World": "world",
     "avoidance_margin": "world",
+    "Scenario": "scenario",
+    "list_scenarios": "scenario",
+    "get_scenario": "scenario",
+    "register_scenario": "scenario",
+    "sweep": "sweeps",
     "list_experiments": "experiments",
     "get_experiment": "experiments",
 }
 _SUBMODULES = {
-    "analysis", "avoidance", "config", "controllers", "costmap", "experiments", "geometry",
-    "interpolation", "maps", "files", "findings", "lessons", "metrics", "world", "planning", "plots",
-    "robot", "sim", "studies", "widgets",
+    "analysis", "avoidance", "bag", "cli", "config", "controllers", "costmap", "experiments",
+    "files", "findings", "geometry", "interpolation", "lessons", "lidar", "lookahead_studies", "maps",
+    "metrics", "motion_metrics", "planning", "plots", "replan_studies", "replanner", "reroute",
+    "robot", "scenario", "sim", "studies", "sweeps", "widgets", "world",
 }
 
 __all__ = sorted(

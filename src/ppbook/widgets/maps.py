@@ -8,13 +8,28 @@ from ._common import explorer, float_slider
 
 
 def costmap_explorer(gridmap=None, *, inflation_radius=3.0, cost_scaling_factor=1.2,
-                     half_side=0.5, footprint_padding=0.05, height="560px"):
+                     half_side=0.5, footprint_padding=0.05, height=None):
     """Sliders for inflation_radius [m], cost_scaling_factor [1/m], the square footprint's
     half side [m] and footprint_padding [m]; redraws :func:`ppbook.inflate` of ``gridmap``.
 
     Each redraw is ``inflate(gridmap, r, k, footprint=square_footprint(h), footprint_padding=p)``
     followed by :func:`ppbook.plots.maps.plot_costmap_and_profile`. Defaults are the seed's
     settings; ``gridmap`` defaults to the built-in "default" map.
+
+    Parameters
+    ----------
+    gridmap : GridMap, optional
+        The map (the built-in "default" when None).
+    inflation_radius : float
+        costmap_2d ``inflation_radius`` [m].
+    cost_scaling_factor : float
+        costmap_2d ``cost_scaling_factor`` [1/m].
+    half_side : float
+        Half side of the square footprint [m].
+    footprint_padding : float
+        ``footprint_padding`` [m].
+    height : str
+        CSS minimum height of the explorer's figure area.
 
     Returns
     -------
