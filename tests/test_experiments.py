@@ -81,11 +81,12 @@ def test_timing_against_figure_7_2_2(table):
 def test_segment_length_study_shows_both_failures():
     seg = ex.segment_length_study(lengths=(0.25, 0.5, 1.0, 3.0))
     ok = seg["reached_goal"].astype(bool).to_dict()
-    # near the walls only 0.5 m works: 0.25 m curls in front of the boxes, 1 m heads for the
-    # wall (the collision monitor stops it), 3 m finds no lateral opening that long
-    assert ok == {0.25: False, 0.5: True, 1.0: False, 3.0: False}
-    assert seg.loc[0.25, "stop_reason"] == "no_opening" and seg.loc[3.0, "stop_reason"] == "no_opening"
-    assert seg.loc[1.0, "stop_reason"] == "safety_stop"
+    # 0.25 m curls in front of the boxes until the lateral scan is closed; 0.5 and 1 m get
+    # round; 3 m strays far from the path and never finds it again (the seed's figure 4.17)
+    assert ok == {0.25: False, 0.5: True, 1.0: True, 3.0: False}
+    assert seg.loc[0.25, "stop_reason"] == "no_opening"
+    assert seg.loc[3.0, "stop_reason"] == "no_return_point"
+    assert seg.loc[3.0, "max_deviation_original"] > 3 * seg.loc[1.0, "max_deviation_original"]
     assert not seg["collided"].astype(bool).any()
     assert len(ex.plot_segment_runs(seg)) == 4
 

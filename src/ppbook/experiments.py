@@ -180,11 +180,11 @@ _SPECS = {
         "default", (-2.0, -3.0), (6.0, 7.5), (Placement(7.0, (0.5, 0.5)),), ()),
     "alt1_segment_length": (
         "4.2.13", "figure 4.17: a badly chosen mode-2 segment length leaves the robot lost",
-        "alternative map 1's row of three boxes (test 2) moved 3.5 m further along the diagonal "
-        "(8.5, 9.1, 9.7 m), where the wall x = 3 m and the wall y = 3.1 m close in on the "
+        "alternative map 1's row of three boxes (test 2) moved 2 m further along the diagonal "
+        "(7.0, 7.6, 8.2 m), where the wall x = 3 m and the wall y = 3.1 m close in on the "
         "diversion; run with several mode2_segment_length values (segment_length_study)",
         "alt1", (-4.5, -4.5), (4.5, 4.5),
-        (Placement(8.5, (0.4, 0.4)), Placement(9.1, (0.4, 0.4)), Placement(9.7, (0.4, 0.4))), ()),
+        (Placement(7.0, (0.4, 0.4)), Placement(7.6, (0.4, 0.4)), Placement(8.2, (0.4, 0.4))), ()),
 }
 
 
@@ -384,10 +384,16 @@ def plot_segment_runs(segments, lengths=None, axes=None):
         for ax in axes.ravel()[len(lengths):]:
             ax.set_visible(False)
     flat = np.asarray(axes).ravel()
-    for k, (ax, length) in enumerate(zip(flat, lengths)):
+    for ax, length in zip(flat, lengths):
         run = runs[length]
-        plot_avoidance(run, ax=ax, legend=k == len(lengths) - 1,
+        plot_avoidance(run, ax=ax, legend=False,
                        title=f"segment {length:g} m: {run.metrics['stop_reason']}")
+    handles, labels = {}, {}
+    for ax in flat[:len(lengths)]:
+        for h, lab in zip(*ax.get_legend_handles_labels()):
+            handles.setdefault(lab, h)
+    flat[0].figure.legend(list(handles.values()), list(handles), loc="outside lower center",
+                          ncols=4, fontsize="small", frameon=False)
     return flat[:len(lengths)]
 
 
