@@ -173,6 +173,15 @@ def test_obstacle_appearing_inside_the_stop_distance(appear_at):
     assert m["min_clearance"] > 0.1
 
 
+@pytest.mark.parametrize("strategy", ["modes", "costmap"])
+def test_scenario_is_the_same_mission(table, strategy):
+    sc = pp.get_experiment("default_obstacle").scenario(strategy)
+    run = sc.simulate()
+    mine = table.runs[("default_obstacle", strategy)]
+    assert run.metrics["time_to_goal"] == mine.metrics["time_to_goal"]
+    assert np.array_equal(run.log[["x", "y"]].to_numpy(), mine.log[["x", "y"]].to_numpy())
+
+
 def test_variant_moves_the_first_obstacle():
     v = ex.variant("default_obstacle", s=6.0, size=0.3, lateral=0.1)
     base = pp.get_experiment("default_obstacle")

@@ -117,6 +117,18 @@ class Experiment:
         """The Lazy Theta* plan on the seed's costmap (computed once)."""
         return self._plan
 
+    def scenario(self, strategy: str = "modes"):
+        """The same mission as a :class:`ppbook.scenario.Scenario` (for sweeps and the command
+        line): map, start, goal, the resolved obstacles, the replanner with ``strategy``."""
+        from .scenario import Scenario
+
+        params = dict(self.params)
+        if self.obstacles:
+            params.setdefault("strategy", strategy)
+        return Scenario(self.name, map=self.map, start=self.start, goal=self.goal,
+                        obstacles=self.obstacles, replan=bool(self.obstacles), params=params,
+                        description=f"seed {self.section}: {self.description}")
+
     def run(self, strategy: str = "modes", **params):
         """Simulate the experiment with the replanner (``strategy`` "modes" or "costmap"), or
         without obstacles and replanner when the experiment has none. Returns the Run."""
