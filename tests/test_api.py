@@ -124,6 +124,10 @@ def _kwargs_calls():
             lambda: ppbook.compare_planners(gm, (0.5, 0.5), (1.5, 1.5), bogus_name=1),
         "ppbook.studies.offset_response":
             lambda: ppbook.studies.offset_response(0.2, bogus_name=1),
+        "ppbook.simulate": lambda: ppbook.simulate([[0, 0], [1, 0]], bogus_name=1),
+        "ppbook.sim.simulate": lambda: ppbook.sim.simulate([[0, 0], [1, 0]], bogus_name=1),
+        "ppbook.lidar.scan": lambda: ppbook.lidar.scan((0.0, 0.0, 0.0), bogus_name=1),
+        "ppbook.replan_studies.avoid": lambda: ppbook.replan_studies.avoid([], bogus_name=1),
     }
 
 
@@ -135,7 +139,13 @@ def _matplotlib_calls():
     gm = ppbook.GridMap(np.zeros((20, 20), np.int8), 0.1)
     grid_plan = ppbook.plan_grid(np.zeros((3, 3), bool), (0, 0), (3, 3))
     response = pure_pursuit_linear_model(0.22, 0.2, "textbook").response()
+    from ppbook import replan_studies
+    from ppbook.plots import replanner
+
+    run = replan_studies.avoid([replan_studies.one_box()])
     return {
+        "ppbook.plots.replanner.plot_decision":
+            lambda: replanner.plot_decision(run, "mode1", bogus_name=1),
         "ppbook.plots.analysis.plot_error_response":
             lambda: analysis.plot_error_response(response, bogus_name=1),
         "ppbook.plots.maps.plot_costmap":

@@ -320,10 +320,12 @@ def scan(pose, gridmap=None, obstacles=(), t: float = math.inf, params: LidarPar
     ``fields`` override :class:`LidarParams` by name (e.g. ``range_noise=0.01``). For many scans
     in one world build a :class:`Lidar` once (the loop does).
     """
-    from dataclasses import replace
+    from dataclasses import fields as dataclass_fields, replace
 
+    from .errors import check_keywords
     from .world import World
 
+    check_keywords(fields, [f.name for f in dataclass_fields(LidarParams)], "scan")
     params = replace(params or LidarParams(), **fields) if fields else params
     require(len(tuple(pose)) == 3 and all(is_finite_number(c) for c in pose),
             f"pose must be three finite numbers (x, y, yaw), got {pose!r}")
