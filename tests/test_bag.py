@@ -105,3 +105,17 @@ def test_missing_rosbags_names_the_extra(run, tmp_path, monkeypatch):
     monkeypatch.setitem(sys.modules, "rosbags.typesys", None)
     with pytest.raises(BagUnavailableError, match=r"pip install ppbook\[bag\]"):
         to_rosbag(run, tmp_path / "x")
+
+
+def test_a_replanning_run_writes_its_own_scans(tmp_path):
+    path = pp.interpolate([[0.0, 0.0], [6.0, 0.0]], 60)
+    run = pp.simulate(path, obstacles=[pp.Box((3.0, 0.0), (0.4, 0.4))], replan=True)
+    bag = run.to_rosbag(tmp_path / "replan")
+    msgs = _read(bag)
+    scans = msgs["/scan"]
+    assert len(scans) == len(run.log) == len(run.scans)
+    k = len(scans) // 2
+    ranges = np.asarray(scans[k][2].ranges, dtype=np.float32)
+    assert np.array_equal(ranges, run.scans[k], equal_nan=True)
+    assert np.isinf(ranges).any() and np.isfinite(ranges).any()
+    assert scans[k][0] == round(run.log["t"].iloc[k] * 1e9)

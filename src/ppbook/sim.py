@@ -159,6 +159,13 @@ class Run:
 
         return save_gif(self, path, stride=stride, fps=fps, **kwargs)
 
+    def to_rosbag(self, path, **kwargs):
+        """Write the run as a ROS 2 bag folder (/odom, /cmd_vel, /tf, /waypoints_local, the global
+        plan, /scan): see :func:`ppbook.bag.to_rosbag` (needs the ``bag`` extra, ``rosbags``)."""
+        from .bag import to_rosbag
+
+        return to_rosbag(self, path, **kwargs)
+
 
 def _as_path(path):
     """(local path (N, 2), global waypoints or None) from an array or a Plan."""
