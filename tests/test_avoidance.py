@@ -176,3 +176,10 @@ def test_explorers_redraw():
     assert len(case.figures.children) == 1
     case.controls["d"].value = 0.8
     case.refresh(raise_errors=True)
+
+
+def test_lessons_findings_03_is_the_notebooks():
+    from ppbook import lessons
+
+    assert [f.verdict for f in lessons.findings_03()] == ["holds", "partly", "does not hold",
+                                                          "partly", "holds", "holds", "holds"]

@@ -199,3 +199,10 @@ def test_explorer_redraws():
     box.controls["strategy"].value = "costmap"
     box.refresh(raise_errors=True)
     assert box.last_error is None
+
+
+def test_lessons_findings_08_is_the_notebooks():
+    from ppbook import lessons
+
+    assert [f.verdict for f in lessons.findings_08()] == ["holds"] * 5 + ["partly", "holds",
+                                                                          "partly", "holds"]

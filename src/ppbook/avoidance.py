@@ -54,6 +54,15 @@ _STOPPED = ("stopped_obstacle", "safety_stop", "no_opening", "no_return_point", 
 def min_detect_distance(b, alpha, bbox=BOUNDING_BOX):
     """Smallest d [m] with d·tan(alpha) − b > bbox: d > (b + bbox) / tan(alpha) (seed 4.2.8).
 
+    Parameters
+    ----------
+    b : float or array
+        Obstruction point to the obstacle's edge [m].
+    alpha : float or array
+        Front-window half-width [rad].
+    bbox : float
+        Bounding box [m] (the seed's 0.5).
+
     >>> round(float(min_detect_distance(0.5, math.pi / 4)), 6)
     1.0
     """
@@ -69,6 +78,15 @@ def mode1_opening(d, b, alpha, clearance=0.25):
     :func:`ppbook.replanner.open_beams` closes the beams within the angle ``clearance`` [m]
     subtends there (the Follow-the-Gap bubble), so the beams from atan(b/d) + asin(clearance/r)
     up to ``alpha`` are open, and mode 1 heads for their middle.
+
+    Parameters
+    ----------
+    d, b : float or array
+        [m], as :func:`ppbook.avoidance_margin`.
+    alpha : float or array
+        Front-window half-width [rad].
+    clearance : float
+        The replanner's clearance bubble [m].
     """
     d = np.asarray(d, dtype=float)
     b = np.asarray(b, dtype=float)
@@ -178,9 +196,21 @@ class AvoidanceGeometry:
 
 def avoidance_geometry(d=1.3, b=0.5, alpha_deg=SEED_ALPHA_DEG, bbox=BOUNDING_BOX,
                        clearance=0.25) -> AvoidanceGeometry:
-    """Figure 4.6's quantities for detection distance ``d`` [m], edge distance ``b`` [m], window
-    half-width ``alpha_deg`` [deg] and bounding box ``bbox`` [m] (seed section 4.2.8), with
-    ppbook's clearance bubble ``clearance`` [m] for the mode-1 waypoint."""
+    """Figure 4.6's quantities (seed section 4.2.8) as an :class:`AvoidanceGeometry`.
+
+    Parameters
+    ----------
+    d : float
+        Detection distance [m], > 0.
+    b : float
+        Obstruction point to the obstacle's edge [m], >= 0.
+    alpha_deg : float
+        Front-window half-width [deg], strictly between 0 and 90.
+    bbox : float
+        Bounding box [m] (the seed's 0.5).
+    clearance : float
+        ppbook's clearance bubble [m] for the mode-1 opening and waypoint.
+    """
     for name, value in (("d", d), ("b", b), ("bbox", bbox), ("clearance", clearance)):
         require(isinstance(value, (int, float)) and math.isfinite(value) and value >= 0,
                 f"{name} must be a finite number >= 0 [m], got {value!r}")
@@ -194,7 +224,19 @@ def condition_table(d=(0.8, 1.0, 1.3, 1.6), b=0.5, alpha_deg=SEED_ALPHA_DEG, bbo
                     clearance=0.25):
     """Both predictions for a few detection distances ``d`` [m] (and ``b`` [m], scalars or arrays
     broadcast together), vectorised: e [m], the seed's verdict, ppbook's mode-1 opening [deg], the
-    waypoint's lateral position [m] and ppbook's verdict. Returns a DataFrame."""
+    waypoint's lateral position [m] and ppbook's verdict. Returns a DataFrame.
+
+    Parameters
+    ----------
+    d, b : float or sequence
+        Detection distances and edge distances [m], broadcast together.
+    alpha_deg : float
+        Front-window half-width [deg].
+    bbox : float
+        Bounding box [m] of the seed's condition.
+    clearance : float
+        ppbook's clearance bubble [m].
+    """
     import pandas as pd
 
     from .world import avoidance_margin
@@ -219,6 +261,17 @@ def case_obstacle(b, *, offset=0.0, depth=None, face_x=FACE_X):
     The box is centred ``offset`` [m] to the left of the path (negative: right), so its half-width
     is ``b + |offset|``; ``depth`` [m] along the path defaults to its width (a cube, as the seed's
     Gazebo boxes).
+
+    Parameters
+    ----------
+    b : float
+        Distance [m] from the path to the box's nearer edge.
+    offset : float
+        Lateral shift [m] of the centre, positive to the left.
+    depth : float, optional
+        Depth [m] along the path; default the width.
+    face_x : float
+        Distance [m] from the start to the front face.
     """
     half = float(b) + abs(float(offset))
     depth = 2.0 * half if depth is None else float(depth)
@@ -228,27 +281,59 @@ def case_obstacle(b, *, offset=0.0, depth=None, face_x=FACE_X):
 
 
 def case_path(obstacle, *, run_out=RUN_OUT, points_per_m=60.0):
-    """A straight path [m] from the origin along +x to ``run_out`` past ``obstacle``'s back."""
+    """A straight path [m] from the origin along +x to ``run_out`` past ``obstacle``'s back.
+
+    Parameters
+    ----------
+    obstacle : Box
+        The case's box (:func:`case_obstacle`).
+    run_out : float
+        Free path [m] behind the box.
+    points_per_m : float
+        Waypoint density (the seed's ``escala_npoints``).
+    """
     from .studies import straight_path
 
     back = obstacle.center[0] + 0.5 * obstacle.size[0]
     return straight_path(back + run_out, points_per_m)
 
 
-def simulate_case(b, d, *, offset=0.0, depth=None, alpha_deg=SEED_ALPHA_DEG, **params):
+def simulate_case(b, d, *, offset=0.0, depth=None, alpha_deg=SEED_ALPHA_DEG, params=None):
     """Simulate one case of the study: ``pp.simulate(path, obstacles=[box], replan=True,
-    detect_distance=d, front_window_deg=alpha_deg, **params)`` on an open plane. Returns the Run."""
+    detect_distance=d, front_window_deg=alpha_deg, **params)`` on an open plane. Returns the Run.
+
+    Parameters
+    ----------
+    b : float
+        Distance [m] from the path to the box's nearer edge (:func:`case_obstacle`).
+    d : float
+        Detection distance [m] (``detect_distance``).
+    offset : float
+        Lateral shift [m] of the box centre, positive to the left.
+    depth : float, optional
+        Box depth [m] along the path; default a cube.
+    alpha_deg : float
+        Front-window half-width [deg] (``front_window_deg``).
+    params : dict, optional
+        Further simulation parameters by name (unknown names are refused by ``simulate``).
+    """
     from .sim import simulate
 
     ob = case_obstacle(b, offset=offset, depth=depth)
     return simulate(case_path(ob), obstacles=[ob], replan=True, detect_distance=float(d),
-                    front_window_deg=float(alpha_deg), **params)
+                    front_window_deg=float(alpha_deg), **dict(params or {}))
 
 
 def outcome(run) -> str:
     """One of :data:`OUTCOMES`: ``"avoided"`` (goal reached after rejoining the path, no contact),
     ``"stopped"`` (a replanner or safety stop), ``"collided"``, ``"other"`` (time limit, left map,
-    goal without an avoidance)."""
+    goal without an avoidance).
+
+    Parameters
+    ----------
+    run : Run
+        A simulated case.
+    """
     m = run.metrics
     if m["collided"]:
         return "collided"
@@ -309,6 +394,8 @@ class FeasibilityStudy:
         Bounding box [m].
     clearance : float
         The replanner's clearance [m] used by :func:`window_condition`.
+    params : dict
+        The study's simulation parameters, depth and alpha_deg.
     """
 
     table: object
@@ -357,7 +444,18 @@ class FeasibilityStudy:
 def sample_cases(n, *, b_range=(0.05, 1.3), d_range=(0.5, 2.2), offset_range=(0.0, 0.0), seed=0):
     """``n`` Monte-Carlo cases (b, d, offset) [m], uniform in the ranges (numpy Generator ``seed``).
 
-    A Sobol-free, plain uniform sample; the same seed gives the same cases.
+    A plain uniform sample; the same seed gives the same cases.
+
+    Parameters
+    ----------
+    n : int
+        Number of cases.
+    b_range, d_range : (float, float)
+        Ranges [m] of b and d, 0 < low <= high.
+    offset_range : (float, float)
+        Range [m] of the lateral offset's size; its side is random.
+    seed : int
+        Random seed.
     """
     require(isinstance(n, int) and n >= 1, f"n must be a whole number >= 1, got {n!r}")
     for name, (lo, hi) in (("b_range", b_range), ("d_range", d_range)):
@@ -371,7 +469,7 @@ def sample_cases(n, *, b_range=(0.05, 1.3), d_range=(0.5, 2.2), offset_range=(0.
 
 def feasibility_study(n=None, *, b_range=(0.05, 1.3), d_range=(0.5, 2.2), offset_range=(0.0, 0.0),
                       alpha_deg=SEED_ALPHA_DEG, bbox=BOUNDING_BOX, depth=None, seed=0,
-                      **params) -> FeasibilityStudy:
+                      params=None) -> FeasibilityStudy:
     """Test the seed's avoidance condition by simulation (Monte-Carlo over b and d).
 
     Each case is :func:`simulate_case` (a box ``b`` across a straight path, its front face 4 m
@@ -395,8 +493,8 @@ def feasibility_study(n=None, *, b_range=(0.05, 1.3), d_range=(0.5, 2.2), offset
         Box depth along the path [m]; default a cube.
     seed : int
         Random seed of the sample.
-    **params
-        Any further simulation parameter (e.g. ``clearance``, ``mode2_segment_length``).
+    params : dict, optional
+        Further simulation parameters by name (e.g. ``clearance``, ``mode2_segment_length``).
 
     Returns
     -------
@@ -412,13 +510,14 @@ def feasibility_study(n=None, *, b_range=(0.05, 1.3), d_range=(0.5, 2.2), offset
     b, d, off = sample_cases(n, b_range=b_range, d_range=d_range, offset_range=offset_range,
                              seed=seed)
     alpha = math.radians(alpha_deg)
+    params = dict(params or {})
     clearance = float(params.get("clearance", ReplannerParams.clearance))
     from .world import avoidance_margin
 
     e = avoidance_margin(d, b, alpha)
     rows = []
     for bk, dk, ok in zip(b, d, off):
-        run = simulate_case(bk, dk, offset=ok, depth=depth, alpha_deg=alpha_deg, **params)
+        run = simulate_case(bk, dk, offset=ok, depth=depth, alpha_deg=alpha_deg, params=params)
         m = run.metrics
         rows.append((m["stop_reason"], _stop_detail(run), outcome(run), m["min_clearance"],
                      m["max_deviation_original"], m["time_to_goal"]))
@@ -442,6 +541,15 @@ def findings_03(study: FeasibilityStudy, geometry: AvoidanceGeometry | None = No
                 shifted: FeasibilityStudy | None = None) -> list:
     """Notebook 03's findings from a :class:`FeasibilityStudy` of centred boxes (and the seed's
     numbers, and optionally a study of off-centre boxes, ``shifted``).
+
+    Parameters
+    ----------
+    study : FeasibilityStudy
+        Centred boxes.
+    geometry : AvoidanceGeometry, optional
+        The seed's numbers; default :func:`avoidance_geometry` ().
+    shifted : FeasibilityStudy, optional
+        Off-centre boxes (adds one finding).
 
     Returns a list of :class:`ppbook.Finding`.
     """

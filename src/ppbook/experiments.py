@@ -91,8 +91,10 @@ class Experiment:
         [m].
     obstacles : tuple of Box / Cylinder
         Resolved from the placements on the planned path.
-    params : dict
+    params : tuple of (name, value)
         Parameters every run of this experiment uses (overridable in :meth:`run`).
+    placements : tuple of Placement
+        The placement rules the obstacles were resolved from.
     """
 
     name: str
@@ -131,7 +133,15 @@ class Experiment:
 
     def run(self, strategy: str = "modes", **params):
         """Simulate the experiment with the replanner (``strategy`` "modes" or "costmap"), or
-        without obstacles and replanner when the experiment has none. Returns the Run."""
+        without obstacles and replanner when the experiment has none. Returns the Run.
+
+        Parameters
+        ----------
+        strategy : {"modes", "costmap"}
+            The replanning strategy.
+        **params
+            Any :func:`ppbook.simulate` parameter by name (unknown names are refused there).
+        """
         from .sim import simulate
 
         kw = {**dict(self.params), **params}
@@ -236,8 +246,19 @@ def get_experiment(name: str) -> Experiment:
 
 
 def variant(name: str, s=None, size=None, lateral=None) -> Experiment:
-    """Experiment ``name`` with its first obstacle moved to arc length ``s`` [m], resized to a
-    ``size`` [m] square box, and/or shifted ``lateral`` [m] across the path (None keeps each)."""
+    """Experiment ``name`` with its first obstacle moved, resized or shifted (None keeps each).
+
+    Parameters
+    ----------
+    name : str
+        A named experiment (:func:`list_experiments`).
+    s : float, optional
+        Arc length [m] along the planned path of the obstacle's centre.
+    size : float, optional
+        Side [m] of the (square) box.
+    lateral : float, optional
+        Shift [m] to the left of the path.
+    """
     from dataclasses import replace
 
     from .interpolation import interpolate
@@ -307,9 +328,19 @@ class ExperimentTable:
         return axes
 
 
-def experiment_table(names=None, strategies=("modes", "costmap"), **params) -> ExperimentTable:
-    """Run each experiment (default: all of :func:`list_experiments` except the segment-length
-    one) with each strategy; ``params`` go to every run. Returns an :class:`ExperimentTable`."""
+def experiment_table(names=None, strategies=("modes", "costmap"), params=None) -> ExperimentTable:
+    """Run each experiment with each strategy. Returns an :class:`ExperimentTable`.
+
+    Parameters
+    ----------
+    names : sequence of str, optional
+        Experiments; default all of :func:`list_experiments` except the segment-length one.
+    strategies : sequence of str
+        Replanning strategies ("modes", "costmap").
+    params : dict, optional
+        Simulation parameters for every run.
+    """
+    params = dict(params or {})
     import pandas as pd
 
     names = [n for n in list_experiments() if n != "alt1_segment_length"] if names is None else list(names)
@@ -328,7 +359,13 @@ def experiment_table(names=None, strategies=("modes", "costmap"), **params) -> E
 
 def mode_times(run):
     """Times [s] of the first detection (mode 1), first mode 2, first mode 3 and the rejoin of
-    a modes run (NaN when absent), from its events. Returns a dict."""
+    a modes run (NaN when absent), from its events. Returns a dict.
+
+    Parameters
+    ----------
+    run : Run
+        A run with the replanner (``strategy="modes"``).
+    """
     ev = run.events
     out = {}
     for key, kind in (("mode 1", "mode1"), ("mode 2", "mode2"), ("mode 3", "mode3"),
@@ -344,7 +381,13 @@ SEED_TIMES_7_2 = {"mode 1": 25.0, "mode 2": 45.0, "return": 70.0}
 
 def timing_table(run):
     """The seed's figure 7.2.2 transition times next to ppbook's (mode 3 is the seed's "return").
-    Returns a DataFrame [s]."""
+    Returns a DataFrame [s].
+
+    Parameters
+    ----------
+    run : Run
+        The chapter-7 run with an obstacle (``strategy="modes"``).
+    """
     import pandas as pd
 
     t = mode_times(run)
@@ -354,11 +397,22 @@ def timing_table(run):
     return df
 
 
-def segment_length_study(lengths=None, name="alt1_segment_length", **params):
+def segment_length_study(lengths=None, name="alt1_segment_length", params=None):
     """Experiment ``name`` (modes) with each ``mode2_segment_length`` [m]: the effect the seed's
     4.2.13 describes (short: curly, long: the robot strays and is lost, figure 4.17).
-    ``lengths`` [m] default to six values from 0.25 to 3 (four under ``PPBOOK_FAST=1``).
-    Returns a DataFrame indexed by the length, and the runs in ``.attrs["runs"]``."""
+    Returns a DataFrame indexed by the length, and the runs in ``.attrs["runs"]``.
+
+    Parameters
+    ----------
+    lengths : sequence of float, optional
+        ``mode2_segment_length`` values [m]; default six from 0.25 to 3 (four under
+        ``PPBOOK_FAST=1``).
+    name : str
+        The experiment.
+    params : dict, optional
+        Further simulation parameters for every run.
+    """
+    params = dict(params or {})
     import pandas as pd
 
     from .studies import fast_mode
@@ -381,7 +435,17 @@ def segment_length_study(lengths=None, name="alt1_segment_length", **params):
 
 def plot_segment_runs(segments, lengths=None, axes=None):
     """The runs of :func:`segment_length_study` side by side (figure 4.12 each), titled with the
-    segment length and the stop reason. ``lengths`` default: all of them. Returns the Axes."""
+    segment length and the stop reason. Returns the Axes.
+
+    Parameters
+    ----------
+    segments : pandas.DataFrame
+        :func:`segment_length_study`'s table (its runs in ``.attrs["runs"]``).
+    lengths : sequence of float, optional
+        Which lengths [m] to draw; default all.
+    axes : array of Axes, optional
+        Where to draw; default a new figure.
+    """
     import matplotlib.pyplot as plt
 
     from .plots.replanner import plot_avoidance
@@ -410,8 +474,17 @@ def plot_segment_runs(segments, lengths=None, axes=None):
 
 
 def findings_08(table: ExperimentTable, timing=None, segments=None) -> list:
-    """Notebook 08's findings from :func:`experiment_table` (and optionally :func:`timing_table`
-    and :func:`segment_length_study`). Returns a list of :class:`ppbook.Finding`."""
+    """Notebook 08's findings. Returns a list of :class:`ppbook.Finding`.
+
+    Parameters
+    ----------
+    table : ExperimentTable
+        :func:`experiment_table`.
+    timing : pandas.DataFrame, optional
+        :func:`timing_table` of the chapter-7 run (adds one finding).
+    segments : pandas.DataFrame, optional
+        :func:`segment_length_study` (adds one finding).
+    """
     from .findings import Finding, verdict
 
     t = table.table

@@ -306,3 +306,54 @@ def findings_07(comparisons=None, sensitivities=None):
     if comparisons is None or sensitivities is None:
         comparisons, sensitivities = st.compare_on_both_paths()
     return st.findings_07(comparisons, sensitivities)
+
+
+# ------------------------------------------------------------------------------------ 03
+
+
+def findings_03(study=None, geometry=None, shifted=None):
+    """Notebook 03: the seed's avoidance condition (4.2.8) against simulation.
+
+    See :func:`ppbook.avoidance.findings_03`; computed at the fast-mode size when None.
+
+    Parameters
+    ----------
+    study : FeasibilityStudy, optional
+        Centred boxes (:func:`ppbook.avoidance.feasibility_study`).
+    geometry : AvoidanceGeometry, optional
+        The seed's numbers (default d = 1.3 m, b = 0.5 m, 45°).
+    shifted : FeasibilityStudy, optional
+        Off-centre boxes.
+    """
+    from . import avoidance as av
+
+    if study is None:
+        study = av.feasibility_study(n=24, seed=0)
+        shifted = av.feasibility_study(n=24, offset_range=(0.0, 0.3), seed=1)
+    return av.findings_03(study, geometry, shifted)
+
+
+# ------------------------------------------------------------------------------------ 08
+
+
+def findings_08(table=None, timing=None, segments=None):
+    """Notebook 08: the seed's map experiments (chapters 6 and 7), both strategies.
+
+    See :func:`ppbook.experiments.findings_08`; computed (fast-mode sizes) when None.
+
+    Parameters
+    ----------
+    table : ExperimentTable, optional
+        :func:`ppbook.experiments.experiment_table`.
+    timing : pandas.DataFrame, optional
+        :func:`ppbook.experiments.timing_table` of the chapter-7 run.
+    segments : pandas.DataFrame, optional
+        :func:`ppbook.experiments.segment_length_study`.
+    """
+    from . import experiments as ex
+
+    if table is None:
+        table = ex.experiment_table()
+        timing = ex.timing_table(table.runs[("default_obstacle", "modes")])
+        segments = ex.segment_length_study(lengths=(0.25, 0.5, 1.0, 3.0))
+    return ex.findings_08(table, timing, segments)

@@ -24,7 +24,14 @@ def plot_geometry(g, ax=None):
     edges at ±alpha, the obstacle's front face at distance d reaching b across the path, and the
     free space e = d·tan(alpha) − b beside it, with the bounding box drawn in that space.
 
-    ``g`` is a :class:`ppbook.avoidance.AvoidanceGeometry`. Returns the Axes.
+    Returns the Axes.
+
+    Parameters
+    ----------
+    g : AvoidanceGeometry
+        :func:`ppbook.avoidance.avoidance_geometry`.
+    ax : matplotlib Axes, optional
+        Where to draw; default a new figure.
     """
     from matplotlib.patches import Rectangle
 
@@ -89,7 +96,14 @@ def plot_feasibility(study, ax=None):
     """The Monte-Carlo cases in the (b, d) plane, marked by simulated outcome, over the seed's
     feasible region (d > (b + bbox)/tan alpha, shaded) and ppbook's window condition (dashed).
 
-    ``study`` is a :class:`ppbook.avoidance.FeasibilityStudy`. Returns the Axes.
+    Returns the Axes.
+
+    Parameters
+    ----------
+    study : FeasibilityStudy
+        :func:`ppbook.avoidance.feasibility_study`.
+    ax : matplotlib Axes, optional
+        Where to draw; default a new figure.
     """
     from ..avoidance import min_detect_distance, window_condition
 

@@ -12,7 +12,19 @@ from ._common import explorer, float_slider
 
 def geometry_explorer(d=1.3, b=0.5, alpha_deg=45.0, bbox=0.5, *, height="470px"):
     """Figure 4.6 live: d [m], b [m], the window half-width alpha [deg] and the bounding box [m]
-    -> e = d·tan(alpha) − b against the box, and ppbook's mode-1 opening and waypoint."""
+    -> e = d·tan(alpha) − b against the box, and ppbook's mode-1 opening and waypoint.
+
+    Parameters
+    ----------
+    d, b : float
+        Initial detection distance and edge distance [m].
+    alpha_deg : float
+        Initial window half-width [deg].
+    bbox : float
+        Initial bounding box [m].
+    height : str
+        CSS minimum height of the figure area.
+    """
     from ..avoidance import avoidance_geometry
 
     def draw(d, b, alpha_deg, bbox):
@@ -32,7 +44,15 @@ def geometry_explorer(d=1.3, b=0.5, alpha_deg=45.0, bbox=0.5, *, height="470px")
 
 def case_explorer(b=0.5, d=1.3, offset=0.0, *, height="520px"):
     """One case of the study simulated: a cube reaching b [m] across the path (centred ``offset``
-    [m] to the left), detection distance d [m] -> the avoidance (figure 4.12) and its outcome."""
+    [m] to the left), detection distance d [m] -> the avoidance (figure 4.12) and its outcome.
+
+    Parameters
+    ----------
+    b, d, offset : float
+        Initial values [m] (:func:`ppbook.avoidance.simulate_case`).
+    height : str
+        CSS minimum height of the figure area.
+    """
     from ..avoidance import outcome, simulate_case
     from ..plots.replanner import plot_avoidance
 

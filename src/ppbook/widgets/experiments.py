@@ -16,7 +16,21 @@ def experiment_explorer(name="default_obstacle", *, s=7.0, size=0.5, lateral=0.0
                         strategy="modes", segment_length=1.0, height="560px"):
     """Experiment ``name`` with its first obstacle at arc length ``s`` [m] along the plan, a
     ``size`` [m] square, ``lateral`` [m] to the left, the strategy and the mode-2 segment length
-    [m] as controls -> the run (figure 4.12) titled with its outcome."""
+    [m] as controls -> the run (figure 4.12) titled with its outcome.
+
+    Parameters
+    ----------
+    name : str
+        A named experiment with an obstacle (:func:`ppbook.experiments.list_experiments`).
+    s, size, lateral : float
+        Initial obstacle placement [m] (:func:`ppbook.experiments.variant`).
+    strategy : {"modes", "costmap"}
+        Initial strategy.
+    segment_length : float
+        Initial ``mode2_segment_length`` [m].
+    height : str
+        CSS minimum height of the figure area.
+    """
     from ..experiments import variant
     from ..plots.replanner import plot_avoidance
 
