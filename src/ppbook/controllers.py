@@ -64,6 +64,11 @@ class PurePursuitParams:
         Constant linear speed [m/s] outside / inside replanning (seed ``velocidad_normal``,
         ``velocidad_replan``; the seed gives no numbers: 0.22, the Burger's maximum, and
         0.1 are ppbook's choice).
+    curvature_gain : float
+        Curvature-adaptive L (:func:`curvature_lookahead`): 0 keeps L fixed; > 0 shortens it
+        ahead of bends, L = clip(L / (1 + gain·L·κ), curvature_min_lookahead, L) [-].
+    curvature_min_lookahead : float
+        The shortest L of the curvature-adaptive L [m].
     release_passed_target : {"replan", "never", "always"}
         When the seed's held target (``target="seed"``) is let go once it is behind the robot:
         only while replanning (default; with the textbook law the seed's rule circles the first
@@ -80,9 +85,12 @@ class PurePursuitParams:
     speed_normal: float = 0.22
     speed_replan: float = 0.1
     release_passed_target: str = "replan"
+    curvature_gain: float = 0.0
+    curvature_min_lookahead: float = 0.1
 
     def __post_init__(self):
-        require_positive(self, "lookahead", "speed_normal", "speed_replan")
+        require_positive(self, "lookahead", "speed_normal", "speed_replan", "curvature_min_lookahead")
+        require_non_negative(self, "curvature_gain")
         require(self.release_passed_target in RELEASE_RULES,
                 f"release_passed_target must be one of {RELEASE_RULES}, got "
                 f"{self.release_passed_target!r}")
@@ -211,6 +219,45 @@ class LateralPIDParams:
         for name in ("lateral_ki", "lateral_kd"):
             require(is_finite_number(getattr(self, name)),
                     f"{name} must be a finite number, got {getattr(self, name)!r}")
+
+
+def curvature_lookahead(path, l_max=0.5, l_min=0.1, gain=1.0):
+    """A lookahead per local waypoint [m]: shorter where the path bends (seed 5.5 point 1 and
+    5.10's closing idea; ``curvature_gain`` of :class:`PurePursuitParams`).
+
+    L_i = clip(l_max / (1 + gain·l_max·κ_i), l_min, l_max), with κ_i the largest curvature
+    [1/m] within ``l_max`` of arc length ahead of waypoint i (so L shrinks before a bend,
+    not in it). ``gain`` = 0 gives a fixed L = l_max.
+
+    Parameters
+    ----------
+    path : array_like (N, 2)
+        Local waypoints [m].
+    l_max, l_min : float
+        Longest and shortest L [m], 0 < l_min <= l_max.
+    gain : float
+        Dimensionless gain, >= 0.
+
+    Returns
+    -------
+    np.ndarray (N,)
+
+    >>> L = curvature_lookahead([[0, 0], [1, 0], [2, 0], [2, 1], [2, 2]], 0.5, 0.1, 1.0)
+    >>> L.round(3).tolist()          # the corner (index 2) gets a shorter L
+    [0.5, 0.5, 0.293, 0.5, 0.5]
+    """
+    import numpy as np
+
+    from .geometry import path_curvature
+
+    require(0 < l_min <= l_max, f"need 0 < l_min <= l_max, got {l_min!r}, {l_max!r}")
+    require(gain >= 0, f"gain must be >= 0, got {gain!r}")
+    p = np.asarray(path, dtype=float)
+    k = path_curvature(p)
+    s = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(p, axis=0).T))])
+    end = np.searchsorted(s, s + l_max, side="right")
+    ahead = np.array([k[i:max(i + 1, j)].max() for i, j in enumerate(end)])
+    return np.clip(l_max / (1.0 + gain * l_max * ahead), l_min, l_max)
 
 
 # --------------------------------------------------------------------------- waypoint supply
@@ -442,6 +489,17 @@ class _Tracker:
         self.lookahead_override = None
         self.goal_reached = False
         self.speed = pp.speed_normal
+        self.schedule = None
+        self._schedule()
+
+    def _schedule(self):
+        """The curvature-adaptive L per local waypoint (None when ``curvature_gain`` is 0)."""
+        pp = self.pp
+        if pp.curvature_gain > 0:
+            path = list(zip(self.target.px, self.target.py))
+            self.schedule = curvature_lookahead(
+                path, pp.lookahead, min(pp.curvature_min_lookahead, pp.lookahead),
+                pp.curvature_gain).tolist()
 
     @property
     def release_passed(self) -> bool:
@@ -455,6 +513,7 @@ class _Tracker:
     def extend(self, points):
         """Append local waypoints (k, 2) [m] (``/waypoints_local`` grows)."""
         self.target.extend(points)
+        self._schedule()
 
     def follow(self, first, last):
         """Track local waypoints ``first..last`` from the next tick on."""
@@ -462,8 +521,13 @@ class _Tracker:
 
     @property
     def base_lookahead(self) -> float:
-        """L before the end-of-path adaptation: the override when set, else ``lookahead``."""
-        return self.pp.lookahead if self.lookahead_override is None else self.lookahead_override
+        """L before the end-of-path adaptation: the override when set, else the curvature-adaptive
+        L at the current target, else ``lookahead``."""
+        if self.lookahead_override is not None:
+            return self.lookahead_override
+        if self.schedule is not None:
+            return self.schedule[self.target.index]
+        return self.pp.lookahead
 
     def _locate(self, x, y, yaw, lookahead):
         """Update the target and return its robot-frame offsets (dx, dy) and distance."""

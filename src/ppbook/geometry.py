@@ -149,3 +149,27 @@ def heading_changes(points):
     d = np.diff(p, axis=0)
     heading = np.arctan2(d[:, 1], d[:, 0])
     return np.abs(wrap_angle(np.diff(heading)))
+
+
+def path_curvature(path) -> np.ndarray:
+    """Unsigned curvature [1/m] at each point of a polyline: the circle through each point and
+    its neighbours (0 at the ends and on straight stretches).
+
+    Parameters
+    ----------
+    path : array_like (N, 2)
+        Points [m].
+
+    >>> path_curvature([[1, 0], [0, 1], [-1, 0]]).round(6).tolist()
+    [0.0, 1.0, 0.0]
+    """
+    p = np.asarray(path, dtype=float)
+    k = np.zeros(len(p))
+    if len(p) < 3:
+        return k
+    a, b, c = p[:-2], p[1:-1], p[2:]
+    ab, bc, ca = (np.hypot(*(b - a).T), np.hypot(*(c - b).T), np.hypot(*(a - c).T))
+    cross = np.abs((b - a)[:, 0] * (c - a)[:, 1] - (b - a)[:, 1] * (c - a)[:, 0])
+    denom = ab * bc * ca
+    k[1:-1] = np.where(denom > 1e-12, 2.0 * cross / np.where(denom > 1e-12, denom, 1.0), 0.0)
+    return k

@@ -18,7 +18,9 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
+from .controllers import curvature_lookahead  # noqa: F401  (re-exported: notebook 06 uses it here)
 from .errors import require
+from .geometry import path_curvature  # noqa: F401  (re-exported)
 
 #: the seed's node: its control law and its waypoint supply (sections 5.3, 5.4)
 SEED_NODE = {"law": "seed", "target": "seed"}
@@ -316,101 +318,27 @@ def min_loop_free_tolerance(df, *, by=("law", "scenario", "lookahead")):
 # ---------------------------------------------------------------------- curvature-adaptive L
 
 
-def path_curvature(path) -> np.ndarray:
-    """Unsigned curvature [1/m] at each point of a polyline (N, 2): the circle through each
-    point and its neighbours (0 at the ends and on straight stretches)."""
-    p = np.asarray(path, dtype=float)
-    k = np.zeros(len(p))
-    if len(p) < 3:
-        return k
-    a, b, c = p[:-2], p[1:-1], p[2:]
-    ab, bc, ca = (np.hypot(*(b - a).T), np.hypot(*(c - b).T), np.hypot(*(a - c).T))
-    cross = np.abs((b - a)[:, 0] * (c - a)[:, 1] - (b - a)[:, 1] * (c - a)[:, 0])
-    denom = ab * bc * ca
-    k[1:-1] = np.where(denom > 1e-12, 2.0 * cross / np.where(denom > 1e-12, denom, 1.0), 0.0)
-    return k
-
-
-def curvature_lookahead(path, l_max=0.5, l_min=0.1, gain=1.0) -> np.ndarray:
-    """A lookahead per local waypoint [m]: shorter where the path bends (seed 5.5 point 1).
-
-    L_i = clip(l_max / (1 + gain·l_max·κ_i), l_min, l_max), with κ_i the largest curvature
-    [1/m] within ``l_max`` of arc length ahead of waypoint i (so L shrinks before a bend,
-    not in it). ``gain`` = 0 gives a fixed L = l_max.
-
-    >>> L = curvature_lookahead([[0, 0], [1, 0], [2, 0], [2, 1], [2, 2]], 0.5, 0.1, 1.0)
-    >>> L.round(3).tolist()          # the corner (index 2) gets a shorter L
-    [0.5, 0.5, 0.293, 0.5, 0.5]
-    """
-    require(0 < l_min <= l_max, f"need 0 < l_min <= l_max, got {l_min!r}, {l_max!r}")
-    require(gain >= 0, f"gain must be >= 0, got {gain!r}")
-    p = np.asarray(path, dtype=float)
-    k = path_curvature(p)
-    s = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(p, axis=0).T))])
-    end = np.searchsorted(s, s + l_max, side="right")
-    ahead = np.array([k[i:max(i + 1, j)].max() for i, j in enumerate(end)])
-    return np.clip(l_max / (1.0 + gain * l_max * ahead), l_min, l_max)
-
-
-def scheduled_controller(path, params, schedule):
-    """Pure pursuit whose L at each tick is ``schedule[target index]`` (a subclass of
-    :class:`ppbook.controllers.PurePursuit`; the seed's law or the textbook one)."""
-    from .controllers import PurePursuit
-
-    class ScheduledPurePursuit(PurePursuit):
-        """PurePursuit.step with L taken from the schedule at the current target."""
-
-        def step(self, x, y, yaw):
-            if self._at_goal(x, y):
-                return 0.0, 0.0
-            L = float(schedule[self.target.index])
-            _, dy = self._locate(x, y, yaw, L)
-            if self.pp.adaptive_end_lookahead and self.target.at_end:
-                d = math.hypot(self.target_x - x, self.target_y - y)
-                L = min(L, max(d, self.pp.goal_tolerance, 1e-3))
-            self.lookahead = L
-            w = 2.0 * dy / (L * L)
-            return self.speed, (self.speed * w if self.pp.law == "textbook" else w)
-
-    return ScheduledPurePursuit(path, params.pure_pursuit)
-
-
 def simulate_scheduled(scenario, *, l_max=0.5, l_min=0.1, gain=1.0, **params):
-    """Simulate ``scenario`` with the curvature-adaptive L of :func:`curvature_lookahead`.
+    """Simulate ``scenario`` with the curvature-adaptive L of
+    :func:`ppbook.controllers.curvature_lookahead` (``curvature_gain``; a plain
+    :func:`ppbook.simulate` run).
 
-    The same loop, log and metrics as :func:`ppbook.simulate` (obstacle-free scenarios);
-    ``params`` are any other parameters. Returns a Run.
+    Parameters
+    ----------
+    scenario : Scenario
+    l_max, l_min : float
+        The longest and shortest L [m].
+    gain : float
+        ``curvature_gain`` [-] (0: a fixed L = ``l_max``).
+    **params
+        Any other parameter by name.
+
+    Returns
+    -------
+    Run
     """
-    import pandas as pd
-
-    from . import sim
-    from .interpolation import interpolate
-    from .metrics import Clearance, run_metrics
-    from .robot import saturate
-
-    require(not scenario.obstacles and not scenario.replan,
-            "simulate_scheduled runs obstacle-free scenarios only")
-    p = scenario.parameters(**{k: v for k, v in params.items() if k != "controller"},
-                            lookahead=l_max)
-    waypoints = scenario.global_waypoints
-    local = np.asarray(interpolate(waypoints, **asdict(p.interpolation)), dtype=float)
-    schedule = curvature_lookahead(local, l_max, l_min, gain)
-    ctrl = scheduled_controller(local, p, schedule)
-    start = scenario.start_pose or sim._default_start(local)
-    robot, dt = p.robot, p.sim.dt
-    limit = scenario.time_limit or sim.default_time_limit(
-        local, min(p.pure_pursuit.speed_normal, robot.max_speed))
-    gridmap = scenario.gridmap
-    clearance = Clearance(gridmap, robot) if gridmap is not None else None
-    rows, reason = sim._loop(ctrl, start, robot, dt, limit, clearance, saturate)
-    df = pd.DataFrame(np.array(rows, dtype=float), columns=sim.COLUMNS)
-    for c in sim._INT_COLUMNS:
-        df[c] = df[c].astype(np.int64)
-    for c in sim._BOOL_COLUMNS:
-        df[c] = df[c].astype(bool)
-    metrics = run_metrics(df, local, reason, dt=dt, robot=robot, clearance=clearance)
-    return sim.Run(log=df, metrics=metrics, params=p, path=local, waypoints=waypoints,
-                   start_pose=start, time_limit=limit, gridmap=gridmap)
+    return scenario.simulate(**params, lookahead=l_max, curvature_gain=gain,
+                             curvature_min_lookahead=l_min)
 
 
 def adaptive_vs_fixed(paths=None, *, l_max=0.35, l_min=0.1, gain=2.0, tolerance=0.05):
