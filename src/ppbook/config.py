@@ -112,6 +112,31 @@ class Params:
 
     Build with :meth:`build` (flat names) or :func:`load_params` (a parametros.yaml);
     :meth:`flat` gives the flat dict back.
+
+    Parameters
+    ----------
+    robot : RobotParams
+        The Burger's limits, footprint and drive non-idealities.
+    pure_pursuit : PurePursuitParams
+        Look-ahead, waypoint tolerance and speeds of pure pursuit (seed section 5.4).
+    regulated : RegulatedPurePursuitParams
+        Nav2 Regulated Pure Pursuit's extras.
+    go_to_goal : GoToGoalParams
+        Gains of the go-to-goal controller (the seed's "PID", ``controller="pid"``).
+    lateral_pid : LateralPIDParams
+        Gains of the PID on the target's lateral offset dy (``controller="lateral_pid"``).
+    sim : SimParams
+        The simulation loop (control period ``dt`` [s]).
+    replanner : ReplannerParams
+        The obstacle replanner (front window [deg], detection distance [m], mode-2 segments).
+    lidar : LidarParams
+        The simulated 360-beam lidar.
+    interpolation : InterpolationParams
+        Path interpolation (points per metre, spline dimension).
+    controller : {"pure_pursuit", "regulated_pure_pursuit", "pid", "lateral_pid"}
+        Path-tracking controller (the seed's ``modo_pid``: True -> "pid").
+    replan : bool
+        Avoid obstacles with the replanner (the seed's ``modo_replanificar``).
     """
 
     robot: RobotParams = field(default_factory=RobotParams)
@@ -213,6 +238,11 @@ def load_params(path_or_dict) -> Params:
     A nested ``{group: {field: value}}`` layout (what :func:`save_params` writes) is accepted
     as well as a flat one; unknown keys raise :class:`~ppbook.errors.ParameterError`.
 
+    Parameters
+    ----------
+    path_or_dict : str, os.PathLike or dict
+        A YAML file, or its already-parsed mapping of parameter names to values.
+
     >>> load_params({"L": 0.14, "wp_tolerancia": 0.055, "modo_pid": False}).pure_pursuit.lookahead
     0.14
     """
@@ -245,6 +275,15 @@ def save_params(params: Params, path, *, seed_names: bool = False) -> Path:
 
     ``seed_names=True`` writes the flat seed parametros.yaml keys the seed's nodes read
     (only the parameters the seed had), otherwise the full nested ppbook layout.
+
+    Parameters
+    ----------
+    params : Params
+        The parameters to write.
+    path : str or os.PathLike
+        Destination YAML file (replaced atomically).
+    seed_names : bool
+        Write the seed's flat parametros.yaml keys instead of ppbook's nested groups.
     """
     import yaml
 

@@ -410,7 +410,16 @@ class ContinuousTarget(_Target):
 
 
 def make_target(path, params: PurePursuitParams):
-    """The waypoint-supply strategy named by ``params.target`` on ``path`` (N, 2)."""
+    """The waypoint-supply strategy named by ``params.target`` on ``path`` (N, 2).
+
+    Parameters
+    ----------
+    path : array_like (N, 2)
+        Local waypoints [m] (the seed's ``/waypoints_local``).
+    params : PurePursuitParams
+        Its ``target`` picks the strategy (module docstring), its ``waypoint_tolerance`` [m]
+        is the seed strategy's reach distance.
+    """
     if params.target == "seed":
         return SeedTarget(path, params.waypoint_tolerance)
     if params.target == "sequential":
@@ -671,7 +680,17 @@ def _wrap(angle):
 def make_controller(name, path, params, dt):
     """Build the controller ``name`` (one of :data:`CONTROLLERS`) for ``path`` and ``params``.
 
-    ``params`` is a :class:`ppbook.config.Params`.
+    Parameters
+    ----------
+    name : {"pure_pursuit", "regulated_pure_pursuit", "pid", "lateral_pid"}
+        The controller; "pid" is the seed's go-to-goal "PID" (:class:`GoToGoal`).
+    path : array_like (N, 2)
+        Local waypoints [m] to track.
+    params : ppbook.config.Params
+        All parameters; each controller reads its own groups.
+    dt : float
+        Control period [s] (the lateral PID's integral and derivative, RPP's angular
+        acceleration limit).
     """
     if name == "pure_pursuit":
         return PurePursuit(path, params.pure_pursuit)

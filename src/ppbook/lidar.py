@@ -72,6 +72,11 @@ def beam_angles(n: int = 360) -> np.ndarray:
     """Angle (n,) [rad] of each beam index in the robot frame, in [-pi, pi): the seed's
     ``indice_a_angulo`` (index i -> i degrees counter-clockwise, wrapped).
 
+    Parameters
+    ----------
+    n : int
+        Beams per scan (the LDS-01: 360, 1° apart).
+
     >>> np.degrees(beam_angles(4)).tolist()
     [0.0, 90.0, -180.0, -90.0]
     """
@@ -86,6 +91,16 @@ def window_indices(center_deg: float, half_width_deg: float, n: int = 360) -> np
     The seed's ``ordenar_vector_scan_frontal``: the front window ang_ini = 45, ang_fin = 315
     is indices 315..359 then 0..45, so that a run of readings across 0° stays contiguous.
 
+    Parameters
+    ----------
+    center_deg : float
+        Window centre [deg] counter-clockwise from the robot's x axis (0: straight ahead),
+        rounded to the nearest beam.
+    half_width_deg : float
+        Half-width [deg]; beams within it either side of the centre are included.
+    n : int
+        Beams per scan.
+
     >>> window_indices(0, 2, 360).tolist()
     [358, 359, 0, 1, 2]
     """
@@ -97,7 +112,17 @@ def window_indices(center_deg: float, half_width_deg: float, n: int = 360) -> np
 
 def scan_point_to_world(r, angle, pose) -> np.ndarray:
     """World point(s) [m] of polar reading(s) (r [m], angle [rad]) taken at ``pose``: the seed's
-    ``laser_scan_point_to_world_coordinates``."""
+    ``laser_scan_point_to_world_coordinates``.
+
+    Parameters
+    ----------
+    r : float or array_like
+        Range(s) [m].
+    angle : float or array_like
+        Bearing(s) [rad] in the robot frame, same shape as ``r``.
+    pose : (x, y, yaw)
+        Robot pose [m, m, rad] at the scan.
+    """
     from .geometry import polar_to_points, robot_to_world
 
     return robot_to_world(polar_to_points(r, angle), pose)
@@ -105,7 +130,15 @@ def scan_point_to_world(r, angle, pose) -> np.ndarray:
 
 def scan_to_world(ranges, pose) -> tuple[np.ndarray, np.ndarray]:
     """World points (k, 2) of a scan's valid finite readings and their beam indices (k,): the
-    seed's ``laser_scan_vector_to_world_coordinates`` (``obstaculos_x``, ``obstaculos_y``)."""
+    seed's ``laser_scan_vector_to_world_coordinates`` (``obstaculos_x``, ``obstaculos_y``).
+
+    Parameters
+    ----------
+    ranges : array_like (n,)
+        One scan [m]; beam i at :func:`beam_angles` ``(n)[i]``; ``inf`` and ``nan`` are dropped.
+    pose : (x, y, yaw)
+        Robot pose [m, m, rad] at the scan.
+    """
     r = np.asarray(ranges, dtype=float)
     idx = np.flatnonzero(np.isfinite(r))
     return scan_point_to_world(r[idx], beam_angles(len(r))[idx], pose), idx
@@ -243,7 +276,18 @@ _EMPTY_SKIP = np.zeros((0, 0), dtype=float)
 
 
 def obstacle_arrays(obstacles, t: float = math.inf):
-    """(boxes (k, 5), circles (m, 3)) float arrays of the obstacles present at ``t`` [s]."""
+    """(boxes (k, 5), circles (m, 3)) float arrays of the obstacles present at ``t`` [s].
+
+    Box rows are (cx, cy, half-length, half-width, yaw) [m, m, m, m, rad], circle rows
+    (cx, cy, radius) [m].
+
+    Parameters
+    ----------
+    obstacles : iterable of ppbook.world.Box or ppbook.world.Cylinder
+        The obstacles; those not yet appeared at ``t`` are left out.
+    t : float
+        Time [s]; the default ``inf`` keeps every obstacle.
+    """
     from .world import Box
 
     boxes = [(*o.center, 0.5 * o.size[0], 0.5 * o.size[1], o.yaw)
@@ -319,6 +363,21 @@ def scan(pose, gridmap=None, obstacles=(), t: float = math.inf, params: LidarPar
 
     ``fields`` override :class:`LidarParams` by name (e.g. ``range_noise=0.01``). For many scans
     in one world build a :class:`Lidar` once (the loop does).
+
+    Parameters
+    ----------
+    pose : (x, y, yaw)
+        Robot pose [m, m, rad].
+    gridmap : ppbook.GridMap or None
+        Static map whose walls the beams hit; None is an empty plane.
+    obstacles : iterable of ppbook.world.Box or ppbook.world.Cylinder
+        Obstacles unknown to the planner.
+    t : float
+        Time [s]: obstacles with ``appear_at`` later than ``t`` are absent; ``inf`` keeps all.
+    params : LidarParams, optional
+        The lidar; default :class:`LidarParams` ().
+    **fields
+        :class:`LidarParams` fields to override (``lidar_beams``, ``range_min``, ...).
     """
     from dataclasses import replace
 

@@ -24,6 +24,15 @@ def cross_track(points, path, *, spacing: float = 0.02) -> np.ndarray:
     those, so the result equals :func:`ppbook.geometry.point_to_polyline_distance` in
     O(m log n) instead of O(m·n).
 
+    Parameters
+    ----------
+    points : array_like (m, 2) or (2,)
+        Points [m], e.g. a run's logged (x, y).
+    path : array_like (n, 2)
+        The polyline [m]; one point gives the distance to that point.
+    spacing : float
+        Densification step [m] of the k-d tree's samples along the path.
+
     >>> float(cross_track([[0.5, 0.3]], [[0, 0], [1, 0]])[0])
     0.3
     """
@@ -57,6 +66,13 @@ def cross_track(points, path, *, spacing: float = 0.02) -> np.ndarray:
 
 def sign_reversals(w, threshold: float = W_ZERO) -> int:
     """Number of sign changes of ``w`` [rad/s], ignoring samples with |w| < ``threshold``.
+
+    Parameters
+    ----------
+    w : array_like (n,)
+        Angular speed commands [rad/s], in time order.
+    threshold : float
+        |w| [rad/s] below which a sample counts as zero and is skipped (:data:`W_ZERO`).
 
     >>> sign_reversals([0.5, -0.5, 0.0, -0.2, 0.3])
     2

@@ -22,7 +22,13 @@ COLUMNS = ("stop_reason", "reached_goal", "collided", "obstacles_avoided", "time
 
 
 def straight_path(points_per_m: float = 60.0) -> np.ndarray:
-    """The 8 m straight local path of the walkthrough (seed interpolator, 60 points/m)."""
+    """The 8 m straight local path of the walkthrough (seed interpolator, 60 points/m).
+
+    Parameters
+    ----------
+    points_per_m : float
+        Local waypoints per metre [1/m] (the seed's ``escala_npoints``).
+    """
     from .interpolation import interpolate
 
     return interpolate(np.array(STRAIGHT), points_per_m)
@@ -30,19 +36,49 @@ def straight_path(points_per_m: float = 60.0) -> np.ndarray:
 
 def one_box(size: float = 0.6, x: float = 4.0, offset: float = 0.0, yaw: float = 0.0):
     """A square box of side ``size`` [m] across the straight path at ``x`` [m], ``offset`` [m] to
-    the left of it."""
+    the left of it.
+
+    Parameters
+    ----------
+    size : float
+        Side [m].
+    x : float
+        Centre's distance [m] along the path.
+    offset : float
+        Centre's distance [m] to the left of the path (negative: to the right).
+    yaw : float
+        Rotation [rad] of the box about its centre.
+    """
     from .world import Box
 
     return Box((x, offset), (size, size), yaw=yaw)
 
 
 def two_boxes(gap: float = 2.5, size: float = 0.4):
-    """Two boxes on the straight path, ``gap`` [m] apart centre to centre (figure 4.16)."""
+    """Two boxes on the straight path, ``gap`` [m] apart centre to centre (figure 4.16).
+
+    Parameters
+    ----------
+    gap : float
+        Centre-to-centre distance [m]; the first box is at x = 3 m.
+    size : float
+        Side [m] of each square box.
+    """
     return (one_box(size, 3.0), one_box(size, 3.0 + gap))
 
 
 def avoid(obstacles, path=None, **params):
-    """One replanning run on ``path`` (default the straight path) with ``obstacles``."""
+    """One replanning run on ``path`` (default the straight path) with ``obstacles``.
+
+    Parameters
+    ----------
+    obstacles : iterable of ppbook.world.Box or ppbook.world.Cylinder
+        The obstacles unknown to the planner.
+    path : array_like (N, 2) or Plan, optional
+        Local path [m]; default :func:`straight_path` ().
+    **params
+        Passed to :func:`ppbook.simulate` (any parameter name, e.g. ``mode2_segment_length``).
+    """
     from .sim import simulate
 
     return simulate(straight_path() if path is None else path, obstacles=tuple(obstacles),
@@ -55,7 +91,15 @@ def _row(run, **labels) -> dict:
 
 
 def events_at(run, event: str):
-    """The rows of ``run.events`` of one kind (``"mode1"``, ``"mode2"``, ``"mode3"``, ...)."""
+    """The rows of ``run.events`` of one kind (``"mode1"``, ``"mode2"``, ``"mode3"``, ...).
+
+    Parameters
+    ----------
+    run : ppbook.sim.Run
+        A replanning run.
+    event : str
+        The event kind (:attr:`ppbook.sim.Run.events`).
+    """
     return run.events[run.events["event"] == event]
 
 
@@ -64,6 +108,13 @@ def segment_length_study(lengths=(0.25, 0.5, 1.0, 1.5, 2.0, 3.0), obstacles=None
 
     Default obstacles: a 1.5 m x 0.5 m box across the straight path. Returns a DataFrame, one
     row per length.
+
+    Parameters
+    ----------
+    lengths : sequence of float
+        Mode-2 segment lengths [m] to try.
+    obstacles : iterable of Box / Cylinder, optional
+        The obstacles; the default box when None.
     """
     import pandas as pd
 
@@ -77,7 +128,15 @@ def segment_length_study(lengths=(0.25, 0.5, 1.0, 1.5, 2.0, 3.0), obstacles=None
 
 def lookahead_study(obstacles=None, laws=("seed", "textbook")):
     """The adaptive L of section 5.7 on and off, and the release of a passed held target, for
-    both laws (seed supply). Returns a DataFrame, one row per (law, adaptive, release)."""
+    both laws (seed supply). Returns a DataFrame, one row per (law, adaptive, release).
+
+    Parameters
+    ----------
+    obstacles : iterable of Box / Cylinder, optional
+        The obstacles; :func:`one_box` () when None.
+    laws : sequence of {"seed", "textbook"}
+        Control laws to compare.
+    """
     import pandas as pd
 
     obstacles = (one_box(),) if obstacles is None else tuple(obstacles)
@@ -98,6 +157,13 @@ def detection_study(offsets=(0.0, 0.1, 0.2, 0.25, 0.3, 0.35), size=0.4):
     """The seed's detection rule against ppbook's footprint rule for a box whose centre is
     ``offset`` [m] to the side of the path (its edge ``offset - size/2`` from the path line),
     with the collision monitor off so that only detection decides. One row per (rule, offset).
+
+    Parameters
+    ----------
+    offsets : sequence of float
+        Box centre's distance [m] to the left of the path.
+    size : float
+        Side [m] of the square box.
     """
     import pandas as pd
 
@@ -112,7 +178,17 @@ def detection_study(offsets=(0.0, 0.1, 0.2, 0.25, 0.3, 0.35), size=0.4):
 
 def tolerance_slip(tolerances=(0.004, 0.01, 0.05), points_per_m: float = 60.0):
     """A 3 mm cylinder midway between two waypoints against the seed rule's tolerance [m]
-    (monitor off): below half the waypoint spacing it is not seen. One row per tolerance."""
+    (monitor off): below half the waypoint spacing it is not seen. One row per tolerance.
+
+    Parameters
+    ----------
+    tolerances : sequence of float
+        The seed rule's ``detect_tolerance`` values [m].
+    points_per_m : float
+        Waypoint density [1/m] the cylinder's position and ``half_spacing`` assume, also given
+        to the runs' interpolation; the path itself is always :func:`straight_path` () at
+        60/m, so only 60 puts the cylinder midway between waypoints.
+    """
     import warnings
 
     import pandas as pd
@@ -133,7 +209,23 @@ def tolerance_slip(tolerances=(0.004, 0.01, 0.05), points_per_m: float = 60.0):
 
 def findings_04(walk=None, pair=None, segments=None, lookahead=None, detection=None, slip=None):
     """Notebook 04's findings (seed sections 4.2.9-4.2.13 and 5.7), from the studies above
-    (each computed here when not given)."""
+    (each computed here when not given).
+
+    Parameters
+    ----------
+    walk : ppbook.sim.Run, optional
+        :func:`avoid` on :func:`one_box` ().
+    pair : ppbook.sim.Run, optional
+        :func:`avoid` on :func:`two_boxes` ().
+    segments : pandas.DataFrame, optional
+        :func:`segment_length_study` ().
+    lookahead : pandas.DataFrame, optional
+        :func:`lookahead_study` ().
+    detection : pandas.DataFrame, optional
+        :func:`detection_study` () (its grazing rows assume the default 0.4 m box).
+    slip : pandas.DataFrame, optional
+        :func:`tolerance_slip` ().
+    """
     walk = avoid([one_box()]) if walk is None else walk
     pair = avoid(two_boxes()) if pair is None else pair
     segments = segment_length_study() if segments is None else segments

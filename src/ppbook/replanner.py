@@ -185,6 +185,11 @@ def widest_opening(open_beams) -> int | None:
     """Index (into the window) of the middle of the longest run of True, or None: the seed's
     ``encuentra_max`` (which looks for the longest run of maximal readings). Ties: the first run.
 
+    Parameters
+    ----------
+    open_beams : array_like of bool (n,)
+        Which beams of the window are open (:func:`open_beams`), in window order.
+
     >>> widest_opening([False, True, True, True, False, True])
     2
     """
@@ -201,6 +206,18 @@ def open_beams(ranges, angles, reach: float, clearance: float) -> np.ndarray:
     """Beams (n,) that see past ``reach`` [m], each blocking reading closing the beams within the
     angle ``clearance`` [m] subtends at its range (Follow-the-Gap's bubble). NaN readings (no
     valid return) block.
+
+    Parameters
+    ----------
+    ranges : array_like (n,)
+        Readings [m] of the window's beams (``inf``: no hit, ``nan``: closer than ``range_min``).
+    angles : array_like (n,)
+        Their bearings [rad] in the robot frame.
+    reach : float
+        Distance [m] a beam must see past to be open.
+    clearance : float
+        Half-width [m] kept free around each blocking reading; a reading closer than
+        ``clearance`` (or NaN, taken as range 0) closes every beam. 0 disables the bubble.
     """
     r = np.asarray(ranges, dtype=float)
     a = np.asarray(angles, dtype=float)

@@ -85,6 +85,19 @@ def arc_step(x: float, y: float, yaw: float, v: float, w: float, dt: float):
     Scalar math (no numpy) because the 20 Hz loop calls it once per tick. For |w·dt| below
     1e-9 the straight-line limit is used.
 
+    Parameters
+    ----------
+    x, y : float
+        Position [m].
+    yaw : float
+        Heading [rad].
+    v : float
+        Linear speed [m/s].
+    w : float
+        Angular speed [rad/s].
+    dt : float
+        Duration [s] of the command.
+
     >>> [round(c, 6) for c in arc_step(0.0, 0.0, 0.0, 1.0, math.pi / 2, 1.0)]
     [0.63662, 0.63662, 1.570796]
     """
@@ -103,6 +116,17 @@ def integrate(pose, v, w, dt: float) -> np.ndarray:
 
     The vectorised counterpart of :func:`arc_step` (headings accumulate, then every arc is
     integrated exactly at once); handy for open-loop checks and tests.
+
+    Parameters
+    ----------
+    pose : (x, y, yaw)
+        Start pose [m, m, rad].
+    v : array_like (n,)
+        Linear speeds [m/s], one per step.
+    w : float or array_like (n,)
+        Angular speeds [rad/s], broadcast to the shape of ``v``.
+    dt : float
+        Duration [s] of each step.
 
     >>> integrate((0, 0, 0), [0.2, 0.2], [0.0, 0.0], 0.5)[-1].round(12).tolist()
     [0.2, 0.0, 0.0]
@@ -124,7 +148,20 @@ def integrate(pose, v, w, dt: float) -> np.ndarray:
 
 
 def saturate(v: float, w: float, params: RobotParams):
-    """Clip a command to the Burger's limits; returns (v, w, saturated) with saturated a bool."""
+    """Clip a command to the Burger's limits; returns (v, w, saturated) with saturated a bool.
+
+    The saturation of the seed's section 5.6. Each component is clipped on its own, so a
+    clipped command no longer has the curvature w/v that was asked for.
+
+    Parameters
+    ----------
+    v : float
+        Linear speed command [m/s].
+    w : float
+        Angular speed command [rad/s].
+    params : RobotParams
+        Gives the limits ``max_speed`` [m/s] and ``max_yaw_rate`` [rad/s].
+    """
     vmax, wmax = params.max_speed, params.max_yaw_rate
     sat = False
     if v > vmax:

@@ -194,7 +194,16 @@ def _default_start(arr):
 
 
 def default_time_limit(path_xy, speed: float) -> float:
-    """3 x the path length / speed + 20 s: the hard limit that stops a run that cannot finish."""
+    """3 x the path length / speed + 20 s: the hard limit that stops a run that cannot finish.
+
+    Parameters
+    ----------
+    path_xy : array_like (N, 2)
+        The local waypoints [m].
+    speed : float
+        Expected speed [m/s] (:func:`simulate` passes the slowest of the controller's cruise
+        speed, ``max_speed`` and, when replanning, ``speed_replan``).
+    """
     from .geometry import polyline_lengths
 
     return 3.0 * float(polyline_lengths(path_xy)[-1]) / speed + 20.0

@@ -152,7 +152,13 @@ OBSTACLE_TYPES = (Box, Cylinder)
 
 
 def check_obstacles(obstacles) -> tuple:
-    """``obstacles`` as a tuple of Box / Cylinder, or a ParameterError naming the bad item."""
+    """``obstacles`` as a tuple of Box / Cylinder, or a ParameterError naming the bad item.
+
+    Parameters
+    ----------
+    obstacles : Box, Cylinder, iterable of them, or None
+        One obstacle, several, or None (no obstacles).
+    """
     if obstacles is None:
         return ()
     if isinstance(obstacles, OBSTACLE_TYPES):
@@ -273,7 +279,13 @@ _STATIC = weakref.WeakKeyDictionary()
 
 
 def static_map(gridmap) -> StaticMap:
-    """The :class:`StaticMap` of ``gridmap``, built on the first call and cached with the map."""
+    """The :class:`StaticMap` of ``gridmap``, built on the first call and cached with the map.
+
+    Parameters
+    ----------
+    gridmap : GridMap
+        The static map (the cache holds it weakly: identity, not contents, is the key).
+    """
     cached = _STATIC.get(gridmap)
     if cached is None:
         cached = _STATIC[gridmap] = StaticMap(gridmap)
@@ -355,6 +367,13 @@ class World:
     """
 
     def __init__(self, gridmap=None, obstacles=(), robot=None):
+        """Check the obstacles and prepare the map's geometry once.
+
+        Parameters
+        ----------
+        gridmap, obstacles, robot
+            As in the class docstring.
+        """
         from .robot import RobotParams
 
         self.gridmap = gridmap

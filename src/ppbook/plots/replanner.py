@@ -26,6 +26,17 @@ def draw_obstacles(ax, obstacles, *, t=None, label="obstacle (unknown to the pla
     """Draw Box / Cylinder obstacles; those not yet present at ``t`` [s] with a dashed outline.
 
     Returns the list of patches.
+
+    Parameters
+    ----------
+    ax : matplotlib Axes
+        Axes to draw on.
+    obstacles : iterable of ppbook.world.Box or ppbook.world.Cylinder
+        The obstacles.
+    t : float, optional
+        Time [s] that decides which obstacles are present; None draws them all filled.
+    label : str or None
+        Legend label of the first patch (None: no legend entry).
     """
     from matplotlib.patches import Circle, Polygon
 
@@ -50,7 +61,17 @@ def _events(run, kind):
 
 
 def zoom_to(ax, points, margin=0.8):
-    """Limit ``ax`` to the bounding box of ``points`` (k, 2) [m] plus ``margin`` [m]."""
+    """Limit ``ax`` to the bounding box of ``points`` (k, 2) [m] plus ``margin`` [m].
+
+    Parameters
+    ----------
+    ax : matplotlib Axes
+        Axes whose limits are set.
+    points : array_like (k, 2)
+        Points [m] to keep in view.
+    margin : float
+        Space [m] added on every side.
+    """
     p = np.asarray(points, dtype=float)
     lo, hi = p.min(axis=0) - margin, p.max(axis=0) + margin
     ax.set_xlim(lo[0], hi[0])
@@ -63,6 +84,21 @@ def plot_avoidance(run, ax=None, *, show_map=True, legend=True, zoom=True, title
 
     ``zoom`` limits the axes to the paths, the robot and the obstacles (plus 0.8 m).
     Returns the Axes.
+
+    Parameters
+    ----------
+    run : ppbook.sim.Run
+        A run simulated with ``replan=True``.
+    ax : matplotlib Axes, optional
+        Axes to draw on; a new figure when None.
+    show_map : bool
+        Draw the run's GridMap underneath (when it has one).
+    legend : bool
+        Draw the legend (outside the axes, on the right).
+    zoom : bool
+        Limit the axes to the paths, the robot and the obstacles.
+    title : str, optional
+        Axes title (a default from the run's metrics when None; "" for none).
     """
     ax = axes_for(ax, figsize=(8.5, 5.5))
     if show_map and run.gridmap is not None:
@@ -105,7 +141,21 @@ def plot_avoidance(run, ax=None, *, show_map=True, legend=True, zoom=True, title
 
 def plot_decision(run, event: str, k: int = 0, ax=None, **kwargs):
     """:func:`plot_scan` at the ``k``-th ``event`` (``"mode1"``, ``"mode2"``, ``"mode3"``) of
-    ``run.events``, with the window searched and the opening chosen (figures 4.8, 4.10, 4.11)."""
+    ``run.events``, with the window searched and the opening chosen (figures 4.8, 4.10, 4.11).
+
+    Parameters
+    ----------
+    run : ppbook.sim.Run
+        A run simulated with ``replan=True``.
+    event : {"mode1", "mode2", "mode3"}
+        The kind of decision.
+    k : int
+        Which of the run's events of that kind (0: the first); a ParameterError if it has fewer.
+    ax : matplotlib Axes, optional
+        Axes to draw on; a new figure when None.
+    **kwargs
+        Passed to :func:`plot_scan` (``legend``, ``title``).
+    """
     from ..errors import require
 
     rows = run.events[run.events["event"] == event]
@@ -116,7 +166,19 @@ def plot_decision(run, event: str, k: int = 0, ax=None, **kwargs):
 
 
 def plot_avoidances(runs, titles, *, ncols=3, width=4.2, height=3.6):
-    """Several runs' :func:`plot_avoidance` side by side (one shared legend). Returns the axes."""
+    """Several runs' :func:`plot_avoidance` side by side (one shared legend). Returns the axes.
+
+    Parameters
+    ----------
+    runs : sequence of ppbook.sim.Run
+        The runs, one panel each.
+    titles : sequence of str
+        One panel title per run.
+    ncols : int
+        Panels per row.
+    width, height : float
+        Size [in] of one panel (the height shrinks to the panels' aspect ratio).
+    """
     import matplotlib.pyplot as plt
 
     n = len(runs)
@@ -136,7 +198,15 @@ def plot_avoidances(runs, titles, *, ncols=3, width=4.2, height=3.6):
 
 
 def tick_at(run, t: float) -> int:
-    """Row index of the log at time ``t`` [s] (the last tick at or before it)."""
+    """Row index of the log at time ``t`` [s] (the last tick at or before it).
+
+    Parameters
+    ----------
+    run : ppbook.sim.Run
+        The run whose log is searched.
+    t : float
+        Time [s]; clipped to the log's first and last rows.
+    """
     return int(np.clip(np.searchsorted(run.log["t"].to_numpy(), t + 1e-9) - 1, 0, len(run.log) - 1))
 
 
@@ -144,6 +214,23 @@ def plot_scan(run, t: float, ax=None, *, window=None, opening_deg=None, legend=T
     """The scan at time ``t`` [s] from the robot's pose: rays to the hits, the hits, an optional
     window ``(center_deg, half_width_deg)`` shaded and the chosen direction ``opening_deg``
     (figures 4.8-4.11). Returns the Axes.
+
+    Parameters
+    ----------
+    run : ppbook.sim.Run
+        A run simulated with ``replan=True``.
+    t : float
+        Time [s]; the scan of the last tick at or before it is drawn.
+    ax : matplotlib Axes, optional
+        Axes to draw on; a new figure when None.
+    window : (center_deg, half_width_deg), optional
+        Scan window [deg, robot frame] to shade.
+    opening_deg : float, optional
+        Direction [deg, robot frame] of the chosen opening, drawn as an arrow.
+    legend : bool
+        Draw the legend (outside the axes, on the right).
+    title : str, optional
+        Axes title (time and mode when None; "" for none).
     """
     from matplotlib.patches import Wedge
 
@@ -195,14 +282,28 @@ def plot_scan(run, t: float, ax=None, *, window=None, opening_deg=None, legend=T
 
 
 def require_scans(run):
-    """Raise a ParameterError unless ``run`` kept its scans."""
+    """Raise a ParameterError unless ``run`` kept its scans.
+
+    Parameters
+    ----------
+    run : ppbook.sim.Run
+        The run to check.
+    """
     from ..errors import require
 
     require(run.scans is not None, "this Run has no scans: simulate with replan=True")
 
 
 def shade_modes(ax, run):
-    """Shade the time axis of ``ax`` by replanner mode (1 orange, 2 green, 3 violet)."""
+    """Shade the time axis of ``ax`` by replanner mode (1 orange, 2 green, 3 violet).
+
+    Parameters
+    ----------
+    ax : matplotlib Axes
+        Axes with time [s] on x.
+    run : ppbook.sim.Run
+        Gives the log's ``t`` and ``mode`` columns.
+    """
     t = run.log["t"].to_numpy()
     mode = run.log["mode"].to_numpy()
     change = np.flatnonzero(np.diff(mode)) + 1
@@ -219,7 +320,17 @@ def shade_modes(ax, run):
 
 def plot_modes_response(run, axes=None, *, title=None):
     """Figure 7.2.2: dy [m] and the commanded w [rad/s] against time with the replanner's modes
-    shaded and its events marked. Returns the two Axes."""
+    shaded and its events marked. Returns the two Axes.
+
+    Parameters
+    ----------
+    run : ppbook.sim.Run
+        A run simulated with ``replan=True``.
+    axes : pair of matplotlib Axes, optional
+        Axes for dy and w; a new figure with two stacked axes when None.
+    title : str, optional
+        Title of the upper axes (a default when None; "" for none).
+    """
     import matplotlib.pyplot as plt
 
     if axes is None:
@@ -247,7 +358,17 @@ def plot_modes_response(run, axes=None, *, title=None):
 def plot_waypoint_vector(run, ax=None, *, title=None):
     """Figure 4.17: the local-waypoint vector's life: which index the target is on at each
     time, the original span and each appended segment as bands, the return index marked.
-    Returns the Axes."""
+    Returns the Axes.
+
+    Parameters
+    ----------
+    run : ppbook.sim.Run
+        The run (with or without replanning).
+    ax : matplotlib Axes, optional
+        Axes to draw on; a new figure when None.
+    title : str, optional
+        Axes title (a default when None; "" for none).
+    """
     import matplotlib.pyplot as plt
 
     if ax is None:

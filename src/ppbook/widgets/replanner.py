@@ -18,7 +18,26 @@ def replanner_explorer(*, x=4.0, offset=0.0, size=0.6, front_window_deg=45.0,
     """Sliders for the obstacle (x [m], lateral offset [m], side [m]), the front window
     (± [deg]), the mode-2 segment length [m], the adaptive L of 5.7 and the law.
 
-    Seed sections 4.2.7-4.2.13 and 5.7.
+    Seed sections 4.2.7-4.2.13 and 5.7. The keywords are the controls' starting values.
+
+    Parameters
+    ----------
+    x : float
+        Box centre along the straight path [m] (slider 2.0 to 6.5).
+    offset : float
+        Box centre to the left of the path [m] (slider -0.6 to 0.6).
+    size : float
+        Side of the square box [m] (slider 0.1 to 2.0).
+    front_window_deg : float
+        Half-width of the mode-1 front window [deg] (slider 15 to 90).
+    mode2_segment_length : float
+        Length of each mode-2 segment [m] (slider 0.25 to 3.0).
+    adaptive : bool
+        The adaptive L of section 5.7.
+    law : {"seed", "textbook"}
+        Control law.
+    height : str, optional
+        CSS minimum height of the figure area; default the first figure's height.
     """
     import matplotlib.pyplot as plt
 
