@@ -89,7 +89,7 @@ def test_findings_verdicts(fast_findings):
         "5.5, 5.14": "partly",                # small L oscillates: below the model's limit, or with lag
         "5.5, fig 5.10": "partly",            # tight tolerance + large L loops: textbook law only
         "ppbook (5.10)": "holds",             # textbook law + seed supply loops at L = 0.2
-        "5.5, fig 5.11": "partly",            # points per L
+        "5.5, fig 5.11": "holds",             # points per L: >= 10 per L within 2 mm in >= 90 %
         "5.6": "partly",                      # faster robot, larger tolerance: seed law only
         "4.1": "partly",                      # splines track better (most cases)
         "5.10, 5.18-5.21": "holds",           # fig 5.20's pair is the best of the four
@@ -101,4 +101,4 @@ def test_findings_verdicts(fast_findings):
         assert got[section] == [verdict], (section, got[section])
     assert got["5.9"] == ["partly", "holds"]          # misses the end / rolls past the stop
     # adaptive L vs fixed (both with the margin), plain tuning transfers, tuning with a margin
-    assert got["ppbook (5.10 idea)"] == ["does not hold", "does not hold", "holds"]
+    assert got["ppbook (5.10 idea)"] == ["holds", "does not hold", "holds"]
