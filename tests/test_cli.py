@@ -180,3 +180,15 @@ def test_python_dash_m_ppbook_subprocess(tmp_path):
                          capture_output=True, text=True, timeout=300)
     assert bad.returncode == 2 and bad.stderr.strip().count("\n") == 0
     assert not (tmp_path / "b").exists()
+
+
+def test_run_with_an_obstacle_and_the_replanner_end_to_end(tmp_path):
+    out = tmp_path / "replan"
+    code = cli.main(["run", "--map", "default", "--start", "0,0", "--goal", "1,3",
+                     "--obstacle", "box:1.7,0.85,0.3,0.3", "--replan", "--gif-frames", "5",
+                     "--quiet", "--out", str(out)])
+    assert code == 0
+    metrics = json.loads((out / "metrics.json").read_text())
+    assert metrics["reached_goal"] and metrics["obstacles_avoided"] == 1 and not metrics["collided"]
+    log = pd.read_csv(out / "log.csv")
+    assert {1, 2, 3} <= set(log["mode"]) and log["replan"].any()
