@@ -128,6 +128,19 @@ def _kwargs_calls():
         "ppbook.sim.simulate": lambda: ppbook.sim.simulate([[0, 0], [1, 0]], bogus_name=1),
         "ppbook.lidar.scan": lambda: ppbook.lidar.scan((0.0, 0.0, 0.0), bogus_name=1),
         "ppbook.replan_studies.avoid": lambda: ppbook.replan_studies.avoid([], bogus_name=1),
+        "ppbook.lookahead_studies.cell_run":
+            lambda: ppbook.lookahead_studies.cell_run("l_path", bogus_name=1),
+        "ppbook.lookahead_studies.seed_figures":
+            lambda: ppbook.lookahead_studies.seed_figures(bogus_name=1),
+        "ppbook.lookahead_studies.simulate_scheduled":
+            lambda: ppbook.lookahead_studies.simulate_scheduled(ppbook.get_scenario("l_path"),
+                                                                bogus_name=1),
+        "ppbook.lookahead_studies.stopping_table":
+            lambda: ppbook.lookahead_studies.stopping_table((0.0,), bogus_name=1),
+        "ppbook.sweeps.pivot":
+            lambda: ppbook.sweeps.pivot(__import__("pandas").DataFrame(
+                {"lookahead": [0.2], "waypoint_tolerance": [0.05], "rms_cross_track": [0.01]}),
+                "lookahead", "waypoint_tolerance", bogus_name=1),
     }
 
 

@@ -64,6 +64,23 @@ class _Parser(argparse.ArgumentParser):
 def parse_xy(text: str, what: str = "coordinates") -> tuple[float, float]:
     """``"X,Y"`` -> (x, y) [m].
 
+    Parameters
+    ----------
+    text : str
+        Two numbers separated by a comma, in metres, e.g. ``"1.5,-2"``.
+    what : str
+        What the coordinates are (e.g. ``"--start"``), for the error message.
+
+    Returns
+    -------
+    (float, float)
+        x, y [m].
+
+    Raises
+    ------
+    BadInput
+        ``text`` is not two finite numbers.
+
     >>> parse_xy("1.5,-2")
     (1.5, -2.0)
     """
@@ -93,6 +110,21 @@ def parse_obstacle(spec: str):
     """``box:X,Y,W,H[,YAW][@T]`` or ``cylinder:X,Y,R[@T]`` -> :class:`ppbook.Box` / ``Cylinder``.
 
     X, Y centre [m]; W, H box sides [m]; YAW [rad]; R radius [m]; T time it appears [s].
+
+    Parameters
+    ----------
+    spec : str
+        The obstacle as the ``--obstacle`` option writes it, e.g. ``"box:0,0,0.5,0.5"`` or
+        ``"cylinder:1,2,0.3@5"``.
+
+    Returns
+    -------
+    Box or Cylinder
+
+    Raises
+    ------
+    BadInput
+        An unknown kind, the wrong count of numbers, or a value the obstacle refuses.
 
     >>> parse_obstacle("cylinder:1,2,0.3@5")
     Cylinder(center=(1.0, 2.0), radius=0.3, appear_at=5.0)
@@ -142,6 +174,24 @@ def _scalar(text: str):
 def parse_assignment(text: str, *, many: bool = False):
     """``"name=value"`` (``many``: ``"name=v1,v2,..."``) -> (name, value or list of values).
 
+    Parameters
+    ----------
+    text : str
+        ``NAME=VALUE`` (``--set``) or, with ``many``, ``NAME=V1,V2,...`` (``--grid``). Values
+        are read as bool, int, float, None or else kept as text.
+    many : bool
+        Split the value at commas into a list.
+
+    Returns
+    -------
+    (str, object)
+        The name and its value (a list of values with ``many``).
+
+    Raises
+    ------
+    BadInput
+        No ``=``, an empty name or an empty value.
+
     >>> parse_assignment("lookahead=0.14,0.2", many=True)
     ('lookahead', [0.14, 0.2])
     """
@@ -160,7 +210,17 @@ def parse_assignment(text: str, *, many: bool = False):
 
 
 def check_output_folder(path) -> Path:
-    """``path`` as a Path; BadInput when it exists and is not an empty folder."""
+    """``path`` as a Path; BadInput when it exists and is not an empty folder.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The ``--out`` folder: new, or an existing empty folder.
+
+    Returns
+    -------
+    pathlib.Path
+    """
     path = Path(path)
     if path.exists() and (not path.is_dir() or any(path.iterdir())):
         raise BadInput(f"output folder {str(path)!r} exists and is not empty; give a new folder "
@@ -215,7 +275,20 @@ def _params_from(args) -> dict:
 
 def write_run(run, folder: OutputFolder, *, gif_frames: int = 60, progress: bool = True):
     """Write a Run's log (CSV, Parquet when pyarrow is installed), metrics (JSON), parameters
-    (YAML), the seed's two figures (PNG) and the animation (GIF) into ``folder``."""
+    (YAML), the seed's two figures (PNG) and the animation (GIF) into ``folder``.
+
+    Parameters
+    ----------
+    run : Run
+        The simulated mission (:func:`ppbook.simulate`).
+    folder : OutputFolder
+        Where the files go (``log.csv``, ``log.parquet``, ``metrics.json``, ``params.yaml``,
+        ``run.png``, ``response.png``, ``run.gif``).
+    gif_frames : int
+        Largest number of frames of ``run.gif`` (the log is strided to fit); 0 writes no GIF.
+    progress : bool
+        Show a tqdm progress bar of the writing steps on stderr.
+    """
     import matplotlib
 
     matplotlib.use("Agg")
@@ -275,6 +348,18 @@ def _run_scenario(scenario, args):
 
 
 def cmd_run(args):
+    """``ppbook run``: plan from ``--start`` to ``--goal`` on ``--map``, simulate, write ``--out``.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options of the ``run`` command (:func:`build_parser`).
+
+    Returns
+    -------
+    int
+        The exit status (:data:`EXIT_OK`).
+    """
     from .scenario import Scenario
 
     start, goal = parse_xy(args.start, "--start"), parse_xy(args.goal, "--goal")
@@ -286,6 +371,18 @@ def cmd_run(args):
 
 
 def cmd_experiment(args):
+    """``ppbook experiment``: list the named missions, or run one and write ``--out``.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options of the ``experiment`` command (:func:`build_parser`).
+
+    Returns
+    -------
+    int
+        The exit status (:data:`EXIT_OK`).
+    """
     from .scenario import get_scenario, list_scenarios
 
     if args.list or args.name is None:
@@ -299,6 +396,18 @@ def cmd_experiment(args):
 
 
 def cmd_sweep(args):
+    """``ppbook sweep``: run the ``--grid`` product on each ``--scenario``, write ``sweep.csv``.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options of the ``sweep`` command (:func:`build_parser`).
+
+    Returns
+    -------
+    int
+        The exit status (:data:`EXIT_OK`).
+    """
     from concurrent.futures import ProcessPoolExecutor
 
     from .sweeps import InlineExecutor, sweep
@@ -441,7 +550,19 @@ _HINTS = {"NoPathError": "; choose a goal in the start's free region, or plan on
 
 
 def main(argv=None) -> int:
-    """Run the command line with ``argv`` (default ``sys.argv[1:]``); returns the exit status."""
+    """Run the command line with ``argv`` (default ``sys.argv[1:]``); returns the exit status.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The arguments after the program name; default ``sys.argv[1:]``.
+
+    Returns
+    -------
+    int
+        :data:`EXIT_OK` (0) on success, :data:`EXIT_BAD_INPUT` (2) on bad input, with one line
+        on stderr naming the problem and the fix.
+    """
     parser = build_parser()
     try:
         args = parser.parse_args(_join_negative_values(sys.argv[1:] if argv is None else argv))

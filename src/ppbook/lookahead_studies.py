@@ -35,6 +35,19 @@ SEED_PAIRS = {
 PATHS = tuple(SEED_PAIRS)
 
 
+def _check_parameter_names(params, where: str) -> None:
+    """Raise ParameterError before any run when ``params`` has a name the simulator does not
+    know (:func:`ppbook.config.parameter_names` or the seed's :data:`ppbook.config.SEED_NAMES`),
+    with the simulator's own message (close matches) prefixed by ``where``."""
+    from .config import SEED_NAMES, _unknown, parameter_names
+    from .errors import ParameterError
+
+    known = sorted({*parameter_names(), *SEED_NAMES})
+    for name in params:
+        if name not in known:
+            raise ParameterError(f"{where}: {_unknown(name, known)}")
+
+
 def fast_mode() -> bool:
     """Whether ``PPBOOK_FAST=1`` asks for the small grids (CI)."""
     return os.environ.get("PPBOOK_FAST", "") == "1"
@@ -46,6 +59,16 @@ def grids(fast: bool | None = None) -> dict:
     ``lt``: L × tolerance × law × supply; ``lp``: L × points per metre × law × supply;
     ``speed``: speed × tolerance × law (the seed's supply, L = 0.2 m); ``method``: spline
     ("seed") against polyline ("linear") interpolation of the planner's waypoints.
+
+    Parameters
+    ----------
+    fast : bool, optional
+        Fewer values per parameter (CI); default :func:`fast_mode`.
+
+    Returns
+    -------
+    dict
+        Sweep name -> (grid for :func:`ppbook.sweep`, list of scenario names).
     """
     fast = fast_mode() if fast is None else fast
     if fast:
@@ -123,7 +146,24 @@ def _flags(loops, reached):
 
 def run_studies(fast: bool | None = None, *, executor=None, cache_dir=None,
                 progress=True) -> Studies:
-    """Run every sweep of :func:`grids` (``lt``, ``lp``, ``speed``, ``method``)."""
+    """Run every sweep of :func:`grids` (``lt``, ``lp``, ``speed``, ``method``).
+
+    Parameters
+    ----------
+    fast : bool, optional
+        The small grids (:func:`grids`); default :func:`fast_mode`.
+    executor : concurrent.futures.Executor, optional
+        Where the runs execute (:func:`ppbook.sweep`); default a process pool.
+    cache_dir : path, optional
+        :func:`ppbook.sweep`'s on-disk cache folder.
+    progress : bool
+        Show a progress bar per sweep.
+
+    Returns
+    -------
+    Studies
+        One table per sweep; ``lp`` gains the column ``points_per_L`` (points per metre × L).
+    """
     from .sweeps import sweep
 
     tables = {}
@@ -137,9 +177,24 @@ def run_studies(fast: bool | None = None, *, executor=None, cache_dir=None,
 
 def cell_run(scenario, **params):
     """The run behind one cell of a sweep table: ``scenario`` (name or Scenario) simulated
-    with ``params`` (what :func:`ppbook.widgets.studies.cell_explorer` draws)."""
+    with ``params`` (what :func:`ppbook.widgets.studies.cell_explorer` draws).
+
+    Parameters
+    ----------
+    scenario : str or Scenario
+        A registered name (:func:`ppbook.list_scenarios`) or a Scenario.
+    **params
+        The cell's parameters by name (:func:`ppbook.config.parameter_names` or the seed's),
+        e.g. ``law="seed", lookahead=0.2, waypoint_tolerance=0.05``; an unknown name raises
+        ParameterError before anything is simulated.
+
+    Returns
+    -------
+    Run
+    """
     from .scenario import get_scenario
 
+    _check_parameter_names(params, "cell_run")
     return get_scenario(scenario).simulate(**params)
 
 
@@ -167,11 +222,24 @@ def seed_figures(**params) -> SeedFigures:
 
     Table columns: path, figure, L [m], tolerance [m], reached, time [s], RMS and max [mm],
     ω reversals per metre, overshoot [mm], loops, saturated [%].
+
+    Parameters
+    ----------
+    **params
+        Further parameters by name for every run (:func:`ppbook.config.parameter_names` or
+        the seed's, e.g. ``actuator_tau=0.1``); an unknown name raises ParameterError before
+        any run.
+
+    Returns
+    -------
+    SeedFigures
+        The table and the runs, keyed by (path, panel label).
     """
     import pandas as pd
 
     from .scenario import get_scenario
 
+    _check_parameter_names(params, "seed_figures")
     rows, runs = [], {}
     for path, pairs in SEED_PAIRS.items():
         scenario = get_scenario(path)
@@ -198,6 +266,23 @@ def sampled_stability_limit(v=0.22, law="seed", dt=0.05, *, lo=0.005, hi=1.0) ->
 
     :func:`ppbook.analysis.discretise` of :func:`ppbook.analysis.pure_pursuit_linear_model`;
     below this L the linear model predicts a growing oscillation.
+
+    Parameters
+    ----------
+    v : float
+        Speed [m/s].
+    law : {"seed", "textbook"}
+        The control law (:func:`ppbook.analysis.pure_pursuit_linear_model`).
+    dt : float
+        Control period [s] (0.05: the seed's 20 Hz).
+    lo, hi : float
+        The bracket of L [m] searched; ``hi`` must be stable (``lo`` is returned when it is
+        stable too).
+
+    Returns
+    -------
+    float
+        L [m], to about 1e-12 m of the bracket.
     """
     from .analysis import discretise, pure_pursuit_linear_model
 
@@ -222,6 +307,22 @@ def oscillation_table(lookaheads=(0.03, 0.05, 0.06, 0.1, 0.14, 0.2), *, speed=0.
     (:func:`ppbook.analysis.minimum_lookahead_for_saturation`), and the simulated ω reversals
     per metre on ``path`` for each actuator lag τ [s] in ``lags`` (the ideal robot has none;
     Gazebo's has some).
+
+    Parameters
+    ----------
+    lookaheads : sequence of float
+        The L values [m].
+    speed : float
+        ``speed_normal`` [m/s] of the model and the runs.
+    path : str or Scenario
+        The path simulated (a registered name or a Scenario).
+    lags : sequence of float
+        Actuator lags τ [s] (``actuator_tau``) of the simulated runs; one column pair each.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per (law, supply, L).
     """
     import pandas as pd
 
@@ -251,11 +352,30 @@ def oscillation_table(lookaheads=(0.03, 0.05, 0.06, 0.1, 0.14, 0.2), *, speed=0.
 def stopping_table(taus=(0.0, 0.1, 0.2), *, path="simple", **params):
     """The seed's 5.9: after the stop the robot rolls on ("por la inercia"). Distance driven
     after the stop signal [m] and final position past the goal [m] for actuator lags τ [s],
-    against the first-order lag's prediction v·τ (the distance a lag of τ coasts from v)."""
+    against the first-order lag's prediction v·τ (the distance a lag of τ coasts from v).
+
+    Parameters
+    ----------
+    taus : sequence of float
+        Actuator lags τ [s] (``actuator_tau``), one row each.
+    path : str or Scenario
+        The path simulated (a registered name or a Scenario).
+    **params
+        Further parameters by name (:func:`ppbook.config.parameter_names` or the seed's),
+        overriding the seed's node (:data:`SEED_NODE`); an unknown name raises ParameterError
+        before any run.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per τ: the speed at the stop [m/s], v·τ [m], the distance driven after the
+        stop [m] and the final position past the goal [m].
+    """
     import pandas as pd
 
     from .scenario import get_scenario
 
+    _check_parameter_names(params, "stopping_table")
     scenario = get_scenario(path)
     rows = []
     for tau in taus:
@@ -276,7 +396,19 @@ def curvature_shortfall(run) -> float:
     """Median ratio of the commanded curvature w/v to the curvature 2·dy/d² of the arc that
     would pass through the held target (d: the robot–target distance), over controlled ticks
     that turn. Below 1 the robot turns too gently to reach the target; the textbook law
-    commands 2·dy/L², i.e. a ratio (d/L)², below 1 as soon as the robot is closer than L."""
+    commands 2·dy/L², i.e. a ratio (d/L)², below 1 as soon as the robot is closer than L.
+
+    Parameters
+    ----------
+    run : Run
+        A simulated run (its log's ``x``, ``y``, ``target_x``, ``target_y`` [m], ``dy`` [m],
+        ``v`` [m/s], ``w`` [rad/s] and ``stop``).
+
+    Returns
+    -------
+    float
+        The median ratio [-].
+    """
     log = run.log[~run.log["stop"]]
     d2 = (log["target_x"] - log["x"]) ** 2 + (log["target_y"] - log["y"]) ** 2
     dy = log["dy"]
@@ -288,7 +420,22 @@ def curvature_shortfall(run) -> float:
 
 def loop_explanation(lookahead=0.2, tolerance=0.05, *, path="l_path"):
     """Figure 5.10 in ppbook: both laws with the seed's supply on ``path``: loops, the
-    curvature ratio (:func:`curvature_shortfall`) and the law's gain against the textbook's."""
+    curvature ratio (:func:`curvature_shortfall`) and the law's gain against the textbook's.
+
+    Parameters
+    ----------
+    lookahead : float
+        L [m].
+    tolerance : float
+        ``waypoint_tolerance`` [m].
+    path : str or Scenario
+        The path simulated (a registered name or a Scenario).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per law.
+    """
     import pandas as pd
 
     from .scenario import get_scenario
@@ -308,7 +455,21 @@ def loop_explanation(lookahead=0.2, tolerance=0.05, *, path="l_path"):
 
 
 def min_loop_free_tolerance(df, *, by=("law", "scenario", "lookahead")):
-    """Smallest tolerance [m] per group whose run reached the goal without a loop (NaN if none)."""
+    """Smallest tolerance [m] per group whose run reached the goal without a loop (NaN if none).
+
+    Parameters
+    ----------
+    df : pandas.DataFrame
+        A sweep table with the columns ``waypoint_tolerance`` [m], ``reached_goal``, ``loops``,
+        ``error`` and those of ``by``.
+    by : sequence of str
+        The columns that form the groups.
+
+    Returns
+    -------
+    pandas.Series
+        Indexed by ``by``, named "min loop-free tolerance [m]".
+    """
     ok = df[(df["error"] == "") & df["reached_goal"].astype(bool) & (df["loops"] == 0)]
     out = ok.groupby(list(by))["waypoint_tolerance"].min()
     full = df.groupby(list(by))["waypoint_tolerance"].min() * np.nan
@@ -331,19 +492,38 @@ def simulate_scheduled(scenario, *, l_max=0.5, l_min=0.1, gain=1.0, **params):
     gain : float
         ``curvature_gain`` [-] (0: a fixed L = ``l_max``).
     **params
-        Any other parameter by name.
+        Any other parameter by name (:func:`ppbook.config.parameter_names` or the seed's); an
+        unknown name raises ParameterError before the run.
 
     Returns
     -------
     Run
     """
+    _check_parameter_names(params, "simulate_scheduled")
     return scenario.simulate(**params, lookahead=l_max, curvature_gain=gain,
                              curvature_min_lookahead=l_min)
 
 
 def adaptive_vs_fixed(paths=None, *, l_max=0.35, l_min=0.1, gain=2.0, tolerance=0.05):
     """The curvature-adaptive L against a fixed L = ``l_max`` and L = ``l_min`` on each path
-    (the seed's node, tolerance ``tolerance`` [m]): reached, loops, RMS [mm], time [s]."""
+    (the seed's node, tolerance ``tolerance`` [m]): reached, loops, RMS [mm], time [s].
+
+    Parameters
+    ----------
+    paths : list of str or Scenario, optional
+        Default: the seed's three paths (:data:`PATHS`) and :func:`held_out_scenarios`.
+    l_max, l_min : float
+        The adaptive L's longest and shortest L [m], also the two fixed L compared.
+    gain : float
+        ``curvature_gain`` [-] of the adaptive L.
+    tolerance : float
+        ``waypoint_tolerance`` [m] of every run.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Three rows per path (fixed ``l_max``, fixed ``l_min``, adaptive).
+    """
     import pandas as pd
 
     from .scenario import get_scenario
@@ -370,7 +550,19 @@ def adaptive_vs_fixed(paths=None, *, l_max=0.35, l_min=0.1, gain=2.0, tolerance=
 
 def cost(metrics) -> float:
     """The tuner's score of a run [m]: RMS cross-track + 1 m if it missed the goal, looped or
-    stalled (so a failing run never wins)."""
+    stalled (so a failing run never wins).
+
+    Parameters
+    ----------
+    metrics : mapping
+        A run's metrics (:attr:`ppbook.Run.metrics` or a sweep row): ``rms_cross_track`` [m],
+        ``reached_goal``, ``loops`` and ``stagnated``.
+
+    Returns
+    -------
+    float
+        The score [m].
+    """
     bad = (not metrics["reached_goal"]) or metrics["loops"] > 0 or metrics["stagnated"]
     return float(metrics["rms_cross_track"]) + (1.0 if bad else 0.0)
 
@@ -418,6 +610,29 @@ def tune(scenarios, kind="fixed", *, start=None, maxiter=60, executor=None, fast
     ``scipy.optimize.minimize`` (Nelder–Mead, in log L) polishes it with direct runs.
     ``robust=True`` scores each setting by its worst cost under :data:`MARGINS` (L 15 % shorter,
     half the tolerance), so the optimum keeps a margin from the looping region.
+
+    Parameters
+    ----------
+    scenarios : list of str or Scenario
+        The training paths.
+    kind : {"fixed", "adaptive"}
+        What is tuned: L [m] and ``waypoint_tolerance`` [m], or l_max [m], ``curvature_gain``
+        [-] and ``waypoint_tolerance`` [m].
+    start : dict, optional
+        The starting point (the names of ``kind``); default the coarse sweep's best cell
+        (``fixed``) or l_max 0.3 m, gain 1, tolerance 0.05 m (``adaptive``).
+    maxiter : int
+        Nelder–Mead iterations (a sixth with ``fast``).
+    executor : concurrent.futures.Executor, optional
+        Where the coarse sweep's runs execute (:func:`ppbook.sweep`).
+    fast : bool, optional
+        A smaller coarse grid and fewer iterations; default :func:`fast_mode`.
+    robust : bool
+        Score each setting by its worst cost under :data:`MARGINS`.
+
+    Returns
+    -------
+    Tuned
     """
     from scipy.optimize import minimize
 
@@ -491,7 +706,24 @@ def tune(scenarios, kind="fixed", *, start=None, maxiter=60, executor=None, fast
 def held_out_comparison(train=PATHS, held_out=None, *, fast=None):
     """Tuned on ``train``, scored on ``held_out``: the seed's pair (0.2, 0.05), the best fixed
     pair, the same tuned with a margin (``robust``), the tuned curvature-adaptive L, and (a
-    bound) the fixed pair tuned on each held-out path itself. Returns (table, settings)."""
+    bound) the fixed pair tuned on each held-out path itself. Returns (table, settings).
+
+    Parameters
+    ----------
+    train : sequence of str or Scenario
+        The tuner's training paths; default the seed's three (:data:`PATHS`).
+    held_out : list of str or Scenario, optional
+        The paths scored; default :func:`held_out_scenarios`.
+    fast : bool, optional
+        The tuner's fast mode (:func:`tune`); default :func:`fast_mode`.
+
+    Returns
+    -------
+    table : pandas.DataFrame
+        One row per (held-out path, setting): reached, loops, RMS [mm], :func:`cost` [m].
+    settings : dict
+        ``fixed``, ``robust`` and ``adaptive``: the trained :class:`Tuned` settings.
+    """
     import pandas as pd
 
     held_out = held_out_scenarios() if held_out is None else held_out
@@ -526,7 +758,30 @@ def _rel(a, b):
 def findings(studies: Studies, figures: SeedFigures, oscillation, loops, end_table,
              stopping=None, comparison=None):
     """The claims of the seed's 4.1, 5.5, 5.6, 5.9 and 5.10, each with its measurement and a
-    computed verdict (:class:`ppbook.Finding`), from the tables notebook 06 shows."""
+    computed verdict (:class:`ppbook.Finding`), from the tables notebook 06 shows.
+
+    Parameters
+    ----------
+    studies : Studies
+        The sweeps (:func:`run_studies`).
+    figures : SeedFigures
+        The seed's figures (:func:`seed_figures`).
+    oscillation : pandas.DataFrame
+        :func:`oscillation_table`.
+    loops : pandas.DataFrame
+        :func:`loop_explanation`.
+    end_table : pandas.DataFrame
+        The end-of-path table with the columns ``L [m]``, ``adaptive end L``, ``reached goal``
+        and ``time [s]`` (:func:`ppbook.studies.end_of_path_table`).
+    stopping : pandas.DataFrame, optional
+        :func:`stopping_table`; adds the 5.9 inertia finding.
+    comparison : pandas.DataFrame, optional
+        The table of :func:`held_out_comparison`; adds the tuner's three findings.
+
+    Returns
+    -------
+    list of Finding
+    """
     from .findings import Finding, verdict
 
     out = []

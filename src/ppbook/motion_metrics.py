@@ -53,6 +53,20 @@ def path_projection(points, path):
 
     The path is densified to 1 cm; the sign is that of the cross product of the local tangent
     with the point's offset (positive on the path's left, as the robot frame's y).
+
+    Parameters
+    ----------
+    points : array (N, 2) or (2,)
+        Positions (x, y) [m], e.g. the log's robot positions.
+    path : array (M, 2)
+        The path's waypoints (x, y) [m], joined by straight segments.
+
+    Returns
+    -------
+    s : array (N,)
+        Arc length [m] along ``path`` of each point's nearest path sample.
+    offset : array (N,)
+        Signed distance [m] to that sample (left of the path +).
     """
     from scipy.spatial import cKDTree
 
@@ -66,6 +80,13 @@ def path_projection(points, path):
 
 def reversals_per_metre(reversals: int, driven: float) -> float:
     """ω sign reversals per metre driven [1/m] (0 when nothing was driven).
+
+    Parameters
+    ----------
+    reversals : int
+        Sign reversals of the commanded ω (:func:`ppbook.metrics.sign_reversals`).
+    driven : float
+        Distance driven [m].
 
     >>> reversals_per_metre(6, 3.0)
     2.0
@@ -81,6 +102,13 @@ def overshoot(signed_error, deadband: float = LOBE_DEADBAND) -> float:
     to no lobe). The first lobe is the approach (or the corner cut); each later lobe exists only
     because the robot crossed the path and swung to the other side, which is what an
     oscillating or under-damped tracker does. 0 when the robot never crossed the path.
+
+    Parameters
+    ----------
+    signed_error : array (N,)
+        Signed cross-track error [m] per tick (left of the path +; :func:`path_projection`).
+    deadband : float
+        |e| [m] below which a sample counts as on the path (:data:`LOBE_DEADBAND`).
 
     >>> e = [0.0, 0.05, 0.1, 0.05, -0.02, -0.04, -0.01, 0.008, 0.0]
     >>> overshoot(e)
@@ -104,6 +132,13 @@ def loops_per_target(target_index, yaw) -> int:
     stretches' counts are summed. Tracking a path turns the heading by the path's own bends,
     which a held target spans only when it is less than one turn, so a count > 0 means the
     robot circled a waypoint it could not reach.
+
+    Parameters
+    ----------
+    target_index : array (N,) of int
+        Index of the held target per tick (the log's ``target_index``).
+    yaw : array (N,)
+        Heading [rad] per tick (wrapped or not; it is unwrapped here).
     """
     idx = np.asarray(target_index)
     if len(idx) == 0:
@@ -123,6 +158,17 @@ def longest_stall(t, progress, moving=None, eps: float = PROGRESS_EPS) -> float:
     maximum is used, so driving back and forth does not count as progress. ``moving`` (bool per
     tick, e.g. not stopped) restricts the count to controlled ticks. The seed's 5.5: with L
     large against the waypoints ahead the robot "se queda atascado" (progress stops).
+
+    Parameters
+    ----------
+    t : array (N,)
+        Time [s] per tick.
+    progress : array (N,)
+        Arc length [m] of the robot's projection on the path per tick (:func:`path_projection`).
+    moving : array (N,) of bool, optional
+        Ticks to count (e.g. before the stop signal); default all.
+    eps : float
+        Smallest gain of the best progress [m] that ends a stall (:data:`PROGRESS_EPS`).
 
     >>> t = np.arange(0, 10.0, 1.0)
     >>> longest_stall(t, [0, 1, 2, 2, 2, 2, 2.01, 3, 4, 5])   # stalled from t = 2 s to 7 s
@@ -148,6 +194,13 @@ def past_goal(xy_final, path) -> float:
     """Signed distance [m] of the final position beyond the goal, along the path's last
     direction (> 0: the robot rolled past the goal; the seed's 5.9 "distancia extra").
 
+    Parameters
+    ----------
+    xy_final : (x, y)
+        The robot's final position [m].
+    path : array (M, 2)
+        The path's waypoints (x, y) [m]; its last point is the goal.
+
     >>> past_goal([2.1, 0.02], [[0, 0], [2, 0]])
     0.1
     """
@@ -167,6 +220,19 @@ def motion_metrics(log, path) -> dict:
     (:func:`longest_stall` over controlled ticks), stagnated (stagnation_time >=
     :data:`STAGNATION_S`), stop_travel [m] (distance driven after the stop signal, 0 when it
     never came), past_goal [m] (:func:`past_goal`).
+
+    Parameters
+    ----------
+    log : pandas.DataFrame
+        A run's log (:attr:`ppbook.Run.log`): columns ``t`` [s], ``x``, ``y`` [m], ``yaw``
+        [rad], ``w`` [rad/s], ``stop`` and ``target_index``.
+    path : array (M, 2)
+        The local path's waypoints (x, y) [m] the run tracked.
+
+    Returns
+    -------
+    dict
+        The metrics named above.
     """
     from .geometry import polyline_length
     from .metrics import sign_reversals

@@ -321,6 +321,16 @@ def register_scenario(name: str, factory, *, replace: bool = False) -> None:
 
     The hook for missions defined elsewhere (the chapter-6 experiments with obstacles and the
     replanner); ``replace=True`` overwrites an existing name.
+
+    Parameters
+    ----------
+    name : str
+        The name :func:`get_scenario` and ``ppbook experiment NAME`` use.
+    factory : Scenario or callable
+        The scenario, or a zero-argument callable returning one (called on first use).
+    replace : bool
+        Overwrite a scenario already registered under ``name`` (otherwise that raises
+        ParameterError).
     """
     require(isinstance(name, str) and name, "a scenario name must be a non-empty string")
     require(replace or name not in _REGISTRY,
@@ -335,7 +345,22 @@ def list_scenarios() -> list[str]:
 
 
 def get_scenario(name) -> Scenario:
-    """The named scenario (a Scenario passes through); unknown names list close matches."""
+    """The named scenario (a Scenario passes through); unknown names list close matches.
+
+    Parameters
+    ----------
+    name : str or Scenario
+        A registered name (:func:`list_scenarios`), or a Scenario, returned unchanged.
+
+    Returns
+    -------
+    Scenario
+
+    Raises
+    ------
+    ParameterError
+        ``name`` is not registered (the message names close matches).
+    """
     if isinstance(name, Scenario):
         return name
     if name not in _REGISTRY:

@@ -86,7 +86,20 @@ def _scenarios(scenarios) -> list:
 
 
 def run_key(scenario, params: dict) -> str:
-    """The cache key of one run: scenario, parameters and ppbook's version (hex digest)."""
+    """The cache key of one run: scenario, parameters and ppbook's version (hex digest).
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The run's scenario (its :meth:`ppbook.Scenario.key` enters the key).
+    params : dict
+        The run's parameters (name -> value), as :func:`sweep` passes them.
+
+    Returns
+    -------
+    str
+        32 hex digits; the name of the run's cache file.
+    """
     from . import __version__
 
     text = json.dumps({"scenario": scenario.key(),
@@ -136,7 +149,20 @@ def _clean(value):
 
 def run_one(scenario, params: dict) -> dict:
     """Simulate one run of a sweep (in a worker): ``{"metrics": {...}, "error": None}``, or
-    ``{"metrics": None, "error": "ErrorType: message"}`` when the run raised an Exception."""
+    ``{"metrics": None, "error": "ErrorType: message"}`` when the run raised an Exception.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The mission to simulate.
+    params : dict
+        Parameters by name, passed to :meth:`ppbook.Scenario.simulate`.
+
+    Returns
+    -------
+    dict
+        ``metrics`` (plain JSON-able values, :func:`ppbook.metrics.run_metrics`) and ``error``.
+    """
     try:
         run = scenario.simulate(**params)
     except Exception as exc:  # noqa: BLE001 - a failing run is reported in its row
@@ -262,7 +288,29 @@ def sweep(grid, scenarios=None, *, executor=None, cache_dir=None, progress=True)
 
 def best_rows(df, by="rms_cross_track", *, group="scenario", require_goal=True):
     """The best row of each ``group`` by the smallest ``by`` (only runs that reached the goal
-    and did not fail, when ``require_goal``)."""
+    and did not fail, when ``require_goal``).
+
+    Parameters
+    ----------
+    df : pandas.DataFrame
+        A :func:`sweep` table.
+    by : str
+        The metric column to minimise, e.g. ``"rms_cross_track"`` [m].
+    group : str or list of str
+        The column(s) whose groups each give one row.
+    require_goal : bool
+        Keep only runs that reached the goal (failed runs are always dropped).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per group.
+
+    Raises
+    ------
+    ParameterError
+        No run qualifies.
+    """
     ok = df[df["error"] == ""]
     if require_goal:
         ok = ok[ok["reached_goal"].astype(bool)]
@@ -272,7 +320,39 @@ def best_rows(df, by="rms_cross_track", *, group="scenario", require_goal=True):
 
 def pivot(df, index, columns, values="rms_cross_track", **where):
     """A 2-D table of ``values`` over two parameters (rows ``index``, columns ``columns``),
-    after selecting rows whose columns equal ``where`` (e.g. ``law="seed"``)."""
+    after selecting rows whose columns equal ``where`` (e.g. ``law="seed"``).
+
+    Parameters
+    ----------
+    df : pandas.DataFrame
+        A :func:`sweep` table.
+    index, columns : str
+        The parameter columns giving the table's rows and columns (e.g. ``"lookahead"`` [m],
+        ``"waypoint_tolerance"`` [m]).
+    values : str
+        The metric column in the cells (the first value of each cell).
+    **where
+        Column name -> value the selected rows must equal, e.g. ``scenario="simple"``; a
+        name that is not a column of ``df`` raises ParameterError.
+
+    Returns
+    -------
+    pandas.DataFrame
+
+    Raises
+    ------
+    ParameterError
+        A ``where`` name that is not a column, or no row matches.
+
+    >>> import pandas as pd
+    >>> df = pd.DataFrame({"law": ["seed", "seed", "textbook"], "lookahead": [0.2, 0.2, 0.2],
+    ...                    "waypoint_tolerance": [0.05, 0.1, 0.05], "rms": [1.0, 2.0, 3.0]})
+    >>> pivot(df, "lookahead", "waypoint_tolerance", "rms", law="seed").to_numpy().tolist()
+    [[1.0, 2.0]]
+    """
+    from .errors import check_keywords
+
+    check_keywords(where, [str(c) for c in df.columns], "pivot")
     sel = df
     for name, value in where.items():
         sel = sel[sel[name] == value]

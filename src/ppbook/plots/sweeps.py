@@ -14,12 +14,27 @@ def plot_heatmap(table, ax=None, *, value_label="RMS cross-track [mm]", scale=10
     table : pandas.DataFrame
         Rows and columns are the two parameters (``index.name``, ``columns.name`` label the
         axes), cells the metric (:func:`ppbook.sweeps.pivot`).
+    ax : matplotlib Axes, optional
+        Where to draw; default a new figure.
+    value_label : str
+        The colour bar's label, with its unit (display units, after ``scale``).
     scale : float
         Factor applied to the values for display (1000: m -> mm).
     flags : pandas.DataFrame of str, optional
         Same shape: a short mark per cell drawn under the number ("loop", "miss").
     vmax : float, optional
         Colour-scale ceiling (display units); larger values saturate the colour.
+        Default: the 95th percentile of the finite values.
+    title : str, optional
+        The axes' title.
+    cmap : str
+        Matplotlib colour map (the colour scale starts at 0).
+    fmt : str
+        Format of the number written in each cell (display units), e.g. ``"{:.0f}"``.
+
+    Returns
+    -------
+    matplotlib Axes
     """
     import matplotlib.pyplot as plt
 
@@ -57,7 +72,22 @@ def _axis_label(name):
 
 
 def plot_runs_side_by_side(runs: dict, *, title=None, ncols=None):
-    """One panel per run (the seed's grafica.py figure), titled by the dict's keys."""
+    """One panel per run (the seed's grafica.py figure), titled by the dict's keys.
+
+    Parameters
+    ----------
+    runs : dict
+        Panel title -> Run (:meth:`ppbook.Run.plot` draws each; only the first panel keeps its
+        legend).
+    title : str, optional
+        The figure's title.
+    ncols : int, optional
+        Panels per row; default all in one row.
+
+    Returns
+    -------
+    matplotlib Figure
+    """
     import matplotlib.pyplot as plt
 
     n = len(runs)

@@ -23,7 +23,23 @@ def _prefer(options, value):
 def cell_explorer(df, *, kind_parameter="waypoint_tolerance", height=None):
     """Dropdowns over a sweep table's scenario, law, supply, L and ``kind_parameter``
     (waypoint tolerance [m] or points per metre [1/m]); each choice re-simulates that cell and
-    draws the seed's figure, titled with the cell's metrics."""
+    draws the seed's figure, titled with the cell's metrics.
+
+    Parameters
+    ----------
+    df : pandas.DataFrame
+        A sweep table of :func:`ppbook.lookahead_studies.run_studies` (``lt`` or ``lp``): columns
+        ``scenario``, ``law``, ``target``, ``lookahead`` [m] and ``kind_parameter``.
+    kind_parameter : str
+        The second swept parameter: ``"waypoint_tolerance"`` [m] or ``"points_per_m"`` [1/m].
+    height : str, optional
+        CSS minimum height of the figure area (e.g. ``"520px"``); default the first figure's.
+
+    Returns
+    -------
+    ipywidgets.VBox
+        The dropdowns above the figure of the chosen cell (``.refresh()`` redraws).
+    """
     from ..lookahead_studies import cell_run
 
     def values(name):
