@@ -5,7 +5,7 @@ notebook, runs all cells, and then
 - no error output and no "Error displaying widget" anywhere on the page;
 - every explorer's figure is crisp (image natural width >= its displayed width) and fits the
   window with its controls;
-- every animation's image has a non-zero size on screen;
+- every animation's image has a non-zero size on screen, and ppbook's player plays;
 - in every explorer, one slider is moved with the keyboard and the figure must change; the time
   from the key press to the new image is measured (printed, and kept under a generous bound);
 - screenshots go to the pytest tmp folder (``PPBOOK_UPDATE_SCREENSHOT=1`` also refreshes
@@ -184,6 +184,14 @@ _SCROLL_TO_TOP = """(e) => {
 }"""
 
 
+def _scroll_to_top(page, locator):
+    """Scroll the notebook so ``locator`` is at the top; twice, since cells scrolled past get
+    their real heights (content-visibility estimates them) and move the target."""
+    for _ in range(3):
+        locator.evaluate(_SCROLL_TO_TOP)
+        page.wait_for_timeout(250)
+
+
 def _run_all(page, url):
     page.goto(url)
     page.wait_for_selector(".jp-Notebook")
@@ -200,8 +208,7 @@ def _move_slider(page, index):
     out = page.locator(f"[data-ppbook-explorer='{index}']")
     handle = out.locator(".widget-slider .noUi-handle, .widget-slider .slider-handle").first
     handle.focus()
-    out.evaluate(_SCROLL_TO_TOP)  # the explorer's controls and figure in view, as a student has it
-    page.wait_for_timeout(300)  # let the scroll settle
+    _scroll_to_top(page, out)  # the explorer's controls and figure in view, as a student has it
     t0 = page.evaluate(_WATCH, index)
     page.keyboard.press("ArrowRight")
     page.wait_for_function("() => window.__ppbookChanged !== null",
@@ -228,9 +235,22 @@ def test_notebook_in_jupyterlab(path, lab, browser, shots):
                     f"{path.name}: explorer figure enlarged (blurry): {image}")
                 assert image["shownHeight"] <= VIEWPORT["height"] - 300, (
                     f"{path.name}: explorer figure too tall for the window: {image}")
-        for anim in page.evaluate(_ANIMATIONS):
+        animations = page.evaluate(_ANIMATIONS)
+        for anim in animations:
             assert anim["width"] > 0 and anim["height"] > 0, (
                 f"{path.name}: an animation is blank on screen: {anim}")
+        if animations:
+            first = page.locator(".ppbook-animation, .animation").first
+            _scroll_to_top(page, first)
+            page.screenshot(path=str(shots / f"{path.stem}_animation.png"))
+            player = page.locator(".ppbook-animation").first
+            if player.count():  # it plays: the frame and its time move on
+                shown = player.locator("img").get_attribute("src")
+                player.locator("button[data-act=play]").click()
+                page.wait_for_function(
+                    "(s) => document.querySelector('.ppbook-animation img').src !== s",
+                    arg=shown, timeout=10_000)
+                player.locator("button[data-act=play]").click()  # pause
 
         latencies = []
         for explorer in explorers:
