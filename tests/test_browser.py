@@ -209,11 +209,16 @@ def _move_slider(page, index):
     handle = out.locator(".widget-slider .noUi-handle, .widget-slider .slider-handle").first
     handle.focus()
     _scroll_to_top(page, out)  # the explorer's controls and figure in view, as a student has it
+    top = handle.evaluate("e => e.getBoundingClientRect().top")
     t0 = page.evaluate(_WATCH, index)
     page.keyboard.press("ArrowRight")
     page.wait_for_function("() => window.__ppbookChanged !== null",
                            timeout=int(1000 * SLIDER_LATENCY_LIMIT_S) + 1000, polling="raf")
-    return (page.evaluate("() => window.__ppbookChanged") - t0) / 1000.0
+    latency = (page.evaluate("() => window.__ppbookChanged") - t0) / 1000.0
+    page.wait_for_timeout(200)
+    moved = handle.evaluate("e => e.getBoundingClientRect().top") - top
+    assert abs(moved) < 1.0, f"the page jumped {moved:.0f} px when the figure was redrawn"
+    return latency
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])
