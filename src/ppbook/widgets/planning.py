@@ -18,9 +18,9 @@ def planner_explorer(costmap_or_gridmap, start, goal, *, algorithm="lazy_theta_s
                      height=None):
     """Dropdown for the algorithm, a cost_weight slider and start/goal sliders [m].
 
-    ``cost_weight`` starts at 1 (the seed's cost-aware search), inside the slider's 0–20, so it
-    can be moved both ways; 0 is the plain search. A start or goal moved into a blocked cell
-    prints the planner's message instead of a figure.
+    ``cost_weight`` starts at 1 (a cost-aware search, as the seed's costlazythetastar), inside
+    the slider's 0–20, so it can be moved both ways; 0 is the plain search. A start or goal
+    moved into a blocked cell prints the planner's message instead of a figure.
     Returns the explorer VBox (``.refresh()`` redraws, ``.controls`` holds the widgets).
     """
     gridmap = getattr(costmap_or_gridmap, "gridmap", costmap_or_gridmap)
