@@ -77,20 +77,23 @@ def figure_png(fig, *, max_width=MAX_WIDTH, max_height=MAX_HEIGHT, pixel_ratio=P
     fig.set_dpi(css_dpi * pixel_ratio)
     canvas = FigureCanvasAgg(fig)
     canvas.draw()
-    rgb = np.asarray(canvas.buffer_rgba())[..., :3]
-    background = np.round(255 * np.asarray(to_rgba(fig.get_facecolor())[:3])).astype(np.uint8)
-    ink = (rgb != background).any(axis=-1)
+    rgba = np.asarray(canvas.buffer_rgba())
+    background = np.round(255 * np.asarray(to_rgba(fig.get_facecolor()))).astype(np.uint8)
+    ink = rgba.view(np.uint32)[..., 0] != background.view(np.uint32)[0]  # one compare a pixel
     rows, cols = np.flatnonzero(ink.any(axis=1)), np.flatnonzero(ink.any(axis=0))
+    height, width = ink.shape
+    box = (0, 0, width, height)
     if rows.size:
         pad = int(margin * pixel_ratio)
-        top, bottom = max(rows[0] - pad, 0), min(rows[-1] + 1 + pad, rgb.shape[0])
-        left, right = max(cols[0] - pad, 0), min(cols[-1] + 1 + pad, rgb.shape[1])
-        rgb = rgb[top:bottom, left:right]
+        box = (max(cols[0] - pad, 0), max(rows[0] - pad, 0),
+               min(cols[-1] + 1 + pad, width), min(rows[-1] + 1 + pad, height))
+    image = Image.frombuffer("RGBA", (width, height), rgba, "raw", "RGBA", 0, 1).crop(box)
+    if background[3] < 255:  # a transparent figure: show it on white, as the notebook does
+        image = Image.alpha_composite(Image.new("RGBA", image.size, "white"), image)
     buffer = io.BytesIO()
-    Image.fromarray(np.ascontiguousarray(rgb)).save(buffer, format="PNG", compress_level=1)
-    height, width = rgb.shape[:2]
-    return (buffer.getvalue(), int(round(width / pixel_ratio)),
-            int(round(height / pixel_ratio)))
+    image.convert("RGB").save(buffer, format="PNG", compress_level=1)
+    return (buffer.getvalue(), int(round((box[2] - box[0]) / pixel_ratio)),
+            int(round((box[3] - box[1]) / pixel_ratio)))
 
 
 class _LayoutCache:
