@@ -24,8 +24,7 @@ def triple_explorer(preset="increasing x", *, height=None):
     for k, (x, y) in enumerate(start):
         controls[f"x{k}"] = float_slider(x, -1.0, 3.0, 0.05, f"P{k + 1} x [m]")
         controls[f"y{k}"] = float_slider(y, -1.0, 3.0, 0.05, f"P{k + 1} y [m]")
-    choice = dropdown(presets, preset, "case",  # a row of its own, above the x | y pairs
-                      layout=W.Layout(width=CONTROL_WIDTH, grid_column="1 / -1"))
+    choice = dropdown(presets, preset, "case", layout=W.Layout(width=CONTROL_WIDTH))
 
     muted = {"on": False}  # while a preset moves the six sliders, draw once at the end
 
@@ -45,8 +44,7 @@ def triple_explorer(preset="increasing x", *, height=None):
         box.refresh()
 
     choice.observe(apply, names="value")
-    grid = box.children[0]
-    grid.children = (choice, *grid.children)
+    box.children = (choice, *box.children)  # a row of its own, above the x | y pairs
     box.preset = choice
     return box
 
