@@ -22,7 +22,7 @@ RETURN_COLOR = "tab:purple"
 MODE_COLORS = {1: "#fde0c5", 2: "#d4ecd4", 3: "#dcd6f0"}
 
 
-def draw_obstacles(ax, obstacles, *, t=None, label="obstacle (unknown to the planner)"):
+def draw_obstacles(ax, obstacles, *, t=None, label="obstacle (not in the map)"):
     """Draw Box / Cylinder obstacles; those not yet present at ``t`` [s] with a dashed outline.
 
     Returns the list of patches.

@@ -17,7 +17,8 @@ ODOM_COLOR = "gold"
 
 def plot_run(run, ax=None, *, waypoints=None, show_map=True, title=None, odometry=True,
              legend="best"):
-    """The seed's grafica.py figure: global waypoints red, local blue, odometry yellow.
+    """The seed's grafica.py figure: global waypoints red, local blue, odometry yellow; with the
+    replanner, the obstacles and the appended local waypoints too (the seed's figure 4.15).
 
     Parameters
     ----------
@@ -27,6 +28,8 @@ def plot_run(run, ax=None, *, waypoints=None, show_map=True, title=None, odometr
         Global waypoints to draw; default ``run.waypoints`` (the Plan's), if any.
     show_map : bool
         Draw ``run.gridmap`` underneath when the run has one.
+    title : str, optional
+        Default: controller, stop reason and RMS error.
     odometry : bool
         Draw the whole odometry trace (the animation draws its own growing trail instead).
     legend : str or None
@@ -42,6 +45,13 @@ def plot_run(run, ax=None, *, waypoints=None, show_map=True, title=None, odometr
         plot_gridmap(run.gridmap, ax=ax, zorder=0)
     path = np.asarray(run.path)
     ax.plot(path[:, 0], path[:, 1], ".", color=LOCAL_COLOR, ms=3, label="local waypoints")
+    if getattr(run, "obstacles", ()):
+        from .replanner import REPLANNED_COLOR, draw_obstacles
+
+        draw_obstacles(ax, run.obstacles)
+        for k, seg in enumerate(run.appended):
+            ax.plot(seg[:, 0], seg[:, 1], ".", color=REPLANNED_COLOR, ms=3,
+                    label="appended by the replanner" if k == 0 else None)
     wp = run.waypoints if waypoints is None else np.asarray(waypoints, dtype=float)
     if wp is not None:
         ax.plot(wp[:, 0], wp[:, 1], "o", color=GLOBAL_COLOR, ms=5, label="global waypoints")
@@ -63,6 +73,13 @@ def plot_run(run, ax=None, *, waypoints=None, show_map=True, title=None, odometr
 
 def plot_response(run, axes=None, *, title=None):
     """The seed's figure 7.1.2: the error dy [m] on top, the commanded yaw rate w [rad/s] below.
+
+    Parameters
+    ----------
+    run : Run
+    axes : two matplotlib Axes, optional
+        Default: a new figure.
+    title : str, optional
 
     Returns
     -------
@@ -97,6 +114,15 @@ def animation_frames(n_ticks: int, stride: int = 4, max_frames: int = MAX_FRAMES
     The stride grows to ``ceil(n_ticks / max_frames)`` when ``n_ticks / stride`` would exceed
     the budget, so a long mission stays small; the last tick is always shown.
 
+    Parameters
+    ----------
+    n_ticks : int
+        Rows of the log.
+    stride : int
+        Show every ``stride``-th row at least (>= 1).
+    max_frames : int
+        Frame budget (>= 2).
+
     >>> animation_frames(10, stride=4)
     [0, 4, 8, 9]
     >>> len(animation_frames(1200, stride=1, max_frames=150))
@@ -113,22 +139,6 @@ def animation_frames(n_ticks: int, stride: int = 4, max_frames: int = MAX_FRAMES
     return frames
 
 
-def scan_points(scan, pose) -> np.ndarray:
-    """World points (M, 2) [m] of a lidar scan's hits seen from ``pose`` = (x, y, yaw).
-
-    ``scan`` holds one range [m] per beam, beam ``i`` at ``i · 360 / len(scan)`` degrees
-    counter-clockwise from the robot's x axis; ``inf`` or nan (no return) is left out.
-
-    >>> scan_points([1.0, float("inf"), float("inf"), float("inf")], (1.0, 2.0, 0.0)).tolist()
-    [[2.0, 2.0]]
-    """
-    r = np.asarray(scan, dtype=float)
-    angles = pose[2] + np.arange(r.size) * (2.0 * np.pi / r.size)
-    hit = np.isfinite(r)
-    return np.column_stack([pose[0] + r[hit] * np.cos(angles[hit]),
-                            pose[1] + r[hit] * np.sin(angles[hit])])
-
-
 def _scene(run, ax=None, *, trail=True, figsize=(7.6, 5.6), dpi=100):
     """Figure and ``draw(k)`` of the animation: everything but the moving parts is drawn once.
 
@@ -137,6 +147,8 @@ def _scene(run, ax=None, *, trail=True, figsize=(7.6, 5.6), dpi=100):
     import matplotlib.pyplot as plt
     from matplotlib.collections import LineCollection
     from matplotlib.patches import Circle, Polygon
+
+    from ..lidar import scan_to_world
 
     own_figure = ax is None
     if own_figure:  # room on the right for the legend, off the data
@@ -193,7 +205,7 @@ def _scene(run, ax=None, *, trail=True, figsize=(7.6, 5.6), dpi=100):
         target.set_data([tx[k]], [ty[k]])
         path_line.set_data(x[: k + 1] if trail else [], y[: k + 1] if trail else [])
         if scans is not None:
-            pts = scan_points(scans[min(k, len(scans) - 1)], pose)
+            pts = scan_to_world(scans[min(k, len(scans) - 1)], pose)[0]
             rays.set_segments([[pose[:2], p] for p in pts])
             hits.set_data(pts[:, 0], pts[:, 1])
         state = "stopped" if stop[k] else "driving"
@@ -211,10 +223,13 @@ def animate_run(run, *, stride: int = 4, max_frames: int = MAX_FRAMES, ax=None,
 
     Parameters
     ----------
+    run : Run
     stride : int
         Show every ``stride``-th tick (>= 1), or more sparsely to fit ``max_frames``.
     max_frames : int
         Frame budget (see :func:`animation_frames`), so a 60 s mission stays small.
+    ax : matplotlib Axes, optional
+        Draw into this Axes' figure instead of a new one.
     interval : int, optional
         Milliseconds between frames; default real time (shown ticks · dt).
     trail : bool
@@ -333,6 +348,7 @@ def animation_html(run, *, stride: int = 4, max_frames: int = MAX_FRAMES, interv
 
     Parameters
     ----------
+    run : Run
     stride, max_frames, trail, ax
         As in :func:`animate_run` (``ax``: draw into this Axes' figure instead of a new one).
     interval : int, optional
@@ -368,9 +384,19 @@ def save_gif(run, path, *, stride: int = 4, fps: int = 10, max_frames: int = MAX
              trail=True, ax=None) -> Path:
     """Write the animation as a GIF (Pillow), atomically (temp file + ``os.replace``).
 
-    ``fps`` frames per second; ``stride``, ``max_frames``, ``trail`` and ``ax`` as in
-    :func:`animation_html`.
-    Returns the path.
+    Parameters
+    ----------
+    run : Run
+    path : str or Path
+        The GIF file to write.
+    stride, max_frames, trail, ax
+        As in :func:`animate_run`.
+    fps : int
+        Frames per second.
+
+    Returns
+    -------
+    Path
     """
     from ..errors import require
 
