@@ -51,7 +51,8 @@ def test_bag_holds_every_tick_with_the_runs_stamps_poses_and_commands(run, tmp_p
     topics = _read(out)
     n = len(run.log)
     assert {k: len(v) for k, v in topics.items()} == {
-        "/odom": n, "/cmd_vel": n, "/tf": n, "/waypoints_local": 1, "/waypoints_planner_global": 1}
+        "/odom": n, "/cmd_vel": n, "/tf": n, "/waypoints_local": 1, "/waypoints_planner_global": 1,
+        "/replan": n, "/parada": n, "/waypoint_return_index": n}
     assert "/scan" not in topics
     log = run.log
     stamps = np.array([s for s, _, _ in topics["/odom"]])
@@ -119,3 +120,12 @@ def test_a_replanning_run_writes_its_own_scans(tmp_path):
     assert np.array_equal(ranges, run.scans[k], equal_nan=True)
     assert np.isinf(ranges).any() and np.isfinite(ranges).any()
     assert scans[k][0] == round(run.log["t"].iloc[k] * 1e9)
+    # /waypoints_local grows as the replanner appends (figure 4.17); the seed's replanner topics
+    local = msgs["/waypoints_local"]
+    assert len(local) == 1 + len(run.segments)
+    last = np.array([[p.pose.position.x, p.pose.position.y] for p in local[-1][2].poses])
+    assert np.allclose(last, run.local_waypoints)
+    replan = np.array([m.data for _, _, m in msgs["/replan"]])
+    assert np.array_equal(replan, run.log["replan"].to_numpy(float))
+    ret = np.array([m.data for _, _, m in msgs["/waypoint_return_index"]])
+    assert set(ret) == {-1.0, float(run.events.loc[run.events.event == "mode3", "return_index"].iloc[0])}

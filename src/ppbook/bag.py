@@ -38,7 +38,8 @@ from .errors import PPBookError, require
 ODOM_FRAME = "odom"
 BASE_FRAME = "base_link"
 SCAN_FRAME = "base_scan"
-LIDAR_RANGE = (0.12, 3.5)
+#: the replanner's events that append a segment to /waypoints_local
+_APPENDING = ("mode1", "mode2", "mode3", "replanned")
 """The TurtleBot3 LDS-01's range limits [m], written as the LaserScan's range_min, range_max."""
 
 
@@ -92,6 +93,20 @@ def _path(ts, xy, seconds):
     return T["nav_msgs/msg/Path"](header=header, poses=poses)
 
 
+def _local_vector(ts, run, t0, start):
+    """/waypoints_local as the seed's node saw it: the original vector at the start, then the
+    whole vector again each time the replanner appended a segment (figure 4.17)."""
+    out = [(t0, _path(ts, run.path, t0))]
+    segments = getattr(run, "segments", ())
+    events = getattr(run, "events", None)
+    if not segments or events is None:
+        return out
+    times = events.loc[events["event"].isin(_APPENDING), "t"].to_numpy(dtype=float) + start
+    for (first, last), when in zip(segments, times):
+        out.append((when, _path(ts, run.local_waypoints[:last + 1], when)))
+    return out
+
+
 def _pose_columns(log):
     cols = ("odom_x", "odom_y", "odom_yaw")
     if not all(c in log for c in cols):
@@ -128,7 +143,14 @@ def _messages(ts, run, start):
     topics = [("/odom", "nav_msgs/msg/Odometry", odom),
               ("/cmd_vel", "geometry_msgs/msg/Twist", cmd),
               ("/tf", "tf2_msgs/msg/TFMessage", tf),
-              ("/waypoints_local", "nav_msgs/msg/Path", [(t[0], _path(ts, run.path, t[0]))])]
+              ("/waypoints_local", "nav_msgs/msg/Path", _local_vector(ts, run, t[0], start))]
+    if "replan" in log:            # the seed's replanner topics (Float64, as its nodes used)
+        f64 = T["std_msgs/msg/Float64"]
+        for topic, column in (("/replan", "replan"), ("/parada", "stop"),
+                              ("/waypoint_return_index", "return_index")):
+            values = log[column].to_numpy(dtype=float)
+            topics.append((topic, "std_msgs/msg/Float64",
+                           [(t[k], f64(data=float(values[k]))) for k in range(len(log))]))
     if getattr(run, "waypoints", None) is not None:
         topics.append(("/waypoints_planner_global", "nav_msgs/msg/Path",
                        [(t[0], _path(ts, run.waypoints, t[0]))]))
@@ -139,13 +161,15 @@ def _messages(ts, run, start):
                 f"run.scans must have one row of ranges per log row, shape ({len(log)}, beams); "
                 f"got shape {scans.shape}")
         beams = scans.shape[1]
+        lidar = run.params.lidar
         increment = 2.0 * math.pi / beams
         dt = float(np.median(np.diff(t))) if len(t) > 1 else 0.0
         scan = [(t[k], T["sensor_msgs/msg/LaserScan"](
             header=_header(ts, t[k], SCAN_FRAME), angle_min=0.0,
             angle_max=float((beams - 1) * increment), angle_increment=float(increment),
-            time_increment=0.0, scan_time=dt, range_min=LIDAR_RANGE[0],
-            range_max=LIDAR_RANGE[1], ranges=scans[k], intensities=np.zeros(0, np.float32)))
+            time_increment=0.0, scan_time=dt, range_min=float(lidar.range_min),
+            range_max=float(lidar.range_max), ranges=scans[k],
+            intensities=np.zeros(0, np.float32)))
             for k in range(len(log))]
         topics.append(("/scan", "sensor_msgs/msg/LaserScan", scan))
     return topics
