@@ -29,5 +29,12 @@ fig.savefig(HERE / "readme_mission.png", dpi=80)
 
 corner = pp.interpolate([[0.0, 0.0], [2.0, 0.0], [2.0, 2.0]], method="linear")
 pursuit = pp.simulate(corner, lookahead=0.35, law="textbook", target="continuous")
-_, ax = plt.subplots(figsize=(5, 5), dpi=72)
+fig = plt.figure(figsize=(6.4, 4.2), dpi=64)
+ax = fig.add_axes((0.1, 0.12, 0.52, 0.78))        # the legend goes right of the axes
 pursuit.save_gif(HERE / "readme_pursuit.gif", stride=6, fps=12, ax=ax)
+
+straight = pp.interpolate([[0.0, 0.0], [6.0, 0.0]])
+avoiding = pp.simulate(straight, obstacles=[pp.Box((3.0, 0.0), (0.5, 0.5))], replan=True)
+fig = plt.figure(figsize=(8.4, 3.4), dpi=64)
+ax = fig.add_axes((0.1, 0.15, 0.6, 0.72))
+avoiding.save_gif(HERE / "readme_replan.gif", max_frames=90, fps=12, ax=ax)

@@ -191,10 +191,10 @@ def _scene(run, ax=None, *, trail=True, figsize=(7.6, 5.6), dpi=100):
     label = ax.text(0.02, 0.98, "", transform=ax.transAxes, va="top", fontsize="small",
                     bbox=dict(fc="white", ec="0.7", alpha=0.85), zorder=7)
     moving.append(label)
-    if own_figure:
+    if own_figure or ax.get_position().x1 < 0.72:   # room on the right: the legend off the data
         ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize="small",
                   borderaxespad=0.0)
-    else:  # someone else's figure: keep the legend inside it
+    else:  # someone else's full-width axes: keep the legend inside it
         ax.legend(loc="lower right", fontsize="x-small")
 
     def draw(k):
