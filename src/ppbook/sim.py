@@ -375,7 +375,7 @@ def simulate(path, *, start_pose=None, controller=None, gridmap=None, obstacles=
 
     from .metrics import run_metrics
 
-    df = pd.DataFrame(rows, columns=COLUMNS)
+    df = pd.DataFrame(np.array(rows, dtype=float), columns=COLUMNS)   # one float block, then cast
     for c in _INT_COLUMNS:
         df[c] = df[c].astype(np.int64)
     for c in _BOOL_COLUMNS:
