@@ -16,12 +16,18 @@ def _dropdown(options, value, description):
                       style={"description_width": "initial"}, layout=W.Layout(width="210px"))
 
 
+def _steps(options, value, description):
+    """A SelectionSlider over a sweep's values (fires on release, as every ppbook slider)."""
+    return W.SelectionSlider(options=list(options), value=value, description=description,
+                             continuous_update=False, style={"description_width": "initial"})
+
+
 def _prefer(options, value):
     return value if value in options else options[0]
 
 
 def cell_explorer(df, *, kind_parameter="waypoint_tolerance", height=None):
-    """Dropdowns over a sweep table's scenario, law, supply, L and ``kind_parameter``
+    """Dropdowns over a sweep table's scenario, law and supply, sliders over its L and ``kind_parameter``
     (waypoint tolerance [m] or points per metre [1/m]); each choice re-simulates that cell and
     draws the seed's figure, titled with the cell's metrics.
 
@@ -38,7 +44,7 @@ def cell_explorer(df, *, kind_parameter="waypoint_tolerance", height=None):
     Returns
     -------
     ipywidgets.VBox
-        The dropdowns above the figure of the chosen cell (``.refresh()`` redraws).
+        The controls above the figure of the chosen cell (``.refresh()`` redraws).
     """
     from ..lookahead_studies import cell_run
 
@@ -62,9 +68,9 @@ def cell_explorer(df, *, kind_parameter="waypoint_tolerance", height=None):
         "scenario": _dropdown(values("scenario"), values("scenario")[0], "path"),
         "law": _dropdown(values("law"), _prefer(values("law"), "seed"), "law"),
         "target": _dropdown(values("target"), _prefer(values("target"), "seed"), "supply"),
-        "lookahead": _dropdown(ls, ls[len(ls) // 2], "L [m]"),
-        "second": _dropdown(seconds, seconds[len(seconds) // 2],
-                            f"{kind_parameter.replace('_', ' ')} {unit}"),
+        "lookahead": _steps(ls, ls[len(ls) // 2], "L [m]"),
+        "second": _steps(seconds, seconds[len(seconds) // 2],
+                         f"{kind_parameter.replace('_', ' ')} {unit}"),
     }
     return explorer(draw, controls, height=height)
 
