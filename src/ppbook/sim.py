@@ -201,7 +201,16 @@ def _default_start(arr):
 
 
 def default_time_limit(path_xy, speed: float) -> float:
-    """3 x the path length / speed + 20 s: the hard limit that stops a run that cannot finish."""
+    """3 x the path length / speed + 20 s: the hard limit that stops a run that cannot finish.
+
+    Parameters
+    ----------
+    path_xy : array_like (N, 2)
+        The local waypoints [m].
+    speed : float
+        Expected speed [m/s] (:func:`simulate` passes the slowest of the controller's cruise
+        speed, ``max_speed`` and, when replanning, ``speed_replan``).
+    """
     from .geometry import polyline_lengths
 
     return 3.0 * float(polyline_lengths(path_xy)[-1]) / speed + 20.0
@@ -366,7 +375,7 @@ def simulate(path, *, start_pose=None, controller=None, gridmap=None, obstacles=
 
     from .metrics import run_metrics
 
-    df = pd.DataFrame(rows, columns=COLUMNS)
+    df = pd.DataFrame(np.array(rows, dtype=float), columns=COLUMNS)   # one float block, then cast
     for c in _INT_COLUMNS:
         df[c] = df[c].astype(np.int64)
     for c in _BOOL_COLUMNS:

@@ -16,14 +16,36 @@ def _dropdown(options, value, description):
                       style={"description_width": "initial"}, layout=W.Layout(width="210px"))
 
 
+def _steps(options, value, description):
+    """A SelectionSlider over a sweep's values (fires on release, as every ppbook slider)."""
+    return W.SelectionSlider(options=list(options), value=value, description=description,
+                             continuous_update=False, style={"description_width": "initial"})
+
+
 def _prefer(options, value):
     return value if value in options else options[0]
 
 
 def cell_explorer(df, *, kind_parameter="waypoint_tolerance", height=None):
-    """Dropdowns over a sweep table's scenario, law, supply, L and ``kind_parameter``
+    """Dropdowns over a sweep table's scenario, law and supply, sliders over its L and ``kind_parameter``
     (waypoint tolerance [m] or points per metre [1/m]); each choice re-simulates that cell and
-    draws the seed's figure, titled with the cell's metrics."""
+    draws the seed's figure, titled with the cell's metrics.
+
+    Parameters
+    ----------
+    df : pandas.DataFrame
+        A sweep table of :func:`ppbook.lookahead_studies.run_studies` (``lt`` or ``lp``): columns
+        ``scenario``, ``law``, ``target``, ``lookahead`` [m] and ``kind_parameter``.
+    kind_parameter : str
+        The second swept parameter: ``"waypoint_tolerance"`` [m] or ``"points_per_m"`` [1/m].
+    height : str, optional
+        CSS minimum height of the figure area (e.g. ``"520px"``); default the first figure's.
+
+    Returns
+    -------
+    ipywidgets.VBox
+        The controls above the figure of the chosen cell (``.refresh()`` redraws).
+    """
     from ..lookahead_studies import cell_run
 
     def values(name):
@@ -46,9 +68,9 @@ def cell_explorer(df, *, kind_parameter="waypoint_tolerance", height=None):
         "scenario": _dropdown(values("scenario"), values("scenario")[0], "path"),
         "law": _dropdown(values("law"), _prefer(values("law"), "seed"), "law"),
         "target": _dropdown(values("target"), _prefer(values("target"), "seed"), "supply"),
-        "lookahead": _dropdown(ls, ls[len(ls) // 2], "L [m]"),
-        "second": _dropdown(seconds, seconds[len(seconds) // 2],
-                            f"{kind_parameter.replace('_', ' ')} {unit}"),
+        "lookahead": _steps(ls, ls[len(ls) // 2], "L [m]"),
+        "second": _steps(seconds, seconds[len(seconds) // 2],
+                         f"{kind_parameter.replace('_', ' ')} {unit}"),
     }
     return explorer(draw, controls, height=height)
 
