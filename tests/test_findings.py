@@ -18,11 +18,20 @@ EXPECTED = {
     # best_triples better; smooth lowers the jump on every path; smooth keeps clearance;
     # corner waypoints "a few cm apart"; 60 points/m > 10 per L
     "02": [PARTLY, PARTLY, HOLDS, PARTLY, HOLDS],
+    # d > 1 m from the condition; sufficient; necessary; predicts the outcome; the window
+    # condition; no collision; off-centre boxes
+    "03": [HOLDS, PARTLY, NOT, PARTLY, HOLDS, HOLDS, HOLDS],
+    # modes 1-3 round one obstacle; two obstacles; mode-2 segment length; adaptive L (5.7);
+    # textbook law circles a held target; the seed's rule sees every obstacle; tolerance slip
+    "04": [HOLDS, HOLDS, HOLDS, PARTLY, HOLDS, NOT, HOLDS],
     # overdamped -> slower; P identity; sampled model; sequential vs 5.3; "L no effect";
     # textbook under delay; seed law chatters at 0.1 s
     "05": [NOT, HOLDS, HOLDS, NOT, NOT, PARTLY, HOLDS],
     # time; 1 vs 3 parameters; tolerances; zero-error seeking; "ten times" error
     "07": [HOLDS, PARTLY, PARTLY, PARTLY, PARTLY],
+    # alt1 tests 1-2, alt2 tests 1-2; re-planning reaches as often, sooner; no collision;
+    # chapter 7's mode times; a bad mode-2 segment length loses the robot
+    "08": [HOLDS] * 5 + [PARTLY, HOLDS, PARTLY, HOLDS],
 }
 
 

@@ -1,6 +1,6 @@
 """The findings each notebook ends with, computed: one function per notebook.
 
-``findings_00()`` ... ``findings_07()`` each return a list of :class:`ppbook.findings.Finding`
+``findings_00()`` ... ``findings_08()`` each return a list of :class:`ppbook.findings.Finding`
 (claim, measured value, verdict) decided from numbers computed by ppbook; a notebook shows
 ``pp.findings_table(findings_XX(...))`` as its last table, passing the results it already
 computed, and ``tests/test_findings.py`` calls the same functions and asserts each verdict, so a
@@ -331,6 +331,60 @@ def findings_03(study=None, geometry=None, shifted=None):
         study = av.feasibility_study(n=24, seed=0)
         shifted = av.feasibility_study(n=24, offset_range=(0.0, 0.3), seed=1)
     return av.findings_03(study, geometry, shifted)
+
+
+# ------------------------------------------------------------------------------------ 04
+
+
+def findings_04(walk=None, pair=None, segments=None, lookahead=None, detection=None, slip=None):
+    """Notebook 04: the replanner's modes (seed 4.2.9-4.2.13, 5.7), from its runs and studies.
+
+    See :func:`ppbook.replan_studies.findings_04`; each study is computed when None.
+
+    Parameters
+    ----------
+    walk, pair : Run, optional
+        The one-obstacle and two-obstacle runs.
+    segments, lookahead, detection, slip : pandas.DataFrame, optional
+        :func:`~ppbook.replan_studies.segment_length_study`, :func:`~ppbook.replan_studies.lookahead_study`,
+        :func:`~ppbook.replan_studies.detection_study`, :func:`~ppbook.replan_studies.tolerance_slip`.
+    """
+    from .replan_studies import findings_04 as compute
+
+    return compute(walk, pair, segments, lookahead, detection, slip)
+
+
+# ------------------------------------------------------------------------------------ 06
+
+
+def findings_06(studies=None, figures=None, oscillation=None, loops=None, end_table=None,
+                stopping=None, comparison=None):
+    """Notebook 06: the L and tolerance studies (seed 4.1, 5.5-5.10), from its sweeps and tables.
+
+    See :func:`ppbook.lookahead_studies.findings`; computed at the fast-mode sizes when None.
+
+    Parameters
+    ----------
+    studies : Studies, optional
+        :func:`ppbook.lookahead_studies.run_studies`.
+    figures : SeedFigures, optional
+        :func:`ppbook.lookahead_studies.seed_figures`.
+    oscillation, loops, end_table, stopping : pandas.DataFrame, optional
+        :func:`~ppbook.lookahead_studies.oscillation_table`,
+        :func:`~ppbook.lookahead_studies.loop_explanation`,
+        :func:`ppbook.studies.end_of_path_table`, :func:`~ppbook.lookahead_studies.stopping_table`.
+    comparison : pandas.DataFrame, optional
+        :func:`ppbook.lookahead_studies.held_out_comparison`'s table.
+    """
+    from . import lookahead_studies as ls
+    from .studies import end_of_path_table
+
+    if studies is None:
+        studies = ls.run_studies(fast=True, progress=False)
+        figures, oscillation, loops = ls.seed_figures(), ls.oscillation_table(), ls.loop_explanation()
+        end_table, stopping = end_of_path_table(), ls.stopping_table()
+        comparison, _ = ls.held_out_comparison(fast=True)
+    return ls.findings(studies, figures, oscillation, loops, end_table, stopping, comparison)
 
 
 # ------------------------------------------------------------------------------------ 08
