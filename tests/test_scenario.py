@@ -93,3 +93,9 @@ def test_register_scenario_hook(monkeypatch):
     with pytest.raises(pp.ParameterError, match="already registered"):
         sc.register_scenario("mine", factory)
     sc._resolve.cache_clear()
+
+
+def test_the_seeds_map_experiments_are_scenarios_too():
+    assert set(pp.list_experiments()) <= set(pp.list_scenarios())
+    scenario = pp.get_scenario("default_obstacle")
+    assert scenario.replan and scenario.obstacles == pp.get_experiment("default_obstacle").obstacles

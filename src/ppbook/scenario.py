@@ -410,5 +410,18 @@ register_scenario("demanding", lambda: Scenario(
     description="seed 5.10 demanding path (figs 5.18-5.21): 20 m across the office map, "
                 "through doors and the corridor"))
 
+
+
+def _register_experiments():
+    """The seed's chapter-6 and 7 experiments (:mod:`ppbook.experiments`, notebook 08) as
+    scenarios of the same names, so sweeps and ``ppbook experiment NAME`` take them too."""
+    from .experiments import get_experiment, list_experiments
+
+    for name in list_experiments():
+        register_scenario(name, lambda name=name: get_experiment(name).scenario())
+
+
+_register_experiments()
+
 __all__ = ["Scenario", "get_scenario", "list_scenarios", "register_scenario", "L_PATH",
            "SIMPLE_PATH"]
