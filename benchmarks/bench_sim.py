@@ -100,11 +100,27 @@ def python_robotics(path):
     return np.array([ts, xs, ys, yaws]).T
 
 
+def ppbook_loop(path, kw):
+    """ppbook's per-tick loop alone (what the peers below measure): no log DataFrame, no metrics."""
+    from ppbook import sim
+    from ppbook.config import Params
+    from ppbook.controllers import make_controller
+    from ppbook.world import World
+
+    p = Params.build(**kw)
+    ctrl = make_controller("pure_pursuit", path, p, DT)
+    start = sim._default_start(path)
+    limit = sim.default_time_limit(path, V)
+    rows, _, _, _ = sim._loop(ctrl, start, p.robot, DT, limit, World(), None, (V, V), "never")
+    return rows
+
+
 def compare(points_per_m):
     path = mission_path(points_per_m=points_per_m)
     kw = dict(target="continuous", law="textbook", lookahead=L, speed_normal=V, dt=DT)
     pp.simulate(path, **kw)                               # warm-up (imports, caches)
     t_pp, run = best_of(lambda: pp.simulate(path, **kw), 7)
+    t_loop, rows = best_of(lambda: ppbook_loop(path, kw), 7)
     t_a, log_a = best_of(lambda: numpy_per_tick(path), 3)
     t_b, log_b = best_of(lambda: python_robotics(path), 3)
     sim_s = run.log.t.iloc[-1]
@@ -112,10 +128,11 @@ def compare(points_per_m):
           f"{sim_s:.1f} s simulated, {len(run.log)} ticks, reached_goal={run.metrics['reached_goal']}")
     print(f"ppbook simulate (loop + DataFrame + metrics): {1000 * t_pp:7.1f} ms  "
           f"({sim_s / t_pp:,.0f}x real time)")
+    print(f"ppbook's loop alone:                          {1000 * t_loop:7.1f} ms  ({len(rows)} ticks)")
     print(f"(a) numpy on every tick (loop only):           {1000 * t_a:7.1f} ms  "
-          f"-> ppbook is {t_a / t_pp:.1f}x faster ({len(log_a)} ticks)")
+          f"-> ppbook's loop is {t_a / t_loop:.1f}x faster ({len(log_a)} ticks)")
     print(f"(b) PythonRobotics style (loop only):          {1000 * t_b:7.1f} ms  "
-          f"-> ppbook is {t_b / t_pp:.1f}x faster ({len(log_b)} ticks)")
+          f"-> ppbook's loop is {t_b / t_loop:.1f}x faster ({len(log_b)} ticks)")
     return path, kw
 
 
