@@ -216,8 +216,6 @@ def default_time_limit(path_xy, speed: float) -> float:
     return 3.0 * float(polyline_lengths(path_xy)[-1]) / speed + 20.0
 
 
-
-
 def _time_limit(time_limit, local, speed):
     if time_limit is None:
         return default_time_limit(local, speed)
@@ -267,6 +265,8 @@ def _check_lookahead(p, controller, speed, dt):
         return
     r = p.replanner
     used = [("lookahead", p.pure_pursuit.lookahead)]
+    if p.pure_pursuit.curvature_gain > 0:
+        used.append(("curvature_min_lookahead", p.pure_pursuit.curvature_min_lookahead))
     if p.replan and r.adaptive_lookahead:
         used += [(f"lookahead_mode{k}", getattr(r, f"lookahead_mode{k}")) for k in (1, 2, 3)]
     for name, L in used:
