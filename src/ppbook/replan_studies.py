@@ -185,9 +185,8 @@ def tolerance_slip(tolerances=(0.004, 0.01, 0.05), points_per_m: float = 60.0):
     tolerances : sequence of float
         The seed rule's ``detect_tolerance`` values [m].
     points_per_m : float
-        Waypoint density [1/m] the cylinder's position and ``half_spacing`` assume, also given
-        to the runs' interpolation; the path itself is always :func:`straight_path` () at
-        60/m, so only 60 puts the cylinder midway between waypoints.
+        Waypoint density [1/m] of the straight path and of the replanner's interpolation; the
+        cylinder sits midway between the two waypoints around x = 4 m.
     """
     import warnings
 
@@ -200,8 +199,8 @@ def tolerance_slip(tolerances=(0.004, 0.01, 0.05), points_per_m: float = 60.0):
     for tol in tolerances:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
-            run = avoid(thin, detection="seed", detect_tolerance=tol, collision_monitor=False,
-                        points_per_m=points_per_m)
+            run = avoid(thin, straight_path(points_per_m), detection="seed",
+                        detect_tolerance=tol, collision_monitor=False, points_per_m=points_per_m)
         rows.append(_row(run, detect_tolerance=tol, half_spacing=0.5 / points_per_m,
                          replans=run.metrics["replans"]))
     return pd.DataFrame(rows)
@@ -288,14 +287,17 @@ def findings_04(walk=None, pair=None, segments=None, lookahead=None, detection=N
                        f"{tb_on['time_to_goal']:.1f} s",
                        verdict(not tb_never["reached_goal"] and bool(tb_on["reached_goal"]))))
 
+    from .robot import RobotParams
+
+    half_width = 0.5 * RobotParams().footprint_width
     d = detection.set_index(["detection", "offset"])
-    grazing = [o for o in detection["offset"].unique()
-               if 0 < o - 0.2 < 0.089]               # edge inside the Burger's half-width
+    edges = detection.groupby("offset")["edge_from_path"].first()
+    grazing = [o for o, e in edges.items() if 0 < e < half_width]   # edge inside the half-width
     seed_hit = [bool(d.loc[("seed", o), "collided"]) for o in grazing]
     ours_ok = [bool(d.loc[("footprint", o), "reached_goal"]) for o in grazing]
     out.append(Finding("4.2.1", "the seed's rule (scan point on a waypoint) sees every obstacle in "
                        "the robot's way",
-                       f"box edge {', '.join(f'{o - 0.2:.2f}' for o in grazing)} m off the path: seed rule "
+                       f"box edge {', '.join(f'{edges[o]:.2f}' for o in grazing)} m off the path: seed rule "
                        f"collided {sum(seed_hit)}/{len(grazing)}, footprint rule reached the goal "
                        f"{sum(ours_ok)}/{len(grazing)}",
                        verdict(not any(seed_hit))))
