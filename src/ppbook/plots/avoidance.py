@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 
-from ._common import axes_for
+from ._common import axes_for, legend_outside
 from .replanner import OBSTACLE_COLOR, ROBOT_COLOR
 
 #: marker and colour of each simulated outcome (ppbook.avoidance.OUTCOMES)
@@ -88,7 +88,7 @@ def plot_geometry(g, ax=None):
                  f"({'avoidable' if fits else 'not avoidable'}, d_min = "
                  f"{g.min_detect_distance:.2f} m)\nppbook's window condition: "
                  f"{'holds' if g.window_feasible else 'fails'}", fontsize="medium")
-    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small", frameon=False)
+    legend_outside(ax, frameon=False)
     return ax
 
 
@@ -134,7 +134,7 @@ def plot_feasibility(study, ax=None):
     ax.set_title(f"{len(t)} simulated cases: the seed's condition agrees in "
                  f"{100 * study.agreement:.0f} %, the window condition in "
                  f"{100 * study.window_agreement:.0f} %")
-    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small", frameon=False)
+    legend_outside(ax, frameon=False)
     return ax
 
 

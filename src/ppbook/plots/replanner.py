@@ -9,7 +9,7 @@ import math
 
 import numpy as np
 
-from ._common import axes_for
+from ._common import axes_for, legend_outside
 from .maps import plot_gridmap
 
 OBSTACLE_COLOR = "saddlebrown"
@@ -135,7 +135,7 @@ def plot_avoidance(run, ax=None, *, show_map=True, legend=True, zoom=True, title
                  f"{m['stop_reason']}: {m['obstacles_avoided']} avoided, min clearance "
                  f"{m['min_clearance']:.2f} m")
     if legend:
-        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small", frameon=False)
+        legend_outside(ax, frameon=False)
     return ax
 
 
@@ -277,7 +277,7 @@ def plot_scan(run, t: float, ax=None, *, window=None, opening_deg=None, legend=T
     ax.set_ylabel("y [m]")
     ax.set_title(title if title is not None else f"scan at t = {row['t']:.2f} s (mode {int(row['mode'])})")
     if legend:
-        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small", frameon=False)
+        legend_outside(ax, frameon=False)
     return ax
 
 

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ._common import axes_for
+from ._common import axes_for, legend_outside
 from ..files import atomic_write
 from .maps import plot_gridmap
 
@@ -64,8 +64,7 @@ def plot_run(run, ax=None, *, waypoints=None, show_map=True, title=None, odometr
     ax.set_title(title if title is not None else
                  f"{run.controller}: {m['stop_reason']}, RMS {1000 * m['rms_cross_track']:.1f} mm")
     if legend == "outside":
-        ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize="small",
-                  borderaxespad=0.0)
+        legend_outside(ax)
     elif legend is not None:
         ax.legend(loc=legend, fontsize="small")
     return ax
