@@ -55,10 +55,9 @@ def cell_explorer(df, *, kind_parameter="waypoint_tolerance", height=None):
         run = cell_run(scenario, law=law, target=target, lookahead=lookahead,
                        **{kind_parameter: second})
         m = run.metrics
-        run.plot(title=f"{scenario}: L = {lookahead:g} m, {kind_parameter} = {second:g}; "
-                       f"RMS {1e3 * m['rms_cross_track']:.1f} mm, loops {m['loops']}, "
-                       f"{m['stop_reason']}")
-        print(f"time to goal {m['time_to_goal']:.2f} s, max error {1e3 * m['max_cross_track']:.1f}"
+        run.plot(title=f"{scenario}: L = {lookahead:g} m, {kind_parameter} = {second:g}")
+        print(f"{m['stop_reason']}: RMS {1e3 * m['rms_cross_track']:.1f} mm, loops {m['loops']}, "
+              f"time to goal {m['time_to_goal']:.2f} s, max error {1e3 * m['max_cross_track']:.1f}"
               f" mm, w reversals {m['w_reversals_per_m']:.2f} /m, saturated "
               f"{100 * m['saturated_fraction']:.1f} %, longest stall {m['stagnation_time']:.1f} s")
 
