@@ -16,7 +16,7 @@ ODOM_COLOR = "gold"
 
 
 def plot_run(run, ax=None, *, waypoints=None, show_map=True, title=None, odometry=True,
-             legend="best"):
+             legend="best", appended=True):
     """The seed's grafica.py figure: global waypoints red, local blue, odometry yellow; with the
     replanner, the obstacles and the appended local waypoints too (the seed's figure 4.15).
 
@@ -32,6 +32,9 @@ def plot_run(run, ax=None, *, waypoints=None, show_map=True, title=None, odometr
         Default: controller, stop reason and RMS error.
     odometry : bool
         Draw the whole odometry trace (the animation draws its own growing trail instead).
+    appended : bool
+        Draw the local waypoints the replanner appended (the animation shows each from the
+        time it was appended instead).
     legend : str or None
         Legend location (matplotlib ``loc``); ``"outside"`` puts it right of the axes, None
         draws none.
@@ -49,7 +52,7 @@ def plot_run(run, ax=None, *, waypoints=None, show_map=True, title=None, odometr
         from .replanner import REPLANNED_COLOR, draw_obstacles
 
         draw_obstacles(ax, run.obstacles)
-        for k, seg in enumerate(run.appended):
+        for k, seg in enumerate(run.appended if appended else []):
             ax.plot(seg[:, 0], seg[:, 1], ".", color=REPLANNED_COLOR, ms=3,
                     label="appended by the replanner" if k == 0 else None)
     wp = run.waypoints if waypoints is None else np.asarray(waypoints, dtype=float)
@@ -153,7 +156,7 @@ def _scene(run, ax=None, *, trail=True, figsize=(7.6, 5.6), dpi=100):
     if own_figure:  # room on the right for the legend, off the data
         fig = plt.figure(figsize=figsize, dpi=dpi)
         ax = fig.add_axes((0.09, 0.09, 0.62, 0.84))
-    ax = plot_run(run, ax=ax, odometry=False, legend=None)
+    ax = plot_run(run, ax=ax, odometry=False, legend=None, appended=False)
     fig = ax.figure
     log = run.log
     x, y, yaw = (log[c].to_numpy() for c in ("x", "y", "yaw"))
@@ -187,6 +190,16 @@ def _scene(run, ax=None, *, trail=True, figsize=(7.6, 5.6), dpi=100):
         ax.add_collection(rays)
         (hits,) = ax.plot([], [], ".", color="tab:red", ms=3, zorder=6, label="lidar hits")
         moving += [rays, hits]
+    segments = list(getattr(run, "appended", []) or [])
+    if segments:
+        from .replanner import REPLANNED_COLOR
+
+        ev = run.events
+        appended_at = ev.loc[ev["event"].isin(["mode1", "mode2", "mode3", "replanned"]),
+                             "t"].to_numpy(dtype=float)[:len(segments)]
+        (grown,) = ax.plot([], [], ".", color=REPLANNED_COLOR, ms=3, zorder=3,
+                           label="appended by the replanner")
+        moving.append(grown)
     label = ax.text(0.02, 0.98, "", transform=ax.transAxes, va="top", fontsize="small",
                     bbox=dict(fc="white", ec="0.7", alpha=0.85), zorder=7)
     moving.append(label)
@@ -207,6 +220,10 @@ def _scene(run, ax=None, *, trail=True, figsize=(7.6, 5.6), dpi=100):
             pts = scan_to_world(scans[min(k, len(scans) - 1)], pose)[0]
             rays.set_segments([[pose[:2], p] for p in pts])
             hits.set_data(pts[:, 0], pts[:, 1])
+        if segments:
+            shown = [seg for seg, when in zip(segments, appended_at) if when <= t[k]]
+            pts = np.vstack(shown) if shown else np.empty((0, 2))
+            grown.set_data(pts[:, 0], pts[:, 1])
         state = "stopped" if stop[k] else "driving"
         label.set_text(f"t = {t[k]:5.2f} s   mode {int(mode[k])}   {state}")
         return moving
