@@ -87,3 +87,18 @@ def test_animation_into_a_given_axes_keeps_its_legend_inside(run, tmp_path):
     out = run.save_gif(tmp_path / "small.gif", stride=20, ax=ax)
     with Image.open(out) as gif:
         assert gif.size == (200, 200)
+
+
+def test_appended_waypoints_appear_when_the_replanner_appends_them():
+    from ppbook.plots.runs import _scene
+
+    path = pp.interpolate([[0.0, 0.0], [6.0, 0.0]], 60)
+    run = pp.simulate(path, obstacles=[pp.Box((3.0, 0.0), (0.5, 0.5))], replan=True)
+    fig, draw, moving = _scene(run)
+    grown = next(a for a in moving if a.get_label() == "appended by the replanner")
+    first = run.events.loc[run.events.event == "mode1", "t"].iloc[0]
+    before = int((run.log["t"] < first).sum()) - 1
+    draw(before)
+    assert len(grown.get_xdata()) == 0
+    draw(len(run.log) - 1)
+    assert len(grown.get_xdata()) == sum(len(s) for s in run.appended)
