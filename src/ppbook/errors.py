@@ -70,6 +70,33 @@ def is_finite_number(value) -> bool:
     return math.isfinite(float(value))
 
 
+def finite_numbers(value, count: int, message: str) -> tuple:
+    """``value`` as a tuple of ``count`` finite floats, or a ParameterError with ``message``.
+
+    Parameters
+    ----------
+    value : array_like
+        A point, a pose or any short sequence of numbers.
+    count : int
+        How many numbers it must hold.
+    message : str
+        The error's text (name the value, its form and the bad input).
+
+    >>> finite_numbers([1, 2.5], 2, "a point")
+    (1.0, 2.5)
+    """
+    import math
+
+    import numpy as np
+
+    try:
+        numbers = tuple(float(c) for c in np.asarray(value, dtype=float).ravel())
+    except (TypeError, ValueError):
+        numbers = ()
+    require(len(numbers) == count and all(math.isfinite(c) for c in numbers), message)
+    return numbers
+
+
 def require_positive(obj, *names: str) -> None:
     """Raise ParameterError unless each attribute ``names`` of ``obj`` is a finite number > 0.
 

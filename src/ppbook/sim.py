@@ -23,7 +23,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .errors import ParameterError, require
+from .errors import ParameterError, finite_numbers, require
 from .robot import arc_step
 
 class Tick(NamedTuple):
@@ -329,12 +329,8 @@ def simulate(path, *, start_pose=None, controller=None, gridmap=None, obstacles=
     if start_pose is None:
         start = _default_start(local)
     else:
-        try:
-            start = tuple(float(c) for c in np.asarray(start_pose, dtype=float).ravel())
-        except (TypeError, ValueError):
-            start = ()
-        require(len(start) == 3 and all(math.isfinite(c) for c in start),
-                f"start_pose must be three finite numbers (x, y, yaw), got {start_pose!r}")
+        start = finite_numbers(start_pose, 3, f"start_pose must be three finite numbers "
+                                              f"(x, y, yaw), got {start_pose!r}")
 
     robot, dt = p.robot, p.sim.dt
     speed = p.go_to_goal.pid_max_speed if controller == "pid" else p.pure_pursuit.speed_normal

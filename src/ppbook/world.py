@@ -27,20 +27,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import ParameterError, is_finite_number, require
+from .errors import ParameterError, finite_numbers, is_finite_number, require
 
 #: occupancy values >= this count as obstacles (costmap_2d's lethal_cost_threshold, as the planner)
 OCCUPIED = 100
 
 
 def _point(value, name) -> tuple[float, float]:
-    try:
-        p = tuple(float(c) for c in np.asarray(value, dtype=float).ravel())
-    except (TypeError, ValueError):
-        p = ()
-    require(len(p) == 2 and all(math.isfinite(c) for c in p),
-            f"{name} must be two finite numbers (x, y) [m], got {value!r}")
-    return p
+    return finite_numbers(value, 2, f"{name} must be two finite numbers (x, y) [m], got {value!r}")
 
 
 def _appear_at(value):
