@@ -77,7 +77,8 @@ _LAZY = {
     "get_experiment": "experiments",
 }
 _SUBMODULES = {
-    "analysis", "avoidance", "bag", "cli", "config", "controllers", "costmap", "experiments",
+    "analysis", "avoidance", "bag", "cli", "config", "controllers", "costmap", "departures",
+    "experiments",
     "files", "findings", "geometry", "interpolation", "lessons", "lidar", "lookahead_studies", "maps",
     "metrics", "motion_metrics", "planning", "plots", "replan_studies", "replanner", "reroute",
     "robot", "scenario", "sim", "studies", "sweeps", "widgets", "world",

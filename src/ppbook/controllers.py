@@ -29,6 +29,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from .departures import departs, departure
 from .errors import ParameterError, is_finite_number, require, require_non_negative, require_positive
 
 LAWS = ("textbook", "seed")
@@ -82,9 +83,18 @@ class PurePursuitParams:
     waypoint_tolerance: float = 0.05
     goal_tolerance: float = 0.05
     adaptive_end_lookahead: bool = True
-    speed_normal: float = 0.22
+    speed_normal: float = departs(
+        0.22, key="speeds", what="linear speeds outside / inside replanning",
+        seed="velocidad_normal and velocidad_replan, with no values given (5.4)",
+        ppbook="0.22 m/s (the Burger's maximum) and 0.1 m/s", why="the seed gives no numbers",
+        notebooks=("05", "06", "07", "08"))
     speed_replan: float = 0.1
-    release_passed_target: str = "replan"
+    release_passed_target: str = departs(
+        "replan", key="release_passed_target", what="a held target the robot has passed",
+        seed="held until reached: 'el robot dará la vuelta' for a missed waypoint (4.2.13)",
+        ppbook="let go while replanning once it is behind the robot",
+        why="with the textbook law the seed's rule circles the first mode-1 waypoint",
+        seed_setting='release_passed_target="never"', notebooks=("04", "06"))
     curvature_gain: float = 0.0
     curvature_min_lookahead: float = 0.1
 
@@ -294,6 +304,14 @@ class _Target:
         self.first, self.last, self.index = int(first), int(last), int(first)
         self.tx, self.ty = self.px[self.first], self.py[self.first]
         self.at_end = False
+
+
+departure(
+    "seed_target_last_waypoint", what="the seed's waypoint supply at the end of the path",
+    seed="with no waypoint at >= L left the robot 'se queda atascado' unless L shrinks (5.9)",
+    ppbook="SeedTarget holds the last waypoint, so the stall of 5.9 cannot occur",
+    why="the seed's own fix (a small L at the end) is what its final code does",
+    notebooks=("05", "06"))
 
 
 class SeedTarget(_Target):
@@ -658,6 +676,14 @@ def _pose_goals(px, py, first, last):
             heading = math.atan2(py[k] - py[k - 1], px[k] - px[k - 1])
         goals.append((px[k], py[k], heading, k))
     return goals
+
+
+departure(
+    "pid_goal_heading", what="the heading of each go-to-goal pose",
+    seed="diff_drive's go-to-goal PID driven through the waypoints; headings not stated (5.11)",
+    ppbook="each waypoint's heading points along the next segment (the last keeps the final one)",
+    why="diff_drive needs a pose goal; the seed does not say which heading it sent",
+    notebooks=("07",))
 
 
 class GoToGoal:

@@ -42,9 +42,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .departures import departs
 from .errors import ParameterError, require, require_positive
 
 DETECTION_RULES = ("footprint", "seed")
+#: ``ReplannerParams.variant``: ppbook's fixed rules, or the seed's literal ones (for the lessons)
+VARIANTS = ("ppbook", "seed")
 STRATEGIES = ("modes", "costmap")
 #: stop reasons the replanner can raise (Run.metrics["stop_reason"])
 REPLANNER_STOPS = ("stopped_obstacle", "goal_blocked", "no_opening", "no_return_point", "no_path")
@@ -63,6 +66,9 @@ class ReplannerParams:
 
     Parameters
     ----------
+    variant : {"ppbook", "seed"}
+        ppbook's rules where the seed's fail avoidably, or the seed's literal rules (for the
+        lessons; :mod:`ppbook.departures` lists each difference).
     strategy : {"modes", "costmap"}
         The seed's modes 1-3, or re-planning with Lazy Theta* on a costmap marked with the
         lidar's hits (:mod:`ppbook.reroute`).
@@ -108,22 +114,55 @@ class ReplannerParams:
         Scan points inside the zone that trigger the stop (Nav2: 4).
     """
 
+    variant: str = departs(
+        "ppbook", key="replanner_variant", what="replanner rules (sightings, return near the goal)",
+        seed="a sighting resets whenever a scan misses it; the return point must lie on the path",
+        ppbook="sightings kept through short gaps; the goal (last stretch) is a return point",
+        why="the seed's rules stop for obstacles seen at 2.9 m and circle near the goal",
+        seed_setting='variant="seed"', notebooks=("03", "04", "08"))
     strategy: str = "modes"
     front_window_deg: float = 45.0
-    mode2_segment_length: float = 1.0
+    mode2_segment_length: float = departs(
+        1.0, key="mode2_segment_length", what="mode-2 segment length",
+        seed="a parameter, longitud_tramos_modo_2, with no value given (4.2.10, 4.2.13)",
+        ppbook="1.0 m", why="the seed gives no number", notebooks=("04", "08"))
     detect_distance: float = 1.3
-    detection: str = "footprint"
+    detection: str = departs(
+        "footprint", key="detection_rule", what="which scan points obstruct the path",
+        seed="a scan point coinciding with a local waypoint within a tolerance (4.2.3)",
+        ppbook="a scan point the robot's body would touch (half-width + margin of a waypoint)",
+        why="the seed's rule misses a box that grazes the path", seed_setting='detection="seed"',
+        notebooks=("04",))
     detect_tolerance: float = 0.05
     detect_margin: float = 0.1
     ignore_map_walls: bool = True
     lateral_window_deg: float = 90.0
-    clearance: float = 0.25
-    max_mode2_segments: int = 6
+    clearance: float = departs(
+        0.25, key="gap_bubble", what="openings narrowed by a safety bubble",
+        seed="the middle of the widest run of maximum readings (encuentra_max, 4.2.9)",
+        ppbook="each blocking reading narrows the opening by the angle 0.25 m subtends "
+               "(Follow-the-Gap's bubble)",
+        why="a gap narrower than the robot is no gap", seed_setting="clearance=0",
+        notebooks=("03", "04"))
+    max_mode2_segments: int = departs(
+        6, key="mode2_cap", what="the number of mode-2 segments",
+        seed="mode 2 repeats until a return point is found (4.2.10)",
+        ppbook="at most 6, then the mission ends with no_return_point",
+        why="the seed's loop can go round for ever when the path is lost",
+        seed_setting="max_mode2_segments=1000", notebooks=("04", "08"))
     adaptive_lookahead: bool = True
-    lookahead_mode1: float = 0.5
+    lookahead_mode1: float = departs(
+        0.5, key="mode_lookaheads", what="L in modes 1, 2, 3",
+        seed="a larger L in modes 1 and 3, a smaller one in mode 2, no values given (5.7)",
+        ppbook="0.5 / 0.25 / 0.5 m", why="the seed gives no numbers", notebooks=("04",))
     lookahead_mode2: float = 0.25
     lookahead_mode3: float = 0.5
-    collision_monitor: bool = True
+    collision_monitor: bool = departs(
+        True, key="collision_monitor", what="a last safety layer",
+        seed="none: the replanner alone keeps the robot off obstacles",
+        ppbook="Nav2-style collision monitor: stop before contact whatever the mode",
+        why="no collision even where a mode's waypoint is badly placed",
+        seed_setting="collision_monitor=False", notebooks=("04", "08"))
     monitor_time: float = 0.5
     monitor_margin: float = 0.03
     monitor_min_points: int = 3
@@ -143,6 +182,8 @@ class ReplannerParams:
                 f"lateral_window_deg must be at most 180, got {self.lateral_window_deg!r}")
         require(self.strategy in STRATEGIES,
                 f"strategy must be one of {STRATEGIES}, got {self.strategy!r}")
+        require(self.variant in VARIANTS,
+                f"variant must be one of {VARIANTS}, got {self.variant!r}")
         require(self.detection in DETECTION_RULES,
                 f"detection must be one of {DETECTION_RULES}, got {self.detection!r}")
         for name in ("max_mode2_segments", "monitor_min_points"):

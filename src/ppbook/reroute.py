@@ -17,10 +17,18 @@ import math
 
 import numpy as np
 
+from .departures import departure
 from .replanner import PathWatch
 
 #: margin [m] past the obstruction after which the re-planned path counts as normal driving
 RELEASE_AFTER = 0.5
+
+departure(
+    "costmap_cruise", what="the costmap strategy's return to cruise speed",
+    seed="no costmap strategy: the seed's modes drive at velocidad_replan until the rejoin",
+    ppbook="speed_replan until clearance + 0.5 m past the obstruction, then speed_normal",
+    why="a re-planned path has no rejoin; this is ppbook's own rule",
+    notebooks=("08",))
 
 
 class CostmapReplanner(PathWatch):

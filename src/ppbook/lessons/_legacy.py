@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .findings import Finding, verdict
+from ..findings import Finding, verdict
 
 #: the mission of notebook 00 (default map, seed costmap)
 MISSION = ((-5.5, -4.5), (-5.5, 6.2))
@@ -27,8 +27,8 @@ BURGER_HALF_WIDTH = 0.089
 
 
 def _seed_costmap():
-    from .costmap import seed_costmap
-    from .maps import load_map
+    from ..costmap import seed_costmap
+    from ..maps import load_map
 
     return seed_costmap(load_map("default"))
 
@@ -54,7 +54,7 @@ def lookahead_sweep(plan, gridmap, lookaheads=(0.2, 0.5, 1.0)):
     """
     import pandas as pd
 
-    from .sim import simulate
+    from ..sim import simulate
 
     keys = ["reached_goal", "time_to_goal", "rms_cross_track", "max_cross_track", "min_clearance",
             "w_sign_reversals"]
@@ -73,10 +73,10 @@ def findings_00(run=None, sweep=None):
     sweep : pandas.DataFrame, optional
         :func:`lookahead_sweep` of the mission (computed when None).
     """
-    from .costmap import seed_costmap
-    from .maps import load_map
-    from .planning import plan
-    from .sim import simulate
+    from ..costmap import seed_costmap
+    from ..maps import load_map
+    from ..planning import plan
+    from ..sim import simulate
 
     if run is None or sweep is None:
         gridmap = load_map("default")
@@ -115,7 +115,7 @@ def findings_01(costmap=None, planners=None, inflation=None, study=None):
     study : pandas.DataFrame, optional
         :func:`ppbook.planning.path_length_study` (3 trials per size and fraction when None).
     """
-    from .planning import (path_clearance, compare_planners, inflation_study, path_length_study,
+    from ..planning import (path_clearance, compare_planners, inflation_study, path_length_study,
                            plan)
 
     costmap = _seed_costmap() if costmap is None else costmap
@@ -177,9 +177,9 @@ def findings_02(costmap=None, queries=None, demo=None):
     demo : pandas.DataFrame, optional
         :func:`ppbook.interpolation.compare_methods` on :data:`BEST_TRIPLES_DEMO`.
     """
-    from .costmap import inflate
-    from .interpolation import compare_methods, compare_on_queries, lookahead_density
-    from .planning import plan
+    from ..costmap import inflate
+    from ..interpolation import compare_methods, compare_on_queries, lookahead_density
+    from ..planning import plan
 
     costmap = _seed_costmap() if costmap is None else costmap
     if queries is None:
@@ -233,7 +233,7 @@ def findings_05(law=None, supply=None, delay=None, identity=None, comparison=Non
     comparison : ResponseComparison, optional
         :func:`ppbook.studies.offset_response` of the textbook law at L = 0.2 m.
     """
-    from . import studies as st
+    from .. import studies as st
 
     law = st.law_table((0.2, 1.0)) if law is None else law
     supply = st.supply_table((0.2, 1.0)) if supply is None else supply
@@ -301,7 +301,7 @@ def findings_07(comparisons=None, sensitivities=None):
     sensitivities : dict, optional
         Path name -> :func:`~ppbook.studies.parameter_sensitivity` table.
     """
-    from . import studies as st
+    from .. import studies as st
 
     if comparisons is None or sensitivities is None:
         comparisons, sensitivities = st.compare_on_both_paths()
@@ -325,7 +325,7 @@ def findings_03(study=None, geometry=None, shifted=None):
     shifted : FeasibilityStudy, optional
         Off-centre boxes.
     """
-    from . import avoidance as av
+    from .. import avoidance as av
 
     if study is None:
         study = av.feasibility_study(n=24, seed=0)
@@ -349,7 +349,7 @@ def findings_04(walk=None, pair=None, segments=None, lookahead=None, detection=N
         :func:`~ppbook.replan_studies.segment_length_study`, :func:`~ppbook.replan_studies.lookahead_study`,
         :func:`~ppbook.replan_studies.detection_study`, :func:`~ppbook.replan_studies.tolerance_slip`.
     """
-    from .replan_studies import findings_04 as compute
+    from ..replan_studies import findings_04 as compute
 
     return compute(walk, pair, segments, lookahead, detection, slip)
 
@@ -376,8 +376,8 @@ def findings_06(studies=None, figures=None, oscillation=None, loops=None, end_ta
     comparison : pandas.DataFrame, optional
         :func:`ppbook.lookahead_studies.held_out_comparison`'s table.
     """
-    from . import lookahead_studies as ls
-    from .studies import end_of_path_table
+    from .. import lookahead_studies as ls
+    from ..studies import end_of_path_table
 
     if studies is None:
         studies = ls.run_studies(fast=True, progress=False)
@@ -404,7 +404,7 @@ def findings_08(table=None, timing=None, segments=None):
     segments : pandas.DataFrame, optional
         :func:`ppbook.experiments.segment_length_study`.
     """
-    from . import experiments as ex
+    from .. import experiments as ex
 
     if table is None:
         table = ex.experiment_table()
