@@ -1,8 +1,9 @@
 """What a notebook may say and point at: it ends with its computed findings table, cites nothing
-outside the repository, and reads PPBOOK_FAST only through ``ppbook.studies.fast_mode``."""
+outside the repository, and reads PPBOOK_FAST only through ``ppbook.lessons.fast_mode``."""
 
 from __future__ import annotations
 
+import importlib
 import json
 import re
 from pathlib import Path
@@ -20,11 +21,13 @@ def _cells(path):
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])
 def test_ends_with_its_computed_findings(path):
-    number = path.name[:2]
+    """The last code cell shows ``lessons.nXX_<stem>.findings(...)``; the module declares CLAIMS."""
+    module_name = f"n{path.stem}"
+    module = importlib.import_module(f"ppbook.lessons.{module_name}")
+    assert module.CLAIMS and all(isinstance(c, lessons.Claim) for c in module.CLAIMS)
     code = [s for kind, s in _cells(path) if kind == "code"]
-    assert hasattr(lessons, f"findings_{number}"), f"ppbook.lessons has no findings_{number}"
-    assert f"lessons.findings_{number}(" in code[-1] and "findings_table" in code[-1], \
-        f"{path.name}: the last code cell must show pp.findings_table(lessons.findings_{number}(...))"
+    assert module_name in code[-1] and ".findings(" in code[-1], \
+        f"{path.name}: the last code cell must show lessons.{module_name}.findings(...)"
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])
@@ -38,4 +41,4 @@ def test_points_nowhere_outside_the_repository(path):
 def test_fast_mode_is_read_one_way(path):
     text = "\n".join(s for kind, s in _cells(path) if kind == "code")
     assert "os.environ" not in text and "getenv" not in text, \
-        f"{path.name}: read the fast mode with ppbook.studies.fast_mode()"
+        f"{path.name}: read the fast mode with ppbook.lessons.fast_mode()"
