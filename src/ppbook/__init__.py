@@ -78,6 +78,7 @@ _LAZY = {
 }
 _SUBMODULES = {
     "analysis", "avoidance", "bag", "cli", "config", "controllers", "costmap", "departures",
+    "exercises",
     "experiments",
     "files", "findings", "geometry", "interpolation", "lessons", "lidar", "lookahead_studies", "maps",
     "metrics", "motion_metrics", "planning", "plots", "replan_studies", "replanner", "reroute",

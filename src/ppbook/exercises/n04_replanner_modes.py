@@ -1,0 +1,162 @@
+"""Notebook 04's exercises: the seed's front window (``ordenar_vector_scan_frontal``) and its
+widest opening (``encuentra_max``), sections 4.2.7 and 4.2.9."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ._grader import Exercise, Mistake
+
+
+def front_window(half_width_deg, n=360):
+    """Beam indices of the front window ±``half_width_deg`` [deg], ordered counter-clockwise so
+    that the run across 0° is contiguous: for ±45° and 360 beams, 315..359 then 0..45.
+
+    Parameters
+    ----------
+    half_width_deg : float
+        Half-width of the window [deg] (the seed's ang_ini = 45, ang_fin = 315).
+    n : int
+        Beams per scan, 360/n degrees apart, beam 0 straight ahead, counter-clockwise.
+    """
+    k = int(math.floor(half_width_deg * n / 360.0 + 1e-9))
+    return [(i + n) % n for i in range(-k, k + 1)]
+
+
+def widest_opening(open_beams):
+    """Index of the middle of the longest run of True in ``open_beams`` (the first run on a tie),
+    or None when no beam is open. For an even run the lower middle: run 2..5 gives 3.
+
+    Parameters
+    ----------
+    open_beams : sequence of bool
+        Which beams of the window are open, in window order.
+    """
+    best_start, best_length, start = None, 0, None
+    for i, is_open in enumerate(list(open_beams) + [False]):
+        if is_open and start is None:
+            start = i
+        elif not is_open and start is not None:
+            if i - start > best_length:
+                best_start, best_length = start, i - start
+            start = None
+    if best_start is None:
+        return None
+    return best_start + (best_length - 1) // 2
+
+
+def _window_strategy():
+    from hypothesis import strategies as st
+
+    return st.tuples(st.integers(1, 179), st.sampled_from([360, 720, 180]))
+
+
+def _runs_strategy():
+    from hypothesis import strategies as st
+
+    return st.lists(st.booleans(), min_size=1, max_size=40).map(lambda b: (b,))
+
+
+def _runs(open_beams):
+    """[(start, length)] of the runs of True."""
+    b = np.concatenate([[0], np.asarray(open_beams, dtype=np.int8), [0]])
+    edges = np.flatnonzero(np.diff(b))
+    return list(zip(edges[::2].tolist(), (edges[1::2] - edges[::2]).tolist()))
+
+
+def _opening_model(pick, middle, none=None):
+    def model(open_beams):
+        runs = _runs(open_beams)
+        if not runs:
+            return none
+        start, length = pick(runs)
+        return middle(start, length)
+    return model
+
+
+def _first_longest(runs):
+    return max(runs, key=lambda r: (r[1], -r[0]))
+
+
+def _last_longest(runs):
+    return max(runs, key=lambda r: (r[1], r[0]))
+
+
+def _lower_middle(s, n):
+    return s + (n - 1) // 2
+
+
+def _longest_closed(open_beams):
+    return widest_opening([not b for b in open_beams])
+
+
+EXERCISES = (
+    Exercise(
+        name="front_window", notebook="04",
+        title="the seed's front window, reordered across 0° (ordenar_vector_scan_frontal)",
+        task="Write `front_window(half_width_deg, n=360)`: the beam indices within "
+             "±half_width_deg of straight ahead, in counter-clockwise order starting on the "
+             "right (for ±45° and 360 beams: 315, ..., 359, 0, ..., 45).",
+        reference=front_window,
+        cases=((45, 360), (2, 360), (90, 360), (45, 720)),
+        strategy=_window_strategy,
+        mistakes=(
+            Mistake("not_reordered", "The indices must run across 0° without a jump "
+                                     "(…, 358, 359, 0, 1, …): that is the seed's reordering.",
+                    lambda h, n=360: sorted(front_window(h, n))),
+            Mistake("off_by_one", "Both edges belong to the window: ±45° holds 91 beams, "
+                                  "from −45° to +45° inclusive.",
+                    lambda h, n=360: front_window(h, n)[:-1]),
+            Mistake("clockwise", "The scan runs counter-clockwise: start on the right (negative "
+                                 "angles) and end on the left.",
+                    lambda h, n=360: front_window(h, n)[::-1]),
+            Mistake("one_degree_beams", "A beam is 360/n degrees wide: with n ≠ 360 the window "
+                                        "holds half_width·n/360 beams each side.",
+                    lambda h, n=360: [(i + n) % n for i in range(-int(h), int(h) + 1)]),
+        ),
+    ),
+    Exercise(
+        name="widest_opening", notebook="04",
+        title="the middle of the widest opening (encuentra_max)",
+        task="Write `widest_opening(open_beams)`: the index of the middle of the longest run of "
+             "True (the first such run on a tie; the lower middle of an even run), or None when "
+             "no beam is open.",
+        reference=widest_opening,
+        cases=(([False, True, True, True, False, True],), ([True, True, False, True, True],),
+               ([False, False],), ([True, True, True, True],)),
+        strategy=_runs_strategy,
+        equal=lambda a, b: (a is None) == (b is None) and (a is None or a == b),
+        mistakes=(
+            Mistake("upper_middle", "For an even run take the lower middle: a run over beams "
+                                    "2..5 gives 3, i.e. start + (length − 1) // 2.",
+                    _opening_model(_first_longest, lambda s, n: s + n // 2)),
+            Mistake("last_on_tie", "On a tie the first run wins (the first counter-clockwise "
+                                   "from the window's start).",
+                    _opening_model(_last_longest, _lower_middle)),
+            Mistake("run_start", "Return the middle of the run, not where it starts.",
+                    _opening_model(_first_longest, lambda s, n: s)),
+            Mistake("minus_one", "With no open beam return None (there is no opening), not -1.",
+                    _opening_model(_first_longest, _lower_middle, none=-1)),
+            Mistake("closed_runs", "Look for the longest run of OPEN beams (True).",
+                    _longest_closed),
+        ),
+    ),
+)
+
+
+def _window_figure(fn):
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6, 2.2), layout="constrained")
+    ref = front_window(45)
+    got = list(fn(45, 360))
+    ax.plot(ref, "o", ms=6, alpha=0.4, label="reference")
+    ax.plot(got, ".", ms=3, label="yours")
+    ax.set(xlabel="position in the window", ylabel="beam index", title="±45°, 360 beams")
+    ax.legend(loc="center right")
+    return fig
+
+
+figure = {"front_window": _window_figure}

@@ -1,0 +1,133 @@
+"""The graders: every reference passes, every typical mistake fails with its own hint, a function
+that raises or is not written yet is reported, and each reference agrees with ppbook's own code."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from ppbook import exercises as ex
+from ppbook.errors import ParameterError
+
+NAMES = ex.list_exercises()
+MISTAKES = [(name, m) for name in NAMES for m in ex.get_exercise(name).mistakes]
+
+
+def test_every_notebook_01_to_08_has_an_exercise():
+    by_notebook = {ex.get_exercise(n).notebook for n in NAMES}
+    assert by_notebook == {f"0{k}" for k in range(1, 9)}
+    assert len(NAMES) >= 9
+    assert {"inflation_cost", "monotonic_case", "avoidance_margin", "front_window",
+            "widest_opening", "pure_pursuit_curvature", "go_to_goal"} <= set(NAMES)
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_the_reference_passes(name):
+    result = ex.check(name, ex.get_exercise(name).reference)
+    assert result.passed and result.status == "passed" and not result.failures
+    assert "def " + name in ex.solution(name)
+
+
+@pytest.mark.parametrize("name, mistake", MISTAKES, ids=[f"{n}-{m.name}" for n, m in MISTAKES])
+def test_each_typical_mistake_fails_with_its_own_hint(name, mistake):
+    result = ex.check(name, mistake.model)
+    assert not result.passed and result.status == "failed"
+    assert result.feedback.startswith(mistake.hint)
+    assert "expected" in result.feedback and "received" in result.feedback
+    html = result._repr_html_()
+    assert "failed" in html and "<table>" in html
+
+
+def test_hints_are_distinct_within_an_exercise():
+    for name in NAMES:
+        hints = [m.hint for m in ex.get_exercise(name).mistakes]
+        assert len(set(hints)) == len(hints), name
+
+
+def test_a_constant_is_named():
+    result = ex.check("avoidance_margin", lambda d, b, alpha: 0.8)
+    assert not result.passed and "whatever the input" in result.feedback
+
+
+def test_a_ten_percent_error_is_named():
+    result = ex.check("pure_pursuit_curvature", lambda x, y: 1.1 * 2 * y / (x * x + y * y))
+    assert not result.passed and "1.1 times" in result.feedback and "+10.0 %" in result.feedback
+
+
+def test_degrees_for_radians_is_named():
+    result = ex.check("pure_pursuit_curvature",
+                      lambda x, y: math.degrees(2 * y / (x * x + y * y)))
+    assert "degrees where radians" in result.feedback
+
+
+def test_a_function_that_raises_is_reported_not_a_crash():
+    def broken(p0, p1, p2):
+        return p0[2]
+
+    result = ex.check("monotonic_case", broken)
+    assert not result.passed and "raised IndexError" in result.feedback
+
+
+def test_an_unanswered_exercise_is_not_done_yet():
+    def stub(d, b, alpha):
+        raise NotImplementedError
+
+    result = ex.check("avoidance_margin", stub)
+    assert result.status == "not done" and not result.passed and "not done yet" in result.feedback
+
+
+def test_bad_calls_get_clear_answers():
+    with pytest.raises(ParameterError, match="avoidance_margin"):
+        ex.check("avoidance_margins", abs)
+    assert "needs your function" in ex.check("avoidance_margin", 0.8).feedback
+
+
+def test_a_wrong_answer_found_only_by_generated_inputs_is_shrunk_to_a_small_case():
+    # right on the seed's cases (all with n = 360), wrong for other beam counts
+    result = ex.check("front_window", lambda h, n=360: [(i + n) % n for i in range(-int(h), int(h) + 1)])
+    assert not result.passed and result.failures[0].args[1] != 360
+
+
+# ------------------------------------------------------------------ the references are ppbook's own
+
+
+def test_inflation_cost_is_costmap_2d_s():
+    from ppbook.costmap import inflation_cost
+
+    cells = np.arange(0, 60)
+    want = inflation_cost(cells, 0.05, 0.55, 1.2)
+    got = [ex.get_exercise("inflation_cost").reference(c * 0.05, 0.55, 1.2) for c in cells]
+    assert got == want.tolist()
+
+
+def test_monotonic_case_is_the_interpolator_s():
+    from ppbook.interpolation import monotonicity_case
+
+    rng = np.random.default_rng(3)
+    ref = ex.get_exercise("monotonic_case").reference
+    for pts in rng.integers(-2, 3, size=(300, 3, 2)).astype(float):
+        assert ref(*map(tuple, pts)) == monotonicity_case(*pts)
+
+
+def test_front_window_and_widest_opening_are_the_replanner_s():
+    from ppbook.lidar import window_indices
+    from ppbook.replanner import widest_opening
+
+    front = ex.get_exercise("front_window").reference
+    for half in (1, 10, 45, 90, 179):
+        assert front(half, 360) == window_indices(0, half, 360).tolist()
+    opening = ex.get_exercise("widest_opening").reference
+    rng = np.random.default_rng(5)
+    for beams in rng.random((300, 25)) < 0.6:
+        assert opening(beams.tolist()) == widest_opening(beams)
+
+
+def test_sign_reversals_is_the_metric_s():
+    from ppbook.metrics import sign_reversals
+
+    rng = np.random.default_rng(7)
+    ref = ex.get_exercise("sign_reversals").reference
+    for w in rng.choice([-0.5, -0.005, 0.0, 0.004, 0.3], size=(200, 20)):
+        assert ref(w.tolist(), 0.01) == sign_reversals(w, 0.01)
