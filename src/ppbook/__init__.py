@@ -73,12 +73,13 @@ _LAZY = {
     "get_scenario": "scenario",
     "register_scenario": "scenario",
     "sweep": "sweeps",
+    "make_env": "env",
     "list_experiments": "experiments",
     "get_experiment": "experiments",
 }
 _SUBMODULES = {
     "analysis", "avoidance", "bag", "cli", "config", "controllers", "costmap", "departures",
-    "exercises",
+    "env", "exercises",
     "experiments",
     "files", "findings", "geometry", "interpolation", "lessons", "lidar", "lookahead_studies", "maps",
     "metrics", "motion_metrics", "planning", "plots", "replan_studies", "replanner", "reroute",
