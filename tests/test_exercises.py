@@ -131,3 +131,68 @@ def test_sign_reversals_is_the_metric_s():
     ref = ex.get_exercise("sign_reversals").reference
     for w in rng.choice([-0.5, -0.005, 0.0, 0.004, 0.3], size=(200, 20)):
         assert ref(w.tolist(), 0.01) == sign_reversals(w, 0.01)
+
+
+# ------------------------------------------------------------------ the student copies
+
+
+def _notebook(tmp_path, *sources):
+    import json
+
+    nb = {"cells": [{"cell_type": "code", "source": s, "metadata": {}, "outputs": [{"x": 1}],
+                     "execution_count": 3} for s in sources],
+          "metadata": {}, "nbformat": 4, "nbformat_minor": 5}
+    path = tmp_path / "teacher" / "03_demo.ipynb"
+    path.parent.mkdir()
+    path.write_text(json.dumps(nb))
+    return path
+
+
+def test_release_replaces_solutions_and_clears_outputs(tmp_path):
+    import json
+
+    from ppbook.exercises.release import STUB, release
+
+    teacher = _notebook(tmp_path, "def f(d, b, alpha):\n    ### BEGIN SOLUTION\n    import math\n"
+                                  "    return d * math.tan(alpha) - b\n    ### END SOLUTION\n",
+                        "ex.check('avoidance_margin', f)")
+    (copy,) = release(teacher.parent, tmp_path / "student")
+    cells = json.loads(copy.read_text())["cells"]
+    assert "".join(cells[0]["source"]) == f"def f(d, b, alpha):\n    {STUB}\n"
+    assert "".join(cells[1]["source"]) == "ex.check('avoidance_margin', f)"
+    assert all(c["outputs"] == [] and c["execution_count"] is None for c in cells)
+    assert "BEGIN SOLUTION" in teacher.read_text()          # the teacher's notebook is untouched
+
+
+def test_a_released_stub_is_graded_not_done_yet():
+    from ppbook.exercises.release import strip_solutions
+
+    source = strip_solutions("def f(d, b, alpha):\n    ### BEGIN SOLUTION\n    return 0.8\n"
+                             "    ### END SOLUTION")
+    scope = {}
+    exec(source, scope)
+    assert ex.check("avoidance_margin", scope["f"]).status == "not done"
+
+
+@pytest.mark.parametrize("source, message", [
+    ("### BEGIN SOLUTION\nx = 1\n", "without ### END"),
+    ("x = 1\n### END SOLUTION\n", "without ### BEGIN"),
+    ("### BEGIN SOLUTION\n### BEGIN SOLUTION\n### END SOLUTION\n", "inside another"),
+])
+def test_unbalanced_markers_are_refused(tmp_path, source, message):
+    from ppbook.exercises.release import release
+
+    teacher = _notebook(tmp_path, source)
+    with pytest.raises(ParameterError, match=message):
+        release(teacher.parent, tmp_path / "student")
+    assert not (tmp_path / "student" / teacher.name).exists()
+
+
+def test_release_refuses_its_own_folder_and_a_missing_one(tmp_path):
+    from ppbook.exercises.release import release
+
+    teacher = _notebook(tmp_path, "x = 1")
+    with pytest.raises(ParameterError, match="another folder"):
+        release(teacher.parent, teacher.parent)
+    with pytest.raises(FileNotFoundError):
+        release(tmp_path / "nowhere", tmp_path / "student")
