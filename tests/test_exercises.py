@@ -196,3 +196,15 @@ def test_release_refuses_its_own_folder_and_a_missing_one(tmp_path):
         release(teacher.parent, teacher.parent)
     with pytest.raises(FileNotFoundError):
         release(tmp_path / "nowhere", tmp_path / "student")
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_the_notebook_cells_run_and_pass_and_their_student_copy_is_not_done(name):
+    from ppbook.exercises.release import strip_solutions
+
+    markdown, code, grading = ex.notebook_cells(name)
+    assert name in markdown and "### BEGIN SOLUTION" in code
+    for source, status in ((code, "passed"), (strip_solutions(code), "not done")):
+        scope = {"exercises": ex}
+        exec(source, scope)                    # the cell stands on its own (its imports)
+        assert eval(grading, scope).status == status

@@ -93,5 +93,36 @@ def solution(name: str) -> str:
     return inspect.getsource(get_exercise(name).reference)
 
 
+def notebook_cells(name: str) -> tuple[str, str, str]:
+    """The three cells of exercise ``name`` in its notebook: the statement (markdown), the
+    function with its solution between nbgrader's markers, and the grading cell.
+
+    Parameters
+    ----------
+    name : str
+        The exercise (:func:`list_exercises`).
+    """
+    import ast
+    import textwrap
+
+    exercise = get_exercise(name)
+    source = textwrap.dedent(inspect.getsource(exercise.reference))
+    func = ast.parse(source).body[0]
+    lines = source.splitlines()
+    first_body = func.body[1] if ast.get_docstring(func) and len(func.body) > 1 else func.body[0]
+    head = lines[:first_body.lineno - 1]
+    body = lines[first_body.lineno - 1:]
+    indent = " " * first_body.col_offset
+    imports = [line for line in ("import math", "import numpy as np")
+               if line.split()[-1] + "." in "\n".join(body)]
+    code = "\n".join([*imports, *head, indent + "### BEGIN SOLUTION", *body,
+                      indent + "### END SOLUTION"])
+    markdown = (f"### Your turn: `{name}`\n\n{exercise.task}\n\n"
+                f"Write the body between the markers (a student copy, `ppbook exercises --release "
+                f"DIR`, has `raise NotImplementedError` there), run the cell, then the check below: "
+                f"it names the first input your function gets wrong and the likely mistake.")
+    return markdown, code, f"exercises.check({name!r}, {exercise.reference.__name__})"
+
+
 __all__ = ["CheckResult", "Exercise", "Mistake", "check", "close", "get_exercise",
-           "list_exercises", "solution"]
+           "list_exercises", "notebook_cells", "solution"]

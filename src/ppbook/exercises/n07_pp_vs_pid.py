@@ -26,8 +26,8 @@ def go_to_goal(x, y, theta, gx, gy, gtheta, kp, ka, kb):
         Gains (diff_drive's defaults 3.0, 8.0, −1.5).
     """
     rho = math.hypot(gx - x, gy - y)
-    alpha = _wrap(math.atan2(gy - y, gx - x) - theta)
-    beta = _wrap(gtheta - theta - alpha)
+    alpha = (math.atan2(gy - y, gx - x) - theta + math.pi) % (2 * math.pi) - math.pi
+    beta = (gtheta - theta - alpha + math.pi) % (2 * math.pi) - math.pi
     return kp * rho, ka * alpha + kb * beta
 
 
