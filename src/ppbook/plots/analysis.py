@@ -321,3 +321,122 @@ def plot_target_distance(run, ax=None):
            title=f"Waypoint supply '{pp_params.target}' (seed fig. 5.5)")
     legend_outside(ax)
     return ax
+
+
+def _distance_driven(log):
+    xy = log[["x", "y"]].to_numpy()
+    return np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(xy, axis=0).T))])
+
+
+def plot_run_error(run, axes=None, *, title=None):
+    """A run on its path (left) beside its cross-track error [mm] against the distance driven
+    (right), so that a change too small to see on the map shows in the error.
+
+    Parameters
+    ----------
+    run : Run
+        A simulated run (:func:`ppbook.simulate`).
+    axes : pair of matplotlib Axes, optional
+        Axes to draw on; a new 9.6 x 4 in figure when None.
+    title : str, optional
+        Title of the error panel.
+    """
+    import matplotlib.pyplot as plt
+
+    from ..metrics import cross_track
+
+    if axes is None:
+        _, axes = plt.subplots(1, 2, figsize=(9.6, 4.0), layout="constrained",
+                               gridspec_kw={"width_ratios": (1.0, 1.3)})
+    ax_map, ax_err = axes
+    run.plot(ax=ax_map, legend=None, title="the path (blue) and the run (yellow)")
+    log = run.log[~run.log["stop"]]
+    err = 1000 * cross_track(log[["x", "y"]].to_numpy(), run.path)
+    ax_err.plot(_distance_driven(log), err, color="tab:blue")
+    ax_err.set(xlabel="distance driven [m]", ylabel="cross-track error [mm]",
+               title=title or f"RMS {1e3 * run.metrics['rms_cross_track']:.1f} mm")
+    ax_err.set_ylim(bottom=0.0)
+    ax_err.grid(alpha=0.3)
+    return axes
+
+
+def plot_controller_errors(comparison, axes=None):
+    """The trajectories of a ControllerComparison (left) beside each controller's error [mm]
+    against the path it was given, over the distance driven (right).
+
+    Parameters
+    ----------
+    comparison : ControllerComparison
+        From :func:`ppbook.lessons.n07_pp_vs_pid.compare_controllers`.
+    axes : pair of matplotlib Axes, optional
+        Axes to draw on; a new 9.6 x 4.6 in figure when None.
+    """
+    import matplotlib.pyplot as plt
+
+    from ..metrics import cross_track
+
+    if axes is None:
+        fig, axes = plt.subplots(1, 2, figsize=(9.6, 4.6), layout="constrained",
+                                 gridspec_kw={"width_ratios": (1.0, 1.25)})
+    ax_map, ax_err = axes
+    ref = comparison.reference
+    ax_map.plot(ref[:, 0], ref[:, 1], color="0.6", lw=4, alpha=0.5)
+    wp = comparison.waypoints
+    ax_map.plot(wp[:, 0], wp[:, 1], "o", color="red", ms=5)
+    styles = ["-", "--", "-."]
+    for k, (label, run) in enumerate(comparison.runs.items()):
+        log = run.log[~run.log["stop"]]
+        line, = ax_map.plot(log["x"], log["y"], styles[k % 3], lw=1.8)
+        given = comparison.given.get(label, ref)
+        err = 1000 * cross_track(log[["x", "y"]].to_numpy(), given)
+        row = comparison.table.loc[label]
+        ax_err.plot(_distance_driven(log), err, styles[k % 3], color=line.get_color(),
+                    label=f"{label}: {row['time to goal [s]']:.1f} s, RMS {row['RMS [mm]']:.0f} mm")
+    ax_map.set_aspect("equal")
+    ax_map.set(xlabel="x [m]", ylabel="y [m]", title="trajectories (red: the PID's goals)")
+    ax_err.set(xlabel="distance driven [m]", ylabel="error against its own path [mm]",
+               title="error along the run")
+    ax_err.set_ylim(bottom=0.0)
+    ax_err.grid(alpha=0.3)
+    legend_outside(ax_err, where="below", ncol=1, fontsize="small")
+    return axes
+
+
+def plot_saturation(study, axes=None):
+    """Seed section 5.6: ω against the distance driven at the smallest L with the Burger's limit
+    ±ω_max marked (left), and the saturated share over L with each law's bound L = 2g/ω_max
+    marked (right).
+
+    Parameters
+    ----------
+    study : SaturationStudy
+        From :func:`ppbook.lessons.n05_pure_pursuit_derivation.saturation_study`.
+    axes : pair of matplotlib Axes, optional
+        Axes to draw on; a new 9.6 x 3.8 in figure when None.
+    """
+    import matplotlib.pyplot as plt
+
+    if axes is None:
+        _, axes = plt.subplots(1, 2, figsize=(9.6, 3.8), layout="constrained")
+    ax_w, ax_s = axes
+    t = study.table
+    smallest = float(t["L [m]"].min())
+    for law, rows in t.groupby("law", sort=False):
+        colour = LAW_COLOURS.get(law, "k")
+        run = study.runs[(law, smallest)]
+        log = run.log[~run.log["stop"]]
+        ax_w.plot(_distance_driven(log), log["w"], color=colour, lw=1.2, label=f"{law} law, commanded")
+        ax_s.plot(rows["L [m]"], rows["saturated [%]"], "o-", color=colour, label=f"{law} law")
+        bound = float(rows["bound 2g/w_max [m]"].iat[0])
+        ax_s.axvline(bound, color=colour, ls="--", lw=1.0)
+        ax_s.annotate(f"L = 2g/ω_max\n= {bound:.3f} m", (bound, 1.0), xycoords=("data", "axes fraction"),
+                      xytext=(4, -4), textcoords="offset points", va="top", fontsize="small", color=colour)
+    for sign in (1, -1):
+        ax_w.axhline(sign * study.w_max, color="k", ls=":", lw=1.2,
+                     label=f"±ω_max = {study.w_max:g} rad/s" if sign == 1 else None)
+    ax_w.set(xlabel="distance driven [m]", ylabel="ω [rad/s]",
+             title=f"ω at L = {smallest:g} m, v = {study.speed:g} m/s")
+    ax_s.set(xscale="log", xlabel="L [m]", ylabel="saturated ticks [%]", title="saturation over L")
+    legend_outside(ax_w, where="below", ncol=2, fontsize="small")
+    legend_outside(ax_s, where="below", ncol=2, fontsize="small")
+    return axes

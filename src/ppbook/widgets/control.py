@@ -2,7 +2,9 @@
 
 Each callback is one ppbook compute call plus one plot call; the same compute functions
 (:func:`ppbook.analysis.pursuit_geometry`, :func:`ppbook.simulate`,
-:func:`ppbook.studies.compare_controllers`) are called in plain notebook cells and in pytest.
+:func:`ppbook.lessons.n07_pp_vs_pid.compare_controllers`) are called in plain notebook cells and
+in pytest. The law and gains explorers draw the error against the distance driven beside the map,
+where a slider's effect shows even when the trajectories on the map barely move.
 """
 
 from __future__ import annotations
@@ -49,7 +51,8 @@ def law_explorer(path, *, gridmap=None, lookahead=0.2, speed=0.22, law="seed", t
     """Simulate pure pursuit on ``path`` with sliders for L [m], speed [m/s], law and supply.
 
     Each redraw is ``simulate(path, gridmap=gridmap, lookahead=L, speed_normal=speed, law=law,
-    target=target)`` followed by ``Run.plot()``, titled with the run's time and RMS error.
+    target=target)`` followed by :func:`ppbook.plots.analysis.plot_run_error` (the run on the map
+    beside its cross-track error [mm] against the distance driven), titled with time and RMS.
     ``path`` is local waypoints (N, 2) or a Plan; ``gridmap`` is drawn under the run and used for
     collisions and clearance. The speed slider reaches 0.30 m/s, above the Burger's 0.22 m/s:
     there the command saturates (``Robot.max_speed``). Seed sections 5.4–5.6.
@@ -74,14 +77,16 @@ def law_explorer(path, *, gridmap=None, lookahead=0.2, speed=0.22, law="seed", t
         CSS height of the explorer's figure area (None: the figure's own size).
     """
     from ..controllers import LAWS, TARGETS
+    from ..plots.analysis import plot_run_error
     from ..sim import simulate
 
     def draw(lookahead, speed, law, target):
         run = simulate(path, start_pose=start_pose, gridmap=gridmap, lookahead=lookahead,
                        speed_normal=speed, law=law, target=target)
         m = run.metrics
-        run.plot(title=f"L = {lookahead:.2f} m, {law} law, {target} target: "
-                       f"{m['time_to_goal']:.1f} s, RMS {1e3 * m['rms_cross_track']:.0f} mm")
+        time = f"{m['time_to_goal']:.1f} s" if m["reached_goal"] else f"not finished ({m['stop_reason']})"
+        plot_run_error(run, title=f"L = {lookahead:.2f} m, {law} law, {target} supply: {time}, "
+                                  f"RMS {1e3 * m['rms_cross_track']:.1f} mm")
 
     controls = {
         "lookahead": float_slider(lookahead, 0.05, 1.5, 0.01, "L [m]"),
@@ -97,7 +102,9 @@ def gains_explorer(waypoints, *, lookahead=0.2, kp=3.0, ka=8.0, kb=-1.5, local=N
     """Pure pursuit's L against the go-to-goal PID's kP, kA, kB on the same path (seed 5.11).
 
     The PID's gains are rates: v = kP·ρ [m/s] for a distance ρ [m], w = kA·α + kB·β [rad/s]
-    for angles α, β [rad], so kP, kA and kB are in 1/s.
+    for angles α, β [rad], so kP, kA and kB are in 1/s. Each redraw is
+    ``compare_controllers(...).plot_errors()``: the trajectories beside each controller's error
+    against the distance driven.
 
     Parameters
     ----------
@@ -112,11 +119,11 @@ def gains_explorer(waypoints, *, lookahead=0.2, kp=3.0, ka=8.0, kb=-1.5, local=N
     height : str or None
         CSS height of the explorer's figure area (None: the figure's own size).
     """
-    from ..studies import compare_controllers
+    from ..lessons.n07_pp_vs_pid import compare_controllers
 
     def draw(lookahead, kp, ka, kb):
         compare_controllers(waypoints, lookahead=lookahead, kp=kp, ka=ka, kb=kb,
-                            local=local).plot()
+                            local=local).plot_errors()
 
     controls = {
         "lookahead": float_slider(lookahead, 0.05, 1.5, 0.01, "L [m]"),
