@@ -22,7 +22,7 @@ import time
 os.environ.setdefault("MPLBACKEND", "Agg")
 
 import ppbook as pp  # noqa: E402
-from ppbook import studies as st  # noqa: E402
+from ppbook import lessons  # noqa: E402
 from ppbook.widgets import _common  # noqa: E402
 from ppbook.widgets import control, interpolation, maps, planning  # noqa: E402
 
@@ -45,8 +45,8 @@ def explorers():
     yield "02", "triple_explorer", interpolation.triple_explorer(), "y1"
     yield "02", "density_explorer", interpolation.density_explorer(plan02.waypoints), "lookahead"
     yield "05", "geometry_explorer", control.geometry_explorer(), "bearing_deg"
-    yield "05", "law_explorer (L path)", control.law_explorer(st.l_path()), "lookahead"
-    yield "07", "gains_explorer", control.gains_explorer(st.L_PATH_WAYPOINTS), "kp"
+    yield "05", "law_explorer (L path)", control.law_explorer(lessons.l_path()), "lookahead"
+    yield "07", "gains_explorer", control.gains_explorer(lessons.L_PATH_WAYPOINTS), "kp"
     yield "07", "law_explorer (map path)", control.law_explorer(local07), "lookahead"
 
 

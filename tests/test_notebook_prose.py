@@ -22,6 +22,11 @@ def _cells(path):
 def test_ends_with_its_computed_findings(path):
     number = path.name[:2]
     code = [s for kind, s in _cells(path) if kind == "code"]
+    module = f"n{number}_{path.stem[3:]}"
+    if (Path(lessons.__file__).parent / f"{module}.py").exists():   # the notebook's lesson module
+        assert f"lessons.{module}.findings(" in code[-1], \
+            f"{path.name}: the last code cell must show lessons.{module}.findings(...)"
+        return
     assert hasattr(lessons, f"findings_{number}"), f"ppbook.lessons has no findings_{number}"
     assert f"lessons.findings_{number}(" in code[-1] and "findings_table" in code[-1], \
         f"{path.name}: the last code cell must show pp.findings_table(lessons.findings_{number}(...))"

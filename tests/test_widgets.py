@@ -64,7 +64,7 @@ def test_law_explorer_with_a_map_redraws_on_every_control():
 
 def _all_explorers():
     """Every explorer of the workbook, built on small inputs."""
-    from ppbook import studies as st
+    from ppbook import lessons
     from ppbook.widgets import control, interpolation, maps, planning
 
     gridmap = pp.load_map("default")
@@ -74,7 +74,7 @@ def _all_explorers():
     return {
         "law": control.law_explorer(plan, gridmap=gridmap),
         "geometry": control.geometry_explorer(),
-        "gains": control.gains_explorer(st.L_PATH_WAYPOINTS),
+        "gains": control.gains_explorer(lessons.L_PATH_WAYPOINTS),
         "costmap": maps.costmap_explorer(gridmap),
         "planner": planning.planner_explorer(costmap, (0.0, 0.0), (1.0, 3.0)),
         "trace": planning.trace_explorer(small, (0, 0), (24, 16)),
