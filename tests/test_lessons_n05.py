@@ -70,10 +70,11 @@ def test_fast_and_full_mode_give_the_same_verdicts(full, monkeypatch):
 
 
 def test_findings_render_whole(full):
-    html = full._repr_html_()
+    import html
+
+    page = full._repr_html_()
     for f in full:
-        assert f.claim.statement.replace("'", "&#x27;") in html or f.claim.statement in html
-        assert "..." not in f.measured
+        assert html.escape(f.claim.statement) in page and html.escape(f.measured) in page
 
 
 # ------------------------------------------------------------------------------ the linear model

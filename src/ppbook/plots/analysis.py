@@ -52,7 +52,7 @@ def plot_pole_map(pole_map, ax=None):
     if ax is None:
         import matplotlib.pyplot as plt
 
-        _, ax = plt.subplots(figsize=(10.0, 4.0), layout="constrained")
+        _, ax = plt.subplots(figsize=(9.6, 4.0), layout="constrained")
     ax.set_aspect("equal")
     table = pole_map.table
     norm = (table["lookahead"].min(), table["lookahead"].max())
@@ -230,13 +230,13 @@ def plot_pursuit_geometry(geometry, ax=None):
 
 
 def plot_controller_comparison(comparison, ax=None):
-    """Trajectories of a :class:`ppbook.studies.ControllerComparison` over its reference path
-    (and the map, when the runs had one).
+    """Trajectories of a :class:`ppbook.lessons.n07_pp_vs_pid.ControllerComparison` over its
+    reference path (and the map, when the runs had one).
 
     Parameters
     ----------
     comparison : ControllerComparison
-        From :func:`ppbook.studies.compare_controllers`.
+        From :func:`ppbook.lessons.n07_pp_vs_pid.compare_controllers`.
     ax : matplotlib Axes, optional
         Axes to draw on; a new figure when None.
     """
@@ -276,7 +276,7 @@ def plot_controller_signals(comparison, axes=None):
     Parameters
     ----------
     comparison : ControllerComparison
-        From :func:`ppbook.studies.compare_controllers`.
+        From :func:`ppbook.lessons.n07_pp_vs_pid.compare_controllers`.
     axes : pair of matplotlib Axes, optional
         Axes to draw on; a new figure when None.
     """
