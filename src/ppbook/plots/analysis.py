@@ -351,6 +351,10 @@ def plot_run_error(run, axes=None, *, title=None):
     ax_map, ax_err = axes
     run.plot(ax=ax_map, legend=None, title="the path (blue) and the run (yellow)")
     log = run.log[~run.log["stop"]]
+    if run.gridmap is not None:   # zoom on the run, not the whole map
+        xy = np.vstack([log[["x", "y"]].to_numpy(), run.path])
+        lo, hi = xy.min(axis=0) - 0.3, xy.max(axis=0) + 0.3
+        ax_map.set(xlim=(lo[0], hi[0]), ylim=(lo[1], hi[1]))
     err = 1000 * cross_track(log[["x", "y"]].to_numpy(), run.path)
     ax_err.plot(_distance_driven(log), err, color="tab:blue")
     ax_err.set(xlabel="distance driven [m]", ylabel="cross-track error [mm]",
