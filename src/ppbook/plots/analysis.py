@@ -291,7 +291,7 @@ def plot_controller_signals(comparison, axes=None):
         axes[1].plot(log["t"], log["w_actual"], styles[k % 3], label=label)
     axes[0].set_ylabel("v [m/s]")
     axes[1].set(xlabel="t [s]", ylabel="w [rad/s]")
-    axes[0].legend(fontsize="small")
+    legend_outside(axes[1], where="below", ncol=3, bbox_to_anchor=(0.5, -0.3))
     axes[0].set_title("Commands applied to the robot")
     return axes
 
