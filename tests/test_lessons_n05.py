@@ -240,3 +240,11 @@ def test_figures(studies):
     ax_map, ax_err = plot_run_error(run)
     assert ax_err.get_xlabel() == "distance driven [m]" and len(ax_err.lines) == 1
     assert max(fig.get_size_inches()[0] for fig in map(plt.figure, plt.get_fignums())) <= 9.6
+
+
+def test_the_textbook_law_circles_a_held_target(studies):
+    t = studies["laws"]
+    held = t[(t.supply == "seed") & (t.law == "textbook") & (t["lag [s]"] == 0)].set_index("L [m]")
+    assert held.loc[0.35, "loops"] >= 1 and not held.loc[0.35, "finished"]
+    continuous = t[(t.supply == "continuous") & (t.law == "textbook")]
+    assert (continuous["loops"] == 0).all() and continuous["finished"].all()

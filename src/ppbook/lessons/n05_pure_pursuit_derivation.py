@@ -368,7 +368,7 @@ def law_supply_table(lookaheads=LAW_SUPPLY_LOOKAHEADS, *, taus=(0.0, LAG_TAU), s
     -------
     pandas.DataFrame
         One row per (supply, L, lag, law): RMS / max [mm], time [s], ω reversals per metre [1/m],
-        finished, counts.
+        loops (full turns), finished, counts.
     """
     import pandas as pd
 
@@ -384,7 +384,7 @@ def law_supply_table(lookaheads=LAW_SUPPLY_LOOKAHEADS, *, taus=(0.0, LAG_TAU), s
                                  "RMS [mm]": 1000 * m["rms_cross_track"],
                                  "max [mm]": 1000 * m["max_cross_track"],
                                  "time [s]": m["time_to_goal"],
-                                 "ω reversals [1/m]": m["w_reversals_per_m"],
+                                 "ω reversals [1/m]": m["w_reversals_per_m"], "loops": m["loops"],
                                  "finished": bool(m["reached_goal"]), "counts": _good(m)})
     return pd.DataFrame(rows)
 
