@@ -114,6 +114,10 @@ def test_documented_names_parser():
 
 # ------------------------------------------------------------------------ unknown keywords
 
+def _n06():
+    return importlib.import_module("ppbook.lessons.n06_lookahead_and_tolerance_studies")
+
+
 def _kwargs_calls():
     """One call per public function taking **kwargs, with an unknown keyword ``bogus_name``."""
     gm = ppbook.GridMap(np.zeros((20, 20), np.int8), 0.1)
@@ -137,6 +141,14 @@ def _kwargs_calls():
                                                                 bogus_name=1),
         "ppbook.lookahead_studies.stopping_table":
             lambda: ppbook.lookahead_studies.stopping_table((0.0,), bogus_name=1),
+        "ppbook.lessons.n06_lookahead_and_tolerance_studies.cell_run":
+            lambda: _n06().cell_run("l_path", bogus_name=1),
+        "ppbook.lessons.n06_lookahead_and_tolerance_studies.seed_figures":
+            lambda: _n06().seed_figures(bogus_name=1),
+        "ppbook.lessons.n06_lookahead_and_tolerance_studies.simulate_scheduled":
+            lambda: _n06().simulate_scheduled(ppbook.get_scenario("l_path"), bogus_name=1),
+        "ppbook.lessons.n06_lookahead_and_tolerance_studies.stopping_table":
+            lambda: _n06().stopping_table((0.0,), bogus_name=1),
         "ppbook.sweeps.pivot":
             lambda: ppbook.sweeps.pivot(__import__("pandas").DataFrame(
                 {"lookahead": [0.2], "waypoint_tolerance": [0.05], "rms_cross_track": [0.01]}),

@@ -22,6 +22,12 @@ def _cells(path):
 def test_ends_with_its_computed_findings(path):
     number = path.name[:2]
     code = [s for kind, s in _cells(path) if kind == "code"]
+    # a lesson module's findings() (lessons.nXX_<stem>, imported as nXX) returns the table itself
+    module = f"n{number}_{path.stem[3:]}"
+    if (Path(lessons.__file__).parent / f"{module}.py").exists():
+        assert re.search(rf"\bn{number}(_\w+)?\.findings\(", code[-1]), \
+            f"{path.name}: the last code cell must show {module}.findings(...)"
+        return
     assert hasattr(lessons, f"findings_{number}"), f"ppbook.lessons has no findings_{number}"
     assert f"lessons.findings_{number}(" in code[-1] and "findings_table" in code[-1], \
         f"{path.name}: the last code cell must show pp.findings_table(lessons.findings_{number}(...))"

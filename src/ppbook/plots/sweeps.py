@@ -71,7 +71,7 @@ def _axis_label(name):
     return _UNITS.get(name, str(name))
 
 
-def plot_runs_side_by_side(runs: dict, *, title=None, ncols=None):
+def plot_runs_side_by_side(runs: dict, *, title=None, ncols=None, width=9.6):
     """One panel per run (the seed's grafica.py figure), titled by the dict's keys.
 
     Parameters
@@ -83,6 +83,9 @@ def plot_runs_side_by_side(runs: dict, *, title=None, ncols=None):
         The figure's title.
     ncols : int, optional
         Panels per row; default all in one row.
+    width : float
+        Figure width [in] (9.6 in at 100 dpi fills JupyterLab's 968 px output area); each
+        panel is as tall as it is wide.
 
     Returns
     -------
@@ -93,16 +96,100 @@ def plot_runs_side_by_side(runs: dict, *, title=None, ncols=None):
     n = len(runs)
     ncols = ncols or n
     nrows = int(np.ceil(n / ncols))
-    fig, axes = plt.subplots(nrows, ncols, figsize=(3.6 * ncols, 3.6 * nrows),
+    side = width / ncols
+    fig, axes = plt.subplots(nrows, ncols, figsize=(width, side * nrows + 0.5),
                              layout="constrained", squeeze=False)
     for ax, (label, run) in zip(axes.flat, runs.items()):
-        run.plot(ax=ax, title=label)
-        ax.title.set_fontsize(8)
-        legend = ax.get_legend()
-        if legend is not None and ax is not axes.flat[0]:
-            legend.remove()
+        run.plot(ax=ax, title=label, legend=None)
+        ax.title.set_fontsize(9)
+        ax.tick_params(labelsize=8)
+        ax.xaxis.label.set_fontsize(9)
+        ax.yaxis.label.set_fontsize(9)
+    handles, labels = axes.flat[0].get_legend_handles_labels()
+    if handles:
+        fig.legend(handles, labels, loc="outside lower center", ncol=len(handles), fontsize=8,
+                   frameon=False)
     for ax in list(axes.flat)[n:]:
         ax.set_visible(False)
+    if title:
+        fig.suptitle(title, fontsize=10)
+    return fig
+
+
+#: the hatched colours of heat-map cells that are not a plain result (never the best colour)
+FAILED_STYLE = {"facecolor": "#d0d0d0", "hatch": "xx", "edgecolor": "#7a7a7a"}
+CHATTER_STYLE = {"facecolor": "#f4c6a0", "hatch": "///", "edgecolor": "#b35900"}
+
+
+def plot_heatmap_panels(panels: dict, *, scale=1000.0, vmax=None, value_label="RMS [mm]",
+                        title=None, fmt="{:.0f}", width=9.6):
+    """Heat maps side by side, one per panel, sharing one colour scale; cells marked "loop",
+    "miss", "stall" or "error" are drawn grey and cross-hatched, "chatter" orange and hatched,
+    so a failed run never wears the best colour.
+
+    Parameters
+    ----------
+    panels : dict
+        Panel title -> (values, marks): two DataFrames of the same shape (rows and columns the
+        two parameters, :func:`ppbook.sweeps.pivot`), the marks strings ("" for a plain cell).
+    scale : float
+        Factor applied to the values for display (1000: m -> mm).
+    vmax : float, optional
+        Colour-scale ceiling (display units); default the largest plain value.
+    value_label : str
+        The colour bar's label, with its unit.
+    title : str, optional
+        The figure's title.
+    fmt : str
+        Format of the number in a plain cell.
+    width : float
+        Figure width [in] (9.6 in at 100 dpi fills JupyterLab's 968 px output area).
+
+    Returns
+    -------
+    matplotlib Figure
+    """
+    import matplotlib.pyplot as plt
+    from matplotlib.patches import Patch, Rectangle
+
+    n = len(panels)
+    first = next(iter(panels.values()))[0]
+    rows = first.shape[0]
+    fig, axes = plt.subplots(1, n, figsize=(width, 1.2 + 0.3 * rows), layout="constrained",
+                             sharey=True, squeeze=False)
+    plain = [v.to_numpy(dtype=float)[m.to_numpy() == ""] * scale for v, m in panels.values()]
+    plain = np.concatenate(plain) if plain else np.array([])
+    plain = plain[np.isfinite(plain)]
+    top = vmax if vmax is not None else (float(plain.max()) if plain.size else 1.0)
+    image = None
+    for ax, (label, (values, marks)) in zip(axes[0], panels.items()):
+        v = values.to_numpy(dtype=float) * scale
+        mk = marks.reindex(index=values.index, columns=values.columns).fillna("").to_numpy()
+        shown = np.where(mk == "", v, np.nan)
+        image = ax.imshow(shown, origin="lower", aspect="auto", cmap="viridis_r", vmin=0.0,
+                          vmax=top)
+        for i in range(v.shape[0]):
+            for j in range(v.shape[1]):
+                mark = mk[i, j]
+                if mark:
+                    style = CHATTER_STYLE if mark == "chatter" else FAILED_STYLE
+                    ax.add_patch(Rectangle((j - 0.5, i - 0.5), 1, 1, lw=0, **style))
+                    text = fmt.format(v[i, j]) if mark == "chatter" else mark
+                    colour = "black"
+                else:
+                    text = fmt.format(v[i, j]) if np.isfinite(v[i, j]) else "-"
+                    colour = "black" if v[i, j] < 0.5 * top else "white"
+                ax.text(j, i, text, ha="center", va="center", fontsize=8, color=colour)
+        ax.set_xticks(range(values.shape[1]), [f"{c:g}" for c in values.columns], fontsize=8)
+        ax.set_yticks(range(values.shape[0]), [f"{r:g}" for r in values.index], fontsize=8)
+        ax.set_xlabel(_axis_label(values.columns.name), fontsize=9)
+        ax.set_title(label, fontsize=9)
+    axes[0][0].set_ylabel(_axis_label(first.index.name), fontsize=9)
+    bar = fig.colorbar(image, ax=list(axes[0]), label=value_label, extend="max", shrink=0.9)
+    bar.ax.tick_params(labelsize=8)
+    handles = [Patch(label="failed: loop / miss / stall", **FAILED_STYLE),
+               Patch(label=f"chatters (value: RMS)", **CHATTER_STYLE)]
+    fig.legend(handles=handles, loc="outside lower center", ncol=2, fontsize=8, frameon=False)
     if title:
         fig.suptitle(title, fontsize=10)
     return fig

@@ -1,41 +1,42 @@
 """Explorer of notebook 06: pick a cell of a sweep and see its run (seed section 5.10).
 
-The callback is one compute call (:func:`ppbook.lookahead_studies.cell_run`, also called in a
-plain notebook cell and in pytest) plus one plot call (``Run.plot``).
+The callback is one compute call
+(:func:`ppbook.lessons.n06_lookahead_and_tolerance_studies.cell_run`, also called in a plain
+notebook cell and in pytest) plus one plot call (``Run.plot``). The controls are laid out like
+every ppbook explorer (:mod:`ppbook.widgets._common`: one label width, one control width).
 """
 
 from __future__ import annotations
 
 import ipywidgets as W
 
-from ._common import explorer
-
-
-def _dropdown(options, value, description):
-    return W.Dropdown(options=list(options), value=value, description=description,
-                      style={"description_width": "initial"}, layout=W.Layout(width="210px"))
+from ._common import _style, dropdown, explorer
 
 
 def _steps(options, value, description):
     """A SelectionSlider over a sweep's values (fires on release, as every ppbook slider)."""
     return W.SelectionSlider(options=list(options), value=value, description=description,
-                             continuous_update=False, style={"description_width": "initial"})
+                             continuous_update=False, **_style({}))
 
 
 def _prefer(options, value):
     return value if value in options else options[0]
 
 
+_LABELS = {"waypoint_tolerance": "waypoint tolerance [m]", "points_per_m": "points per metre [1/m]"}
+
+
 def cell_explorer(df, *, kind_parameter="waypoint_tolerance", height=None):
-    """Dropdowns over a sweep table's scenario, law and supply, sliders over its L and ``kind_parameter``
-    (waypoint tolerance [m] or points per metre [1/m]); each choice re-simulates that cell and
-    draws the seed's figure, titled with the cell's metrics.
+    """Dropdowns over a sweep table's path, law and robot (actuator lag), sliders over its L and
+    ``kind_parameter``; each choice re-simulates that cell and draws the seed's figure, with the
+    cell's metrics printed below.
 
     Parameters
     ----------
     df : pandas.DataFrame
-        A sweep table of :func:`ppbook.lookahead_studies.run_studies` (``lt`` or ``lp``): columns
-        ``scenario``, ``law``, ``target``, ``lookahead`` [m] and ``kind_parameter``.
+        A sweep table of :func:`ppbook.lessons.n06_lookahead_and_tolerance_studies.run_studies`
+        (``lt``): columns ``scenario``, ``law``, ``target``, ``lookahead`` [m] and
+        ``kind_parameter`` (``actuator_tau`` [s] when present).
     kind_parameter : str
         The second swept parameter: ``"waypoint_tolerance"`` [m] or ``"points_per_m"`` [1/m].
     height : str, optional
@@ -46,30 +47,32 @@ def cell_explorer(df, *, kind_parameter="waypoint_tolerance", height=None):
     ipywidgets.VBox
         The controls above the figure of the chosen cell (``.refresh()`` redraws).
     """
-    from ..lookahead_studies import cell_run
+    from ..lessons.n06_lookahead_and_tolerance_studies import cell_run
 
     def values(name):
-        return sorted(df[name].unique().tolist())
+        return sorted(df[name].unique().tolist()) if name in df.columns else [0.0]
 
-    def draw(scenario, law, target, lookahead, second):
-        run = cell_run(scenario, law=law, target=target, lookahead=lookahead,
-                       **{kind_parameter: second})
+    def draw(scenario, law, target, actuator_tau, lookahead, second):
+        run = cell_run(scenario, law=law, target=target, actuator_tau=actuator_tau,
+                       lookahead=lookahead, **{kind_parameter: second})
         m = run.metrics
-        run.plot(title=f"{scenario}: L = {lookahead:g} m, {kind_parameter} = {second:g}")
+        run.plot(title=f"{scenario}: {law} law, L = {lookahead:g} m, "
+                       f"{_LABELS.get(kind_parameter, kind_parameter)} = {second:g}")
         print(f"{m['stop_reason']}: RMS {1e3 * m['rms_cross_track']:.1f} mm, loops {m['loops']}, "
               f"time to goal {m['time_to_goal']:.2f} s, max error {1e3 * m['max_cross_track']:.1f}"
               f" mm, w reversals {m['w_reversals_per_m']:.2f} /m, saturated "
               f"{100 * m['saturated_fraction']:.1f} %, longest stall {m['stagnation_time']:.1f} s")
 
-    ls, seconds = values("lookahead"), values(kind_parameter)
-    unit = "[m]" if kind_parameter == "waypoint_tolerance" else "[1/m]"
+    Ls, seconds, taus = values("lookahead"), values(kind_parameter), values("actuator_tau")
     controls = {
-        "scenario": _dropdown(values("scenario"), values("scenario")[0], "path"),
-        "law": _dropdown(values("law"), _prefer(values("law"), "seed"), "law"),
-        "target": _dropdown(values("target"), _prefer(values("target"), "seed"), "supply"),
-        "lookahead": _steps(ls, ls[len(ls) // 2], "L [m]"),
-        "second": _steps(seconds, seconds[len(seconds) // 2],
-                         f"{kind_parameter.replace('_', ' ')} {unit}"),
+        "scenario": dropdown(values("scenario"), values("scenario")[0], "path"),
+        "law": dropdown(values("law"), _prefer(values("law"), "seed"), "law"),
+        "target": dropdown(values("target"), _prefer(values("target"), "seed"), "supply"),
+        "actuator_tau": dropdown(taus, taus[0], "actuator lag [s]"),
+        "lookahead": _steps(Ls, _prefer(Ls, 0.2), "L [m]"),
+        "second": _steps(seconds, _prefer(seconds, 0.05) if kind_parameter == "waypoint_tolerance"
+                         else seconds[len(seconds) // 2],
+                         _LABELS.get(kind_parameter, kind_parameter)),
     }
     return explorer(draw, controls, height=height)
 
