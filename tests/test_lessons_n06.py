@@ -174,4 +174,22 @@ def test_cell_explorer_callback_and_its_compute_function():
     assert run.metrics["loops"] == df.iloc[1]["loops"]
 
 
-EXPECTED = {}
+EXPECTED = {
+    "large_L_error": "holds",                 # L = 1 m: RMS many times that of 0.2 m
+    "curvy_small_L": "holds",                 # 0.14 and 0.2 m below 0.35 m on the curvy path
+    "small_L_oscillates": "partly",           # L = 0.06 m chatters; on the lagged robot 0.2 m too
+    "large_L_needs_tolerance": "does not hold",  # the seed's node loops only at tolerance 0
+    "textbook_loops": "holds",                # (d/L)^2 under-steer: the textbook law loops
+    "ten_points_per_L": "holds",              # 10 and 20 points per L within 2 mm of 40
+    "sparse_oscillates": "does not hold",     # at fixed L sparse waypoints do not oscillate
+    "end_oscillation": "does not hold",       # nor at the end of the path (fig 5.11)
+    "speed_tolerance": "partly",              # the seed law needs more tolerance, the textbook not
+    "splines_track_better": "does not hold",  # splines win RMS and effort in under half the cases
+    "large_L_stalls": "not testable here",    # SeedTarget holds the last waypoint
+    "stop_inertia": "holds",                  # the lagged robot rolls on, the ideal one does not
+    "seed_pair_good": "does not hold",        # the seed's pair chatters on the lagged robot
+    "demanding_fig_5_20": "does not hold",    # fig 5.20's pair chatters on the lagged robot
+    "adaptive_beats_fixed": "does not hold",  # its L_min lies in the chattering region
+    "tuned_transfers": "holds",
+    "robust_beats_seed": "holds",
+}

@@ -96,8 +96,14 @@ def plot_runs_side_by_side(runs: dict, *, title=None, ncols=None, width=9.6):
     n = len(runs)
     ncols = ncols or n
     nrows = int(np.ceil(n / ncols))
+    # every panel shows the box around all the runs' paths (0.3 m margin), so its height
+    # follows the paths' aspect and no blank band is left above or below the data
+    pts = np.vstack([np.vstack([np.asarray(r.path), r.log[["x", "y"]].to_numpy()])
+                     for r in runs.values()])
+    lo, hi = pts.min(axis=0) - 0.3, pts.max(axis=0) + 0.3
     side = width / ncols
-    fig, axes = plt.subplots(nrows, ncols, figsize=(width, side * nrows + 0.5),
+    aspect = (hi[1] - lo[1]) / (hi[0] - lo[0])
+    fig, axes = plt.subplots(nrows, ncols, figsize=(width, nrows * (side * aspect + 0.75) + 0.6),
                              layout="constrained", squeeze=False)
     for ax, (label, run) in zip(axes.flat, runs.items()):
         run.plot(ax=ax, title=label, legend=None)
@@ -105,6 +111,8 @@ def plot_runs_side_by_side(runs: dict, *, title=None, ncols=None, width=9.6):
         ax.tick_params(labelsize=8)
         ax.xaxis.label.set_fontsize(9)
         ax.yaxis.label.set_fontsize(9)
+        ax.set_xlim(lo[0], hi[0])
+        ax.set_ylim(lo[1], hi[1])
     handles, labels = axes.flat[0].get_legend_handles_labels()
     if handles:
         fig.legend(handles, labels, loc="outside lower center", ncol=len(handles), fontsize=8,
