@@ -16,7 +16,10 @@ from ppbook.lessons import n06_lookahead_and_tolerance_studies as n06
 def both_modes(tmp_path_factory):
     """findings() with PPBOOK_FAST=1 and =0 on one sweep cache (the second reads it back)."""
     mp = pytest.MonkeyPatch()
-    mp.setenv("PPBOOK_CACHE", str(tmp_path_factory.mktemp("sweeps")))
+    import os
+
+    if not os.environ.get("PPBOOK_CACHE"):         # a cache of one's own unless one is given
+        mp.setenv("PPBOOK_CACHE", str(tmp_path_factory.mktemp("sweeps")))
     out = {}
     try:
         for flag in ("1", "0"):
@@ -90,7 +93,7 @@ def test_heat_map_never_colours_a_failed_cell():
     assert image.mask[0, 1] and image.mask[1, 0] and not image.mask[0, 0]
     texts = [t.get_text() for t in fig.axes[0].texts]
     assert "loop" in texts and all(len(t) <= 7 for t in texts)
-    assert fig.get_size_inches()[0] <= 9.6
+    assert fig.get_size_inches()[0] <= 9.4
     plt.close(fig)
 
 
@@ -181,8 +184,8 @@ EXPECTED = {
     "large_L_needs_tolerance": "does not hold",  # the seed's node loops only at tolerance 0
     "textbook_loops": "holds",                # (d/L)^2 under-steer: the textbook law loops
     "ten_points_per_L": "holds",              # 10 and 20 points per L within 2 mm of 40
-    "sparse_oscillates": "does not hold",     # at fixed L sparse waypoints do not oscillate
-    "end_oscillation": "does not hold",       # nor at the end of the path (fig 5.11)
+    "sparse_oscillates": "holds",             # the seed's node chatters below 1 point per L
+    "end_oscillation": "holds",               # and in the last metre (fig 5.11); no overshoot
     "speed_tolerance": "partly",              # the seed law needs more tolerance, the textbook not
     "splines_track_better": "does not hold",  # splines win RMS and effort in under half the cases
     "large_L_stalls": "not testable here",    # SeedTarget holds the last waypoint

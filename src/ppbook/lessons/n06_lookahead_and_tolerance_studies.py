@@ -112,15 +112,16 @@ CLAIMS = (
           "circular movements.",
           at_least(2.0, partly=1.5, unit="x"), source="seed", section="5.5",
           quote="podría resultar en oscilaciones hasta empezar a hacer movimientos circulares",
-          scenarios=f"the three paths at fixed L = {LP_L:g} m, both laws and both supplies",
+          scenarios=f"the three paths at fixed L = {LP_L:g} m, {_SEED_NODE_TXT}, ideal robot",
           measure="median ω reversals/m below 1 point per L / median at >= 10 points per L"),
-    Claim("end_oscillation", "Figure 5.11: an oscillating movement at the end of the path, "
-          "after which the robot overshoots the goal by inertia.",
+    Claim("end_oscillation", "Figure 5.11 (waypoints too far apart): an oscillating movement "
+          "at the end of the path (its overshoot by inertia: the stop_inertia row).",
           at_least(2.0, partly=1.5, unit="x"), source="seed", section="5.5",
           quote="movimiento oscilante al final de la trayectoria",
-          scenarios=f"the three paths at fixed L = {LP_L:g} m, {_SEED_NODE_TXT}, lag {LAG:g} s",
+          scenarios=f"the three paths at fixed L = {LP_L:g} m, {_SEED_NODE_TXT}; the ideal robot "
+                    f"(oscillation) and lag {LAG:g} s (inertia)",
           measure="median ω reversals in the last metre below 1 point per L / median at >= 10 "
-                  "points per L (+1 each, so zero counts compare)"),
+                  "points per L, ideal robot (+1 each, so zero counts compare)"),
     Claim("speed_tolerance", "If the robot were faster, it would be prudent to enlarge the "
           "tolerance for reaching the waypoint.",
           at_least(1.0, partly=0.5, unit=""), source="seed", section="5.6",
@@ -554,9 +555,10 @@ def sampled_stability_limit(v=0.22, law="seed", dt=0.05, *, lo=0.005, hi=1.0) ->
 
 def oscillation_table(studies: Studies, *, speed=0.22):
     """Small L against the linear model (seed 5.5, figure 5.14; notebook 05's model), from the
-    ``oscillation`` sweep: per law, supply and L the sampled model's stability, its stability
-    limit, the no-saturation bound L >= 2g/ω_max, and the simulated ω reversals per metre on the
-    simple path for each actuator lag of :data:`LAGS` (0: the ideal robot).
+    ``oscillation`` sweep: per law, supply and L the sampled model's stability (its limit:
+    :func:`sampled_stability_limit`) and the simulated ω reversals per metre on the simple path
+    for each actuator lag of :data:`LAGS` (0: the ideal robot), with the share of saturated
+    commands.
 
     Parameters
     ----------
@@ -572,7 +574,7 @@ def oscillation_table(studies: Studies, *, speed=0.22):
     """
     import pandas as pd
 
-    from ..analysis import discretise, minimum_lookahead_for_saturation, pure_pursuit_linear_model
+    from ..analysis import discretise, pure_pursuit_linear_model
 
     df = studies["oscillation"]
     rows = []
@@ -580,11 +582,9 @@ def oscillation_table(studies: Studies, *, speed=0.22):
         d = discretise(pure_pursuit_linear_model(speed, L, law), 0.05)
         by_tau = g.set_index("actuator_tau")
         rows.append({"law": law, "supply": target, "L [m]": L, "model stable": d.stable,
-                     "stability limit [m]": sampled_stability_limit(speed, law),
-                     "no-saturation bound [m]": minimum_lookahead_for_saturation(speed, 2.84, law),
-                     **{f"w reversals / m (lag {tau:g} s)": by_tau.loc[tau, "w_reversals_per_m"]
+                     **{f"ω rev/m, lag {tau:g} s": by_tau.loc[tau, "w_reversals_per_m"]
                         for tau in LAGS},
-                     "saturated [%] (ideal)": 100 * by_tau.loc[0.0, "saturated_fraction"]})
+                     "saturated [%], ideal": 100 * by_tau.loc[0.0, "saturated_fraction"]})
     return pd.DataFrame(rows)
 
 
@@ -709,9 +709,10 @@ def _reversals_last_metre(run) -> int:
     return int(np.count_nonzero(np.diff(sign)))
 
 
-def end_oscillation_table(ppm=PPM_GRID, *, lookahead=LP_L, paths=PATHS, tau=LAG):
-    """Figure 5.11 measured: at a fixed L, per points per metre, the ω sign reversals in the last
-    metre before the stop and the overshoot past the goal [mm] (the seed's node, lag ``tau``).
+def end_oscillation_table(ppm=PPM_GRID, *, lookahead=LP_L, paths=PATHS, taus=(0.0, LAG)):
+    """Figure 5.11 measured: at a fixed L, per points per metre and actuator lag, the ω sign
+    reversals in the last metre before the stop and the overshoot past the goal [mm] (the seed's
+    node).
 
     Parameters
     ----------
@@ -721,13 +722,13 @@ def end_oscillation_table(ppm=PPM_GRID, *, lookahead=LP_L, paths=PATHS, tau=LAG)
         L [m], fixed.
     paths : sequence of str
         The paths simulated.
-    tau : float
-        Actuator lag [s].
+    taus : sequence of float
+        Actuator lags [s] (0: the ideal robot).
 
     Returns
     -------
     pandas.DataFrame
-        One row per (path, points per metre).
+        One row per (path, lag, points per metre).
     """
     import pandas as pd
 
@@ -736,11 +737,12 @@ def end_oscillation_table(ppm=PPM_GRID, *, lookahead=LP_L, paths=PATHS, tau=LAG)
     rows = []
     for path in paths:
         s = get_scenario(path)
-        for n in ppm:
+        for tau, n in ((tau, n) for tau in taus for n in ppm):
             run = s.simulate(**SEED_NODE, lookahead=lookahead, points_per_m=n,
                              waypoint_tolerance=0.05, actuator_tau=tau)
             m = run.metrics
-            rows.append({"path": path, "points per m": n, "points per L": n * lookahead,
+            rows.append({"path": path, "lag [s]": tau, "points per m": n,
+                         "points per L": n * lookahead,
                          "reached": m["reached_goal"], "loops": m["loops"],
                          "w reversals, last metre": _reversals_last_metre(run),
                          "w reversals / m (whole run)": m["w_reversals_per_m"],
@@ -1005,10 +1007,10 @@ def held_out_comparison(studies: Studies):
             bad = failed(sel) | chatters(sel)
             rows.append({"held-out path": s.name, "setting": label,
                          "values": ", ".join(f"{_SHORT[n]} {values[n]:g}" for n in names),
-                         "failed (of 2 robots)": int(bad.sum()),
+                         "failed (of 2)": int(bad.sum()),
                          "loops (most)": int(sel["loops"].max()),
-                         "RMS, worst robot [mm]": 1e3 * float(sel["rms_cross_track"].max()),
-                         "w reversals / m (most)": float(sel["w_reversals_per_m"].max()),
+                         "RMS worst [mm]": 1e3 * float(sel["rms_cross_track"].max()),
+                         "ω rev/m (max)": float(sel["w_reversals_per_m"].max()),
                          "score [m]": float(np.where(bad, 1.0, sel["rms_cross_track"]).max())})
     return pd.DataFrame(rows), settings
 
@@ -1144,29 +1146,33 @@ def findings(studies: Studies | None = None, *, figures=None, loops=None, end_ta
 
     lp = studies["lp"]
     changes, sparse_rev, dense_rev = [], [], []
-    for _, g in lp.groupby(["scenario", "law", "target"]):
+    for (_, law, target), g in lp.groupby(["scenario", "law", "target"]):
         g = g.set_index("points_per_L")
         ref = g["rms_cross_track"].loc[g.index.max()]
         near = g[(g.index >= 10) & (g.index < g.index.max())]["rms_cross_track"]
         changes.append(bool((np.abs(near - ref) <= 0.002).all()))
-        sparse_rev += g[g.index < 1]["w_reversals_per_m"].tolist()
-        dense_rev += g[g.index >= 10]["w_reversals_per_m"].tolist()
+        if law == "seed" and target == "seed":
+            sparse_rev += g[g.index < 1]["w_reversals_per_m"].tolist()
+            dense_rev += g[g.index >= 10]["w_reversals_per_m"].tolist()
+    others = lp[~((lp["law"] == "seed") & (lp["target"] == "seed")) & (lp["points_per_L"] < 1)]
     out.append(c["ten_points_per_L"].test(
         float(np.mean(changes)), f"{sum(changes)} of {len(changes)} cases (L = {LP_L:g} m)"))
     rs, rd = float(np.median(sparse_rev)), float(np.median(dense_rev))
     out.append(c["sparse_oscillates"].test(
         rs / rd if rd > 0 else math.inf,
         f"median {rs:.2f} reversals/m below 1 point per L, {rd:.2f} at >= 10 points per L "
-        f"(L = {LP_L:g} m)", fmt="{:.2f}"))
+        f"(L = {LP_L:g} m); the other law and supply pairs below 1 point per L: median "
+        f"{float(others['w_reversals_per_m'].median()):.2f}", fmt="{:.2f}"))
 
-    e = end_osc
-    es = float(e[e["points per L"] < 1]["w reversals, last metre"].median())
-    ed = float(e[e["points per L"] >= 10]["w reversals, last metre"].median())
-    ps = float(e[e["points per L"] < 1]["past the goal [mm]"].median())
-    pd_ = float(e[e["points per L"] >= 10]["past the goal [mm]"].median())
+    e0, e1 = end_osc[end_osc["lag [s]"] == 0.0], end_osc[end_osc["lag [s]"] == LAG]
+    es = float(e0[e0["points per L"] < 1]["w reversals, last metre"].median())
+    ed = float(e0[e0["points per L"] >= 10]["w reversals, last metre"].median())
+    past = e1["past the goal [mm]"]
     out.append(c["end_oscillation"].test(
         (es + 1) / (ed + 1), f"median reversals in the last metre {es:.1f} below 1 point per L, "
-                             f"{ed:.1f} at >= 10; past the goal {ps:.0f} vs {pd_:.0f} mm",
+                             f"{ed:.1f} at >= 10 (ideal robot); lag {LAG:g} s: it comes to rest "
+                             f"between {past.min():.0f} and {past.max():.0f} mm past the goal "
+                             f"(negative: short of it, within the goal tolerance)",
         fmt="{:.2f}"))
 
     sp = min_loop_free_tolerance(studies["speed"], by=("law", "scenario", "speed_normal"))
@@ -1200,7 +1206,9 @@ def findings(studies: Studies | None = None, *, figures=None, loops=None, end_ta
     out.append(c["stop_inertia"].test(
         float(st.loc[LAG, "driven after the stop [mm]"]), "; ".join(
             f"lag {k:g} s: {r['driven after the stop [mm]']:.1f} mm (v·τ {r['predicted v·tau [mm]']:.1f})"
-            for k, r in st.iterrows()), fmt="{:.1f}"))
+            for k, r in st.iterrows()) + f"; at lag {LAG:g} s it comes to rest "
+            f"{st.loc[LAG, 'past the goal [mm]']:+.0f} mm past the goal point (negative: short of "
+            f"it; the stop fires within the goal tolerance)", fmt="{:.1f}"))
 
     s = score(lt[lt["law"] == "seed"], ["lookahead", "waypoint_tolerance"])
     mean = s.groupby(level=["lookahead", "waypoint_tolerance"]).mean()
@@ -1230,7 +1238,7 @@ def findings(studies: Studies | None = None, *, figures=None, loops=None, end_ta
         bool(cm["adaptive L, with a margin"] < cm["tuned with a margin"]),
         f"mean held-out score: adaptive {1e3 * cm['adaptive L, with a margin']:.1f} mm, fixed "
         f"with a margin {1e3 * cm['tuned with a margin']:.1f} mm"))
-    fails = comparison.groupby("setting")["failed (of 2 robots)"].sum()
+    fails = comparison.groupby("setting")["failed (of 2)"].sum()
     out.append(c["tuned_transfers"].test(
         bool(cm["tuned (no margin)"] <= cm["seed's pair"]),
         f"mean score {1e3 * cm['tuned (no margin)']:.1f} vs {1e3 * cm[SEED_LABEL]:.1f} mm; "

@@ -71,7 +71,7 @@ def _axis_label(name):
     return _UNITS.get(name, str(name))
 
 
-def plot_runs_side_by_side(runs: dict, *, title=None, ncols=None, width=9.6):
+def plot_runs_side_by_side(runs: dict, *, title=None, ncols=None, width=9.4):
     """One panel per run (the seed's grafica.py figure), titled by the dict's keys.
 
     Parameters
@@ -84,7 +84,7 @@ def plot_runs_side_by_side(runs: dict, *, title=None, ncols=None, width=9.6):
     ncols : int, optional
         Panels per row; default all in one row.
     width : float
-        Figure width [in] (9.6 in at 100 dpi fills JupyterLab's 968 px output area); each
+        Figure width [in] (9.4 in at 100 dpi, with the saved padding, fits JupyterLab's 968 px output area); each
         panel is as tall as it is wide.
 
     Returns
@@ -130,7 +130,7 @@ CHATTER_STYLE = {"facecolor": "#f4c6a0", "hatch": "///", "edgecolor": "#b35900"}
 
 
 def plot_heatmap_panels(panels: dict, *, scale=1000.0, vmax=None, value_label="RMS [mm]",
-                        title=None, fmt="{:.0f}", width=9.6):
+                        title=None, fmt="{:.0f}", width=9.4):
     """Heat maps side by side, one per panel, sharing one colour scale; cells marked "loop",
     "miss", "stall" or "error" are drawn grey and cross-hatched, "chatter" orange and hatched,
     so a failed run never wears the best colour.
@@ -151,7 +151,7 @@ def plot_heatmap_panels(panels: dict, *, scale=1000.0, vmax=None, value_label="R
     fmt : str
         Format of the number in a plain cell.
     width : float
-        Figure width [in] (9.6 in at 100 dpi fills JupyterLab's 968 px output area).
+        Figure width [in] (9.4 in at 100 dpi, with the saved padding, fits JupyterLab's 968 px output area).
 
     Returns
     -------
