@@ -25,7 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import Claim, at_least, at_most, fast_mode, findings_table, is_true, l_path, not_testable
+from . import Claim, at_least, at_most, findings_table, is_true, l_path, not_testable
 from ..errors import require
 
 # ------------------------------------------------------------------------------ set-up (data)
