@@ -24,7 +24,7 @@ os.environ.setdefault("MPLBACKEND", "Agg")
 import ppbook as pp  # noqa: E402
 from ppbook import studies as st  # noqa: E402
 from ppbook.widgets import _common  # noqa: E402
-from ppbook.widgets import control, interpolation, maps, planning  # noqa: E402
+from ppbook.widgets import control, interpolation, maps, overview, planning  # noqa: E402
 
 REPEAT = 7
 TARGET_MS = 150.0
@@ -38,7 +38,7 @@ def explorers():
     plan02 = pp.plan(costmap, (0.0, 0.0), (1.0, 3.0))
     small = pp.planning.random_grid((16, 24), 0.2, seed=3, kind="rectangles")
     local07 = pp.interpolate(plan02.waypoints)
-    yield "00", "law_explorer (plan on map)", control.law_explorer(plan00, gridmap=gridmap), "lookahead"
+    yield "00", "lookahead_explorer (plan on map)", overview.lookahead_explorer(plan00, gridmap), "lookahead"
     yield "01", "costmap_explorer", maps.costmap_explorer(gridmap), "inflation_radius"
     yield "01", "planner_explorer", planning.planner_explorer(costmap, (-5.5, -4.5), (6.5, 7.0)), "cost_weight"
     yield "01", "trace_explorer", planning.trace_explorer(small, (0, 0), (24, 16)), "step"

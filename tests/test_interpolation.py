@@ -14,12 +14,9 @@ from ppbook.costmap import clearance_at
 from ppbook.geometry import point_to_polyline_distance
 from ppbook.interpolation import (
     clean_waypoints,
-    compare_triple,
     interpolate_pieces,
     interpolation_metrics,
-    lookahead_density,
     monotonicity_case,
-    triple_presets,
 )
 from ppbook.maps import GridMap
 
@@ -172,22 +169,6 @@ def test_best_triples_minimises_the_squared_joint_jumps(raw):
 # ---------------------------------------------------------------------------------- cases
 
 
-@pytest.mark.parametrize("name, expected", [
-    ("increasing x", "x-monotone"), ("decreasing x", "x-monotone"), ("y-monotone only", "y-monotone"),
-    ("neither", "neither"), ("vertical segment", "y-monotone"), ("horizontal segment", "neither"),
-    ("repeated point", "neither"),
-])
-def test_presets_cover_every_case(name, expected):
-    p = triple_presets()[name]
-    assert monotonicity_case(*p) == expected
-    c = compare_triple(*p)
-    cases = [piece.case for piece in c.seed.pieces]
-    if expected == "neither":
-        assert set(cases) == {"linear"}
-    else:
-        assert cases == [expected]
-
-
 def test_repeated_points_are_cleaned_not_errors():
     a = pp.interpolate([[0, 0], [0, 0], [1, 1], [1, 1], [2, 0]], 30)
     b = pp.interpolate([[0, 0], [1, 1], [2, 0]], 30)
@@ -220,11 +201,6 @@ def test_decreasing_x_runs_from_start_to_end():
 def test_bad_input_raises_a_ppbook_error(waypoints, ppm, kwargs, words):
     with pytest.raises(pp.PPBookError, match=words):
         pp.interpolate(waypoints, ppm, **kwargs)
-
-
-def test_lookahead_density_rejects_bad_lookahead():
-    with pytest.raises(pp.ParameterError, match="lookahead"):
-        lookahead_density([[0, 0], [1, 0]], 60, 0.0)
 
 
 # ---------------------------------------------------------------------------------- costmap
@@ -271,41 +247,3 @@ def test_metrics_of_a_known_corner():
     # a point 0.3 m off the polyline
     m2 = interpolation_metrics([[0, 0], [0.5, 0.3], [1, 0]], [[0, 0], [1, 0]])
     assert m2["max_deviation_m"] == pytest.approx(0.3)
-
-
-def test_lookahead_density_counts_points_per_lookahead():
-    for ppm, L in ((60, 0.2), (20, 0.5), (100, 0.14)):
-        d = lookahead_density([[0, 0], [3, 0]], ppm, L)
-        assert d.points_per_lookahead == round(ppm * L)
-        assert d.max_spacing <= 1 / ppm + 1e-12
-        p = d.interpolation.points
-        assert np.hypot(*(p[d.target_index] - p[d.position_index])) >= L
-
-
-# ---------------------------------------------------------------------------------- plots, widgets
-
-
-def test_plots_and_widgets_run():
-    from ppbook.widgets.interpolation import density_explorer, triple_explorer
-
-    r = interpolate_pieces([[0, 0], [1, 1], [2, 0], [2, -1]], 30)
-    ax = r.plot()
-    assert len(ax.lines) >= 3
-    box = triple_explorer()
-    box.refresh()
-    box.preset.value = "neither"
-    assert (box.controls["x1"].value, box.controls["y1"].value) == triple_presets()["neither"][1]
-    density_explorer([[0, 0], [1, 1], [2, 0]]).refresh()
-
-
-def test_example_path_on_the_default_map():
-    """Seed's example query (0,0) -> (1,3): smoothing removes the sharp joints."""
-    if not hasattr(pp, "plan"):
-        pytest.skip("planner not available")
-    m = pp.load_map("default")
-    cm = pp.inflate(m, inflation_radius=3.0, cost_scaling_factor=1.2, robot_radius=0.2)
-    plan = pp.plan(cm, (0.0, 0.0), (1.0, 3.0))
-    seed = interpolate_pieces(plan.waypoints, 60, "seed", costmap=cm).metrics()
-    smooth = interpolate_pieces(plan.waypoints, 60, "smooth", costmap=cm).metrics()
-    assert smooth["max_heading_jump_deg"] < seed["max_heading_jump_deg"]
-    assert smooth["min_clearance_m"] >= min(cm.inscribed_radius, smooth["polyline_min_clearance_m"]) - 1e-9

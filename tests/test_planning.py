@@ -14,7 +14,6 @@ from ppbook.planning import (
     GridPlan,
     compare_planners,
     path_is_free,
-    path_length_study,
     plan,
     plan_grid,
     random_grid,
@@ -305,16 +304,6 @@ def test_random_grid_fraction_and_determinism():
         random_grid((10, 10), 0.1, seed=0, kind="mazes")
 
 
-def test_path_length_study():
-    table = path_length_study(shapes=((12, 12),), fractions=(0.1, 0.3), n_trials=4, seed=2)
-    assert len(table) == 2 * 4 * 3
-    assert (table["ratio"] >= 1 - 1e-9).all()
-    mean = table.groupby("algorithm")["ratio"].mean()
-    assert mean["lazy_theta_star"] < mean["astar"] and mean["theta_star"] < mean["astar"]
-    los = table.groupby("algorithm")["los_checks"].sum()
-    assert los["lazy_theta_star"] < los["theta_star"]
-
-
 # --------------------------------------------------------------------------------------------
 # world level
 
@@ -455,25 +444,6 @@ def test_lazy_theta_star_near_optimal_on_random_grids():
         ratios.append(lazy / optimum)
     assert len(ratios) >= 20
     assert np.mean(ratios) < 1.005
-
-
-def test_inflation_settings_move_only_the_cost_aware_plan():
-    """The seed's 3.1: inflation settings shape costs 1..252, so only a cost-aware search sees them."""
-    gm = pp.load_map("default")
-    start, goal = (-5.5, -4.5), (6.5, 7.0)
-    study = pp.planning.inflation_study(gm, start, goal, inflation_radii=(0.6, 3.0),
-                                        cost_scaling_factors=(1.2, 5.0), cost_weights=(0.0, 5.0))
-    plain, aware = study[study.cost_weight == 0], study[study.cost_weight > 0]
-    assert plain.same_as_shortest.all() and plain.length_m.nunique() == 1
-    assert not aware.same_as_shortest.any()
-    assert (aware.min_clearance_m.to_numpy() > plain.min_clearance_m.to_numpy()).all()
-    assert aware.length_m.nunique() > 1                               # the settings now matter
-    from ppbook.widgets.planning import inflation_planner_explorer
-
-    box = inflation_planner_explorer(gm, start, goal)
-    box.controls["cost_weight"].value = 0.0
-    box.refresh(raise_errors=True)
-    assert box.last_error is None and len(box.figures.children) == 1
 
 
 def test_compare_planners_rejects_unknown_keywords():

@@ -65,7 +65,7 @@ def test_law_explorer_with_a_map_redraws_on_every_control():
 def _all_explorers():
     """Every explorer of the workbook, built on small inputs."""
     from ppbook import studies as st
-    from ppbook.widgets import control, interpolation, maps, planning
+    from ppbook.widgets import control, interpolation, maps, overview, planning
 
     gridmap = pp.load_map("default")
     costmap = pp.seed_costmap(gridmap)
@@ -73,6 +73,7 @@ def _all_explorers():
     small = pp.planning.random_grid((16, 24), 0.2, seed=3, kind="rectangles")
     return {
         "law": control.law_explorer(plan, gridmap=gridmap),
+        "lookahead": overview.lookahead_explorer(plan, gridmap),
         "geometry": control.geometry_explorer(),
         "gains": control.gains_explorer(st.L_PATH_WAYPOINTS),
         "costmap": maps.costmap_explorer(gridmap),

@@ -107,7 +107,7 @@ def field_departures(cls) -> list[Departure]:
 
 def all_departures() -> list[Departure]:
     """Every departure of ppbook from the seed: the parameters' records, then the rules'."""
-    from . import config, controllers, reroute, replanner, sim  # noqa: F401  (they record)
+    from . import config, controllers, planning, reroute, replanner, sim  # noqa: F401  (they record)
 
     records = [d for cls in config.GROUPS.values() for d in field_departures(cls)]
     records += list(_RULES.values())

@@ -40,12 +40,18 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .departures import departs, departure
 from .errors import ParameterError, is_finite_number, require
 from .costmap import ObstacleDistance
 from .geometry import point_to_polyline_distance, polyline_lengths, wrap_angle
 
 METHODS = ("seed", "linear", "best_triples", "smooth")
 _DUPLICATE_TOL = 1e-9  # [m] consecutive waypoints closer than this are merged
+departure("repeated_waypoints", what="repeated consecutive global waypoints",
+          seed="§4.1: interpolar() fits CubicSpline on the triple as given",
+          ppbook="consecutive waypoints closer than 1e-9 m are merged before interpolating",
+          why="a repeated point is neither x- nor y-monotone and gives a zero-length segment",
+          notebooks=("02",))
 _MAX_POINTS = 5_000_000  # guard against a points_per_m typo exhausting memory
 _TABLE = 65  # table samples per span for the first guess of the arc-length inversion
 
@@ -85,7 +91,12 @@ class InterpolationParams:
         reference does not ask for more cut than the controller takes.
     """
 
-    points_per_m: float = 60.0
+    points_per_m: float = departs(
+        60.0, key="points_per_m", what="local waypoints per metre (escala_npoints)",
+        seed="§4.1, §4.2.13: escala_npoints, no value given; figure 4.3 shows points 0.0165-0.0168 m apart",
+        ppbook="60 points/m (read from figure 4.3), spaced by arc length",
+        why="the seed gives no number; 60/m reproduces its figure 4.3 spacing",
+        seed_setting="points_per_m=<your escala_npoints>", notebooks=("02",))
     interp_dim: int = 3
     method: str = "seed"
     max_deviation: float = 0.10
@@ -589,7 +600,8 @@ def interpolation_metrics(points, waypoints, costmap=None, *, joints=None) -> di
     Returns
     -------
     dict
-        ``max_heading_jump_deg`` / ``_rad``: largest heading change between consecutive local
+        ``max_turn_per_step_deg`` (also under its old name ``max_heading_jump_deg``, and
+        ``max_heading_jump_rad``): largest heading change between consecutive local
         segments anywhere (at a sharp joint it is the joint's jump; on a smooth curve it is
         curvature x spacing); ``heading_changes_deg`` at every interior local point (aligned with
         ``s``); ``mean_heading_jump_deg`` and ``heading_jumps_deg`` at the joints;
@@ -623,6 +635,8 @@ def interpolation_metrics(points, waypoints, costmap=None, *, joints=None) -> di
     out = {
         "max_heading_jump_rad": float(np.max(np.abs(jump), initial=0.0)),
         "max_heading_jump_deg": float(np.degrees(np.max(np.abs(jump), initial=0.0))),
+        # the same number under the name of what it measures (the old key stays for scripts)
+        "max_turn_per_step_deg": float(np.degrees(np.max(np.abs(jump), initial=0.0))),
         "mean_heading_jump_deg": float(joint_jumps.mean()) if len(joint_jumps) else 0.0,
         "heading_jumps_deg": joint_jumps,
         "heading_changes_deg": np.degrees(np.abs(jump)),

@@ -28,6 +28,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .departures import departure
 from .errors import NoPathError, ParameterError, PlanningError, require
 from .geometry import polyline_length
 
@@ -693,6 +694,19 @@ def simplify_polyline(points, tol=1e-9) -> np.ndarray:
         return pts
     keep = np.concatenate([[True], heading_changes(pts) > tol, [True]])
     return pts[keep]
+
+
+departure(
+    "planner_cost_weight",
+    what="planner edge cost (cost_weight)",
+    seed="§3: Lazy Theta* of robotics-upo/Heuristic_path_planners on the costmap; the report does "
+         "not say whether or how the cells' costs weigh in the search",
+    ppbook="distance-only Lazy Theta* by default (cost_weight=0: only cost >= 253 blocks); with "
+           "cost_weight > 0 an edge costs length x (1 + w x mean normalised cell cost)",
+    why="plain Lazy Theta* is distance-only; the cost-aware option shows what the inflated costs "
+        "can buy (clearance for length)",
+    seed_setting="not determined by the seed; plan(..., cost_weight=w) chooses",
+    notebooks=("01",))
 
 
 def plan(costmap_or_gridmap, start_xy, goal_xy, algorithm="lazy_theta_star", *, cost_weight=0.0,

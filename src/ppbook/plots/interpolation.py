@@ -130,6 +130,50 @@ def plot_triple(comparison, ax=None, *, name=None):
     return ax
 
 
+def plot_case_grid(comparisons: dict, *, cols=4, width=9.6):
+    """Several :class:`TripleComparison` panels on one figure ``width`` inches wide; one shared
+    legend fills the first empty panel (or sits below), so the panels keep readable text.
+    Returns the Figure.
+
+    Parameters
+    ----------
+    comparisons : dict
+        Name -> TripleComparison (:func:`ppbook.lessons.n02_interpolation_monotonicity.compare_triple`).
+    cols : int
+        Panels per row.
+    width : float
+        Figure width [in] (9.6 in at 100 dpi fills JupyterLab's 968 px output area).
+    """
+    import matplotlib.pyplot as plt
+
+    rows = -(-len(comparisons) // cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(width, 2.9 * rows), layout="constrained")
+    handles = {}
+    for ax, (name, comparison) in zip(axes.flat, comparisons.items()):
+        plot_triple(comparison, ax=ax, name=name)
+        for h, label in zip(*ax.get_legend_handles_labels()):
+            handles.setdefault(label, h)
+        ax.get_legend().remove()
+        ax.margins(0.25)   # room for the point labels below the two-line title
+        ax.autoscale_view()
+        case = comparison.case
+        ax.set_title(f"{name}\nseed case: {case}" if name != case else f"seed case: {case}",
+                     fontsize=10)
+        ax.tick_params(labelsize=9)
+        ax.xaxis.label.set_fontsize(9)
+        ax.yaxis.label.set_fontsize(9)
+    spare = list(axes.flat)[len(comparisons):]
+    for ax in spare:
+        ax.axis("off")
+    if spare:
+        spare[0].legend(list(handles.values()), list(handles), loc="center", fontsize=10,
+                        frameon=False)
+    else:
+        fig.legend(list(handles.values()), list(handles), loc="outside lower center",
+                   ncol=min(len(handles), 5), fontsize=10, frameon=False)
+    return fig
+
+
 def plot_density(check, ax=None):
     """Path, local points, lookahead circle at the robot's place and the points within L.
 

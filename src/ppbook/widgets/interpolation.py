@@ -1,27 +1,34 @@
 """Explorers of the interpolator: the seed's three-point cases, and density against lookahead L.
 
-Each callback is one compute call (:func:`ppbook.interpolation.compare_triple`,
-:func:`ppbook.interpolation.lookahead_density`) plus its ``.plot()``.
+Each callback is one compute call (:func:`ppbook.lessons.n02_interpolation_monotonicity.compare_triple`,
+:func:`ppbook.lessons.n02_interpolation_monotonicity.lookahead_density`) plus its ``.plot()``.
 """
 
 from __future__ import annotations
 
 import ipywidgets as W
 
-from ..interpolation import InterpolationParams, compare_triple, lookahead_density, triple_presets
+from ..interpolation import InterpolationParams
+from ..lessons.n02_interpolation_monotonicity import (compare_triple, lookahead_density, preset_of,
+                                                      triple_presets)
 from ._common import CONTROL_WIDTH, dropdown, explorer, float_slider
 
 
-def triple_explorer(preset="increasing x", *, height=None):
-    """Sliders for three points P1..P3 (and a preset per case): the seed's case and spline.
+#: the dropdown's entry while the points match no example
+CUSTOM = "(your points)"
 
-    Choosing a preset moves the sliders; moving a slider redraws. Returns the explorer VBox
-    (``.refresh()`` redraws, ``.controls`` holds the widgets).
+
+def triple_explorer(preset="increasing x", *, height=None):
+    """Sliders for three points P1..P3 (and an example per case): the seed's case and spline.
+
+    Choosing an example moves the sliders; moving a slider redraws, and the dropdown follows
+    the points (it names the example they match, or shows :data:`CUSTOM`). Returns the explorer
+    VBox (``.refresh()`` redraws, ``.controls`` holds the sliders, ``.preset`` the dropdown).
 
     Parameters
     ----------
     preset : str
-        Initial example (a key of :func:`ppbook.interpolation.triple_presets`).
+        Initial example (a key of :func:`ppbook.lessons.n02_interpolation_monotonicity.triple_presets`).
     height : str
         CSS minimum height of the explorer's figure area.
     """
@@ -31,23 +38,40 @@ def triple_explorer(preset="increasing x", *, height=None):
     for k, (x, y) in enumerate(start):
         controls[f"x{k}"] = float_slider(x, -1.0, 3.0, 0.05, f"P{k + 1} x [m]")
         controls[f"y{k}"] = float_slider(y, -1.0, 3.0, 0.05, f"P{k + 1} y [m]")
-    choice = dropdown(presets, preset, "case", layout=W.Layout(width=CONTROL_WIDTH))
+    choice = dropdown([*presets, CUSTOM], preset, "example",
+                      layout=W.Layout(width=CONTROL_WIDTH))
 
-    muted = {"on": False}  # while a preset moves the six sliders, draw once at the end
+    state = {"moving": False, "following": False}  # a preset moving the sliders / the dropdown following
+
+    def follow(points):
+        name = preset_of(points, presets) or CUSTOM
+        if choice.value != name:
+            state["following"] = True
+            try:
+                choice.value = name
+            finally:
+                state["following"] = False
 
     def draw(x0, y0, x1, y1, x2, y2):
-        if not muted["on"]:
-            compare_triple((x0, y0), (x1, y1), (x2, y2)).plot()
+        if state["moving"]:
+            return
+        points = ((x0, y0), (x1, y1), (x2, y2))
+        follow(points)
+        c = compare_triple(*points)
+        c.plot(name=None if choice.value == CUSTOM else choice.value)
+        print(f"seed case: {c.case}")
 
     box = explorer(draw, controls, height=height)
 
     def apply(change):
-        muted["on"] = True
+        if state["following"] or change["new"] == CUSTOM:
+            return
+        state["moving"] = True
         try:
             for k, (x, y) in enumerate(presets[change["new"]]):
                 controls[f"x{k}"].value, controls[f"y{k}"].value = x, y
         finally:
-            muted["on"] = False
+            state["moving"] = False
         box.refresh()
 
     choice.observe(apply, names="value")
