@@ -128,9 +128,9 @@ def footprint_study(gridmap, queries=(QUERY, SEED_QUERY)):
 
     from ..costmap import inflate, seed_costmap
     from ..planning import path_clearance, plan
-    from ..robot import Robot
+    from ..robot import RobotParams
 
-    burger = Robot().circumscribed_radius
+    burger = RobotParams().circumscribed_radius
     costmaps = {"seed ±0.5 m square + 0.05 m": seed_costmap(gridmap),
                 f"Burger circle r {burger:.4f} m": inflate(gridmap, 3.0, 1.2, robot_radius=burger)}
     rows = []

@@ -34,7 +34,7 @@ BEST_TRIPLES_DEMO = ((0.0, 0.0), (1.0, 1.6), (2.0, 1.9), (3.0, 2.0), (3.5, 3.0))
 #: goals of the six planned paths (from the seed's start (0, 0), on two costmaps) [m]
 GOALS = ((1.0, 3.0), (5.0, 4.0), (-5.0, 4.0))
 #: the held-out family: random queries on the default map (fixed seed; the same in fast and full)
-FAMILY = dict(n=24, seed=7, min_distance=3.0)
+FAMILY = dict(n=24, seed=7, min_distance=3.0, min_waypoints=3)
 #: "better" tolerates this much more deviation from the planner's polyline [m]
 DEVIATION_TOLERANCE = 0.01
 
@@ -246,7 +246,8 @@ def compare_methods(waypoints, methods=METHODS, *, points_per_m=_DEFAULTS.points
     -------
     pandas.DataFrame
         Indexed by method; the metrics' names (``max_turn_per_step_deg``, ...), plus
-        ``points`` and ``spline_pieces`` / ``pieces`` (three-point splines among the pieces).
+        ``points``, ``spline_pieces`` / ``pieces`` (three-point splines among the pieces) and
+        ``partition`` (each piece's case and global waypoints).
     """
     import pandas as pd
 
@@ -257,7 +258,7 @@ def compare_methods(waypoints, methods=METHODS, *, points_per_m=_DEFAULTS.points
         m = r.metrics()
         rows.append({"method": method, "points": len(r.points), "pieces": len(r.pieces),
                      "spline_pieces": sum(p.case in ("x-monotone", "y-monotone") for p in r.pieces),
-                     "partition": tuple(p.waypoints for p in r.pieces),
+                     "partition": tuple((p.case, p.waypoints) for p in r.pieces),
                      **{k: v for k, v in m.items() if np.ndim(v) == 0 and k != "max_heading_jump_deg"}})
     return pd.DataFrame(rows).set_index("method")
 
@@ -291,11 +292,13 @@ def turn_table(table, methods=METHODS):
 
 
 def planned_family(costmaps: dict, *, n=FAMILY["n"], seed=FAMILY["seed"],
-                   min_distance=FAMILY["min_distance"]):
+                   min_distance=FAMILY["min_distance"], min_waypoints=FAMILY["min_waypoints"]):
     """Random queries on the costmaps' map, planned by Lazy Theta*: the held-out family.
 
     Start and goal are drawn uniformly among the cells free on every costmap (cost < 253), at
-    least ``min_distance`` apart; a query with no path is drawn again. The costmaps take turns.
+    least ``min_distance`` apart; a query with no path, or whose path has fewer than
+    ``min_waypoints`` global waypoints (a straight line: no corner to interpolate), is drawn
+    again. The costmaps take turns.
 
     Parameters
     ----------
@@ -307,6 +310,8 @@ def planned_family(costmaps: dict, *, n=FAMILY["n"], seed=FAMILY["seed"],
         Seed of ``numpy.random.default_rng``.
     min_distance : float
         Smallest start-goal distance [m].
+    min_waypoints : int
+        Fewest global waypoints of a path kept (3: at least one corner).
 
     Returns
     -------
@@ -329,9 +334,11 @@ def planned_family(costmaps: dict, *, n=FAMILY["n"], seed=FAMILY["seed"],
         if np.hypot(a[0] - b[0], a[1] - b[1]) < min_distance:
             continue
         try:
-            out.append((name, a, b, plan(cm, a, b)))
+            p = plan(cm, a, b)
         except NoPathError:
             continue
+        if len(p.waypoints) >= min_waypoints:
+            out.append((name, a, b, p))
     return out
 
 

@@ -101,7 +101,7 @@ def plot_triple(comparison, ax=None, *, name=None):
     Parameters
     ----------
     comparison : TripleComparison
-        From :func:`ppbook.interpolation.compare_triple`.
+        From :func:`ppbook.lessons.n02_interpolation_monotonicity.compare_triple`.
     ax : matplotlib Axes, optional
         Axes to draw on; a new figure when None.
     name : str, optional
@@ -154,7 +154,7 @@ def plot_case_grid(comparisons: dict, *, cols=4, width=9.6):
         for h, label in zip(*ax.get_legend_handles_labels()):
             handles.setdefault(label, h)
         ax.get_legend().remove()
-        ax.margins(0.25)   # room for the point labels below the two-line title
+        ax.margins(x=0.2, y=0.4)   # room for the point labels below the two-line title
         ax.autoscale_view()
         case = comparison.case
         ax.set_title(f"{name}\nseed case: {case}" if name != case else f"seed case: {case}",
@@ -180,7 +180,7 @@ def plot_density(check, ax=None):
     Parameters
     ----------
     check : DensityCheck
-        From :func:`ppbook.interpolation.lookahead_density`.
+        From :func:`ppbook.lessons.n02_interpolation_monotonicity.lookahead_density`.
     ax : matplotlib Axes, optional
         Axes to draw on; a new figure when None.
     """
