@@ -130,7 +130,7 @@ def plot_triple(comparison, ax=None, *, name=None):
     return ax
 
 
-def plot_case_grid(comparisons: dict, *, cols=4, width=9.6):
+def plot_case_grid(comparisons: dict, *, cols=4, width=9.4):
     """Several :class:`TripleComparison` panels on one figure ``width`` inches wide; one shared
     legend fills the first empty panel (or sits below), so the panels keep readable text.
     Returns the Figure.
@@ -142,7 +142,7 @@ def plot_case_grid(comparisons: dict, *, cols=4, width=9.6):
     cols : int
         Panels per row.
     width : float
-        Figure width [in] (9.6 in at 100 dpi fills JupyterLab's 968 px output area).
+        Figure width [in] (9.4 in at 100 dpi fits JupyterLab's 968 px output area).
     """
     import matplotlib.pyplot as plt
 

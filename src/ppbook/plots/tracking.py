@@ -22,7 +22,7 @@ def plot_lookahead_view(view, axes=None):
     view : LookaheadView
         From :func:`ppbook.lessons.n00_overview.lookahead_view`.
     axes : two matplotlib Axes, optional
-        Default: a new figure 9.6 x 4.2 in.
+        Default: a new figure 9.4 x 4.2 in.
 
     Returns
     -------
@@ -31,7 +31,7 @@ def plot_lookahead_view(view, axes=None):
     import matplotlib.pyplot as plt
 
     if axes is None:
-        _, axes = plt.subplots(1, 2, figsize=(9.6, 4.2), layout="constrained",
+        _, axes = plt.subplots(1, 2, figsize=(9.4, 4.2), layout="constrained",
                                width_ratios=(1.0, 1.5))
     axes = np.asarray(axes)
     ref, *rest = list(view.runs)
