@@ -79,10 +79,11 @@ CLAIMS = (
           quote="siempre se hará con los primeros tres que cumpla la condición, aunque podría "
                 "ser mejor el segundo, tercero y cuarto",
           scenarios="the designed demonstration, the six planned paths and the held-out family; "
-                    "'best_triples' chooses the triples by dynamic programming",
-          measure="share of the paths where the choice changes the path on which choosing is "
-                  "better: lower max turn per step, at most 0.01 m more deviation from the "
-                  "polyline"),
+                    "'best_triples' chooses the triples (and the axis of each fit) by dynamic "
+                    "programming",
+          measure="among the paths where choosing changes the path, the share where it is "
+                  "better (lower max turn per step, at most 0.01 m more deviation from the "
+                  "planner's polyline)"),
     Claim("smooth_lowers_turn",
           "Rounding corners ('smooth') lowers the largest turn per step below the seed method's "
           "on at least 90 % of planned paths.",
@@ -622,8 +623,8 @@ def findings(six=None, family=None, demo=None, density=None):
     softer = int((used["seed max_turn_per_step_deg"] < used["linear max_turn_per_step_deg"] - 1e-6).sum())
     out.append(c["splines_soften"].test(
         Proportion(softer, len(used)),
-        f"max turn per step, median seed {used['seed max_turn_per_step_deg'].median():.1f}° "
-        f"against lines {used['linear max_turn_per_step_deg'].median():.1f}°"))
+        f"median reduction of the max turn per step "
+        f"{(used['linear max_turn_per_step_deg'] - used['seed max_turn_per_step_deg']).median():.1f}°"))
 
     o_demo, o_six, o_fam = (triples_outcomes(t) for t in (demo_row(demo), six, family))
     differ = int(o_demo.differs.sum() + o_six.differs.sum() + o_fam.differs.sum())
