@@ -3,6 +3,8 @@ outside the repository, and reads PPBOOK_FAST only through ``ppbook.studies.fast
 
 from __future__ import annotations
 
+import importlib
+import importlib.util
 import json
 import re
 from pathlib import Path
@@ -22,6 +24,13 @@ def _cells(path):
 def test_ends_with_its_computed_findings(path):
     number = path.name[:2]
     code = [s for kind, s in _cells(path) if kind == "code"]
+    module = f"n{number}_{path.stem[3:]}"
+    if importlib.util.find_spec(f"ppbook.lessons.{module}") is not None:
+        # the lesson module of the claim protocol: its findings(...) is the last cell
+        assert callable(getattr(importlib.import_module(f"ppbook.lessons.{module}"), "findings", None))
+        assert re.search(rf"\b(n{number}|{module})\.findings\(", code[-1]), \
+            f"{path.name}: the last code cell must show {module}.findings(...)"
+        return
     assert hasattr(lessons, f"findings_{number}"), f"ppbook.lessons has no findings_{number}"
     assert f"lessons.findings_{number}(" in code[-1] and "findings_table" in code[-1], \
         f"{path.name}: the last code cell must show pp.findings_table(lessons.findings_{number}(...))"

@@ -40,11 +40,11 @@ DEVIATION_TOLERANCE = 0.01
 
 #: the columns a student needs (name in interpolation_metrics -> header with unit)
 COLUMNS = {
-    "max_turn_per_step_deg": "max turn per step [deg]",
-    "mean_heading_jump_deg": "mean turn at joints [deg]",
-    "max_deviation_m": "max deviation from polyline [m]",
+    "max_turn_per_step_deg": "max turn/step [deg]",
+    "mean_heading_jump_deg": "mean joint turn [deg]",
+    "max_deviation_m": "off polyline [m]",
     "length_m": "length [m]",
-    "min_clearance_m": "closest to a wall [m]",
+    "min_clearance_m": "to wall [m]",
 }
 
 # ------------------------------------------------------------------------------ claims
@@ -265,7 +265,9 @@ def compare_methods(waypoints, methods=METHODS, *, points_per_m=_DEFAULTS.points
 
 
 def methods_table(table):
-    """The columns a student needs of :func:`compare_methods`, units in the headers.
+    """The columns a student needs of :func:`compare_methods`, units in the headers: the largest
+    turn per step, the mean turn at the joints between pieces, the largest distance from the
+    planner's polyline, the length and (with a costmap) the closest approach to a wall cell.
 
     Parameters
     ----------
@@ -489,9 +491,9 @@ def triples_summary(six, family, demo=None):
     for name, t in (("designed demonstration", demo_row(demo)), ("six planned paths", six),
                     ("held-out family", family)):
         o = triples_outcomes(t)
-        rows[name] = {"paths": len(t), "choice changes the path": int(o.differs.sum()),
+        rows[name] = {"paths": len(t), "choice changes path": int(o.differs.sum()),
                       "lower max turn": int(o["lower turn"].sum()),
-                      "better (lower turn, deviation +<= 0.01 m)": int(o.better.sum())}
+                      "better": int(o.better.sum())}
     return pd.DataFrame(rows).T
 
 
