@@ -26,7 +26,10 @@ def test_ends_with_its_computed_findings(path):
     module = importlib.import_module(f"ppbook.lessons.{module_name}")
     assert module.CLAIMS and all(isinstance(c, lessons.Claim) for c in module.CLAIMS)
     code = [s for kind, s in _cells(path) if kind == "code"]
-    assert module_name in code[-1] and ".findings(" in code[-1], \
+    assert any(module_name in cell for cell in code), f"{path.name} never imports {module_name}"
+    alias = re.search(rf"{module_name} as (\w+)", "\n".join(code))
+    names = {module_name} | ({alias.group(1)} if alias else set())
+    assert any(f"{name}.findings(" in code[-1] for name in names), \
         f"{path.name}: the last code cell must show lessons.{module_name}.findings(...)"
 
 
