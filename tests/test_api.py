@@ -128,6 +128,9 @@ def _kwargs_calls():
         "ppbook.sim.simulate": lambda: ppbook.sim.simulate([[0, 0], [1, 0]], bogus_name=1),
         "ppbook.lidar.scan": lambda: ppbook.lidar.scan((0.0, 0.0, 0.0), bogus_name=1),
         "ppbook.replan_studies.avoid": lambda: ppbook.replan_studies.avoid([], bogus_name=1),
+        "ppbook.lessons.n04_replanner_modes.avoid":
+            lambda: importlib.import_module("ppbook.lessons.n04_replanner_modes").avoid(
+                [], bogus_name=1),
         "ppbook.lookahead_studies.cell_run":
             lambda: ppbook.lookahead_studies.cell_run("l_path", bogus_name=1),
         "ppbook.lookahead_studies.seed_figures":

@@ -532,6 +532,49 @@ def pole_study(tolerance: float = 0.05, points_per_m: float = 60.0) -> "pandas.D
     return pd.DataFrame(rows)
 
 
+#: the columns a student needs, with units, for :func:`table`
+OUTCOME_COLUMNS = {"stop_reason": "outcome", "time_to_goal": "time [s]",
+                   "max_deviation_original": "max deviation [m]", "min_clearance": "min clearance [m]"}
+
+
+def table(frame, columns, digits: int = 2):
+    """A copy of ``frame`` with only ``columns`` (old name -> header with its unit), rounded.
+
+    Parameters
+    ----------
+    frame : pandas.DataFrame
+        A study's table.
+    columns : dict
+        Column -> header to show, in order.
+    digits : int
+        Decimals.
+    """
+    return frame[list(columns)].rename(columns=columns).round(digits).reset_index(drop=True)
+
+
+def summary(frame, by: str, flags: dict):
+    """Counts per group: for each value of ``by``, the runs and how many have each flag.
+
+    Parameters
+    ----------
+    frame : pandas.DataFrame
+        A study's table, one row per run.
+    by : str
+        The grouping column (e.g. ``"rule"``).
+    flags : dict
+        Header -> boolean column or callable(frame) -> boolean Series.
+    """
+    import pandas as pd
+
+    rows = []
+    for key, g in frame.groupby(by, sort=False):
+        row = {by: key, "runs": len(g)}
+        for name, flag in flags.items():
+            row[name] = int((flag(g) if callable(flag) else g[flag]).sum())
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
 def clear_cache():
     """Forget the cached runs and studies (the tests compare fast and full mode from scratch)."""
     for f in (family_study, pair_family_study, segment_length_study, segment_run, lookahead_run,
@@ -656,4 +699,4 @@ __all__ = ["CLAIMS", "SEED_RULES", "PPBOOK_RULES", "one_box", "two_boxes", "avoi
            "random_boxes", "grazing_boxes", "thin_poles", "turning", "outcome", "family_study",
            "pair_family_study", "second_box_distance", "segment_length_study", "segment_run",
            "lookahead_run", "lookahead_study", "trajectory_gap", "detection_study", "pole_study",
-           "clear_cache", "findings"]
+           "clear_cache", "table", "summary", "findings"]

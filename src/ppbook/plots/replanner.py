@@ -139,9 +139,76 @@ def plot_avoidance(run, ax=None, *, show_map=True, legend=True, zoom=True, title
     return ax
 
 
-def plot_decision(run, event: str, k: int = 0, ax=None, **kwargs):
-    """:func:`plot_scan` at the ``k``-th ``event`` (``"mode1"``, ``"mode2"``, ``"mode3"``) of
-    ``run.events``, with the window searched and the opening chosen (figures 4.8, 4.10, 4.11).
+def decision_scan(run, event: str, k: int = 0) -> dict:
+    """What the replanner saw and chose at the ``k``-th ``event`` of ``run.events`` (``"mode1"``,
+    ``"mode2"``, ``"mode3"``), recomputed from the logged scan with the replanner's own rule
+    (:func:`ppbook.replanner.open_beams`), for :func:`plot_decision`.
+
+    Returns a dict: ``pose`` (x, y, yaw), ``bearings_deg`` and ``ranges`` of the window's beams
+    (robot frame, counter-clockwise from straight ahead), ``reach`` [m] a beam must see past,
+    ``open_raw`` (beams past reach, the seed's rule) and ``open`` (with the bubble), ``chosen_deg``,
+    ``target`` (the new waypoint), and for mode 3 ``probe`` (start, end) and ``return_point``.
+
+    Parameters
+    ----------
+    run : ppbook.sim.Run
+        A run simulated with ``replan=True``.
+    event : {"mode1", "mode2", "mode3"}
+        The kind of decision.
+    k : int
+        Which of the run's events of that kind (0: the first).
+    """
+    from ..errors import require
+    from ..lidar import beam_angles, window_indices
+    from ..replanner import open_beams
+
+    require_scans(run)
+    require(event in ("mode1", "mode2", "mode3"), f"event must be mode1, mode2 or mode3, got {event!r}")
+    ev = run.events
+    rows = ev[ev["event"] == event]
+    require(len(rows) > k, f"the run has {len(rows)} {event!r} events; pick k < {len(rows)}")
+    e = rows.iloc[k]
+    tick = tick_at(run, float(e["t"]))
+    row = run.log.iloc[tick]
+    pose = (float(row["x"]), float(row["y"]), float(row["yaw"]))
+    rp = run.params.replanner
+    ranges = run.scans[tick].astype(float)
+    win = window_indices(float(e["window_center_deg"]), float(e["window_half_deg"]), len(ranges))
+    angles = beam_angles(len(ranges))[win]
+    reach = (rp.detect_distance if event == "mode1" else rp.mode2_segment_length) + rp.clearance
+    out = {"t": float(e["t"]), "event": event, "pose": pose, "bearings_deg": np.degrees(angles),
+           "ranges": ranges[win], "reach": reach,
+           "open_raw": open_beams(ranges[win], angles, reach, 0.0),
+           "open": open_beams(ranges[win], angles, reach, rp.clearance),
+           "chosen_deg": float(e["angle_deg"]), "target": (float(e["x"]), float(e["y"])),
+           "window": (float(e["window_center_deg"]), float(e["window_half_deg"])),
+           "range_max": float(run.params.lidar.range_max)}
+    if event == "mode3":
+        earlier = ev[(ev["event"].isin(["mode1", "mode2"])) & (ev["t"] < e["t"])]
+        start = (float(earlier["x"].iloc[-1]), float(earlier["y"].iloc[-1]))
+        beam = int(np.argmin(np.abs(angles - math.radians(out["chosen_deg"]))))
+        reading = float(ranges[win][beam])
+        length = min(reading, out["range_max"]) if np.isfinite(reading) else out["range_max"]
+        heading = pose[2] + math.radians(out["chosen_deg"])
+        out["probe"] = (start, (start[0] + length * math.cos(heading),
+                                start[1] + length * math.sin(heading)))
+        out["return_point"] = out["target"]
+    return out
+
+
+def _runs(mask):
+    """(first, last) index pairs of the runs of True in ``mask``."""
+    m = np.concatenate([[0], np.asarray(mask, dtype=np.int8), [0]])
+    edges = np.flatnonzero(np.diff(m))
+    return list(zip(edges[::2], edges[1::2] - 1))
+
+
+def plot_decision(run, event: str, k: int = 0, axes=None, *, title=None):
+    """Figures 4.8, 4.10, 4.11 for one decision: on the left the world (scan hits, the window
+    searched, the chosen direction and the new waypoint; in mode 3 the probe and the return
+    point), on the right the window's readings in the robot's own frame (bearing [deg, + left]
+    against range), the reach a beam must see past, the openings without and with the
+    Follow-the-Gap bubble, and the middle of the widest one. Returns the two Axes.
 
     Parameters
     ----------
@@ -151,22 +218,91 @@ def plot_decision(run, event: str, k: int = 0, ax=None, **kwargs):
         The kind of decision.
     k : int
         Which of the run's events of that kind (0: the first); a ParameterError if it has fewer.
-    ax : matplotlib Axes, optional
-        Axes to draw on; a new figure when None.
-    **kwargs
-        Passed to :func:`plot_scan` (``legend``, ``title``).
+    axes : pair of matplotlib Axes, optional
+        Axes for the world and the robot-frame panels; a new 9.4 in × 4.2 in figure when None.
+    title : str, optional
+        Figure title (a default naming the mode and time when None; "" for none).
     """
-    from ..errors import require
+    import matplotlib.pyplot as plt
+    from matplotlib.patches import Wedge
 
-    rows = run.events[run.events["event"] == event]
-    require(len(rows) > k, f"the run has {len(rows)} {event!r} events; pick k < {len(rows)}")
-    e = rows.iloc[k]
-    return plot_scan(run, float(e["t"]), ax=ax, window=(e["window_center_deg"], e["window_half_deg"]),
-                     opening_deg=float(e["angle_deg"]), **kwargs)
+    d = decision_scan(run, event, k)
+    if axes is None:
+        fig, axes = plt.subplots(1, 2, figsize=(9.4, 4.3), layout="constrained",
+                                 gridspec_kw={"width_ratios": [1.0, 1.15]})
+    world, polar = axes
+    x, y, yaw = d["pose"]
+    # ---- world frame
+    k_tick = tick_at(run, d["t"])
+    ranges = run.scans[k_tick].astype(float)
+    from ..lidar import beam_angles
+
+    a = yaw + beam_angles(len(ranges))
+    hit = np.isfinite(ranges)
+    draw_obstacles(world, run.obstacles, t=d["t"], label="obstacle")
+    path = np.asarray(run.path)
+    world.plot(path[:, 0], path[:, 1], "-", color=ORIGINAL_COLOR, lw=1.2, label="original path")
+    world.plot(x + ranges[hit] * np.cos(a[hit]), y + ranges[hit] * np.sin(a[hit]), ".",
+               color=CUT_COLOR, ms=2.5, label="scan hits", zorder=5)
+    c, h = d["window"]
+    world.add_patch(Wedge((x, y), d["reach"], math.degrees(yaw) + c - h, math.degrees(yaw) + c + h,
+                          color="tab:orange", alpha=0.18, lw=0, label="window searched (to reach)"))
+    tx, ty = d["target"]
+    if event == "mode3":
+        (sx, sy), (ex, ey) = d["probe"]
+        world.plot([sx, ex], [sy, ey], ":", color=RETURN_COLOR, lw=1.6, label="probe", zorder=6)
+        world.plot([sx, tx], [sy, ty], "--", color=REPLANNED_COLOR, lw=1.8, zorder=6,
+                   label="segment to the return point")
+        world.plot(tx, ty, "o", color=RETURN_COLOR, ms=9, mec="k", mew=0.5, zorder=7,
+                   label="return point")
+    else:
+        world.annotate("", xy=(tx, ty), xytext=(x, y), zorder=7,
+                       arrowprops=dict(arrowstyle="->", color="k", lw=1.5))
+        world.plot(tx, ty, "s", color=REPLANNED_COLOR, ms=7, mec="k", mew=0.5, zorder=7,
+                   label="new waypoint")
+    world.plot(x, y, "o", color=ROBOT_COLOR, mec="k", ms=7, zorder=8, label="robot")
+    pts = np.array([[x, y], [tx, ty]] + ([list(p) for p in d["probe"]] if "probe" in d else []))
+    pts = np.vstack([pts, [np.asarray(ob.center) for ob in run.obstacles
+                           if np.hypot(*(np.asarray(ob.center) - (x, y))) < 2.5]])
+    zoom_to(world, pts, margin=0.6)
+    world.set_aspect("equal")
+    world.set_xlabel("x [m] (world)")
+    world.set_ylabel("y [m] (world)")
+    world.legend(loc="upper center", bbox_to_anchor=(0.5, -0.18), ncols=2, fontsize="small",
+                 frameon=False)
+    # ---- robot frame
+    b, r = d["bearings_deg"], d["ranges"]
+    shown = np.where(np.isfinite(r), r, d["range_max"])
+    lo_b, hi_b = b.min() - 0.5, b.max() + 0.5
+    for first, last in _runs(d["open_raw"]):
+        polar.axvspan(b[first] - 0.5, b[last] + 0.5, color="#c8e6c9", lw=0, zorder=0)
+    for first, last in _runs(d["open"]):
+        polar.axvspan(b[first] - 0.5, b[last] + 0.5, ymin=0, ymax=0.06, color="tab:green", lw=0,
+                      zorder=1)
+    polar.plot([], [], "s", color="#c8e6c9", ms=9, label="beams past the reach (the seed's openings)")
+    polar.plot([], [], "s", color="tab:green", ms=9, label="openings left by the bubble")
+    polar.step(b, shown, where="mid", color="0.25", lw=1.0, label="range (no return: drawn at the max)")
+    polar.axhline(d["reach"], color="tab:orange", lw=1.2, ls="--", label=f"reach {d['reach']:.2f} m")
+    polar.axvline(d["chosen_deg"], color="k", lw=1.6, label=f"chosen bearing {d['chosen_deg']:+.0f}°")
+    polar.set_xlim(hi_b, lo_b)               # + (left) on the left, as the robot sees it
+    polar.set_ylim(0, d["range_max"] * 1.05)
+    polar.set_xlabel("bearing [deg, robot frame, + = left]")
+    polar.set_ylabel("range [m]")
+    polar.legend(loc="upper center", bbox_to_anchor=(0.5, -0.18), ncols=2, fontsize="small",
+                 frameon=False)
+    fig = world.figure
+    if title is None:
+        mode = {"mode1": "mode 1: front window", "mode2": "mode 2: lateral scan",
+                "mode3": "mode 3: the return point"}[event]
+        title = f"{mode} at t = {d['t']:.2f} s (left: world frame; right: robot frame)"
+    if title:
+        fig.suptitle(title, fontsize="medium")
+    return axes
 
 
-def plot_avoidances(runs, titles, *, ncols=3, width=4.2, height=3.6):
-    """Several runs' :func:`plot_avoidance` side by side (one shared legend). Returns the axes.
+def plot_avoidances(runs, titles, *, ncols=3, width=None, height=3.6):
+    """Several runs' :func:`plot_avoidance` side by side (one shared legend below). Returns the
+    axes. The figure is at most 9.4 in wide (JupyterLab's output area at 100 dpi).
 
     Parameters
     ----------
@@ -176,17 +312,21 @@ def plot_avoidances(runs, titles, *, ncols=3, width=4.2, height=3.6):
         One panel title per run.
     ncols : int
         Panels per row.
-    width, height : float
-        Size [in] of one panel (the height shrinks to the panels' aspect ratio).
+    width : float, optional
+        Width [in] of one panel; default 9.4 in shared by the columns.
+    height : float
+        Height [in] of one panel (it shrinks to the panels' aspect ratio).
     """
     import matplotlib.pyplot as plt
 
     n = len(runs)
+    width = 9.4 / min(n, ncols) if width is None else width
     nrows = -(-n // ncols)
     fig, axes = plt.subplots(nrows, min(n, ncols), figsize=(width * min(n, ncols), height * nrows),
                              layout="constrained", squeeze=False)
     for ax, run, title in zip(axes.ravel(), runs, titles):
         plot_avoidance(run, ax=ax, legend=False, title=title)
+        ax.title.set_fontsize("small")
     for ax in axes.ravel()[n:]:
         ax.set_visible(False)
     spans = [(a.get_ylim()[1] - a.get_ylim()[0]) / (a.get_xlim()[1] - a.get_xlim()[0])
@@ -372,12 +512,13 @@ def plot_waypoint_vector(run, ax=None, *, title=None):
     import matplotlib.pyplot as plt
 
     if ax is None:
-        _, ax = plt.subplots(figsize=(8.0, 3.8), layout="constrained")
+        _, ax = plt.subplots(figsize=(9.0, 3.6), layout="constrained")
     n = len(run.path)
     ax.axhspan(0, n - 1, color="#e3edf7", lw=0, label=f"original waypoints 0..{n - 1}")
     for k, (a, b) in enumerate(run.segments):
         ax.axhspan(a, b, color="#dcefdc", lw=0, label="appended by the replanner" if k == 0 else None)
-        ax.text(run.log["t"].iloc[-1], 0.5 * (a + b), f" {a}..{b}", va="center", fontsize="x-small")
+        ax.text(0.01, 0.5 * (a + b), f"{a}..{b}", va="center", fontsize="small",
+                transform=ax.get_yaxis_transform())
     shade = run.log
     ax.plot(shade["t"], shade["target_index"], "-", color="k", lw=1.2, label="target index")
     ret = shade["return_index"].to_numpy()
