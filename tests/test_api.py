@@ -155,10 +155,10 @@ def _matplotlib_calls():
     gm = ppbook.GridMap(np.zeros((20, 20), np.int8), 0.1)
     grid_plan = ppbook.plan_grid(np.zeros((3, 3), bool), (0, 0), (3, 3))
     response = pure_pursuit_linear_model(0.22, 0.2, "textbook").response()
-    from ppbook import replan_studies
+    from ppbook.lessons import n04_replanner_modes
     from ppbook.plots import replanner
 
-    run = replan_studies.avoid([replan_studies.one_box()])
+    run = n04_replanner_modes.avoid([n04_replanner_modes.one_box()])
     return {
         "ppbook.plots.replanner.plot_decision":
             lambda: replanner.plot_decision(run, "mode1", bogus_name=1),
