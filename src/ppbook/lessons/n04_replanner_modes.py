@@ -19,7 +19,8 @@ import numpy as np
 
 from . import (Claim, Proportion, at_least, at_most, findings_table, is_true, straight_path)
 
-#: the seed's literal replanner rules (for claims about the seed's modes)
+#: the seed's literal replanner rules (for claims about the seed's modes); the Follow-the-Gap
+#: bubble and the mode-2 cap stay ppbook's (the segment study lifts the cap: :data:`UNCAPPED`)
 SEED_RULES = {"variant": "seed", "detection": "seed", "release_passed_target": "never",
               "collision_monitor": False}
 #: ppbook's defaults, named
