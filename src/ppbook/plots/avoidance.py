@@ -1,5 +1,6 @@
-"""Figures of the avoidance condition (seed section 4.2.8): figure 4.6 drawn from numbers, and the
-Monte-Carlo outcomes over the predicted feasible region (notebook 03)."""
+"""Figures of the avoidance condition (seed sections 4.2.7-4.2.8, notebook 03): figure 4.6 drawn
+from numbers, the simulated outcomes over the predicted feasible region, the front-window sweep
+and one case."""
 
 from __future__ import annotations
 
@@ -10,7 +11,7 @@ import numpy as np
 from ._common import axes_for, legend_outside
 from .replanner import OBSTACLE_COLOR, ROBOT_COLOR
 
-#: marker and colour of each simulated outcome (ppbook.avoidance.OUTCOMES)
+#: marker and colour of each simulated outcome (``n03_avoidance_geometry.OUTCOMES``)
 OUTCOME_STYLE = {
     "avoided": dict(marker="o", color="tab:green"),
     "stopped": dict(marker="^", color="tab:orange"),
@@ -29,7 +30,7 @@ def plot_geometry(g, ax=None):
     Parameters
     ----------
     g : AvoidanceGeometry
-        :func:`ppbook.avoidance.avoidance_geometry`.
+        :func:`ppbook.lessons.n03_avoidance_geometry.avoidance_geometry`.
     ax : matplotlib Axes, optional
         Where to draw; default a new figure.
     """
@@ -92,50 +93,139 @@ def plot_geometry(g, ax=None):
     return ax
 
 
-def plot_feasibility(study, ax=None):
-    """The Monte-Carlo cases in the (b, d) plane, marked by simulated outcome, over the seed's
-    feasible region (d > (b + bbox)/tan alpha, shaded) and ppbook's window condition (dashed).
+def _reach(t):
+    """The window edge's lateral reach d·tan(alpha) [m] of each case (inf at 90° or more)."""
+    from ..lessons.n03_avoidance_geometry import margin
+
+    return margin(t["d"], 0.0, np.radians(t["alpha_deg"]))
+
+
+def plot_outcomes(studies, titles=None, *, axes=None, top=None):
+    """Simulated cases in the plane (b, d·tan α), marked by outcome, one panel per study: the
+    seed's boundary d·tan α = b + 0.5 m (its feasible side shaded), the same with the YAML
+    footprint's 1 m square (dotted), and ppbook's window condition at α = 45° (dashed).
 
     Returns the Axes.
 
     Parameters
     ----------
-    study : FeasibilityStudy
-        :func:`ppbook.avoidance.feasibility_study`.
+    studies : sequence of CaseStudy
+        :func:`ppbook.lessons.n03_avoidance_geometry.run_cases` results (e.g. one per rule set).
+    titles : sequence of str, optional
+        One title per panel; default the study's rules and agreement.
+    axes : sequence of matplotlib Axes, optional
+        Where to draw; default a new figure of one row.
+    top : float, optional
+        Upper limit of the vertical axis [m]; default the largest reach of the cases.
+    """
+    import matplotlib.pyplot as plt
+
+    from ..lessons.n03_avoidance_geometry import YAML_BOUNDING_BOX, window_condition
+
+    studies = list(studies)
+    if axes is None:
+        _, axes = plt.subplots(1, len(studies), figsize=(9.4, 4.4), sharey=True,
+                               layout="constrained", squeeze=False)
+        axes = axes[0]
+    finite = [r[np.isfinite(r)] for r in (_reach(s.table) for s in studies)]
+    bhi = max(float(s.table["b"].max()) for s in studies) * 1.08
+    top = top if top is not None else max(float(r.max()) for r in finite) * 1.06
+    bb = np.linspace(0.0, bhi, 200)
+    for k, (ax, study) in enumerate(zip(axes, studies)):
+        t = study.table
+        box = study.bbox
+        ax.fill_between(bb, bb + box, top, color="tab:green", alpha=0.10, lw=0,
+                        label=f"seed: e > {box:g} m (inside)")
+        ax.plot(bb, bb + box, "-", color="tab:green", lw=1.2)
+        ax.plot(bb, bb + YAML_BOUNDING_BOX, ":", color="k", lw=1.2,
+                label=f"seed, YAML footprint: e > {YAML_BOUNDING_BOX:g} m")
+        B, D = np.meshgrid(bb, np.linspace(0.05, top, 200))
+        ax.contour(B, D, window_condition(D, B, math.pi / 4, study.clearance).astype(float),
+                   levels=[0.5], colors="k", linestyles="--", linewidths=1.0)
+        if k == 0:
+            ax.plot([], [], "k--", lw=1.0,
+                    label=f"ppbook: window condition at 45° (bubble {study.clearance:.2f} m)")
+        reach = _reach(t)
+        for name, style in OUTCOME_STYLE.items():
+            sel = (t["outcome"] == name).to_numpy()
+            ax.scatter(t.loc[sel, "b"], reach[sel], s=34, edgecolors="k", linewidths=0.4,
+                       label=f"simulated: {name}" if k == 0 else None, zorder=4, **style)
+        ax.set_xlim(0.0, bhi)
+        ax.set_ylim(0.0, top)
+        ax.set_xlabel("b, path to the obstacle's edge [m]")
+        if k == 0:
+            ax.set_ylabel("d·tan α, window edge's reach [m]")
+        ax.set_title(titles[k] if titles is not None else
+                     f"rules '{study.variant}': the seed's condition predicts "
+                     f"{100 * study.agreement.value:.0f} %", fontsize="medium")
+    fig = axes[0].figure
+    fig.legend(*axes[0].get_legend_handles_labels(), loc="outside lower center", ncol=3,
+               fontsize="small", frameon=False)
+    return axes
+
+
+def plot_alpha_sweep(studies, ax=None):
+    """The seed's 4.2.7 trade-off: the largest deviation from the path [m] against the front
+    window's half-width [deg], one colour per b, one line style per rule set; stopped runs
+    marked at their deviation (hollow triangles), the condition's narrowest window as a tick.
+
+    Returns the Axes.
+
+    Parameters
+    ----------
+    studies : sequence of CaseStudy
+        :func:`ppbook.lessons.n03_avoidance_geometry.alpha_sweep` results (seed's rules first).
     ax : matplotlib Axes, optional
         Where to draw; default a new figure.
     """
-    from ..avoidance import min_detect_distance, window_condition
+    from ..lessons.n03_avoidance_geometry import min_window
 
-    ax = axes_for(ax, figsize=(8.0, 5.5), equal=False)
-    t = study.table
-    blo, bhi = float(t["b"].min()), float(t["b"].max())
-    dlo, dhi = float(t["d"].min()), float(t["d"].max())
-    bb = np.linspace(0.0, bhi * 1.05, 200)
-    dmin = min_detect_distance(bb, study.alpha, study.bbox)
-    top = dhi * 1.05
-    ax.fill_between(bb, dmin, top, color="tab:green", alpha=0.10, lw=0,
-                    label=f"seed: e > {study.bbox:.2f} m (feasible)")
-    ax.plot(bb, dmin, "-", color="tab:green", lw=1.2)
-    # the window condition's boundary as a contour of the vectorised prediction
-    B, D = np.meshgrid(bb, np.linspace(max(dlo * 0.9, 0.05), top, 200))
-    ax.contour(B, D, window_condition(D, B, study.alpha, study.clearance).astype(float), levels=[0.5],
-               colors="k", linestyles="--", linewidths=1.0)
-    ax.plot([], [], "k--", lw=1.0, label=f"ppbook: window condition (bubble {study.clearance:.2f} m)")
-    for name, style in OUTCOME_STYLE.items():
-        sel = t["outcome"] == name
-        if sel.any():
-            ax.scatter(t.loc[sel, "b"], t.loc[sel, "d"], s=28, edgecolors="k", linewidths=0.4,
-                       label=f"simulated: {name} ({int(sel.sum())})", zorder=4, **style)
-    ax.set_xlim(0.0, bhi * 1.05)
-    ax.set_ylim(max(dlo * 0.9, 0.0), top)
-    ax.set_xlabel("b, path to the obstacle's edge [m]")
-    ax.set_ylabel("d, detection distance [m]")
-    ax.set_title(f"{len(t)} simulated cases: the seed's condition agrees in "
-                 f"{100 * study.agreement:.0f} %, the window condition in "
-                 f"{100 * study.window_agreement:.0f} %")
+    ax = axes_for(ax, figsize=(9.4, 4.2), equal=False)
+    colors = ("tab:blue", "tab:orange", "tab:purple", "tab:brown")
+    styles = ("-", "--", ":")
+    for j, study in enumerate(studies):
+        for k, (b, g) in enumerate(study.table.groupby("b")):
+            g = g.sort_values("alpha_deg")
+            c = colors[k % len(colors)]
+            ok = g["avoided"].to_numpy()
+            ax.plot(g["alpha_deg"], np.where(ok, g["max_deviation"], np.nan), styles[j % 3],
+                    color=c, lw=1.4, label=f"b = {b:.2f} m, rules '{study.variant}'")
+            ax.plot(g.loc[ok, "alpha_deg"], g.loc[ok, "max_deviation"], "o", color=c, ms=5)
+            ax.plot(g.loc[~ok, "alpha_deg"], g.loc[~ok, "max_deviation"], "^", mfc="none",
+                    mec=c, ms=8, mew=1.3)
+            if j == 0:
+                amin = math.degrees(float(min_window(b, float(g["d"].iloc[0]), study.bbox)))
+                ax.axvline(amin, ymax=0.06, color=c, lw=2.5)
+    ax.plot([], [], "ko", ms=5, label="avoided")
+    ax.plot([], [], "k^", mfc="none", ms=8, label="not avoided (stopped)")
+    ax.plot([], [], "-", color="0.3", lw=2.5, label="condition's narrowest α (tick)")
+    ax.axvline(45.0, color="0.6", lw=0.8, ls="-.")
+    ax.set_xticks(sorted(set(studies[0].table["alpha_deg"])))
+    ax.set_xlabel("α, front window's half-width [deg] (seed: 45)")
+    ax.set_ylabel("largest deviation from the path [m]")
+    ax.set_ylim(bottom=0.0)
+    ax.set_title(f"d = {float(studies[0].table['d'].iloc[0]):.2f} m: narrow windows stop, wide "
+                 "ones deviate further", fontsize="medium")
     legend_outside(ax, frameon=False)
     return ax
 
 
-__all__ = ["plot_feasibility", "plot_geometry", "OUTCOME_STYLE"]
+def plot_case(run, ax=None, *, title=None):
+    """One case of notebook 03 (figure 4.12 of one box), sized for the output area. Returns the Axes.
+
+    Parameters
+    ----------
+    run : Run
+        :func:`ppbook.lessons.n03_avoidance_geometry.simulate_case`.
+    ax : matplotlib Axes, optional
+        Where to draw; default a new 9.4 x 3.6 in figure.
+    title : str, optional
+        Axes title (default: the run's metrics).
+    """
+    from .replanner import plot_avoidance
+
+    ax = axes_for(ax, figsize=(9.4, 3.6))
+    return plot_avoidance(run, ax=ax, title=title)
+
+
+__all__ = ["OUTCOME_STYLE", "plot_alpha_sweep", "plot_case", "plot_geometry", "plot_outcomes"]
