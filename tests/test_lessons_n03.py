@@ -23,17 +23,17 @@ EXPECTED = {
     "d_min": "holds",
     "design_point": "holds",
     "design_point_ppbook": "holds",
-    "inside_grid": "holds",
-    "inside_grid_ppbook": "holds",
+    "inside_grid": "partly",
+    "inside_grid_ppbook": "partly",
     "inside_random": "holds",
     "inside_random_ppbook": "holds",
     "narrow_window": "holds",
     "wide_deviates": "holds",
     "wide_loses_path": "holds",
     "yaml_footprint": "holds",
-    "conservative": "holds",
+    "conservative": "partly",
     "window_grid": "holds",
-    "window_random": "holds",
+    "window_random": "partly",
     "knife_edge": "holds",
     "no_collision": "holds",
 }
@@ -153,7 +153,9 @@ def test_the_cases_behind_the_verdicts(studies):
     seed, ppb, _ = studies
     grid = seed.grid.table
     assert len(grid) == len(n03.GRID_B) * len(n03.GRID_D)
-    assert (np.abs(grid["e"] - 0.5) >= 0.05 - 1e-9).all()       # no cell on the knife edge
+    gap = grid["e"] - 0.5
+    assert (np.abs(gap) >= 0.1 - 1e-9).all()                   # no cell on the knife edge
+    assert gap[gap > 0].min() == pytest.approx(-gap[gap < 0].max())   # symmetric about it
     assert grid["inside"].any() and (~grid["inside"]).any()     # both sides of the boundary
     assert np.allclose(grid["e"], grid["d"] - grid["b"])        # alpha = 45°
     fam = seed.family.table

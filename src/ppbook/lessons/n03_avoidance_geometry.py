@@ -60,10 +60,12 @@ _STOPPED = ("stopped_obstacle", "safety_stop", "no_opening", "no_return_point", 
             "no_path")
 
 # The data behind the verdicts, fixed (equal in fast and full mode). No grid point lies on the
-# seed's boundary (e − 0.5 m is never 0 on these values: the nearest cells are 5 cm off it).
+# seed's boundary, and the grids are symmetric about it: e − 0.5 m takes the values ±0.1, ±0.3,
+# ... m on the designed grid and ±0.05, ±0.15, ... m on the design sweep, so neither side's
+# nearest cells are closer to the line than the other's.
 #: designed grid: b [m] (path to the nearer edge) and d [m] of centred cubes, alpha = 45°
-GRID_B = tuple(round(0.05 + 0.2 * k, 2) for k in range(7))
-GRID_D = tuple(round(0.6 + 0.2 * k, 2) for k in range(9))
+GRID_B = tuple(round(0.1 + 0.2 * k, 2) for k in range(7))
+GRID_D = tuple(round(0.5 + 0.2 * k, 2) for k in range(10))
 #: the design distance's sweep of b [m] at d = 1.3 m
 DESIGN_B = tuple(round(0.05 + 0.1 * k, 2) for k in range(13))
 #: the front-window sweep: half-widths [deg] (45 is the seed's, 180 the whole scan) and b [m]
@@ -96,18 +98,18 @@ CLAIMS = (
           "d > 1 m; with a tolerance the seed uses d = 1.3 m", is_true(), source="seed",
           section="4.2.8", quote="d > 1 metro [...] se ha añadido una cierta tolerancia",
           scenarios="algebra", measure="d_min = (b + 0.5 m)/tan α and e at d = 1.3 m"),
-    *_twin("design_point", "the replanner works in every case within the working range: at the "
-           "seed's d = 1.3 m and α = 45° the condition admits b < 0.8 m, and every such box is "
-           "avoided", at_least(1.0, partly=0.75, unit="%"), section="4.2.9",
+    *_twin("design_point", "mode 1's criterion works in every case within the working range: at "
+           "the seed's d = 1.3 m and α = 45° the condition admits b < 0.8 m, and every such box "
+           "is gone round", at_least(1.0, partly=0.75, unit="%"), section="4.2.9",
            quote=_WORKING_RANGE, scenarios="centred cubes, b = 0.05-1.25 m every 0.1 m, "
            "d = 1.3 m, α = 45°", measure="share of the boxes with b < 0.8 m avoided"),
-    *_twin("inside_grid", "the replanner works in every case within the working range "
-           "(e > 0.5 m)", at_least(1.0, partly=0.75, unit="%"), section="4.2.9",
+    *_twin("inside_grid", "mode 1's criterion works in every case within the working range "
+           "(e > 0.5 m): every such box is gone round", at_least(1.0, partly=0.75, unit="%"), section="4.2.9",
            quote=_WORKING_RANGE, scenarios=f"designed grid: centred cubes, {len(GRID_B)} b x {len(GRID_D)} d "
            f"(b = {GRID_B[0]:g}-{GRID_B[-1]:g} m, d = {GRID_D[0]:g}-{GRID_D[-1]:g} m every 0.2 m), α = 45°",
            measure="share of the grid cells with e > 0.5 m avoided"),
-    *_twin("inside_random", "the replanner works in every case within the working range "
-           "(e > 0.5 m)", at_least(0.9, partly=0.7, unit="%"), section="4.2.9",
+    *_twin("inside_random", "mode 1's criterion works in every case within the working range "
+           "(e > 0.5 m): every such box is gone round", at_least(0.9, partly=0.7, unit="%"), section="4.2.9",
            quote=_WORKING_RANGE, scenarios=f"held-out family: {FAMILY_N} random boxes with "
            "e > 0.5 m (α 30-60°, off-centre up to ±0.3 m, depth 0.2-1.5 m, numpy seed "
            f"{FAMILY_SEED})", measure="share avoided, with its Wilson 95 % interval"),
@@ -623,10 +625,14 @@ def _reason(row, bbox, clearance) -> str:
     else:
         mid = math.radians(0.5 * (low + row["alpha_deg"]))
         lateral = row["d"] * math.sin(mid)
-        side = "beside the box" if lateral > row["b"] else "in front of its face"
+        side = ("behind the robot" if mid > 0.5 * math.pi else
+                "beside the box" if lateral > row["b"] else "in front of its face")
         window = (f"opening {low:.1f}°-{row['alpha_deg']:.0f}° (corner {corner:.1f}° + bubble "
                   f"{bubble:.1f}°), mode-1 waypoint {lateral:.3f} m across vs b = {row['b']:.3f} m "
                   f"({side})")
+    if math.isfinite(row["mode1_deg"]):
+        window += (f"; the run's mode 1 turned {abs(row['mode1_deg']):.0f}° to the "
+                   f"{'right' if row['mode1_deg'] < 0 else 'left'}")
     e = f"e = {row['e']:.3f} m" if math.isfinite(row["e"]) else "e infinite (α ≥ 90°)"
     if row["avoided"]:
         return (f"avoided although {e} ≤ {bbox:g} m: {window}; closest approach "

@@ -203,9 +203,9 @@ def plot_alpha_sweep(studies, ax=None):
     ax.set_xticks(sorted(set(studies[0].table["alpha_deg"])))
     ax.set_xlabel("α, front window's half-width [deg] (seed: 45)")
     ax.set_ylabel("largest deviation from the path [m]")
-    ax.set_ylim(bottom=0.0)
-    ax.set_title(f"d = {float(studies[0].table['d'].iloc[0]):.2f} m: narrow windows stop, wide "
-                 "ones deviate further", fontsize="medium")
+    ax.set_ylim(bottom=-0.1)
+    ax.set_title(f"d = {float(studies[0].table['d'].iloc[0]):.2f} m: the deviation against the "
+                 "window's width", fontsize="medium")
     legend_outside(ax, frameon=False)
     return ax
 
