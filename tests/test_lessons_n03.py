@@ -4,6 +4,7 @@ key, and property tests of the replanner inside the condition."""
 
 from __future__ import annotations
 
+import html
 import math
 
 import numpy as np
@@ -216,9 +217,9 @@ def test_verdicts_by_key(studies):
     table = n03.findings(*studies)
     assert all(v in VERDICTS for v in table.verdicts.values())
     assert table.verdicts == EXPECTED
-    html = table._repr_html_()
-    for c in n03.CLAIMS:
-        assert c.statement.replace("'", "&#x27;") in html
+    rendered = table._repr_html_()
+    for c in n03.CLAIMS:                                        # rendered whole
+        assert html.escape(c.statement) in rendered
 
 
 def test_findings_fast_and_full_are_equal(studies, monkeypatch):

@@ -970,6 +970,26 @@ def run_studies(variant="seed") -> Studies:
                    alpha_sweep(variant))
 
 
+def design_table(seed: Studies, ppbook: Studies):
+    """The design sweep (d = 1.3 m) case by case: b [m], e [m], both predictions and the outcome
+    and stop reason under each rule set. A DataFrame.
+
+    Parameters
+    ----------
+    seed, ppbook : Studies
+        :func:`run_studies` with ``"seed"`` and ``"ppbook"``.
+    """
+    import pandas as pd
+
+    t = seed.design.table
+    out = pd.DataFrame({"b [m]": t["b"], "e [m]": t["e"], "seed: e > 0.5 m": t["inside"],
+                        "window condition": t["window"]})
+    for s in (seed, ppbook):
+        out[f"outcome ({s.variant})"] = s.design.table["outcome"]
+        out[f"stop reason ({s.variant})"] = s.design.table["stop_reason"]
+    return out
+
+
 def summary_table(seed: Studies, ppbook: Studies):
     """The main measures side by side for both rule sets (shares with their Wilson intervals
     where the cases are random). A DataFrame.
@@ -1161,7 +1181,7 @@ def findings(seed: Studies | None = None, ppbook: Studies | None = None, edge=No
 __all__ = ["ALPHA_SWEEP_B", "ALPHA_SWEEP_DEG", "AvoidanceGeometry", "BOUNDING_BOX", "CLAIMS",
            "CaseStudy", "DEPARTURES", "DESIGN_B", "FAMILY_N", "GRID_B", "GRID_D", "OUTCOMES", "Studies",
            "VARIANTS", "YAML_BOUNDING_BOX", "alpha_summary", "alpha_sweep", "avoidance_geometry",
-           "case_obstacle", "case_path", "case_record", "condition_table", "departures", "design_reading",
+           "case_obstacle", "case_path", "case_record", "condition_table", "departures", "design_reading", "design_table",
            "design_sweep", "designed_grid", "family_cases", "findings", "knife_edge", "margin",
            "max_edge_distance", "min_detect_distance", "min_window", "mode1_opening", "outcome",
            "random_family", "run_cases", "run_studies", "simulate_case", "simulated",
