@@ -190,7 +190,8 @@ def test_reasons_are_computed_from_each_run(studies):
             for r in study.disagreements.itertuples():
                 assert r.reason, r
                 if r.avoided:
-                    assert r.reason.startswith("avoided although") and f"{r.min_clearance:.3f}" in r.reason
+                    assert r.reason.startswith("avoided although")
+                    assert f"{r.min_clearance:.3f}" in r.reason
                 else:
                     assert r.stop_reason in r.reason and "although e" in r.reason
                 assert f"b = {r.b:.3f} m" in r.reason or "window closed" in r.reason

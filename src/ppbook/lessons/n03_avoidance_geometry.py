@@ -104,12 +104,15 @@ CLAIMS = (
            quote=_WORKING_RANGE, scenarios="centred cubes, b = 0.05-1.25 m every 0.1 m, "
            "d = 1.3 m, α = 45°", measure="share of the boxes with b < 0.8 m avoided"),
     *_twin("inside_grid", "mode 1's criterion works in every case within the working range "
-           "(e > 0.5 m): every such box is gone round", at_least(1.0, partly=0.75, unit="%"), section="4.2.9",
-           quote=_WORKING_RANGE, scenarios=f"designed grid: centred cubes, {len(GRID_B)} b x {len(GRID_D)} d "
-           f"(b = {GRID_B[0]:g}-{GRID_B[-1]:g} m, d = {GRID_D[0]:g}-{GRID_D[-1]:g} m every 0.2 m), α = 45°",
+           "(e > 0.5 m): every such box is gone round", at_least(1.0, partly=0.75, unit="%"),
+           section="4.2.9", quote=_WORKING_RANGE,
+           scenarios=f"designed grid: centred cubes, {len(GRID_B)} b x {len(GRID_D)} d (b = "
+                     f"{GRID_B[0]:g}-{GRID_B[-1]:g} m, d = {GRID_D[0]:g}-{GRID_D[-1]:g} m every "
+                     f"0.2 m), α = 45°",
            measure="share of the grid cells with e > 0.5 m avoided"),
     *_twin("inside_random", "mode 1's criterion works in every case within the working range "
-           "(e > 0.5 m): every such box is gone round", at_least(0.9, partly=0.7, unit="%"), section="4.2.9",
+           "(e > 0.5 m): every such box is gone round", at_least(0.9, partly=0.7, unit="%"),
+           section="4.2.9",
            quote=_WORKING_RANGE, scenarios=f"held-out family: {FAMILY_N} random boxes with "
            "e > 0.5 m (α 30-60°, off-centre up to ±0.3 m, depth 0.2-1.5 m, numpy seed "
            f"{FAMILY_SEED})", measure="share avoided, with its Wilson 95 % interval"),
@@ -421,7 +424,8 @@ def condition_table(d=(0.8, 1.0, 1.3, 1.6), b=SEED_B, alpha_deg=SEED_ALPHA_DEG, 
     low, high, mid = mode1_opening(d, b, alpha, clearance)
     e = margin(d, b, alpha)
     return pd.DataFrame({"d [m]": d, "b [m]": b, "e [m]": e, f"seed: e > {bbox:g} m": e > bbox,
-                         "opening from [deg]": np.degrees(low), "opening to [deg]": np.degrees(high),
+                         "opening from [deg]": np.degrees(low),
+                         "opening to [deg]": np.degrees(high),
                          "waypoint y [m]": d * np.sin(mid),
                          "ppbook: window condition": window_condition(d, b, alpha, clearance)})
 
@@ -834,7 +838,8 @@ def family_cases(n=FAMILY_N, seed=FAMILY_SEED, *, bbox=BOUNDING_BOX):
     """
     import pandas as pd
 
-    require(isinstance(n, (int, np.integer)) and n >= 1, f"n must be a whole number >= 1, got {n!r}")
+    require(isinstance(n, (int, np.integer)) and n >= 1,
+            f"n must be a whole number >= 1, got {n!r}")
     rng = np.random.default_rng(seed)
     rows = []
     while len(rows) < n:
@@ -988,6 +993,22 @@ def design_table(seed: Studies, ppbook: Studies):
         out[f"outcome ({s.variant})"] = s.design.table["outcome"]
         out[f"stop reason ({s.variant})"] = s.design.table["stop_reason"]
     return out
+
+
+def near_boundary_table(seed: Studies, ppbook: Studies):
+    """The random family's cases near the seed's boundary, and its inside share with and without
+    them, for both rule sets (:meth:`CaseStudy.near_boundary`). A DataFrame of text.
+
+    Parameters
+    ----------
+    seed, ppbook : Studies
+        :func:`run_studies` with ``"seed"`` and ``"ppbook"``.
+    """
+    import pandas as pd
+
+    return pd.DataFrame({f"rules: {s.variant}": {k: str(v) for k, v in
+                                                 s.family.near_boundary().items()}
+                         for s in (seed, ppbook)})
 
 
 def summary_table(seed: Studies, ppbook: Studies):
@@ -1170,19 +1191,23 @@ def findings(seed: Studies | None = None, ppbook: Studies | None = None, edge=No
                                        f"the seed's condition {ppbook.family.agreement}"))
     changed = int(edge["changes"].sum()) if len(edge) else 0
     out.append(c["knife_edge"].test(changed == 0, f"{changed} of {len(edge)} failures change"))
-    collisions = {s.variant: sum(int(st.table["collided"].sum()) for st in s) for s in (seed, ppbook)}
+    collisions = {s.variant: sum(int(st.table["collided"].sum()) for st in s)
+                  for s in (seed, ppbook)}
     cases = sum(len(st.table) for s in (seed, ppbook) for st in s)
     out.append(c["no_collision"].test(sum(collisions.values()) == 0,
-                                      f"{collisions['seed']} (seed's rules) + {collisions['ppbook']} "
+                                      f"{collisions['seed']} (seed's rules) + "
+                                      f"{collisions['ppbook']} "
                                       f"(ppbook's) collisions in {cases} cases"))
     return findings_table(out)
 
 
-__all__ = ["ALPHA_SWEEP_B", "ALPHA_SWEEP_DEG", "AvoidanceGeometry", "BOUNDING_BOX", "CLAIMS",
-           "CaseStudy", "DEPARTURES", "DESIGN_B", "FAMILY_N", "GRID_B", "GRID_D", "OUTCOMES", "Studies",
-           "VARIANTS", "YAML_BOUNDING_BOX", "alpha_summary", "alpha_sweep", "avoidance_geometry",
-           "case_obstacle", "case_path", "case_record", "condition_table", "departures", "design_reading", "design_table",
-           "design_sweep", "designed_grid", "family_cases", "findings", "knife_edge", "margin",
-           "max_edge_distance", "min_detect_distance", "min_window", "mode1_opening", "outcome",
-           "random_family", "run_cases", "run_studies", "simulate_case", "simulated",
-           "summary_table", "window_condition", "wrapped"]
+__all__ = ["alpha_summary", "alpha_sweep", "ALPHA_SWEEP_B", "ALPHA_SWEEP_DEG",
+           "avoidance_geometry", "AvoidanceGeometry", "BOUNDING_BOX", "case_obstacle",
+           "case_path", "case_record", "CaseStudy", "CLAIMS", "condition_table",
+           "DEPARTURES", "departures", "DESIGN_B", "design_reading", "design_sweep",
+           "design_table", "designed_grid", "family_cases", "FAMILY_N", "findings",
+           "GRID_B", "GRID_D", "knife_edge", "margin", "max_edge_distance",
+           "min_detect_distance", "min_window", "mode1_opening", "near_boundary_table",
+           "outcome", "OUTCOMES", "random_family", "run_cases", "run_studies",
+           "simulate_case", "simulated", "Studies", "summary_table", "VARIANTS",
+           "window_condition", "wrapped", "YAML_BOUNDING_BOX"]

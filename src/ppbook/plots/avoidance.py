@@ -211,7 +211,9 @@ def plot_alpha_sweep(studies, ax=None):
 
 
 def plot_case(run, ax=None, *, title=None):
-    """One case of notebook 03 (figure 4.12 of one box), sized for the output area. Returns the Axes.
+    """One case of notebook 03 (figure 4.12 of one box), sized for the output area.
+
+    Returns the Axes.
 
     Parameters
     ----------

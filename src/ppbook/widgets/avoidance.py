@@ -31,7 +31,8 @@ def geometry_explorer(d=1.3, b=0.5, alpha_deg=45.0, bbox=0.5, *, height=None):
     def draw(d, b, alpha_deg, bbox):
         g = avoidance_geometry(d, b, alpha_deg, bbox)
         g.plot()
-        print(f"e = {g.e:.3f} m, bounding box {g.bbox:.2f} m, d_min = {g.min_detect_distance:.3f} m, "
+        print(f"e = {g.e:.3f} m, bounding box {g.bbox:.2f} m, "
+              f"d_min = {g.min_detect_distance:.3f} m, "
               f"largest b at this d {g.max_edge_distance:.3f} m; ppbook's window condition "
               f"{'holds' if g.window_feasible else 'fails'}")
 
