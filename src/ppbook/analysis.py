@@ -29,6 +29,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .controllers import LAWS  # ("textbook", "seed"): w = v·2y/L² and the seed's w = 2y/L²
+from .controllers import law_gain, pursuit_curvature  # the one pure pursuit law
 from .errors import ParameterError, require
 
 SETTLING_BAND = 0.02
@@ -62,8 +63,8 @@ def law_gains(v, lookahead, law="textbook"):
     [50.0, 10.0]
     """
     _check_model_inputs(v, lookahead, law)
-    g = float(v) if law == "textbook" else 1.0
-    return 2.0 * g / lookahead**2, 2.0 * g / lookahead
+    k_e = law_gain(float(v), float(lookahead), law)
+    return k_e, k_e * lookahead
 
 
 def _plant(v, tau):
@@ -640,8 +641,7 @@ def minimum_lookahead_for_saturation(v=0.22, w_max=2.84, law="textbook") -> floa
     """
     _check_model_inputs(v, 1.0, law)
     require(np.isfinite(w_max) and w_max > 0, f"w_max must be a positive rate [rad/s], got {w_max!r}")
-    g = float(v) if law == "textbook" else 1.0
-    return 2.0 * g / w_max
+    return law_gain(float(v), 1.0, law) / w_max   # |w| <= gain·L: 2g/L <= w_max
 
 
 @dataclass(frozen=True, eq=False)
@@ -723,4 +723,4 @@ def pursuit_geometry(bearing=0.6, lookahead=0.2) -> PursuitGeometry:
     _check_model_inputs(1.0, lookahead, "textbook")
     target = lookahead * np.array([math.cos(bearing), math.sin(bearing)])
     return PursuitGeometry(bearing=float(bearing), lookahead=float(lookahead), target=target,
-                           curvature=2.0 * float(target[1]) / lookahead**2)
+                           curvature=pursuit_curvature(float(target[1]), float(lookahead)))

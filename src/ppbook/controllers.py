@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Protocol, runtime_checkable
 
 from .departures import departs, departure
 from .errors import ParameterError, is_finite_number, require, require_non_negative, require_positive
@@ -36,6 +37,174 @@ LAWS = ("textbook", "seed")
 TARGETS = ("seed", "sequential", "continuous")
 CONTROLLERS = ("pure_pursuit", "regulated_pure_pursuit", "pid", "lateral_pid")
 RELEASE_RULES = ("replan", "never", "always")
+
+
+@runtime_checkable
+class Controller(Protocol):
+    """What the control loop (:func:`ppbook.simulate`) needs of a controller.
+
+    Per tick the loop calls :meth:`step` with the pose the robot believes it has; the
+    replanner's edits reach it through :meth:`extend`, :meth:`follow` and :meth:`configure`.
+    The attributes are what the log records (``target_index``, ``target_x``, ``target_y`` [m],
+    ``dy`` [m], ``lookahead`` [m], nan when the controller has none) and the stop signal
+    ``goal_reached``.
+    """
+
+    target_index: int
+    target_x: float
+    target_y: float
+    dy: float
+    lookahead: float
+    goal_reached: bool
+
+    def step(self, x: float, y: float, yaw: float) -> tuple[float, float]:
+        """The command (v [m/s], w [rad/s]) at the believed pose (x, y [m], yaw [rad])."""
+
+    def extend(self, points) -> None:
+        """Append local waypoints (k, 2) [m] (``/waypoints_local`` grows)."""
+
+    def follow(self, first: int, last: int) -> None:
+        """Track the local waypoints ``first..last`` from the next tick on."""
+
+    def configure(self, *, speed: float, lookahead: float | None = None,
+                  release_passed: bool = False) -> None:
+        """The replanner's settings for the next ticks: the cruise ``speed`` [m/s] (seed
+        ``velocidad_normal`` / ``velocidad_replan``), an L override [m] (None: the normal L)
+        and whether a passed held target is let go (:class:`SeedTarget`)."""
+
+
+# --------------------------------------------------------------------------- the laws, pure
+# One pure pursuit law and Regulated Pure Pursuit's rules as small pure functions (as Nav2's
+# ``regulation_functions``), shared by the controllers below and by :mod:`ppbook.analysis`.
+
+
+def pursuit_curvature(dy, lookahead):
+    """Curvature κ = 2·dy/L² [1/m] of the arc through the robot and a target at lateral
+    offset ``dy`` [m] and distance ``lookahead`` [m] (seed section 5.2, figure 5.3).
+
+    Parameters
+    ----------
+    dy : float
+        Target's lateral offset in the robot frame [m] (left positive).
+    lookahead : float
+        Distance L to the target [m], > 0.
+
+    >>> pursuit_curvature(0.1, 0.2)
+    5.0
+    """
+    return 2.0 * dy / (lookahead * lookahead)
+
+
+def law_gain(speed, lookahead, law="textbook"):
+    """The gain g·2/L² of pure pursuit's w = gain·dy [rad/(s·m)]: g = v for the textbook law
+    (Coulter, w = v·κ), g = 1 for the seed's ``yaw = 2*dy/L**2`` (section 5.4).
+
+    Parameters
+    ----------
+    speed : float
+        Linear speed v [m/s].
+    lookahead : float
+        L [m], > 0.
+    law : {"textbook", "seed"}
+        The control law.
+
+    >>> law_gain(0.2, 0.2, "seed"), round(law_gain(0.2, 0.2, "textbook"), 9)
+    (50.0, 10.0)
+    """
+    g = speed if law == "textbook" else 1.0
+    return g * pursuit_curvature(1.0, lookahead)
+
+
+def curvature_regulated_speed(speed, curvature, min_radius):
+    """Nav2 RPP's curvature heuristic: below the path radius ``min_radius`` [m] the speed is
+    scaled by radius / min_radius.
+
+    Parameters
+    ----------
+    speed : float
+        Cruise speed [m/s].
+    curvature : float
+        Commanded curvature [1/m] (signed).
+    min_radius : float
+        ``regulated_min_radius`` [m].
+
+    >>> curvature_regulated_speed(0.2, 2.0, 0.9)      # radius 0.5 m < 0.9 m
+    0.1111111111111111
+    """
+    if curvature != 0.0:
+        radius = 1.0 / abs(curvature)
+        if radius < min_radius:
+            return speed * radius / min_radius
+    return speed
+
+
+def approach_regulated_speed(speed, to_end, remaining, approach_distance, min_speed):
+    """Nav2 RPP's approach slow-down: once the remaining path length [m] is below
+    ``approach_distance`` [m], the speed is scaled by the straight-line distance to the end
+    ``to_end`` [m] over ``approach_distance``, floored at ``min_speed`` [m/s].
+
+    Parameters
+    ----------
+    speed : float
+        Speed before the rule [m/s].
+    to_end : float
+        Euclidean distance from the robot to the path's end [m].
+    remaining : float
+        Path length still to drive [m].
+    approach_distance : float
+        Nav2's ``approach_velocity_scaling_dist`` [m]; 0 disables the rule.
+    min_speed : float
+        Nav2's ``min_approach_linear_velocity`` [m/s].
+
+    >>> approach_regulated_speed(0.2, 0.3, 0.3, 0.6, 0.05)
+    0.1
+    """
+    if approach_distance > 0 and remaining < approach_distance:
+        return min(speed, max(speed * to_end / approach_distance, min_speed))
+    return speed
+
+
+def should_rotate_to_heading(dx, dy, angle):
+    """Nav2 RPP's rotate-to-heading trigger: the carrot (dx, dy) [m, robot frame] is more than
+    ``angle`` [rad] off the heading.
+
+    Parameters
+    ----------
+    dx, dy : float
+        The carrot in the robot frame [m].
+    angle : float
+        ``rotate_to_heading_angle`` [rad].
+
+    >>> should_rotate_to_heading(0.0, 0.3, 0.785), should_rotate_to_heading(0.3, 0.1, 0.785)
+    (True, False)
+    """
+    return abs(math.atan2(dy, dx)) > angle
+
+
+def rotate_to_heading_rate(dy, w_last, rate, max_rate, max_step):
+    """Nav2 RPP's in-place rotation: the yaw rate toward the carrot's side, at most ``rate``
+    and ``max_rate`` [rad/s], moved at most ``max_step`` [rad/s] from ``w_last`` (the angular
+    acceleration limit times dt).
+
+    Parameters
+    ----------
+    dy : float
+        The carrot's lateral offset [m] (its sign picks the direction).
+    w_last : float
+        The previous yaw rate [rad/s].
+    rate : float
+        ``rotate_to_heading_rate`` [rad/s].
+    max_rate : float
+        The robot's yaw-rate limit [rad/s].
+    max_step : float
+        ``max_angular_accel``·dt [rad/s].
+
+    >>> rotate_to_heading_rate(0.1, 0.0, 1.8, 2.84, 0.16)
+    0.16
+    """
+    want = math.copysign(min(rate, max_rate), dy)
+    return min(max(want, w_last - max_step), w_last + max_step)
+
 
 
 
@@ -500,10 +669,10 @@ class _Tracker:
 
     Path edits (what the replanner changes, seed sections 4.2.11 and 5.4): :meth:`extend`
     appends local waypoints, :meth:`follow` selects the span to track (the return index is the
-    first index of the span that rejoins the original path), ``lookahead_override`` replaces L
-    for the next ticks (the adaptive L of 5.7; None: ``lookahead``), ``speed`` is the constant
-    linear speed (``velocidad_normal`` / ``velocidad_replan``), and ``release_passed`` lets the
-    seed's held target go once it is behind the robot. The goal stays the original path's end.
+    first index of the span that rejoins the original path), and :meth:`configure` sets the
+    constant linear speed (``velocidad_normal`` / ``velocidad_replan``), an L override for the
+    next ticks (the adaptive L of 5.7; None: ``lookahead``) and whether the seed's held target
+    is let go once it is behind the robot. The goal stays the original path's end.
     """
 
     def __init__(self, path, pp: PurePursuitParams, target=None):
@@ -528,14 +697,13 @@ class _Tracker:
                 path, pp.lookahead, min(pp.curvature_min_lookahead, pp.lookahead),
                 pp.curvature_gain).tolist()
 
-    @property
-    def release_passed(self) -> bool:
-        return getattr(self.target, "release_passed", False)
-
-    @release_passed.setter
-    def release_passed(self, value: bool):
-        if hasattr(self.target, "release_passed"):
-            self.target.release_passed = bool(value)
+    def configure(self, *, speed, lookahead=None, release_passed=False):
+        """The cruise ``speed`` [m/s], an L override [m] (None: the normal L) and the seed
+        target's release rule for the next ticks (:class:`Controller`)."""
+        self.speed = speed
+        self.lookahead_override = lookahead
+        if isinstance(self.target, SeedTarget):
+            self.target.release_passed = bool(release_passed)
 
     def extend(self, points):
         """Append local waypoints (k, 2) [m] (``/waypoints_local`` grows)."""
@@ -590,26 +758,34 @@ class PurePursuit(_Tracker):
         _, dy = self._locate(x, y, yaw, L0)
         L = self._law_lookahead(x, y, L0)
         self.lookahead = L
-        gain = 2.0 / (L * L)
-        if self.pp.law == "textbook":
-            return self.speed, self.speed * gain * dy
-        return self.speed, gain * dy
+        return self.speed, law_gain(self.speed, L, self.pp.law) * dy
 
 
 class LateralPID(_Tracker):
-    """PID on dy of the same target sequence as pure pursuit (section 5.2's P-controller analogy)."""
+    """PID on dy of the same target sequence as pure pursuit (section 5.2's P-controller analogy).
+
+    The logged ``lookahead`` is the L the target search uses (the replanner's override
+    included); :meth:`follow` starts a new span, so it resets the integral and the derivative.
+    """
 
     def __init__(self, path, pp, pid: LateralPIDParams, dt):
         super().__init__(path, pp)
-        L = pp.lookahead
-        self.kp = 2.0 / (L * L) if pid.lateral_kp is None else float(pid.lateral_kp)
+        self.kp = (law_gain(1.0, pp.lookahead, "seed") if pid.lateral_kp is None
+                   else float(pid.lateral_kp))
         self.ki, self.kd, self.dt = pid.lateral_ki, pid.lateral_kd, dt
+        self.integral, self.previous = 0.0, None
+
+    def follow(self, first, last):
+        """Track local waypoints ``first..last`` from the next tick on; the integral restarts."""
+        super().follow(first, last)
         self.integral, self.previous = 0.0, None
 
     def step(self, x, y, yaw):
         if self._at_goal(x, y):
             return 0.0, 0.0
-        _, dy = self._locate(x, y, yaw, self.base_lookahead)
+        L = self.base_lookahead
+        self.lookahead = L
+        _, dy = self._locate(x, y, yaw, L)
         self.integral += dy * self.dt
         derivative = 0.0 if self.previous is None else (dy - self.previous) / self.dt
         self.previous = dy
@@ -638,23 +814,18 @@ class RegulatedPurePursuit(_Tracker):
             L = self.pp.lookahead
         dx, dy = self._locate(x, y, yaw, L)
         self.lookahead = L
-        d2 = dx * dx + dy * dy
-        if abs(math.atan2(dy, dx)) > rpp.rotate_to_heading_angle:
-            want = math.copysign(min(rpp.rotate_to_heading_rate, self.max_yaw_rate), dy)
-            w = min(max(want, self.w_last - self.dw), self.w_last + self.dw)
+        if should_rotate_to_heading(dx, dy, rpp.rotate_to_heading_angle):
+            w = rotate_to_heading_rate(dy, self.w_last, rpp.rotate_to_heading_rate,
+                                       self.max_yaw_rate, self.dw)
             self.v_last, self.w_last = 0.0, w
             return 0.0, w
-        curvature = 2.0 * dy / d2 if d2 > 1e-12 else 0.0
-        v = self.speed
-        if curvature != 0.0:
-            radius = 1.0 / abs(curvature)
-            if radius < rpp.regulated_min_radius:
-                v *= radius / rpp.regulated_min_radius
+        d = math.sqrt(dx * dx + dy * dy)
+        curvature = pursuit_curvature(dy, d) if d > 1e-6 else 0.0
+        v = curvature_regulated_speed(self.speed, curvature, rpp.regulated_min_radius)
         v = max(v, rpp.regulated_min_speed)
-        if self.target.remaining < rpp.approach_distance and rpp.approach_distance > 0:
-            tg = self.target
-            to_end = math.hypot(tg.px[tg.last] - x, tg.py[tg.last] - y)
-            v = min(v, max(v * to_end / rpp.approach_distance, rpp.min_approach_speed))
+        tg = self.target
+        v = approach_regulated_speed(v, math.hypot(tg.px[tg.last] - x, tg.py[tg.last] - y),
+                                     tg.remaining, rpp.approach_distance, rpp.min_approach_speed)
         v = min(v, self.speed)
         self.v_last, self.w_last = v, v * curvature
         return v, v * curvature
@@ -694,7 +865,8 @@ class GoToGoal:
     β = −wrap(θ − θ_goal) − α; v = kp·ρ, w = ka·α + kb·β, forward only; within
     ``pid_linear_tolerance`` it turns in place (w = kb·wrap(θ − θ_goal)) until the heading is
     within ``pid_angular_tolerance``, then takes the next goal. It honours the same path edits
-    as pure pursuit (:meth:`extend`, :meth:`follow`, ``speed`` caps its top speed; it has no L).
+    as pure pursuit (:meth:`extend`, :meth:`follow`; :meth:`configure`'s speed caps its top
+    speed; it has no L).
     """
 
     def __init__(self, path, pid: GoToGoalParams, robot):
@@ -709,8 +881,6 @@ class GoToGoal:
         self.robot_max_speed, self.wmax = robot.max_speed, min(pid.pid_max_yaw_rate,
                                                                robot.max_yaw_rate)
         self.speed = pid.pid_max_speed
-        self.lookahead_override = None
-        self.release_passed = False
         gx, gy, _, k = self.goals[0]
         self.target_index, self.target_x, self.target_y = k, gx, gy
         self.dy, self.lookahead, self.goal_reached = 0.0, math.nan, False
@@ -719,6 +889,11 @@ class GoToGoal:
         """Append local waypoints (k, 2) [m]."""
         self.px.extend(float(p[0]) for p in points)
         self.py.extend(float(p[1]) for p in points)
+
+    def configure(self, *, speed, lookahead=None, release_passed=False):
+        """``speed`` [m/s] caps the top speed; go-to-goal has no L and no held target, so
+        ``lookahead`` and ``release_passed`` do not apply (:class:`Controller`)."""
+        self.speed = speed
 
     def follow(self, first, last):
         """Drive to the pose goals of local waypoints ``first+1..last`` from the next tick on."""

@@ -52,6 +52,17 @@ class Tick(NamedTuple):
     odom_yaw: float
 
 
+class Sensing(NamedTuple):
+    """What the loop senses and decides with when replanning (None without the replanner)."""
+
+    lidar: object
+    """The :class:`ppbook.lidar.Lidar` scanning every tick."""
+    planner: object
+    """The replanner (:class:`ppbook.replanner.Replanner` or ``CostmapReplanner``)."""
+    monitor: object = None
+    """The :class:`ppbook.replanner.CollisionMonitor`, or None when it is off."""
+
+
 COLUMNS = Tick._fields
 _INT_COLUMNS = ("target_index", "mode", "return_index")
 _BOOL_COLUMNS = ("replan", "stop", "saturated")
@@ -363,7 +374,7 @@ def simulate(path, *, start_pose=None, controller=None, gridmap=None, obstacles=
         else:
             planner = Replanner(local, p.replanner, **common)
         monitor = CollisionMonitor(p.replanner, robot, p.lidar) if p.replanner.collision_monitor else None
-        sensing = (lidar, planner, monitor)
+        sensing = Sensing(lidar, planner, monitor)
     speeds = (speed, min(speed, p.pure_pursuit.speed_replan))
     rows, reason, scans, chunks = _loop(ctrl, start, robot, dt, time_limit, world, sensing, speeds,
                                         p.pure_pursuit.release_passed_target)
@@ -381,7 +392,7 @@ def simulate(path, *, start_pose=None, controller=None, gridmap=None, obstacles=
     for c in chunks:
         spans.append((first, first + len(c) - 1))
         first += len(c)
-    events = pd.DataFrame(sensing[1].events if sensing else [],
+    events = pd.DataFrame(sensing.planner.events if sensing is not None else [],
                           columns=EVENT_COLUMNS)
     metrics = run_metrics(df, local, reason, dt=dt, world=world,
                           segments=[local, *chunks], events=events)
@@ -394,6 +405,9 @@ def simulate(path, *, start_pose=None, controller=None, gridmap=None, obstacles=
 
 def _loop(ctrl, start, robot, dt, time_limit, world, sensing, speeds, release_rule):
     """The per-tick loop; returns (rows, stop_reason, scans or None, appended chunks).
+
+    ``ctrl`` is any :class:`ppbook.controllers.Controller`; ``sensing`` a :class:`Sensing`
+    record (None without the replanner); ``speeds`` the cruise speeds (normal, replanning).
 
     Per tick: collision and map checks, then (with the replanner) a scan, the replanner's
     update applied to the controller, the controller's command, the collision monitor, the
@@ -411,10 +425,10 @@ def _loop(ctrl, start, robot, dt, time_limit, world, sensing, speeds, release_ru
     if noisy:
         noise = np.random.default_rng(robot.seed).standard_normal((n_max, 2)).tolist()
     checks = world.static is not None or bool(world.obstacles)
-    lidar, planner, monitor = sensing if sensing else (None, None, None)
+    lidar, planner, monitor = sensing if sensing is not None else Sensing(None, None)
     scans = [] if lidar else None
     chunks = []
-    ctrl.release_passed = release_rule == "always"
+    ctrl.configure(speed=speeds[0], release_passed=release_rule == "always")
     mode, replanning, return_index = 0, False, -1
     va = wa = 0.0
     rows = []
@@ -439,9 +453,9 @@ def _loop(ctrl, start, robot, dt, time_limit, world, sensing, speeds, release_ru
             if upd.follow is not None:
                 ctrl.follow(*upd.follow)
             mode, replanning, return_index = upd.mode, upd.replan, upd.return_index
-            ctrl.lookahead_override = upd.lookahead
-            ctrl.speed = speeds[1] if replanning else speeds[0]
-            ctrl.release_passed = release_rule == "always" or (release_rule == "replan" and replanning)
+            ctrl.configure(speed=speeds[1] if replanning else speeds[0], lookahead=upd.lookahead,
+                           release_passed=release_rule == "always"
+                           or (release_rule == "replan" and replanning))
             if upd.stop is not None:
                 reason, stopped = upd.stop, True
         if not stopped:
