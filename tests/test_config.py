@@ -115,3 +115,51 @@ def test_simulate_takes_a_parameter_file(tmp_path):
     run = pp.simulate([[0, 0], [1, 0], [1, 1]], params=path, target="continuous")
     assert run.params.pure_pursuit.lookahead == 0.35
     assert run.log.v.iloc[0] == 0.15
+
+
+# ------------------------------------------------------------------ strict parameters
+
+
+def test_every_path_refuses_a_bad_controller_or_switch_at_once(tmp_path):
+    from ppbook.controllers import PurePursuitParams
+
+    bad_yaml = tmp_path / "p.yaml"
+    bad_yaml.write_text("modo_pid: false\ncontroller: bogus\n", encoding="utf-8")
+    attempts = [lambda: Params(controller="bogus"), lambda: Params.build(controller="bogus"),
+                lambda: Params().replace(controller="bogus"), lambda: load_params(bad_yaml),
+                lambda: Params(replan="no"), lambda: Params.build(replan="no"),
+                lambda: Params.build(collision_monitor="no"),
+                lambda: Params.build(adaptive_end_lookahead=1),
+                lambda: PurePursuitParams(adaptive_end_lookahead="yes"),
+                lambda: Params(pure_pursuit={"lookahead": 0.2})]
+    for attempt in attempts:
+        with pytest.raises(ParameterError):
+            attempt()
+
+
+def test_a_bad_parameter_yaml_is_a_parameter_error(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("L: [0.2\n", encoding="utf-8")
+    with pytest.raises(ParameterError, match="YAML"):
+        load_params(bad)
+
+
+def test_a_parameter_the_controller_ignores_draws_one_warning_naming_it():
+    import warnings
+
+    from ppbook.errors import IgnoredParameterWarning
+
+    path = [[0, 0], [1.0, 0]]
+    with pytest.warns(IgnoredParameterWarning, match="lookahead") as record:
+        pp.simulate(path, controller="pid", lookahead=0.3, speed_normal=0.1, kp=2.0)
+    assert len(record) == 1 and "speed_normal" in str(record[0].message)
+    assert "kp" not in str(record[0].message).split("ignores")[1]
+    with pytest.warns(IgnoredParameterWarning, match="law"):
+        pp.simulate(path, controller="regulated_pure_pursuit", law="textbook")
+    with pytest.warns(IgnoredParameterWarning, match="mode2_segment_length"):
+        pp.config.warn_ignored(Params.build(replan=True, strategy="costmap"),
+                               ["mode2_segment_length", "detect_distance"])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        pp.simulate(path, lookahead=0.3)                 # used: no warning
+        pp.simulate(path, controller="pid")              # nothing given: no warning

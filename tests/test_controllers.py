@@ -134,3 +134,73 @@ def test_bad_pure_pursuit_parameters(kwargs, word):
 def test_unknown_controller_suggests_a_close_name():
     with pytest.raises(ParameterError, match="pure_pursuit"):
         make_controller("pure_pursiut", LINE, Params(), 0.05)
+
+
+# --------------------------------------------------------------- the protocol and the pure rules
+
+
+@pytest.mark.parametrize("name", ["pure_pursuit", "regulated_pure_pursuit", "pid", "lateral_pid"])
+def test_every_controller_satisfies_the_loops_protocol(name):
+    from ppbook.controllers import Controller
+
+    ctrl = make_controller(name, LINE, Params(), 0.05)
+    assert isinstance(ctrl, Controller)
+    ctrl.configure(speed=0.1, lookahead=0.3, release_passed=True)
+    v, w = ctrl.step(0.0, 0.05, 0.0)
+    assert 0.0 <= v <= 0.1 + 1e-12 and math.isfinite(w)
+    if name == "pid":                         # go-to-goal has no L: no dummy attributes either
+        assert not hasattr(ctrl, "lookahead_override") and not hasattr(ctrl, "release_passed")
+
+
+def test_the_pure_pursuit_law_is_one_function_shared_with_analysis():
+    from ppbook import analysis
+    from ppbook.controllers import law_gain, pursuit_curvature
+
+    for v, L, law in [(0.22, 0.2, "textbook"), (0.1, 0.35, "seed")]:
+        k_e, k_psi = analysis.law_gains(v, L, law)
+        assert k_e == pytest.approx(law_gain(v, L, law)) and k_psi == pytest.approx(k_e * L)
+        ctrl = PurePursuit(LINE, PurePursuitParams(lookahead=L, law=law, target="continuous"))
+        ctrl.configure(speed=v)
+        _, w = ctrl.step(0.0, -0.05, 0.0)
+        assert w == pytest.approx(law_gain(v, L, law) * ctrl.dy)
+    g = analysis.pursuit_geometry(0.6, 0.2)
+    assert g.curvature == pytest.approx(pursuit_curvature(g.target[1], 0.2))
+
+
+def test_rpp_rules_are_pure_functions():
+    from ppbook.controllers import (approach_regulated_speed, curvature_regulated_speed,
+                                    rotate_to_heading_rate, should_rotate_to_heading)
+
+    assert curvature_regulated_speed(0.2, 0.5, 0.9) == 0.2          # radius 2 m: no slow-down
+    assert curvature_regulated_speed(0.2, -2.0, 0.9) == pytest.approx(0.2 * 0.5 / 0.9)
+    assert approach_regulated_speed(0.2, 1.0, 1.0, 0.6, 0.05) == 0.2
+    assert approach_regulated_speed(0.2, 0.06, 0.06, 0.6, 0.05) == 0.05
+    assert approach_regulated_speed(0.2, 0.3, 0.3, 0.0, 0.05) == 0.2   # 0 disables it
+    assert should_rotate_to_heading(-0.1, 0.01, 0.785)                # carrot behind
+    assert not should_rotate_to_heading(0.3, -0.2, 0.785)
+    w = 0.0
+    for _ in range(20):                                               # the accel limit ramps
+        w2 = rotate_to_heading_rate(-0.1, w, 1.8, 2.84, 0.16)
+        assert w - 0.16 - 1e-12 <= w2 <= w
+        w = w2
+    assert w == pytest.approx(-1.8)
+
+
+def test_lateral_pid_logs_the_L_in_use_and_restarts_its_integral_on_follow():
+    p = Params.build(controller="lateral_pid", lateral_ki=2.0, lookahead=0.2)
+    ctrl = make_controller("lateral_pid", LINE, p, 0.05)
+    ctrl.configure(speed=0.1, lookahead=0.5)          # the replanner's mode-1 L
+    for _ in range(5):
+        ctrl.step(0.0, 0.1, 0.0)
+    assert ctrl.lookahead == 0.5
+    assert ctrl.integral != 0.0
+    ctrl.follow(10, 100)
+    assert ctrl.integral == 0.0 and ctrl.previous is None
+    run = pp_simulate_lateral()
+    assert (run.log["lookahead"] == run.log["lookahead"].iloc[0]).all()
+
+
+def pp_simulate_lateral():
+    import ppbook as pp
+
+    return pp.simulate(LINE[:40], controller="lateral_pid", lookahead=0.3)

@@ -99,3 +99,51 @@ def test_the_seeds_map_experiments_are_scenarios_too():
     assert set(pp.list_experiments()) <= set(pp.list_scenarios())
     scenario = pp.get_scenario("default_obstacle")
     assert scenario.replan and scenario.obstacles == pp.get_experiment("default_obstacle").obstacles
+
+
+@pytest.fixture(scope="module")
+def short_obstacle_mission():
+    """The seed's planner query with a box 1.2 m along the planned path (a short replanning
+    mission: cheap enough for every method and strategy)."""
+    base = pp.get_scenario("seed_query")
+    local = np.asarray(pp.interpolate(base.plan.waypoints), dtype=float)
+    box = sc.Placement(1.2, (0.3, 0.3)).resolve(local)
+    import dataclasses
+
+    return dataclasses.replace(base, name="seed_query_box", obstacles=(box,), replan=True)
+
+
+@pytest.mark.parametrize("strategy", ["modes", "costmap"])
+@pytest.mark.parametrize("method", pp.interpolation.METHODS)
+def test_a_scenario_is_the_same_mission_as_simulate_of_its_plan(short_obstacle_mission, method,
+                                                                strategy):
+    s = short_obstacle_mission
+    run = s.simulate(method=method, strategy=strategy)
+    direct = pp.simulate(s.plan, gridmap=s.gridmap, obstacles=s.obstacles, replan=True,
+                         method=method, strategy=strategy)
+    assert run.log.equals(direct.log)
+    assert run.metrics == pytest.approx(direct.metrics, nan_ok=True)
+    assert np.array_equal(run.local_waypoints, direct.local_waypoints)
+
+
+def test_smooth_interpolation_of_a_scenario_uses_the_plans_costmap(monkeypatch):
+    """The plan's costmap reaches the interpolator (it used to get the bare waypoints)."""
+    seen = []
+    real = pp.interpolation.interpolate
+
+    def spy(*args, **kwargs):
+        seen.append(kwargs.get("costmap"))
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(pp.interpolation, "interpolate", spy)
+    s = pp.get_scenario("seed_query")
+    s.simulate(method="smooth")
+    assert seen and seen[-1] is s.plan.source
+
+
+def test_every_seed_map_experiment_is_registered_with_its_plan():
+    for name, spec in sc.SEED_EXPERIMENTS.items():
+        scenario = pp.get_scenario(name)
+        assert scenario.map == spec[3] and scenario.start == spec[4] and scenario.goal == spec[5]
+        assert scenario.plan is not None and scenario.plan.source is not None
+        assert len(scenario.obstacles) == len(spec[6]) and scenario.replan == bool(spec[6])

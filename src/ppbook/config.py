@@ -24,8 +24,8 @@ from .controllers import (
     RegulatedPurePursuitParams,
 )
 from .files import atomic_write
-from .errors import (MapFormatError, ParameterError, PPBookFileNotFoundError, is_finite_number,
-                     require, require_positive)
+from .errors import (IgnoredParameterWarning, ParameterError, PPBookFileNotFoundError,
+                     is_finite_number, require, require_bool)
 from .interpolation import InterpolationParams
 from .lidar import LidarParams
 from .replanner import ReplannerParams
@@ -151,6 +151,21 @@ class Params:
     controller: str = "pure_pursuit"
     replan: bool = False
 
+    def __post_init__(self):
+        from .controllers import CONTROLLERS
+
+        for group, cls in GROUPS.items():
+            value = getattr(self, group)
+            require(isinstance(value, cls), f"Params.{group} must be a {cls.__name__}, got "
+                                            f"{type(value).__name__}; build Params with "
+                                            f"Params.build(name=value, ...)")
+            for f in fields(cls):      # a switch is a bool in every group (text "no" is not False)
+                if isinstance(f.default, bool):
+                    require_bool(value, f.name)
+        require(isinstance(self.controller, str) and self.controller in CONTROLLERS,
+                f"controller must be one of {CONTROLLERS}, got {self.controller!r}")
+        require_bool(self, "replan")
+
     @classmethod
     def build(cls, base: Params | dict | str | os.PathLike | None = None, **overrides) -> Params:
         """Params from ``base`` (Params, dict, YAML path or None) with flat ``overrides``.
@@ -179,15 +194,7 @@ class Params:
             else:
                 raise _unknown(name, [*index, *TOP_LEVEL, *SEED_NAMES])
         changes = {g: replace(getattr(self, g), **kw) for g, kw in per_group.items()}
-        if "replan" in top:
-            require(isinstance(top["replan"], bool), f"replan must be True or False, got "
-                                                      f"{top['replan']!r}")
-        if "controller" in top:
-            from .controllers import CONTROLLERS
-
-            require(top["controller"] in CONTROLLERS,
-                    f"controller must be one of {CONTROLLERS}, got {top['controller']!r}")
-        return replace(self, **changes, **top)
+        return replace(self, **changes, **top)       # __post_init__ checks every field
 
     def flat(self) -> dict:
         """Every parameter as ``{ppbook name: value}``."""
@@ -203,6 +210,80 @@ class Params:
         if name not in flat:
             raise _unknown(name, flat)
         return flat[name]
+
+
+#: parameters a controller does not read: name -> the controller ignores them
+IGNORED_BY_CONTROLLER = {
+    "regulated_pure_pursuit": ("law", "target", "curvature_gain", "curvature_min_lookahead"),
+    "pid": ("lookahead", "law", "target", "speed_normal", "waypoint_tolerance",
+            "curvature_gain", "curvature_min_lookahead", "lateral_kp", "lateral_ki",
+            "lateral_kd"),
+    "pure_pursuit": ("lateral_kp", "lateral_ki", "lateral_kd"),
+    "lateral_pid": ("law",),
+}
+#: parameters a replanning strategy does not read (the costmap strategy has no mode 2)
+IGNORED_BY_STRATEGY = {
+    "costmap": ("mode2_segment_length", "lateral_window_deg", "max_mode2_segments",
+                "lookahead_mode2"),
+    "modes": (),
+}
+
+
+def ignored_parameters(params: Params, names) -> list[str]:
+    """The names among ``names`` that ``params``' controller or replanning strategy ignores.
+
+    Parameters
+    ----------
+    params : Params
+        The run's parameters (its ``controller``, ``replan`` and ``strategy`` decide).
+    names : iterable of str
+        Parameter names given explicitly (ppbook's or the seed's).
+
+    Returns
+    -------
+    list of str
+        ppbook names, in the order given.
+
+    >>> ignored_parameters(Params.build(controller="pid"), ["lookahead", "kp"])
+    ['lookahead']
+    """
+    given = [SEED_NAMES.get(n, n) for n in names]
+    ignored = set(IGNORED_BY_CONTROLLER.get(params.controller, ()))
+    if params.replan:
+        ignored |= set(IGNORED_BY_STRATEGY.get(params.replanner.strategy, ()))
+        ignored.discard("waypoint_tolerance")    # the replanner's tolerancia_wp_replan
+    out = []
+    for name in given:
+        if name in ignored and name not in out:
+            out.append(name)
+    return out
+
+
+def warn_ignored(params: Params, names, stacklevel: int = 3) -> list[str]:
+    """One :class:`~ppbook.errors.IgnoredParameterWarning` naming the explicitly given
+    parameters that ``params``' controller or strategy ignores; returns their names.
+
+    Parameters
+    ----------
+    params : Params
+        The run's parameters.
+    names : iterable of str
+        The names given explicitly.
+    stacklevel : int
+        Passed to :func:`warnings.warn`.
+    """
+    import warnings
+
+    ignored = ignored_parameters(params, names)
+    if ignored:
+        who = f"controller {params.controller!r}"
+        if params.replan and set(ignored) & set(IGNORED_BY_STRATEGY.get(params.replanner.strategy, ())):
+            who += f" / replanning strategy {params.replanner.strategy!r}"
+        warnings.warn(f"{who} ignores {', '.join(ignored)}; the run does not use "
+                      f"{'it' if len(ignored) == 1 else 'them'} (drop {'it' if len(ignored) == 1 else 'them'} "
+                      f"or choose another controller/strategy)", IgnoredParameterWarning,
+                      stacklevel=stacklevel)
+    return ignored
 
 
 def _translate(raw: dict) -> dict:
@@ -258,7 +339,8 @@ def load_params(path_or_dict) -> Params:
         try:
             raw = yaml.safe_load(path.read_text(encoding="utf-8")) or {}
         except yaml.YAMLError as exc:
-            raise MapFormatError(f"{path} is not valid YAML: {exc}") from exc
+            raise ParameterError(f"parameter file {path} is not valid YAML ({exc}); fix the "
+                                 f"line it names") from exc
         require(isinstance(raw, dict), f"{path} must hold a mapping of parameter names to values",
                 ParameterError)
     flat = {}

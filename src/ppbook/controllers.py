@@ -31,7 +31,8 @@ from dataclasses import dataclass
 from typing import Protocol, runtime_checkable
 
 from .departures import departs, departure
-from .errors import ParameterError, is_finite_number, require, require_non_negative, require_positive
+from .errors import (ParameterError, is_finite_number, require, require_bool, require_non_negative,
+                     require_positive)
 
 LAWS = ("textbook", "seed")
 TARGETS = ("seed", "sequential", "continuous")
@@ -276,6 +277,7 @@ class PurePursuitParams:
         require_non_negative(self, "waypoint_tolerance", "goal_tolerance")
         require(self.law in LAWS, f"law must be one of {LAWS}, got {self.law!r}")
         require(self.target in TARGETS, f"target must be one of {TARGETS}, got {self.target!r}")
+        require_bool(self, "adaptive_end_lookahead")
 
 
 @dataclass(frozen=True)
@@ -332,6 +334,7 @@ class RegulatedPurePursuitParams:
                   "regulated_min_radius", "rotate_to_heading_angle", "rotate_to_heading_rate",
                   "max_angular_accel")
         require_non_negative(self, "regulated_min_speed", "approach_distance", "min_approach_speed")
+        require_bool(self, "use_velocity_scaled_lookahead")
         require(self.min_lookahead <= self.max_lookahead,
                 f"min_lookahead ({self.min_lookahead}) must not exceed max_lookahead "
                 f"({self.max_lookahead})")

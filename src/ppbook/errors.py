@@ -32,6 +32,10 @@ class ParameterError(PPBookError):
     """A parameter is out of range, NaN, or unknown."""
 
 
+class IgnoredParameterWarning(UserWarning):
+    """A parameter was given explicitly that the chosen controller or strategy does not read."""
+
+
 def require(condition: bool, message: str, error: type[PPBookError] = ParameterError) -> None:
     """Raise ``error(message)`` unless ``condition`` holds (a one-line guard for inputs).
 
@@ -129,6 +133,22 @@ def require_non_negative(obj, *names: str) -> None:
         require(is_finite_number(value) and value >= 0,
                 f"{name} must be a finite number >= 0, got {value!r} "
                 f"({type(value).__name__}); pass 0 to disable it")
+
+
+def require_bool(obj, *names: str) -> None:
+    """Raise ParameterError unless each attribute ``names`` of ``obj`` is True or False.
+
+    Parameters
+    ----------
+    obj : object
+        The object (usually a parameter dataclass) whose attributes are checked.
+    *names : str
+        Attribute names to check.
+    """
+    for name in names:
+        value = getattr(obj, name)
+        require(isinstance(value, bool), f"{name} must be True or False, got {value!r} "
+                                         f"({type(value).__name__})")
 
 
 def require_int(obj, *names: str, minimum: int | None = None) -> None:

@@ -22,6 +22,10 @@ zero-argument callable returning one (called on first use, so registering costs 
         description="seed 6.1.1: one box on the straight line"))
 
 The obstacles and ``replan`` flow unchanged into :func:`ppbook.simulate`.
+
+The seed's experiments on the built-in maps (chapters 6 and 7: ``alt1_test1`` ...
+``default_obstacle``, :data:`SEED_EXPERIMENTS`) are registered here too, each a Scenario
+carrying its Plan, with obstacles placed along the planned path by a :class:`Placement`.
 """
 
 from __future__ import annotations
@@ -197,7 +201,12 @@ class Scenario:
 
     @property
     def plan(self):
-        """The :class:`ppbook.Plan` (planned once per process), or None for explicit waypoints."""
+        """The :class:`ppbook.Plan` (planned once per process), or None for explicit waypoints.
+
+        :meth:`simulate` passes this Plan itself to :func:`ppbook.simulate`, so the run is
+        interpolated on the plan's costmap (``source``) and the costmap replanner re-uses that
+        costmap and the plan's ``cost_weight``: a Scenario and ``simulate(scenario.plan, ...)``
+        are the same mission."""
         if self.waypoints is not None:
             return None
         return _plan(self)
@@ -241,7 +250,8 @@ class Scenario:
         merged = {**dict(self.params), **params}
         controller = merged.pop("controller", "pure_pursuit")
         replan = merged.pop("replan", self.replan)
-        return simulate(_PlanLike(self.global_waypoints), start_pose=self.start_pose,
+        path = self.plan if self.waypoints is None else _PlanLike(self.global_waypoints)
+        return simulate(path, start_pose=self.start_pose,
                         controller=controller, gridmap=self.gridmap, obstacles=self.obstacles,
                         replan=replan, time_limit=self.time_limit, **merged)
 
@@ -412,16 +422,132 @@ register_scenario("demanding", lambda: Scenario(
 
 
 
-def _register_experiments():
-    """The seed's chapter-6 and 7 experiments (:mod:`ppbook.experiments`, notebook 08) as
-    scenarios of the same names, so sweeps and ``ppbook experiment NAME`` take them too."""
-    from .experiments import get_experiment, list_experiments
+@dataclass(frozen=True)
+class Placement:
+    """An obstacle placed relative to the planned path (the seed's experiments describe where
+    obstacles stand on the path, not their coordinates).
 
-    for name in list_experiments():
-        register_scenario(name, lambda name=name: get_experiment(name).scenario())
+    Parameters
+    ----------
+    s : float
+        Arc length [m] along the interpolated planned path of the obstacle's centre.
+    size : (w, h) or float
+        A box's side lengths [m] along and across the path, or a cylinder's radius [m].
+    lateral : float
+        Shift [m] of the centre to the left of the path (negative: right).
+    appear_at : float or None
+        Time [s] at which it appears.
+    """
+
+    s: float
+    size: object
+    lateral: float = 0.0
+    appear_at: float | None = None
+
+    def resolve(self, local):
+        """The Box / Cylinder for the local path (M, 2) [m], turned to the path's heading."""
+        import numpy as np
+
+        from .geometry import polyline_lengths
+        from .world import Box, Cylinder
+
+        arc = polyline_lengths(local)
+        require(0 <= self.s <= arc[-1], f"placement s = {self.s} m is off the path "
+                                        f"(0..{arc[-1]:.2f} m)")
+        k = int(min(np.searchsorted(arc, self.s), len(local) - 2))
+        p, q = local[k], local[k + 1]
+        h = math.atan2(q[1] - p[1], q[0] - p[0])
+        frac = (self.s - arc[k]) / max(arc[k + 1] - arc[k], 1e-12)
+        c = p + frac * (q - p) + self.lateral * np.array([-math.sin(h), math.cos(h)])
+        if np.ndim(self.size) == 0:
+            return Cylinder(tuple(c), float(self.size), appear_at=self.appear_at)
+        return Box(tuple(c), tuple(self.size), yaw=h, appear_at=self.appear_at)
 
 
-_register_experiments()
+_BOX = (0.4, 0.4)
+#: the seed's experiments on the built-in maps: name -> (section, situation, how it was set up,
+#: map, start, goal, placements along the planned path)
+SEED_EXPERIMENTS = {
+    "alt1_test1": (
+        "6.1.1", "alternative map 1: a path on which two obstacles are placed that interfere",
+        "start and goal in opposite corners of the open area so the plan has one long diagonal; "
+        "two 0.4 m boxes on it, 3.8 m and 9.0 m along the path, far enough apart that the robot "
+        "has rejoined the path before it sees the second",
+        "alt1", (-4.5, -4.5), (4.5, 4.5), (Placement(3.8, _BOX), Placement(9.0, _BOX))),
+    "alt1_test2": (
+        "6.1.2", "alternative map 1: a series of obstacles one behind another obstructing a "
+        "longer stretch of the path",
+        "the same start and goal; three 0.4 m boxes in a row on the diagonal, 0.6 m apart "
+        "(5.0, 5.6, 6.2 m along the path): 1.6 m of path blocked",
+        "alt1", (-4.5, -4.5), (4.5, 4.5),
+        (Placement(5.0, _BOX), Placement(5.6, _BOX), Placement(6.2, _BOX))),
+    "alt2_test1": (
+        "6.2.1", "alternative map 2 (an office without furniture): one obstacle on the path",
+        "from the north-middle room to the south-middle one through the corridor; a 0.4 m box in "
+        "the north room, 3.0 m along the path, where the room leaves space on both sides",
+        "alt2", (-2.5, 6.0), (2.5, -6.0), (Placement(3.0, _BOX),)),
+    "alt2_test2": (
+        "6.2.2", "alternative map 2: consecutive obstacles interfering with the path",
+        "the same start and goal; in the south room, a 0.4 m box on the path 10.0 m along it and "
+        "a second one 0.9 m further and 0.35 m to the left, so the robot meets the second while "
+        "it is still going round the first",
+        "alt2", (-2.5, 6.0), (2.5, -6.0),
+        (Placement(10.0, _BOX), Placement(10.9, _BOX, lateral=0.35))),
+    "alt2_corridor": (
+        "6.2", "alternative map 2: an obstacle in the 2 m corridor (not in the seed; the office's "
+        "narrow part)",
+        "the same start and goal; a 0.3 m box in the corridor, 6.7 m along the path",
+        "alt2", (-2.5, 6.0), (2.5, -6.0), (Placement(6.7, (0.3, 0.3)),)),
+    "default_no_obstacle": (
+        "7.1", "default map: the planned path followed without obstacle",
+        "a long plan across the default map (two straight stretches, 13 m), no obstacle",
+        "default", (-2.0, -3.0), (6.0, 7.5), ()),
+    "default_obstacle": (
+        "7.2", "default map: the same path with an obstacle; detection at 25 s, mode 2 at 45 s, "
+        "return at 70 s in the seed's figure 7.2.2",
+        "the same path; a 0.5 m box centred 7.0 m along it, so its face is 1.3 m ahead (the "
+        "detection distance) after about 25 s at 0.22 m/s, as in the seed",
+        "default", (-2.0, -3.0), (6.0, 7.5), (Placement(7.0, (0.5, 0.5)),)),
+    "alt1_segment_length": (
+        "4.2.13", "figure 4.17: a badly chosen mode-2 segment length leaves the robot lost",
+        "alternative map 1's row of three boxes (test 2) moved 2 m further along the diagonal "
+        "(7.0, 7.6, 8.2 m), where the wall x = 3 m and the wall y = 3.1 m close in on the "
+        "diversion; run with several mode2_segment_length values",
+        "alt1", (-4.5, -4.5), (4.5, 4.5),
+        (Placement(7.0, _BOX), Placement(7.6, _BOX), Placement(8.2, _BOX))),
+}
+
+
+def seed_experiment(name: str, placements=None) -> Scenario:
+    """The seed's experiment ``name`` (:data:`SEED_EXPERIMENTS`) as a Scenario carrying its Plan.
+
+    The obstacles are resolved on the plan's default interpolation; with obstacles the
+    scenario replans (``replan=True``, the seed's modes unless ``strategy`` says otherwise).
+
+    Parameters
+    ----------
+    name : str
+        A key of :data:`SEED_EXPERIMENTS`.
+    placements : sequence of Placement, optional
+        Other obstacles for the same mission (default: the experiment's own).
+    """
+    import numpy as np
+
+    from .interpolation import interpolate
+
+    require(name in SEED_EXPERIMENTS, f"unknown seed experiment {name!r}; choose one of "
+                                      f"{list(SEED_EXPERIMENTS)}")
+    section, situation, _how, map_name, start, goal, own = SEED_EXPERIMENTS[name]
+    base = Scenario(name, map=map_name, start=start, goal=goal,
+                    description=f"seed {section}: {situation}")
+    placed = own if placements is None else tuple(placements)
+    local = np.asarray(interpolate(base.plan.waypoints), dtype=float)
+    obstacles = tuple(p.resolve(local) for p in placed)
+    return replace(base, obstacles=obstacles, replan=bool(obstacles))
+
+
+for _name in SEED_EXPERIMENTS:
+    register_scenario(_name, functools.partial(seed_experiment, _name))
 
 __all__ = ["Scenario", "get_scenario", "list_scenarios", "register_scenario", "L_PATH",
-           "SIMPLE_PATH"]
+           "SIMPLE_PATH", "Placement", "SEED_EXPERIMENTS", "seed_experiment"]

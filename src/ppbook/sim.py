@@ -324,7 +324,7 @@ def simulate(path, *, start_pose=None, controller=None, gridmap=None, obstacles=
     -------
     Run
     """
-    from .config import Params
+    from .config import Params, warn_ignored
     from .controllers import make_controller
     from .world import World, check_obstacles
 
@@ -333,6 +333,7 @@ def simulate(path, *, start_pose=None, controller=None, gridmap=None, obstacles=
             f"{type(params).__name__}")
     top = {k: v for k, v in (("controller", controller), ("replan", replan)) if v is not None}
     p = Params.build(params, **overrides, **top)
+    warn_ignored(p, [*overrides, *(params if isinstance(params, dict) else ())])
     controller = p.controller
     obstacles = check_obstacles(obstacles)
     local, waypoints = _local_path(path, p)
