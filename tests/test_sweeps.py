@@ -8,6 +8,7 @@ from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
 
 import pandas as pd
 import pytest
+from pathlib import Path
 
 import ppbook as pp
 from ppbook import sweeps
@@ -125,11 +126,64 @@ def test_a_damaged_cache_file_is_recomputed_and_reported(tmp_path, damage, refer
         pp.sweep(GRID, executor=InlineExecutor(), cache_dir=tmp_path, progress=False)
 
 
-def test_the_cache_key_separates_scenarios_parameters_and_versions(monkeypatch):
+def test_the_cache_key_separates_scenarios_parameters_and_code(monkeypatch):
     s = pp.get_scenario("l_path")
     k = sweeps.run_key(s, {"lookahead": 0.2})
     assert k == sweeps.run_key(s, {"lookahead": 0.2})
+    assert k == sweeps.run_key(s, {"L": 0.2})                 # the same effective run
     assert k != sweeps.run_key(s, {"lookahead": 0.21})
     assert k != sweeps.run_key(pp.get_scenario("simple"), {"lookahead": 0.2})
-    monkeypatch.setattr(pp, "__version__", "9.9.9")
+    monkeypatch.setattr(sweeps, "source_digest", lambda root=None: "other code")
     assert k != sweeps.run_key(s, {"lookahead": 0.2})
+
+
+def test_the_cache_key_follows_a_changed_default(monkeypatch):
+    """A default changed in the code (not given in the grid) changes the key."""
+    import dataclasses
+
+    from ppbook.controllers import PurePursuitParams
+
+    s = pp.get_scenario("l_path")
+    k = sweeps.run_key(s, {"lookahead": 0.2})
+    names = [f.name for f in dataclasses.fields(PurePursuitParams)]
+    defaults = list(PurePursuitParams.__init__.__defaults__)
+    defaults[names.index("waypoint_tolerance")] = 0.07
+    monkeypatch.setattr(PurePursuitParams.__init__, "__defaults__", tuple(defaults))
+    assert PurePursuitParams().waypoint_tolerance == 0.07
+    assert sweeps.run_key(s, {"lookahead": 0.2}) != k
+
+
+def test_the_cache_key_follows_the_map_image_bytes(tmp_path):
+    import shutil
+
+    import yaml
+
+    from ppbook.maps import _builtin_yaml
+
+    src = _builtin_yaml("default")
+    image = yaml.safe_load(src.read_text())["image"]
+    shutil.copy(src, tmp_path / "m.yaml")
+    shutil.copy(src.parent / image, tmp_path / image)
+    scenario = pp.Scenario("m", map=str(tmp_path / "m.yaml"), start=(0.0, 0.0), goal=(1.0, 3.0))
+    k = sweeps.run_key(scenario, {"lookahead": 0.2})
+    data = bytearray((tmp_path / image).read_bytes())
+    data[-1] ^= 0xFF                                        # one pixel edited, YAML unchanged
+    (tmp_path / image).write_bytes(bytes(data))
+    import os
+
+    os.utime(tmp_path / image)
+    fresh = pp.Scenario("m", map=str(tmp_path / "m.yaml"), start=(0.0, 0.0), goal=(1.0, 3.0))
+    assert sweeps.run_key(fresh, {"lookahead": 0.2}) != k
+
+
+def test_the_source_digest_changes_with_the_code(tmp_path):
+    import shutil
+
+    pkg = tmp_path / "ppbook"
+    shutil.copytree(Path(sweeps.__file__).parent, pkg,
+                    ignore=shutil.ignore_patterns("__pycache__"))
+    before = sweeps.source_digest(pkg)
+    assert before == sweeps.source_digest(pkg) == sweeps.source_digest()
+    (pkg / "controllers.py").write_text((pkg / "controllers.py").read_text() + "\n# edit\n")
+    sweeps.source_digest.cache_clear()
+    assert sweeps.source_digest(pkg) != before

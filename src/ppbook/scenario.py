@@ -233,10 +233,11 @@ class Scenario:
     # ------------------------------------------------------------------ simulating (cheap)
 
     def parameters(self, **overrides):
-        """The :class:`ppbook.config.Params` of a run: the scenario's ``params`` + ``overrides``."""
+        """The effective :class:`ppbook.config.Params` of a run: the scenario's ``replan``, its
+        ``params`` and ``overrides`` (what :meth:`simulate` runs with)."""
         from .config import Params
 
-        return Params.build(**{**dict(self.params), **overrides})
+        return Params.build(**{"replan": self.replan, **dict(self.params), **overrides})
 
     def simulate(self, **params):
         """Simulate the mission with ``params`` overriding the scenario's; returns a Run.
@@ -262,12 +263,13 @@ class Scenario:
     # ------------------------------------------------------------------ identity
 
     def key(self) -> str:
-        """A stable text identity (the sweep cache's key): every field that changes a run."""
+        """A stable text identity (the sweep cache's key): every field that changes a run, the
+        map by its content (the YAML's and the image's bytes, or a GridMap's cells)."""
         def enc(v):
             if isinstance(v, _MapRef):
                 return f"gridmap:{v.digest}"
-            if isinstance(v, str) and v.endswith((".yaml", ".yml")):
-                return f"yaml:{Path(v).resolve()}:{_file_digest(v)}"
+            if isinstance(v, str):
+                return f"map:{v}:{map_content_digest(v)}" if v is self.map else repr(v)
             return repr(v)
 
         data = {f: enc(getattr(self, f)) for f in (
@@ -285,9 +287,43 @@ class _PlanLike:
         self.waypoints = waypoints
 
 
-def _file_digest(path) -> str:
-    p = Path(path)
-    return hashlib.sha256(p.read_bytes()).hexdigest()[:16] if p.is_file() else "missing"
+def map_content_digest(map_ref) -> str:
+    """Digest of a map's content: its YAML's bytes and its image's bytes (16 hex digits).
+
+    Parameters
+    ----------
+    map_ref : str or os.PathLike
+        A built-in map name or a map_server YAML path.
+
+    Returns
+    -------
+    str
+        ``"missing"`` when the YAML does not exist.
+    """
+    from .maps import _builtin_yaml
+
+    text = str(map_ref)
+    path = Path(text) if text.endswith((".yaml", ".yml")) else None
+    if path is None:
+        try:
+            path = _builtin_yaml(text)
+        except PPBookError:
+            return "missing"
+    if not path.is_file():
+        return "missing"
+    import yaml
+
+    yaml_path = path
+    raw = yaml_path.read_bytes()
+    h = hashlib.sha256(raw)
+    try:
+        image = (yaml.safe_load(raw) or {}).get("image")
+    except (yaml.YAMLError, AttributeError):
+        image = None
+    if isinstance(image, str):
+        img = (yaml_path.parent / image)
+        h.update(img.read_bytes() if img.is_file() else b"missing image")
+    return h.hexdigest()[:16]
 
 
 @functools.lru_cache(maxsize=32)

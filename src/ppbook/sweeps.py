@@ -16,6 +16,7 @@ cache, so an interrupted sweep resumes where it stopped.
 from __future__ import annotations
 
 import concurrent.futures as cf
+import functools
 import hashlib
 import itertools
 import json
@@ -26,7 +27,7 @@ from pathlib import Path
 from .errors import ParameterError, require
 
 #: version of the cache files' layout (a change invalidates old files)
-CACHE_FORMAT = 1
+CACHE_FORMAT = 2
 
 
 class SweepCacheWarning(UserWarning):
@@ -85,8 +86,32 @@ def _scenarios(scenarios) -> list:
     return out
 
 
+@functools.lru_cache(maxsize=4)
+def source_digest(root=None) -> str:
+    """Digest of the package's own source: every ``.py`` file under ``root`` (default: the
+    installed ppbook package), by relative path and bytes (16 hex digits).
+
+    Parameters
+    ----------
+    root : str or os.PathLike, optional
+        The package folder; default the folder of :mod:`ppbook`.
+    """
+    root = Path(root) if root is not None else Path(__file__).resolve().parent
+    h = hashlib.sha256()
+    for path in sorted(root.rglob("*.py")):
+        if "__pycache__" in path.parts:
+            continue
+        h.update(path.relative_to(root).as_posix().encode() + b"\0")
+        h.update(path.read_bytes() + b"\0")
+    return h.hexdigest()[:16]
+
+
 def run_key(scenario, params: dict) -> str:
-    """The cache key of one run: scenario, parameters and ppbook's version (hex digest).
+    """The cache key of one run: the scenario (its map by content), the run's full effective
+    parameters and a digest of ppbook's own source (hex digest).
+
+    A changed default, an edited map image or changed code therefore gives a new key; the
+    old cache files are simply not used.
 
     Parameters
     ----------
@@ -100,11 +125,15 @@ def run_key(scenario, params: dict) -> str:
     str
         32 hex digits; the name of the run's cache file.
     """
-    from . import __version__
+    from .errors import PPBookError
 
+    try:
+        effective = scenario.parameters(**params).flat()
+    except PPBookError:            # the run will fail with this error (failed runs are not cached)
+        effective = {"refused": sorted((k, repr(v)) for k, v in params.items())}
     text = json.dumps({"scenario": scenario.key(),
-                       "params": sorted((k, repr(v)) for k, v in params.items()),
-                       "version": __version__, "format": CACHE_FORMAT}, sort_keys=True)
+                       "params": sorted((k, repr(v)) for k, v in effective.items()),
+                       "source": source_digest(), "format": CACHE_FORMAT}, sort_keys=True)
     return hashlib.sha256(text.encode()).hexdigest()[:32]
 
 
