@@ -13,6 +13,7 @@ import json
 import math
 import os
 import shutil
+import signal
 import sys
 import tempfile
 import textwrap
@@ -22,6 +23,8 @@ from .errors import PPBookError, require
 
 EXIT_OK = 0
 EXIT_BAD_INPUT = 2
+#: exit status after Ctrl-C or SIGTERM (128 + SIGINT), with nothing written
+EXIT_INTERRUPTED = 130
 
 MANUAL = """\
 Simulate a TurtleBot3 Burger following a path with pure pursuit (the seed project's ROS
@@ -225,6 +228,34 @@ def check_output_folder(path) -> Path:
     if path.exists() and (not path.is_dir() or any(path.iterdir())):
         raise BadInput(f"output folder {str(path)!r} exists and is not empty; give a new folder "
                        f"or remove it first")
+    check_writable_parent(path, "output folder")
+    return path
+
+
+def check_writable_parent(path, what: str) -> Path:
+    """BadInput unless ``path``'s nearest existing ancestor is a folder this process may write.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        A folder or file to be created.
+    what : str
+        What it is (``"output folder"``, ``"--cache folder"`` ...), for the message.
+
+    Returns
+    -------
+    pathlib.Path
+    """
+    path = Path(path)
+    ancestor = path.absolute().parent
+    while not ancestor.exists():
+        ancestor = ancestor.parent
+    if not ancestor.is_dir():
+        raise BadInput(f"{what} {str(path)!r} lies under {str(ancestor)!r}, which is a file, not "
+                       f"a folder; give a path in a folder")
+    if not os.access(ancestor, os.W_OK | os.X_OK):
+        raise BadInput(f"{what} {str(path)!r}: the folder {str(ancestor)!r} is not writable; "
+                       f"give a path in a folder you may write to")
     return path
 
 
@@ -273,7 +304,27 @@ def _params_from(args) -> dict:
     return out
 
 
-def write_run(run, folder: OutputFolder, *, gif_frames: int = 60, progress: bool = True):
+def strict_json(metrics: dict) -> dict:
+    """``metrics`` as strict JSON values: numpy scalars as Python ones, NaN and inf as None
+    (``null``; e.g. ``time_to_goal`` of a run that did not reach the goal).
+
+    Parameters
+    ----------
+    metrics : dict
+        A Run's metrics.
+
+    >>> strict_json({"time_to_goal": float("nan"), "reached_goal": False})
+    {'time_to_goal': None, 'reached_goal': False}
+    """
+    out = {}
+    for k, v in metrics.items():
+        v = v.item() if hasattr(v, "item") else v
+        out[k] = None if isinstance(v, float) and not math.isfinite(v) else v
+    return out
+
+
+def write_run(run, folder: OutputFolder, *, gif_frames: int = 60, progress: bool = True,
+              bag: str | None = None):
     """Write a Run's log (CSV, Parquet when pyarrow is installed), metrics (JSON), parameters
     (YAML), the seed's two figures (PNG) and the animation (GIF) into ``folder``.
 
@@ -288,6 +339,9 @@ def write_run(run, folder: OutputFolder, *, gif_frames: int = 60, progress: bool
         Largest number of frames of ``run.gif`` (the log is strided to fit); 0 writes no GIF.
     progress : bool
         Show a tqdm progress bar of the writing steps on stderr.
+    bag : {"mcap", "sqlite3"}, optional
+        Also write the run as a ROS 2 bag folder ``bag/`` in that storage
+        (:func:`ppbook.bag.to_rosbag`).
     """
     import matplotlib
 
@@ -297,7 +351,8 @@ def write_run(run, folder: OutputFolder, *, gif_frames: int = 60, progress: bool
 
     from .config import save_params
 
-    steps = ["log", "metrics", "figures"] + (["animation"] if gif_frames > 0 else [])
+    steps = (["log", "metrics", "figures"] + (["animation"] if gif_frames > 0 else [])
+             + (["bag"] if bag else []))
     with tqdm(steps, disable=not progress, desc="writing", unit="step", file=sys.stderr) as bar:
         for step in bar:
             bar.set_postfix_str(step)
@@ -310,10 +365,9 @@ def write_run(run, folder: OutputFolder, *, gif_frames: int = 60, progress: bool
                 else:
                     run.log.to_parquet(folder / "log.parquet", index=False)
             elif step == "metrics":
-                metrics = {k: (v.item() if hasattr(v, "item") else v)
-                           for k, v in run.metrics.items()}
-                (folder / "metrics.json").write_text(json.dumps(metrics, indent=2) + "\n",
-                                                     encoding="utf-8")
+                (folder / "metrics.json").write_text(
+                    json.dumps(strict_json(run.metrics), indent=2, allow_nan=False) + "\n",
+                    encoding="utf-8")
                 save_params(run.params, folder / "params.yaml")
             elif step == "figures":
                 ax = run.plot()
@@ -321,6 +375,8 @@ def write_run(run, folder: OutputFolder, *, gif_frames: int = 60, progress: bool
                 axes = run.plot_response()
                 axes[0].figure.savefig(folder / "response.png", dpi=120)
                 plt.close("all")
+            elif step == "bag":
+                run.to_rosbag(folder / "bag", storage=bag)
             else:
                 stride = max(1, math.ceil(len(run.log) / gif_frames))
                 run.save_gif(folder / "run.gif", stride=stride)
@@ -328,6 +384,8 @@ def write_run(run, folder: OutputFolder, *, gif_frames: int = 60, progress: bool
 
 
 def _run_scenario(scenario, args):
+    require(args.gif_frames >= 0, f"--gif-frames must be 0 (no GIF) or a positive number of "
+                                  f"frames, got {args.gif_frames}", BadInput)
     check_output_folder(args.out)
     params = _params_from(args)
     scenario.build()                         # map and plan: bad input fails before any output
@@ -336,7 +394,8 @@ def _run_scenario(scenario, args):
         if not args.quiet:
             print(f"{scenario.name}: simulating ...", file=sys.stderr)
         run = scenario.simulate(**params)
-        write_run(run, folder, gif_frames=args.gif_frames, progress=not args.quiet)
+        write_run(run, folder, gif_frames=args.gif_frames, progress=not args.quiet,
+                  bag=getattr(args, "bag", None))
         path = folder.commit()
     except BaseException:
         folder.discard()
@@ -363,6 +422,10 @@ def cmd_run(args):
     from .scenario import Scenario
 
     start, goal = parse_xy(args.start, "--start"), parse_xy(args.goal, "--goal")
+    require(start != goal, f"--start and --goal are the same point {args.start}; give a goal "
+                           f"elsewhere", BadInput)
+    require(args.time_limit is None or (math.isfinite(args.time_limit) and args.time_limit > 0),
+            f"--time-limit must be a positive number of seconds, got {args.time_limit}", BadInput)
     obstacles = tuple(parse_obstacle(o) for o in args.obstacle or [])
     scenario = Scenario("run", map=args.map, start=start, goal=goal, obstacles=obstacles,
                         replan=args.replan, time_limit=args.time_limit,
@@ -388,8 +451,10 @@ def cmd_experiment(args):
     if args.list or args.name is None:
         if args.name is None and not args.list:
             raise BadInput("give an experiment NAME (ppbook experiment --list shows them)")
-        for name in list_scenarios():
-            print(f"{name:14s} {get_scenario(name).description}")
+        names = list_scenarios()
+        width = max(map(len, names))
+        for name in names:
+            print(f"{name:<{width}}  {get_scenario(name).description}")
         return EXIT_OK
     require(args.out is not None, "ppbook experiment NAME needs --out DIR (a new folder)", BadInput)
     return _run_scenario(get_scenario(args.name), args)
@@ -414,8 +479,23 @@ def cmd_sweep(args):
 
     require(args.grid, "give at least one --grid NAME=V1,V2,... (e.g. --grid lookahead=0.14,0.2)",
             BadInput)
-    grid = dict(parse_assignment(g, many=True) for g in args.grid)
+    require(args.workers is None or args.workers >= 1,
+            f"--workers must be a whole number >= 1 (1 runs in this process), got {args.workers}",
+            BadInput)
+    pairs = [parse_assignment(g, many=True) for g in args.grid]
+    names = [name for name, _ in pairs]
+    repeated = sorted({n for n in names if names.count(n) > 1})
+    require(not repeated, f"--grid {', '.join(repeated)} is given more than once; give each "
+                          f"parameter once with all its values, e.g. --grid lookahead=0.14,0.2",
+            BadInput)
+    grid = dict(pairs)
     fixed = _params_from(args)
+    _check_grid_values(grid, fixed)
+    if args.cache is not None:
+        cache = Path(args.cache)
+        require(not cache.exists() or cache.is_dir(), f"--cache {args.cache!r} is a file; give a "
+                                                      f"folder (new or an existing cache)", BadInput)
+        check_writable_parent(cache, "--cache folder")
     scenarios = [s for s in (args.scenario or ["l_path"])]
     from .scenario import get_scenario
 
@@ -445,6 +525,18 @@ def cmd_sweep(args):
     return EXIT_OK
 
 
+def _check_grid_values(grid: dict, fixed: dict) -> None:
+    """BadInput naming the first --grid value that the parameters refuse (before any run)."""
+    from .config import Params
+
+    for name, values in grid.items():
+        for value in values:
+            try:
+                Params.build(**{**fixed, name: value})
+            except PPBookError as exc:
+                raise BadInput(f"--grid {name}: the value {value!r} is refused: {exc}") from None
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argparse parser of ``ppbook`` (its help text is the manual)."""
     from .controllers import CONTROLLERS
@@ -469,6 +561,9 @@ def build_parser() -> argparse.ArgumentParser:
         if mission:
             p.add_argument("--gif-frames", type=int, default=60, metavar="N",
                            help="frames of the animation run.gif (default 60; 0: no GIF)")
+            p.add_argument("--bag", nargs="?", const="mcap", choices=("mcap", "sqlite3"),
+                           help="also write the run as a ROS 2 bag folder DIR/bag (storage mcap, "
+                                "the default, or sqlite3; needs the bag extra)")
 
     run = sub.add_parser("run", formatter_class=fmt, help="one mission from --start to --goal",
                          description=textwrap.dedent("""\
@@ -564,6 +659,7 @@ def main(argv=None) -> int:
         on stderr naming the problem and the fix.
     """
     parser = build_parser()
+    previous = signal.signal(signal.SIGTERM, _terminate) if _main_thread() else None
     try:
         args = parser.parse_args(_join_negative_values(sys.argv[1:] if argv is None else argv))
         if args.command is None:
@@ -575,8 +671,30 @@ def main(argv=None) -> int:
     except PPBookError as exc:
         message = " ".join(str(exc).split())
         message += _HINTS.get(type(exc).__name__, "") if ";" not in message else ""
+        message = message.replace("lower the inflation", "plan on the raw map with --no-costmap")
         print(f"ppbook: error: {message}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        print("ppbook: interrupted; nothing was written", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    except OSError as exc:
+        print(f"ppbook: error: {exc.strerror or exc}: {exc.filename or ''}".rstrip(": "),
+              file=sys.stderr)
+        return EXIT_BAD_INPUT
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
+
+
+def _main_thread() -> bool:
+    import threading
+
+    return threading.current_thread() is threading.main_thread()
+
+
+def _terminate(signum, frame):
+    """SIGTERM as Ctrl-C: the temporary output folder is removed on the way out."""
+    raise KeyboardInterrupt
 
 
 __all__ = ["main", "build_parser", "parse_xy", "parse_obstacle", "parse_assignment",

@@ -113,6 +113,9 @@ class Run:
         Index spans of ``local_waypoints`` appended by the replanner, in order.
     scans : np.ndarray (ticks, beams) float32 or None
         Every lidar scan, one per log row (None when the lidar was off).
+    costmap : Costmap or None
+        The planner's costmap when the path came from a Plan on one (the bag's
+        ``/global_costmap/costmap``).
     events : pandas.DataFrame
         The replanner's decisions (:data:`EVENT_COLUMNS`): time, event (``sighted, mode1, mode2,
         mode3, rejoined, replanned, stop``), mode, the chosen opening's angle and the scan window
@@ -134,6 +137,7 @@ class Run:
     segments: tuple = ()
     scans: np.ndarray | None = field(default=None, repr=False)
     events: object = field(default=None, repr=False)
+    costmap: object = field(default=None, repr=False)
 
     @property
     def appended(self) -> list:
@@ -171,8 +175,8 @@ class Run:
         return save_gif(self, path, stride=stride, fps=fps, **kwargs)
 
     def to_rosbag(self, path, **kwargs):
-        """Write the run as a ROS 2 bag folder (/odom, /cmd_vel, /tf, /waypoints_local, the global
-        plan, /scan): see :func:`ppbook.bag.to_rosbag` (needs the ``bag`` extra, ``rosbags``)."""
+        """Write the run as a ROS 2 bag folder (mcap by default; /odom, /cmd_vel, /tf, /map,
+        /plan, /scan ...): see :func:`ppbook.bag.to_rosbag` (needs the ``bag`` extra)."""
         from .bag import to_rosbag
 
         return to_rosbag(self, path, **kwargs)
@@ -242,12 +246,10 @@ def _local_path(path, p):
     so ``method="smooth"`` keeps its clearance guarantee)."""
     local, waypoints = _as_path(path)
     if local is None:
-        from .costmap import Costmap
         from .interpolation import interpolate
 
-        source = getattr(path, "source", None)
-        costmap = source if isinstance(source, Costmap) else None
-        local = np.asarray(interpolate(waypoints, **asdict(p.interpolation), costmap=costmap),
+        local = np.asarray(interpolate(waypoints, **asdict(p.interpolation),
+                                       costmap=_plan_costmap(path)),
                            dtype=float)
     _check_path(local)
     return local, waypoints
@@ -401,7 +403,15 @@ def simulate(path, *, start_pose=None, controller=None, gridmap=None, obstacles=
                controller=controller, start_pose=start, time_limit=time_limit, gridmap=gridmap,
                obstacles=obstacles, local_waypoints=vector, segments=tuple(spans),
                scans=None if scans is None else np.asarray(scans, dtype=np.float32),
-               events=events)
+               events=events, costmap=_plan_costmap(path))
+
+
+def _plan_costmap(path):
+    """The Plan's costmap (its ``source``), or None."""
+    from .costmap import Costmap
+
+    source = getattr(path, "source", None)
+    return source if isinstance(source, Costmap) else None
 
 
 def _loop(ctrl, start, robot, dt, time_limit, world, sensing, speeds, release_rule):
