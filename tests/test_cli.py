@@ -192,3 +192,134 @@ def test_run_with_an_obstacle_and_the_replanner_end_to_end(tmp_path):
     assert metrics["reached_goal"] and metrics["obstacles_avoided"] == 1 and not metrics["collided"]
     log = pd.read_csv(out / "log.csv")
     assert {1, 2, 3} <= set(log["mode"]) and log["replan"].any()
+
+
+# ------------------------------------------------------------------ one line for every bad input
+
+
+def _one_line(capsys, code, *words):
+    err = capsys.readouterr().err.strip()
+    assert code == 2, err
+    assert len(err.splitlines()) == 1 and err.startswith("ppbook: error:"), err
+    for word in words:
+        assert word in err, err
+    return err
+
+
+def test_unusable_output_and_cache_paths_are_one_line(tmp_path, capsys):
+    afile = tmp_path / "afile"
+    afile.write_text("x")
+    run = ["experiment", "l_path", "--quiet", "--gif-frames", "0"]
+    _one_line(capsys, cli.main([*run, "--out", str(afile / "sub" / "out")]), "is a file")
+    sweep = ["sweep", "--grid", "lookahead=0.2", "--quiet", "--workers", "1"]
+    _one_line(capsys, cli.main([*sweep, "--cache", str(afile), "--out", str(tmp_path / "s")]),
+              "--cache")
+    _one_line(capsys, cli.main([*sweep, "--cache", str(afile / "c"), "--out", str(tmp_path / "s")]),
+              "is a file")
+    import os
+
+    if os.geteuid() != 0:                                   # root may write anywhere
+        ro = tmp_path / "ro"
+        ro.mkdir()
+        ro.chmod(0o500)
+        try:
+            _one_line(capsys, cli.main([*run, "--out", str(ro / "out")]), "not writable")
+        finally:
+            ro.chmod(0o700)
+    assert _no_leftovers(tmp_path) == [] and not (tmp_path / "s").exists()
+
+
+@pytest.mark.parametrize("args, words", [
+    (["--grid", "lookahead=a,b"], ["lookahead", "'a'"]),
+    (["--grid", "lookahead=nan"], ["lookahead", "nan"]),
+    (["--grid", "lookahead=0.2,-0.1"], ["lookahead", "-0.1"]),
+    (["--grid", "lookahead=0.2", "--grid", "lookahead=0.3"], ["more than once"]),
+    (["--grid", "lookahead=0.2", "--workers", "0"], ["--workers"]),
+    (["--grid", "lookahead=0.2", "--workers", "-1"], ["--workers"]),
+])
+def test_sweep_checks_its_grid_and_workers_before_running(tmp_path, capsys, monkeypatch, args,
+                                                          words):
+    monkeypatch.setattr(pp.sweeps, "run_one", lambda *a: pytest.fail("a run was started"))
+    code = cli.main(["sweep", *args, "--quiet", "--out", str(tmp_path / "s")])
+    _one_line(capsys, code, *words)
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("args, words", [
+    (["--start", "1,3", "--goal", "1,3"], ["same point"]),
+    (["--start", "0,0", "--goal", "1,3", "--time-limit", "-1"], ["--time-limit"]),
+    (["--start", "0,0", "--goal", "1,3", "--gif-frames", "-5"], ["--gif-frames"]),
+])
+def test_run_refuses_degenerate_missions_before_planning(tmp_path, capsys, monkeypatch, args, words):
+    monkeypatch.setattr(pp.Scenario, "build", lambda self: pytest.fail("planned"))
+    code = cli.main(["run", "--map", "default", *args, "--quiet", "--out", str(tmp_path / "o")])
+    _one_line(capsys, code, *words)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_the_blocked_point_hint_names_an_option_that_exists(tmp_path, capsys, monkeypatch):
+    def blocked(self):
+        raise pp.errors.PlanningError("goal (1.000, 1.000) m lies in a blocked cell (row 1, col 1) "
+                                      "of the map; move it into free space or lower the inflation")
+
+    monkeypatch.setattr(pp.Scenario, "build", blocked)
+    code = cli.main(["run", "--map", "default", "--start", "0,0", "--goal", "1,1", "--quiet",
+                     "--out", str(tmp_path / "o")])
+    err = _one_line(capsys, code, "--no-costmap")
+    assert "lower the inflation" not in err
+    assert "--no-costmap" in [a for action in cli.build_parser()._subparsers._group_actions
+                              for a in action.choices["run"]._option_string_actions]
+
+
+def test_metrics_json_is_strict_json_with_null_when_the_goal_is_missed(tmp_path):
+    out = tmp_path / "short"
+    assert cli.main(["run", "--map", "default", "--start", "0,0", "--goal", "1,3", "--time-limit",
+                     "2", "--gif-frames", "0", "--quiet", "--out", str(out)]) == 0
+    text = (out / "metrics.json").read_text()
+    assert "NaN" not in text
+    metrics = json.loads(text, parse_constant=lambda c: pytest.fail(f"bare {c}"))
+    assert metrics["reached_goal"] is False and metrics["time_to_goal"] is None
+
+
+def test_run_writes_the_bag_too(tmp_path):
+    pytest.importorskip("rosbags")
+    out = tmp_path / "b"
+    assert cli.main(["run", "--map", "default", "--start", "0,0", "--goal", "1,3", "--time-limit",
+                     "3", "--gif-frames", "0", "--bag", "--quiet", "--out", str(out)]) == 0
+    assert (out / "bag" / "metadata.yaml").exists() and list((out / "bag").glob("*.mcap"))
+    back = pp.bag.load_rosbag(out / "bag")
+    assert len(back.log) == json.loads((out / "metrics.json").read_text())["ticks"]
+
+
+@pytest.mark.parametrize("how", ["ctrl-c", "sigterm"])
+def test_an_interrupted_run_prints_one_line_and_leaves_no_folder(tmp_path, capsys, monkeypatch, how):
+    import os
+    import signal
+
+    def interrupted(self, **params):
+        if how == "sigterm":
+            os.kill(os.getpid(), signal.SIGTERM)
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(pp.Scenario, "simulate", interrupted)
+    code = cli.main(["experiment", "l_path", "--quiet", "--out", str(tmp_path / "x")])
+    err = capsys.readouterr().err.strip()
+    assert code == cli.EXIT_INTERRUPTED and len(err.splitlines()) == 1 and "interrupted" in err
+    assert list(tmp_path.iterdir()) == []
+    assert signal.getsignal(signal.SIGTERM) is not cli._terminate      # restored
+
+
+def test_experiment_list_aligns_its_descriptions(capsys):
+    assert cli.main(["experiment", "--list"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    starts = {len(line) - len(line.split("  ", 1)[1].lstrip()) for line in lines}
+    assert len(lines) == len(pp.list_scenarios()) and len(starts) == 1
+
+
+def test_to_rosbag_under_a_file_is_a_ppbook_error(tmp_path):
+    pytest.importorskip("rosbags")
+    afile = tmp_path / "f"
+    afile.write_text("x")
+    run = pp.simulate([[0, 0], [0.3, 0]])
+    with pytest.raises(pp.PPBookError, match="is a file"):
+        run.to_rosbag(afile / "bag")
