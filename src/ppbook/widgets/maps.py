@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import functools
+
 from ..costmap import inflate, square_footprint
 from ..plots.maps import plot_costmap_and_profile
 from ._common import explorer, float_slider
@@ -13,7 +15,8 @@ def costmap_explorer(gridmap=None, *, inflation_radius=3.0, cost_scaling_factor=
     half side [m] and footprint_padding [m]; redraws :func:`ppbook.inflate` of ``gridmap``.
 
     Each redraw is ``inflate(gridmap, r, k, footprint=square_footprint(h), footprint_padding=p)``
-    followed by :func:`ppbook.plots.maps.plot_costmap_and_profile`. Defaults are the seed's
+    (kept per setting, so a setting seen before is only re-plotted) followed by
+    :func:`ppbook.plots.maps.plot_costmap_and_profile`. Defaults are the seed's
     settings; ``gridmap`` defaults to the built-in "default" map.
 
     Parameters
@@ -41,11 +44,15 @@ def costmap_explorer(gridmap=None, *, inflation_radius=3.0, cost_scaling_factor=
 
         gridmap = load_map("default")
 
+    @functools.lru_cache(maxsize=64)
+    def costmap(inflation_radius, cost_scaling_factor, half_side, footprint_padding):
+        """The costmap of one setting, computed once (a slider moved back is a re-plot)."""
+        return inflate(gridmap, inflation_radius, cost_scaling_factor,
+                       footprint=square_footprint(half_side), footprint_padding=footprint_padding)
+
     def draw(inflation_radius, cost_scaling_factor, half_side, footprint_padding):
-        costmap = inflate(gridmap, inflation_radius, cost_scaling_factor,
-                          footprint=square_footprint(half_side),
-                          footprint_padding=footprint_padding)
-        plot_costmap_and_profile(costmap)
+        plot_costmap_and_profile(costmap(inflation_radius, cost_scaling_factor, half_side,
+                                         footprint_padding))
 
     controls = {
         "inflation_radius": float_slider(inflation_radius, 0.0, 4.0, 0.05, "inflation_radius [m]"),

@@ -1,10 +1,13 @@
 """Explorer of the planners: algorithm, cost weight and start/goal on a map or costmap.
 
-The callback is one compute call (:func:`ppbook.planning.plan`) plus its ``.plot()``;
+The callback is one compute call (:func:`ppbook.planning.plan`, kept per setting, so a setting
+seen before is only re-plotted) plus its ``.plot()``;
 :func:`compare_planners` is the table the notebook shows beside it.
 """
 
 from __future__ import annotations
+
+import functools
 
 from ..errors import PPBookError
 from ..planning import ALGORITHMS, compare_planners, plan, plan_grid, plan_inflated
@@ -49,12 +52,19 @@ def planner_explorer(costmap_or_gridmap, start, goal, *, algorithm="lazy_theta_s
         "goal_y": float_slider(goal[1], bottom, top, step, "goal y [m]"),
     }
 
-    def draw(algorithm, cost_weight, start_x, start_y, goal_x, goal_y):
+    @functools.lru_cache(maxsize=128)
+    def planned(algorithm, cost_weight, start_x, start_y, goal_x, goal_y):
+        """The plan of one setting, or the planner's error, computed once."""
         try:
-            result = plan(costmap_or_gridmap, (start_x, start_y), (goal_x, goal_y), algorithm,
-                          cost_weight=cost_weight)
+            return plan(costmap_or_gridmap, (start_x, start_y), (goal_x, goal_y), algorithm,
+                        cost_weight=cost_weight)
         except PPBookError as error:
-            print(f"{type(error).__name__}: {error}")
+            return error
+
+    def draw(algorithm, cost_weight, start_x, start_y, goal_x, goal_y):
+        result = planned(algorithm, cost_weight, start_x, start_y, goal_x, goal_y)
+        if isinstance(result, PPBookError):
+            print(f"{type(result).__name__}: {result}")
             return
         result.plot()
 
@@ -122,8 +132,13 @@ def inflation_planner_explorer(gridmap, start, goal, *, inflation_radius=3.0, co
         "cost_weight": float_slider(cost_weight, 0.0, 20.0, 0.5, "cost weight", readout_format=".1f"),
     }
 
+    @functools.lru_cache(maxsize=128)
+    def planned(inflation_radius, cost_scaling_factor, cost_weight):
+        """The plan of one setting, computed once (a slider moved back is a re-plot)."""
+        return plan_inflated(gridmap, start, goal, inflation_radius=inflation_radius,
+                             cost_scaling_factor=cost_scaling_factor, cost_weight=cost_weight)
+
     def draw(inflation_radius, cost_scaling_factor, cost_weight):
-        plan_inflated(gridmap, start, goal, inflation_radius=inflation_radius,
-                      cost_scaling_factor=cost_scaling_factor, cost_weight=cost_weight).plot()
+        planned(inflation_radius, cost_scaling_factor, cost_weight).plot()
 
     return explorer(draw, controls, height=height)
