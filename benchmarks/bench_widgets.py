@@ -24,7 +24,7 @@ os.environ.setdefault("MPLBACKEND", "Agg")
 import ppbook as pp  # noqa: E402
 from ppbook import studies as st  # noqa: E402
 from ppbook.widgets import _common  # noqa: E402
-from ppbook.widgets import control, interpolation, maps, planning  # noqa: E402
+from ppbook.widgets import avoidance, control, experiments, interpolation, maps, planning, replanner  # noqa: E402,E501
 
 REPEAT = 7
 TARGET_MS = 150.0
@@ -41,13 +41,19 @@ def explorers():
     yield "00", "law_explorer (plan on map)", control.law_explorer(plan00, gridmap=gridmap), "lookahead"
     yield "01", "costmap_explorer", maps.costmap_explorer(gridmap), "inflation_radius"
     yield "01", "planner_explorer", planning.planner_explorer(costmap, (-5.5, -4.5), (6.5, 7.0)), "cost_weight"
+    yield "01", "inflation_planner_explorer", planning.inflation_planner_explorer(
+        gridmap, (-5.5, -4.5), (6.5, 7.0)), "cost_weight"
     yield "01", "trace_explorer", planning.trace_explorer(small, (0, 0), (24, 16)), "step"
     yield "02", "triple_explorer", interpolation.triple_explorer(), "y1"
     yield "02", "density_explorer", interpolation.density_explorer(plan02.waypoints), "lookahead"
+    yield "03", "geometry_explorer (avoidance)", avoidance.geometry_explorer(), "d"
+    yield "03", "case_explorer", avoidance.case_explorer(), "b"
+    yield "04", "replanner_explorer", replanner.replanner_explorer(), "x"
     yield "05", "geometry_explorer", control.geometry_explorer(), "bearing_deg"
     yield "05", "law_explorer (L path)", control.law_explorer(st.l_path()), "lookahead"
     yield "07", "gains_explorer", control.gains_explorer(st.L_PATH_WAYPOINTS), "kp"
     yield "07", "law_explorer (map path)", control.law_explorer(local07), "lookahead"
+    yield "08", "experiment_explorer", experiments.experiment_explorer("default_obstacle"), "s"
 
 
 def _two_values(widget):

@@ -37,7 +37,11 @@ VIEWPORT = {"width": 1400, "height": 1000}
 SLIDER_LATENCY_LIMIT_S = 5.0  # a broken callback never answers; a slow machine still does
 README_SHOT = REPO / "docs" / "workbook_jupyterlab.png"
 
-pytestmark = pytest.mark.browser
+#: key press -> new image in Chromium, the best of PRESSES presses of each explorer's slider
+BROWSER_LATENCY_TARGET_S = 0.25
+PRESSES = 3
+# one worker runs every browser test (one JupyterLab server, one notebook at a time)
+pytestmark = [pytest.mark.browser, pytest.mark.xdist_group("browser")]
 
 
 def _chromium_or_skip():
@@ -203,15 +207,15 @@ def _run_all(page, url):
     page.wait_for_selector(".jp-Notebook-ExecutionIndicator[data-status='idle']", timeout=120_000)
 
 
-def _move_slider(page, index):
-    """Press ArrowRight on the explorer's first slider; return seconds until its image changed."""
+def _move_slider(page, index, key="ArrowRight"):
+    """Press ``key`` on the explorer's first slider; return seconds until its image changed."""
     out = page.locator(f"[data-ppbook-explorer='{index}']")
     handle = out.locator(".widget-slider .noUi-handle, .widget-slider .slider-handle").first
     handle.focus()
     _scroll_to_top(page, out)  # the explorer's controls and figure in view, as a student has it
     top = handle.evaluate("e => e.getBoundingClientRect().top")
     t0 = page.evaluate(_WATCH, index)
-    page.keyboard.press("ArrowRight")
+    page.keyboard.press(key)
     page.wait_for_function("() => window.__ppbookChanged !== null",
                            timeout=int(1000 * SLIDER_LATENCY_LIMIT_S) + 1000, polling="raf")
     latency = (page.evaluate("() => window.__ppbookChanged") - t0) / 1000.0
@@ -259,7 +263,8 @@ def test_notebook_in_jupyterlab(path, lab, browser, shots):
 
         latencies = []
         for explorer in explorers:
-            latencies.append(_move_slider(page, explorer["index"]))
+            latencies.append([_move_slider(page, explorer["index"], key)
+                              for key in ("ArrowRight", "ArrowLeft", "ArrowRight")[:PRESSES]])
             if explorer["index"] == 0:
                 page.wait_for_timeout(300)
                 page.screenshot(path=str(shots / f"{path.stem}_explorer.png"))
@@ -267,9 +272,15 @@ def test_notebook_in_jupyterlab(path, lab, browser, shots):
                     page.screenshot(path=str(README_SHOT))
         assert not page.evaluate(_ERRORS), f"{path.name}: error output after moving sliders"
         page.screenshot(path=str(shots / f"{path.stem}_end.png"))
-        print(f"\n{path.name}: Run All {ran:.1f} s; {len(explorers)} explorers, slider -> new image "
-              + ", ".join(f"{1000 * t:.0f} ms" for t in latencies)
+        print(f"\n{path.name}: Run All {ran:.1f} s; {len(explorers)} explorers, key press -> new "
+              f"image (best of {PRESSES}; all) "
+              + ", ".join(f"{1000 * min(t):.0f} ms ({'/'.join(f'{1000 * x:.0f}' for x in t)})"
+                          for t in latencies)
               + f"; screenshots in {shots}")
+        slow = [(k, min(t)) for k, t in enumerate(latencies) if min(t) >= BROWSER_LATENCY_TARGET_S]
+        assert not slow, (f"{path.name}: explorers answer a key press in "
+                          f"{', '.join(f'#{k}: {1000 * t:.0f} ms' for k, t in slow)}, over "
+                          f"{1000 * BROWSER_LATENCY_TARGET_S:.0f} ms")
         if explorers or "widgets" in path.read_text():
             assert explorers, f"{path.name}: uses ppbook.widgets but no explorer was found on the page"
     finally:
