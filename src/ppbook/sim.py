@@ -24,6 +24,7 @@ from typing import NamedTuple
 import numpy as np
 
 from .errors import ParameterError, finite_numbers, require
+from .replanner import REPLANNER_STOPS
 from .robot import arc_step
 
 class Tick(NamedTuple):
@@ -66,14 +67,14 @@ class Sensing(NamedTuple):
 COLUMNS = Tick._fields
 _INT_COLUMNS = ("target_index", "mode", "return_index")
 _BOOL_COLUMNS = ("replan", "stop", "saturated")
-STOP_REASONS = ("goal", "time_limit", "collision", "left_map", "safety_stop", "stopped_obstacle",
-                "goal_blocked", "no_opening", "no_return_point", "no_path", "start_blocked")
+#: every stop reason: the loop's own and the replanner's (:data:`ppbook.replanner.REPLANNER_STOPS`)
+STOP_REASONS = ("goal", "time_limit", "collision", "left_map", "safety_stop", *REPLANNER_STOPS,
+                "start_blocked")
 #: columns of Run.events (the replanner's decisions)
 EVENT_COLUMNS = ("t", "event", "mode", "angle_deg", "window_center_deg", "window_half_deg", "x",
                  "y", "return_index", "detail")
 #: stop reasons after which the drive still coasts to rest (and may still collide)
-_SOFT_STOPS = ("goal", "safety_stop", "stopped_obstacle", "goal_blocked", "no_opening",
-               "no_return_point", "no_path")
+_SOFT_STOPS = ("goal", "safety_stop", *REPLANNER_STOPS)
 
 
 @dataclass(frozen=True, eq=False)
