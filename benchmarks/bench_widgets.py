@@ -80,14 +80,15 @@ def measure(box, key):
 
     widget = box.controls[key]
     a, b = _two_values(widget)
-    totals, per_call = [], []
+    totals, per_call, cpu = [], [], []
     _common.figure_png = timed
     try:
         for i in range(REPEAT):
             renders.clear()
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             widget.value = b if i % 2 == 0 else a
             totals.append(time.perf_counter() - t0)
+            cpu.append(time.process_time() - c0)
             per_call.append(sum(renders))
             if box.last_error is not None:
                 raise box.last_error
@@ -96,22 +97,24 @@ def measure(box, key):
     image = box.figures.children[0]
     size = f"{image.layout.width} x {image.layout.height}"
     return (1e3 * statistics.median(totals), 1e3 * statistics.median(per_call),
-            len(image.value) / 1e3, size)
+            len(image.value) / 1e3, size, 1e3 * statistics.median(cpu))
 
 
 def main() -> int:
     rows = []
     for notebook, name, box, key in explorers():
-        total, render, kb, size = measure(box, key)
-        rows.append((notebook, name, key, total, render, total / render, kb, size))
+        total, render, kb, size, cpu = measure(box, key)
+        rows.append((notebook, name, key, total, render, total / render, kb, size, cpu))
     print(f"explorer latency: slider move -> new PNG (median of {REPEAT}); baseline = bare "
           f"matplotlib render of the same figure, same process; pixel ratio {_common.PIXEL_RATIO}")
-    print(f"{'nb':<3} {'explorer':<28} {'slider':<17} {'callback ms':>11} {'render ms':>10} "
-          f"{'ratio':>6} {'PNG kB':>7}  {'CSS size':<16} {'<150 ms':<7}")
-    for notebook, name, key, total, render, ratio, kb, size in rows:
+    print("CPU ms: the callback's CPU time in this process (on a busy, shared machine the wall "
+          "time includes waiting for a core; the CPU time is what an idle core needs)")
+    print(f"{'nb':<3} {'explorer':<30} {'slider':<17} {'callback ms':>11} {'CPU ms':>7} "
+          f"{'render ms':>10} {'ratio':>6} {'PNG kB':>7}  {'CSS size':<16} {'<150 ms':<7}")
+    for notebook, name, key, total, render, ratio, kb, size, cpu in rows:
         ok = "yes" if total < TARGET_MS else "NO"
-        print(f"{notebook:<3} {name:<28} {key:<17} {total:>11.0f} {render:>10.0f} {ratio:>6.2f} "
-              f"{kb:>7.0f}  {size:<16} {ok:<7}")
+        print(f"{notebook:<3} {name:<30} {key:<17} {total:>11.0f} {cpu:>7.0f} {render:>10.0f} "
+              f"{ratio:>6.2f} {kb:>7.0f}  {size:<16} {ok:<7}")
     slow = [r for r in rows if r[3] >= TARGET_MS]
     print(f"{len(rows) - len(slow)} of {len(rows)} explorers answer under {TARGET_MS:.0f} ms")
     return 0

@@ -251,10 +251,11 @@ class Scenario:
         merged = {**dict(self.params), **params}
         controller = merged.pop("controller", "pure_pursuit")
         replan = merged.pop("replan", self.replan)
+        time_limit = merged.pop("time_limit", self.time_limit)
         path = self.plan if self.waypoints is None else _PlanLike(self.global_waypoints)
         return simulate(path, start_pose=self.start_pose,
                         controller=controller, gridmap=self.gridmap, obstacles=self.obstacles,
-                        replan=replan, time_limit=self.time_limit, **merged)
+                        replan=replan, time_limit=time_limit, **merged)
 
     def with_params(self, **params) -> Scenario:
         """A copy whose base parameters are updated with ``params``."""
