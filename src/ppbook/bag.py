@@ -156,7 +156,7 @@ def costmap_to_occupancy(cost) -> np.ndarray:
         A :class:`ppbook.costmap.Costmap`'s ``cost``.
 
     >>> costmap_to_occupancy([0, 128, 253, 254, 255]).tolist()
-    [0, 49, 99, 100, -1]
+    [0, 50, 99, 100, -1]
     """
     c = np.asarray(cost, dtype=np.int64)
     out = np.round(c * 98.0 / 252.0).astype(np.int64)

@@ -90,7 +90,7 @@ def pursuit_curvature(dy, lookahead):
     lookahead : float
         Distance L to the target [m], > 0.
 
-    >>> pursuit_curvature(0.1, 0.2)
+    >>> round(pursuit_curvature(0.1, 0.2), 9)
     5.0
     """
     return 2.0 * dy / (lookahead * lookahead)
@@ -109,7 +109,7 @@ def law_gain(speed, lookahead, law="textbook"):
     law : {"textbook", "seed"}
         The control law.
 
-    >>> law_gain(0.2, 0.2, "seed"), round(law_gain(0.2, 0.2, "textbook"), 9)
+    >>> round(law_gain(0.2, 0.2, "seed"), 9), round(law_gain(0.2, 0.2, "textbook"), 9)
     (50.0, 10.0)
     """
     g = speed if law == "textbook" else 1.0
@@ -129,8 +129,8 @@ def curvature_regulated_speed(speed, curvature, min_radius):
     min_radius : float
         ``regulated_min_radius`` [m].
 
-    >>> curvature_regulated_speed(0.2, 2.0, 0.9)      # radius 0.5 m < 0.9 m
-    0.1111111111111111
+    >>> round(curvature_regulated_speed(0.2, 2.0, 0.9), 6)      # radius 0.5 m < 0.9 m
+    0.111111
     """
     if curvature != 0.0:
         radius = 1.0 / abs(curvature)
