@@ -24,7 +24,8 @@ os.environ.setdefault("MPLBACKEND", "Agg")
 import ppbook as pp  # noqa: E402
 from ppbook import lessons  # noqa: E402
 from ppbook.widgets import _common  # noqa: E402
-from ppbook.widgets import control, interpolation, maps, overview, planning  # noqa: E402
+from ppbook.widgets import (avoidance, control, experiments, interpolation, maps,  # noqa: E402
+                            overview, planning, replanner)
 
 REPEAT = 7
 TARGET_MS = 150.0
@@ -41,13 +42,19 @@ def explorers():
     yield "00", "lookahead_explorer (plan on map)", overview.lookahead_explorer(plan00, gridmap), "lookahead"
     yield "01", "costmap_explorer", maps.costmap_explorer(gridmap), "inflation_radius"
     yield "01", "planner_explorer", planning.planner_explorer(costmap, (-5.5, -4.5), (6.5, 7.0)), "cost_weight"
+    yield "01", "inflation_planner_explorer", planning.inflation_planner_explorer(
+        gridmap, (-5.5, -4.5), (6.5, 7.0)), "cost_weight"
     yield "01", "trace_explorer", planning.trace_explorer(small, (0, 0), (24, 16)), "step"
     yield "02", "triple_explorer", interpolation.triple_explorer(), "y1"
     yield "02", "density_explorer", interpolation.density_explorer(plan02.waypoints), "lookahead"
+    yield "03", "geometry_explorer (avoidance)", avoidance.geometry_explorer(), "d"
+    yield "03", "case_explorer", avoidance.case_explorer(), "b"
+    yield "04", "replanner_explorer", replanner.replanner_explorer(), "x"
     yield "05", "geometry_explorer", control.geometry_explorer(), "bearing_deg"
     yield "05", "law_explorer (L path)", control.law_explorer(lessons.l_path()), "lookahead"
     yield "07", "gains_explorer", control.gains_explorer(lessons.L_PATH_WAYPOINTS), "kp"
     yield "07", "law_explorer (map path)", control.law_explorer(local07), "lookahead"
+    yield "08", "experiment_explorer", experiments.experiment_explorer("default_obstacle"), "s"
 
 
 def _two_values(widget):
@@ -74,14 +81,15 @@ def measure(box, key):
 
     widget = box.controls[key]
     a, b = _two_values(widget)
-    totals, per_call = [], []
+    totals, per_call, cpu = [], [], []
     _common.figure_png = timed
     try:
         for i in range(REPEAT):
             renders.clear()
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             widget.value = b if i % 2 == 0 else a
             totals.append(time.perf_counter() - t0)
+            cpu.append(time.process_time() - c0)
             per_call.append(sum(renders))
             if box.last_error is not None:
                 raise box.last_error
@@ -90,22 +98,24 @@ def measure(box, key):
     image = box.figures.children[0]
     size = f"{image.layout.width} x {image.layout.height}"
     return (1e3 * statistics.median(totals), 1e3 * statistics.median(per_call),
-            len(image.value) / 1e3, size)
+            len(image.value) / 1e3, size, 1e3 * statistics.median(cpu))
 
 
 def main() -> int:
     rows = []
     for notebook, name, box, key in explorers():
-        total, render, kb, size = measure(box, key)
-        rows.append((notebook, name, key, total, render, total / render, kb, size))
+        total, render, kb, size, cpu = measure(box, key)
+        rows.append((notebook, name, key, total, render, total / render, kb, size, cpu))
     print(f"explorer latency: slider move -> new PNG (median of {REPEAT}); baseline = bare "
           f"matplotlib render of the same figure, same process; pixel ratio {_common.PIXEL_RATIO}")
-    print(f"{'nb':<3} {'explorer':<28} {'slider':<17} {'callback ms':>11} {'render ms':>10} "
-          f"{'ratio':>6} {'PNG kB':>7}  {'CSS size':<16} {'<150 ms':<7}")
-    for notebook, name, key, total, render, ratio, kb, size in rows:
+    print("CPU ms: the callback's CPU time in this process (on a busy, shared machine the wall "
+          "time includes waiting for a core; the CPU time is what an idle core needs)")
+    print(f"{'nb':<3} {'explorer':<30} {'slider':<17} {'callback ms':>11} {'CPU ms':>7} "
+          f"{'render ms':>10} {'ratio':>6} {'PNG kB':>7}  {'CSS size':<16} {'<150 ms':<7}")
+    for notebook, name, key, total, render, ratio, kb, size, cpu in rows:
         ok = "yes" if total < TARGET_MS else "NO"
-        print(f"{notebook:<3} {name:<28} {key:<17} {total:>11.0f} {render:>10.0f} {ratio:>6.2f} "
-              f"{kb:>7.0f}  {size:<16} {ok:<7}")
+        print(f"{notebook:<3} {name:<30} {key:<17} {total:>11.0f} {cpu:>7.0f} {render:>10.0f} "
+              f"{ratio:>6.2f} {kb:>7.0f}  {size:<16} {ok:<7}")
     slow = [r for r in rows if r[3] >= TARGET_MS]
     print(f"{len(rows) - len(slow)} of {len(rows)} explorers answer under {TARGET_MS:.0f} ms")
     return 0

@@ -24,6 +24,7 @@ from typing import NamedTuple
 import numpy as np
 
 from .errors import ParameterError, finite_numbers, require
+from .replanner import REPLANNER_STOPS
 from .robot import arc_step
 
 class Tick(NamedTuple):
@@ -52,17 +53,28 @@ class Tick(NamedTuple):
     odom_yaw: float
 
 
+class Sensing(NamedTuple):
+    """What the loop senses and decides with when replanning (None without the replanner)."""
+
+    lidar: object
+    """The :class:`ppbook.lidar.Lidar` scanning every tick."""
+    planner: object
+    """The replanner (:class:`ppbook.replanner.Replanner` or ``CostmapReplanner``)."""
+    monitor: object = None
+    """The :class:`ppbook.replanner.CollisionMonitor`, or None when it is off."""
+
+
 COLUMNS = Tick._fields
 _INT_COLUMNS = ("target_index", "mode", "return_index")
 _BOOL_COLUMNS = ("replan", "stop", "saturated")
-STOP_REASONS = ("goal", "time_limit", "collision", "left_map", "safety_stop", "stopped_obstacle",
-                "goal_blocked", "no_opening", "no_return_point", "no_path", "start_blocked")
+#: every stop reason: the loop's own and the replanner's (:data:`ppbook.replanner.REPLANNER_STOPS`)
+STOP_REASONS = ("goal", "time_limit", "collision", "left_map", "safety_stop", *REPLANNER_STOPS,
+                "start_blocked")
 #: columns of Run.events (the replanner's decisions)
 EVENT_COLUMNS = ("t", "event", "mode", "angle_deg", "window_center_deg", "window_half_deg", "x",
                  "y", "return_index", "detail")
 #: stop reasons after which the drive still coasts to rest (and may still collide)
-_SOFT_STOPS = ("goal", "safety_stop", "stopped_obstacle", "goal_blocked", "no_opening",
-               "no_return_point", "no_path")
+_SOFT_STOPS = ("goal", "safety_stop", *REPLANNER_STOPS)
 
 
 @dataclass(frozen=True, eq=False)
@@ -102,6 +114,9 @@ class Run:
         Index spans of ``local_waypoints`` appended by the replanner, in order.
     scans : np.ndarray (ticks, beams) float32 or None
         Every lidar scan, one per log row (None when the lidar was off).
+    costmap : Costmap or None
+        The planner's costmap when the path came from a Plan on one (the bag's
+        ``/global_costmap/costmap``).
     events : pandas.DataFrame
         The replanner's decisions (:data:`EVENT_COLUMNS`): time, event (``sighted, mode1, mode2,
         mode3, rejoined, replanned, stop``), mode, the chosen opening's angle and the scan window
@@ -123,6 +138,7 @@ class Run:
     segments: tuple = ()
     scans: np.ndarray | None = field(default=None, repr=False)
     events: object = field(default=None, repr=False)
+    costmap: object = field(default=None, repr=False)
 
     @property
     def appended(self) -> list:
@@ -160,8 +176,8 @@ class Run:
         return save_gif(self, path, stride=stride, fps=fps, **kwargs)
 
     def to_rosbag(self, path, **kwargs):
-        """Write the run as a ROS 2 bag folder (/odom, /cmd_vel, /tf, /waypoints_local, the global
-        plan, /scan): see :func:`ppbook.bag.to_rosbag` (needs the ``bag`` extra, ``rosbags``)."""
+        """Write the run as a ROS 2 bag folder (mcap by default; /odom, /cmd_vel, /tf, /map,
+        /plan, /scan ...): see :func:`ppbook.bag.to_rosbag` (needs the ``bag`` extra)."""
         from .bag import to_rosbag
 
         return to_rosbag(self, path, **kwargs)
@@ -231,12 +247,10 @@ def _local_path(path, p):
     so ``method="smooth"`` keeps its clearance guarantee)."""
     local, waypoints = _as_path(path)
     if local is None:
-        from .costmap import Costmap
         from .interpolation import interpolate
 
-        source = getattr(path, "source", None)
-        costmap = source if isinstance(source, Costmap) else None
-        local = np.asarray(interpolate(waypoints, **asdict(p.interpolation), costmap=costmap),
+        local = np.asarray(interpolate(waypoints, **asdict(p.interpolation),
+                                       costmap=_plan_costmap(path)),
                            dtype=float)
     _check_path(local)
     return local, waypoints
@@ -313,7 +327,7 @@ def simulate(path, *, start_pose=None, controller=None, gridmap=None, obstacles=
     -------
     Run
     """
-    from .config import Params
+    from .config import Params, warn_ignored
     from .controllers import make_controller
     from .world import World, check_obstacles
 
@@ -322,6 +336,7 @@ def simulate(path, *, start_pose=None, controller=None, gridmap=None, obstacles=
             f"{type(params).__name__}")
     top = {k: v for k, v in (("controller", controller), ("replan", replan)) if v is not None}
     p = Params.build(params, **overrides, **top)
+    warn_ignored(p, [*overrides, *(params if isinstance(params, dict) else ())])
     controller = p.controller
     obstacles = check_obstacles(obstacles)
     local, waypoints = _local_path(path, p)
@@ -363,7 +378,7 @@ def simulate(path, *, start_pose=None, controller=None, gridmap=None, obstacles=
         else:
             planner = Replanner(local, p.replanner, **common)
         monitor = CollisionMonitor(p.replanner, robot, p.lidar) if p.replanner.collision_monitor else None
-        sensing = (lidar, planner, monitor)
+        sensing = Sensing(lidar, planner, monitor)
     speeds = (speed, min(speed, p.pure_pursuit.speed_replan))
     rows, reason, scans, chunks = _loop(ctrl, start, robot, dt, time_limit, world, sensing, speeds,
                                         p.pure_pursuit.release_passed_target)
@@ -381,7 +396,7 @@ def simulate(path, *, start_pose=None, controller=None, gridmap=None, obstacles=
     for c in chunks:
         spans.append((first, first + len(c) - 1))
         first += len(c)
-    events = pd.DataFrame(sensing[1].events if sensing else [],
+    events = pd.DataFrame(sensing.planner.events if sensing is not None else [],
                           columns=EVENT_COLUMNS)
     metrics = run_metrics(df, local, reason, dt=dt, world=world,
                           segments=[local, *chunks], events=events)
@@ -389,11 +404,22 @@ def simulate(path, *, start_pose=None, controller=None, gridmap=None, obstacles=
                controller=controller, start_pose=start, time_limit=time_limit, gridmap=gridmap,
                obstacles=obstacles, local_waypoints=vector, segments=tuple(spans),
                scans=None if scans is None else np.asarray(scans, dtype=np.float32),
-               events=events)
+               events=events, costmap=_plan_costmap(path))
+
+
+def _plan_costmap(path):
+    """The Plan's costmap (its ``source``), or None."""
+    from .costmap import Costmap
+
+    source = getattr(path, "source", None)
+    return source if isinstance(source, Costmap) else None
 
 
 def _loop(ctrl, start, robot, dt, time_limit, world, sensing, speeds, release_rule):
     """The per-tick loop; returns (rows, stop_reason, scans or None, appended chunks).
+
+    ``ctrl`` is any :class:`ppbook.controllers.Controller`; ``sensing`` a :class:`Sensing`
+    record (None without the replanner); ``speeds`` the cruise speeds (normal, replanning).
 
     Per tick: collision and map checks, then (with the replanner) a scan, the replanner's
     update applied to the controller, the controller's command, the collision monitor, the
@@ -411,10 +437,10 @@ def _loop(ctrl, start, robot, dt, time_limit, world, sensing, speeds, release_ru
     if noisy:
         noise = np.random.default_rng(robot.seed).standard_normal((n_max, 2)).tolist()
     checks = world.static is not None or bool(world.obstacles)
-    lidar, planner, monitor = sensing if sensing else (None, None, None)
+    lidar, planner, monitor = sensing if sensing is not None else Sensing(None, None)
     scans = [] if lidar else None
     chunks = []
-    ctrl.release_passed = release_rule == "always"
+    ctrl.configure(speed=speeds[0], release_passed=release_rule == "always")
     mode, replanning, return_index = 0, False, -1
     va = wa = 0.0
     rows = []
@@ -439,9 +465,9 @@ def _loop(ctrl, start, robot, dt, time_limit, world, sensing, speeds, release_ru
             if upd.follow is not None:
                 ctrl.follow(*upd.follow)
             mode, replanning, return_index = upd.mode, upd.replan, upd.return_index
-            ctrl.lookahead_override = upd.lookahead
-            ctrl.speed = speeds[1] if replanning else speeds[0]
-            ctrl.release_passed = release_rule == "always" or (release_rule == "replan" and replanning)
+            ctrl.configure(speed=speeds[1] if replanning else speeds[0], lookahead=upd.lookahead,
+                           release_passed=release_rule == "always"
+                           or (release_rule == "replan" and replanning))
             if upd.stop is not None:
                 reason, stopped = upd.stop, True
         if not stopped:
