@@ -24,7 +24,7 @@ os.environ.setdefault("MPLBACKEND", "Agg")
 import ppbook as pp  # noqa: E402
 from ppbook import studies as st  # noqa: E402
 from ppbook.widgets import _common  # noqa: E402
-from ppbook.widgets import control, interpolation, maps, planning  # noqa: E402
+from ppbook.widgets import control, experiments, interpolation, maps, planning  # noqa: E402
 
 REPEAT = 7
 TARGET_MS = 150.0
@@ -48,6 +48,7 @@ def explorers():
     yield "05", "law_explorer (L path)", control.law_explorer(st.l_path()), "lookahead"
     yield "07", "gains_explorer", control.gains_explorer(st.L_PATH_WAYPOINTS), "kp"
     yield "07", "law_explorer (map path)", control.law_explorer(local07), "lookahead"
+    yield "08", "experiment_explorer", experiments.experiment_explorer(), "s"
 
 
 def _two_values(widget):
