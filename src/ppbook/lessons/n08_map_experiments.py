@@ -167,6 +167,18 @@ def strategy_params(strategy: str, variant: str = VARIANT) -> dict:
     return {"strategy": strategy, "variant": variant}
 
 
+def obstacle_count(name) -> int:
+    """Number of obstacles of a registered scenario (or a Scenario).
+
+    Parameters
+    ----------
+    name : str or Scenario
+    """
+    from ..scenario import get_scenario
+
+    return len(get_scenario(name).obstacles)
+
+
 def _key(params: dict) -> tuple:
     return tuple(sorted(params.items()))
 
@@ -386,7 +398,8 @@ class Comparison:
     strategies: tuple
 
     def summary(self):
-        """The table a student reads: per experiment and strategy, own schedule and one speed."""
+        """The table a student reads: per experiment and strategy, with each strategy's own speed
+        rule, and the time at one speed."""
         t = self.table
         own = t.xs("own", level="schedule")[["stop", "time [s]", "driven [m]", "min clearance [m]",
                                              "slow [s]"]]
@@ -395,13 +408,22 @@ class Comparison:
 
     def time_gap(self, slow: str = "modes", fast: str = "costmap"):
         """How much of the time gap between two strategies the speed rule explains, per
-        experiment both finish: gap with each own speed rule [s], at one speed [s], and the
-        share of the gap that disappears at one speed [%]."""
+        experiment with obstacles both finish: gap with each own speed rule [s], at one speed
+        [s], the share of the gap that disappears at one speed [%] (negative: equalising the
+        speed widens it), and each strategy's time at ``speed_replan`` [s].
+
+        Parameters
+        ----------
+        slow, fast : str
+            The two strategies (the gap is ``slow`` − ``fast``).
+        """
         import pandas as pd
 
         t = self.table
         rows = {}
         for name in dict.fromkeys(t.index.get_level_values("experiment")):
+            if not obstacle_count(name):
+                continue
             try:
                 a = {s: t.loc[(name, slow, s)] for s in SCHEDULES}
                 b = {s: t.loc[(name, fast, s)] for s in SCHEDULES}
@@ -778,7 +800,6 @@ def findings(comp=None, fam=None, segments=None, corridor=None):
         f"{other} fails where the modes reach the goal in {worse}, reaches it where they fail in "
         f"{better}, of {len(pairs)} missions"))
     gap = comp.time_gap("modes", other)
-    gap = gap.drop(index=[n for n in gap.index if n not in obst])
     for key, sched in (("costmap_sooner_as_is", "own"), ("costmap_sooner_one_speed", "one speed")):
         saved = [1 - t.loc[(n, other, sched), "time [s]"] / t.loc[(n, "modes", sched), "time [s]"]
                  for n in gap.index]
@@ -806,6 +827,6 @@ def findings(comp=None, fam=None, segments=None, corridor=None):
 
 __all__ = ["CLAIMS", "EXPERIMENTS", "FAMILIES", "STRATEGIES", "SCHEDULES", "SEED_TIMES_7_2",
            "SEGMENT_LENGTHS", "Comparison", "comparison", "corridor_clearance", "families",
-           "family", "family_summary", "findings", "local_path", "mode_times", "moved",
+           "family", "family_summary", "findings", "local_path", "mode_times", "moved", "obstacle_count",
            "peaks_at_transitions", "place", "proportionality", "refused_returns", "run",
            "segment_length_study", "strategy_params", "timing_table", "turn_after"]
