@@ -91,13 +91,19 @@ def test_families_are_reproducible_feasible_and_on_the_path():
         n08.family("default_obstacle")
 
 
-def test_a_closed_corridor_is_not_feasible():
-    local = n08.local_path("alt2_corridor")
-    sc = pp.get_scenario("alt2_corridor")
+def test_a_covered_goal_is_not_feasible():
     from dataclasses import replace
 
-    wall = n08.place(local, 6.7, (0.4, 2.6))
-    assert not n08._feasible(replace(sc, obstacles=(wall,)))
+    from ppbook.geometry import polyline_lengths
+
+    sc = pp.get_scenario("alt2_test1")
+    local = n08.local_path(sc)
+    over_goal = n08.place(local, float(polyline_lengths(local)[-1]), 0.8)
+    assert not n08._feasible(replace(sc, obstacles=(over_goal,)))
+    # a box across the corridor leaves the way through the rooms: feasible
+    corridor = pp.get_scenario("alt2_corridor")
+    across = n08.place(n08.local_path(corridor), 6.7, (0.4, 2.6))
+    assert n08._feasible(replace(corridor, obstacles=(across,)))
 
 
 # --------------------------------------------------------------------------- studies
