@@ -120,10 +120,11 @@ def test_modes_reach_the_designed_goals(comp):
 def test_one_speed_schedule_removes_most_of_the_gap(comp):
     gap = comp.time_gap()
     own, one = gap.columns[0], gap.columns[1]
-    assert len(gap) >= 5
+    assert "default_no_obstacle" not in gap.index and len(gap) >= 5
+    same_way = gap.drop(index="alt2_corridor")            # the corridor's routes differ
     # with each strategy's own speed rule the modes are slower; at one speed the gap shrinks
-    assert (gap[own] > 0).all()
-    assert (gap[one].abs() < gap[own].abs()).all()
+    assert (same_way[own] > 0).all()
+    assert (same_way[one].abs() < same_way[own].abs()).all()
     explained = gap["explained by the speed rule [%]"]
     assert np.allclose(explained, 100 * (gap[own] - gap[one]) / gap[own])
     # the modes spend longer at speed_replan than the costmap strategy in every case
@@ -185,8 +186,11 @@ def test_segment_length_study(seg):
 def test_refused_return_is_the_segment_test(seg):
     info = n08.refused_returns(seg.attrs["runs"][3.0], k=1)
     # the crossing waypoint is clear; the segment to it is not (the bubble), from the waypoint
-    assert info["waypoint's clearance to the scan [m]"] > info["bubble (clearance) [m]"]
-    assert info["segment's clearance to the scan [m]"] < info["bubble (clearance) [m]"]
+    bubble = info["bubble (clearance) [m]"]
+    assert info["waypoint's clearance to the scan [m]"] > bubble
+    assert info["segment's clearance, from the mode-2 waypoint [m]"] < bubble
+    # the reading that closes it lies outside the lateral window the opening was searched in
+    assert not info["point in the window"]
     with pytest.raises(pp.ParameterError, match="mode-2 segments"):
         n08.refused_returns(seg.attrs["runs"][3.0], k=50)
 

@@ -672,10 +672,13 @@ def segment_length_study(lengths=SEGMENT_LENGTHS, *, variant: str = VARIANT):
 
 
 def refused_returns(r, k: int = 1):
-    """Why the ``k``-th mode-2 segment (0: the first) of a modes run, though it crosses the
-    original path past the obstruction, gave no return point: for the first crossing, the probe's
-    test (the candidate waypoint's clearance and the clearance of the segment from the mode-2
-    waypoint to it, against the bubble) from the run's own scan and events. Returns a dict.
+    """Why the ``k``-th mode-2 segment (0: the first) of a modes run crosses the original path
+    past the obstruction and yet gives no return point, from the run's own scan and events.
+
+    For the first crossing: the waypoint's clearance to the scan, the clearance of the segment
+    to it (from the mode-2 waypoint, as the return test measures it) against the bubble, the
+    nearest scan point, its bearing and whether it lies in the lateral window the opening (and
+    its bubble) was searched in. Returns a dict.
 
     Parameters
     ----------
@@ -692,8 +695,8 @@ def refused_returns(r, k: int = 1):
     ev = r.events[r.events["event"].isin(["mode1", "mode2"])].reset_index(drop=True)
     require(len(ev) > k + 1, f"the run has {len(ev) - 1} mode-2 segments; pick k < {len(ev) - 1}")
     start, end = ev.loc[k, ["x", "y"]].to_numpy(float), ev.loc[k + 1, ["x", "y"]].to_numpy(float)
-    t = float(ev.loc[k + 1, "t"])
-    tick = int(round(t / r.params.sim.dt))
+    decision = ev.loc[k + 1]
+    tick = int(round(float(decision["t"]) / r.params.sim.dt))
     row = r.log.iloc[tick]
     x, y, yaw = float(row["odom_x"]), float(row["odom_y"]), float(row["odom_yaw"])
     ranges = r.scans[tick].astype(float)
@@ -708,17 +711,27 @@ def refused_returns(r, k: int = 1):
                            & (along[1:] <= np.hypot(*(end - start))))
     require(len(cross) > 0, f"mode-2 segment {k} does not cross the original path")
     j = int(cross[0] + 1)
-    seg_clear = _segment_clearance(start, path[j], pts)
-    d = np.hypot(*(pts - np.array([x, y])).T)
-    near = int(np.argmin(d))
-    return {"decided at [s]": t, "segment from": tuple(start.round(2)), "to": tuple(end.round(2)),
-            "crosses the path at": tuple(path[j].round(2)), "waypoint index": j,
-            "waypoint's clearance to the scan [m]": float(cKDTree(pts).query(path[j])[0]),
-            "segment's clearance to the scan [m]": float(seg_clear),
+    robot = np.array([x, y])
+    ray = robot + (path[j] - start)
+    seg = np.vstack([start, path[j]])
+    ab = seg[1] - seg[0]
+    lam = np.clip(((pts - seg[0]) @ ab) / float(ab @ ab), 0.0, 1.0)
+    near = int(np.argmin(np.hypot(*(seg[0] + lam[:, None] * ab - pts).T)))
+    bearing = math.degrees(math.atan2(pts[near, 1] - y, pts[near, 0] - x) - yaw)
+    bearing = (bearing + 180.0) % 360.0 - 180.0
+    centre, half = float(decision["window_center_deg"]), float(decision["window_half_deg"])
+    return {"decided at [s]": round(float(decision["t"]), 2),
+            "segment from": tuple(map(float, start.round(2))), "to": tuple(map(float, end.round(2))),
+            "crosses the path at": tuple(map(float, path[j].round(2))),
+            "waypoint's clearance to the scan [m]": round(float(cKDTree(pts).query(path[j])[0]), 3),
+            "segment's clearance, from the mode-2 waypoint [m]": round(_segment_clearance(start, path[j], pts), 3),
+            "same line's clearance, from the robot [m]": round(_segment_clearance(robot, ray, pts), 3),
             "bubble (clearance) [m]": float(r.params.replanner.clearance),
-            "nearest scan point": tuple(pts[near].round(2)),
-            "its range from the robot [m]": float(d[near]),
-            "robot to the mode-2 waypoint [m]": float(np.hypot(*(start - np.array([x, y]))))}
+            "nearest scan point": tuple(map(float, pts[near].round(2))),
+            "its range from the robot [m]": round(float(np.hypot(*(pts[near] - robot))), 3),
+            "its bearing [°, robot frame]": round(bearing, 1),
+            "lateral window searched [°]": f"{centre - half:g} to {centre + half:g}",
+            "point in the window": bool(abs((bearing - centre + 180) % 360 - 180) <= half)}
 
 
 # ------------------------------------------------------------------------------ findings

@@ -7,13 +7,16 @@ from __future__ import annotations
 
 import numpy as np
 
-#: widest figure [in] at dpi 100 that fits JupyterLab's output area (968 px) unshrunk
-MAX_WIDTH_IN = 9.6
+#: widest figure [in] at dpi 100 that fits JupyterLab's output area (968 px) with the inline
+#: backend's tight bounding box
+MAX_WIDTH_IN = 9.4
 
 
 def _extent(run, margin=0.8):
-    pts = [np.asarray(run.path), run.log[["x", "y"]].to_numpy(), *run.appended]
-    pts += [np.atleast_2d(ob.center) for ob in run.obstacles]
+    """The region of the avoidance: obstacles and appended paths (the whole run without them)."""
+    pts = [np.atleast_2d(ob.center) for ob in run.obstacles] + list(run.appended)
+    if not pts:
+        pts = [np.asarray(run.path), run.log[["x", "y"]].to_numpy()]
     p = np.vstack(pts)
     return p.min(axis=0) - margin, p.max(axis=0) + margin
 
@@ -27,9 +30,11 @@ def _shared_legend(fig, axes, ncols=4):
                fontsize="small", frameon=False)
 
 
-def plot_runs(runs, titles, *, ncols=None, width=MAX_WIDTH_IN, same_limits=True):
-    """Runs side by side (figure 4.12 each) on equal axes, one legend below with every entry any
-    panel has; the height follows the panels' aspect, so no blank bands. Returns the Axes.
+def plot_runs(runs, titles, *, ncols=None, width=MAX_WIDTH_IN, same_limits=True,
+              max_panel_height=4.6):
+    """Runs side by side (figure 4.12 each) on equal axes around the avoidance (obstacles and
+    replanned paths), one legend below with every entry any panel has; the size follows the
+    panels' aspect, so no blank bands. Returns the Axes.
 
     Parameters
     ----------
@@ -43,6 +48,8 @@ def plot_runs(runs, titles, *, ncols=None, width=MAX_WIDTH_IN, same_limits=True)
         Figure width [in] (9.6 in = 960 px at dpi 100).
     same_limits : bool
         Every panel shows the union of the runs' extents (the same scale for a comparison).
+    max_panel_height : float
+        Tallest panel [in]; a taller region makes the figure narrower instead.
     """
     import matplotlib.pyplot as plt
 
@@ -57,9 +64,11 @@ def plot_runs(runs, titles, *, ncols=None, width=MAX_WIDTH_IN, same_limits=True)
         hi = np.max([b[1] for b in boxes], axis=0)
         boxes = [(lo, hi)] * n
     aspect = max((hi[1] - lo[1]) / (hi[0] - lo[0]) for lo, hi in boxes)
-    panel_w = width / ncols
-    panel_h = min(panel_w * aspect, 6.0) + 0.45            # the title
-    fig, axes = plt.subplots(nrows, ncols, figsize=(width, panel_h * nrows + 0.6),
+    frame = 0.75                                           # axis labels and ticks [in]
+    panel_w = width / ncols - frame
+    panel_h = min(panel_w * aspect, max_panel_height)
+    width = min(width, ncols * (panel_h / aspect + frame))  # tall panels: no blank bands
+    fig, axes = plt.subplots(nrows, ncols, figsize=(width, (panel_h + 0.75) * nrows + 0.55),
                              layout="constrained", squeeze=False)
     flat = axes.ravel()
     for ax, r, title, (lo, hi) in zip(flat, runs, titles, boxes):
@@ -129,9 +138,9 @@ def plot_time_gap(gap, ax=None):
            color="tab:orange")
     ax.bar(x + 0.2, gap[one].astype(float), 0.4, label="one speed throughout", color="tab:blue")
     ax.axhline(0.0, color="0.4", lw=0.8)
-    ax.set_xticks(x, list(gap.index))
-    ax.set_ylabel(own.split(",")[0] + " [s]")
-    ax.legend(loc="upper left", bbox_to_anchor=(1.0, 1.0), fontsize="small", frameon=False)
+    ax.set_xticks(x, [n.replace("_", " ") for n in gap.index])
+    ax.set_ylabel("time gap, " + own.split(",")[0] + " [s]")
+    ax.figure.legend(loc="outside upper center", ncols=2, fontsize="small", frameon=False)
     return ax
 
 
