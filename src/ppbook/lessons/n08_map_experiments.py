@@ -819,8 +819,12 @@ def findings(comp=None, fam=None, segments=None, corridor=None):
         col = [c for c in gap.columns if (sched == "own") == c.endswith("own rules [s]")][0]
         detail = (f"{len(saved)} cases; gap modes − {other} {gap[col].min():.1f}..{gap[col].max():.1f} s")
         if sched == "one speed":
-            detail += (f"; the speed rule explains {gap['explained by the speed rule [%]'].min():.0f}-"
-                       f"{gap['explained by the speed rule [%]'].max():.0f} % of the gap")
+            same = [n for n in gap.index if abs(t.loc[(n, "modes", "own"), "driven [m]"]
+                                                / t.loc[(n, other, "own"), "driven [m]"] - 1) < 0.1]
+            share = gap.loc[same, "explained by the speed rule [%]"]
+            if len(share):
+                detail += (f"; where both drive the same way round ({len(same)} cases) the speed "
+                           f"rule explains {share.min():.0f}-{share.max():.0f} % of the gap")
         out.append(_claim(key).test(float(np.median(saved)) if saved else math.nan, detail))
     n_runs = len(t) + len(fam) + len(corridor) + len(segments)
     hits = (int(t["collided"].astype(bool).sum()) + int(fam["collided"].astype(bool).sum())
