@@ -54,7 +54,7 @@ def explorers():
     yield "05", "law_explorer (L path)", control.law_explorer(lessons.l_path()), "lookahead"
     yield "07", "gains_explorer", control.gains_explorer(lessons.L_PATH_WAYPOINTS), "kp"
     yield "07", "law_explorer (map path)", control.law_explorer(local07), "lookahead"
-    yield "08", "experiment_explorer", experiments.experiment_explorer("default_obstacle"), "s"
+    yield "08", "experiment_explorer", experiments.experiment_explorer(), "s"
 
 
 def _two_values(widget):

@@ -111,7 +111,8 @@ def test_every_named_departure_is_recorded_whole():
 def test_a_departure_with_a_parameter_names_its_default():
     records = {d.key: d for d in all_departures()}
     assert records["detection_rule"].parameter == "detection='footprint'"
-    assert records["pid_goal_heading"].parameter == ""
+    assert records["pid_goal_heading"].parameter == "goal_heading='next'"
+    assert records["seed_target_last_waypoint"].parameter == ""
 
 
 def test_straight_path_refuses_bad_lengths():

@@ -38,6 +38,8 @@ LAWS = ("textbook", "seed")
 TARGETS = ("seed", "sequential", "continuous")
 CONTROLLERS = ("pure_pursuit", "regulated_pure_pursuit", "pid", "lateral_pid")
 RELEASE_RULES = ("replan", "never", "always")
+#: the heading rules of the go-to-goal controller's pose goals (GoToGoalParams.goal_heading)
+GOAL_HEADINGS = ("next", "incoming", "bisector")
 
 
 @runtime_checkable
@@ -355,6 +357,9 @@ class GoToGoalParams:
         Goal reached when ρ < this [m] (0.05) ...
     pid_angular_tolerance : float
         ... and then, after turning in place, the heading error is below this [rad] (3°).
+    goal_heading : {"next", "incoming", "bisector"}
+        The heading each pose goal asks for (:data:`GOAL_HEADINGS`): along the next segment,
+        along the segment that arrives at the goal, or their bisector.
     """
 
     kp: float = 3.0
@@ -364,8 +369,16 @@ class GoToGoalParams:
     pid_max_yaw_rate: float = 1.0
     pid_linear_tolerance: float = 0.05
     pid_angular_tolerance: float = math.radians(3.0)
+    goal_heading: str = departs(
+        "next", key="pid_goal_heading", what="the heading of each go-to-goal pose",
+        seed="diff_drive's go-to-goal PID driven through the waypoints; headings not stated (5.11)",
+        ppbook="each waypoint's heading points along the next segment (the last keeps the final one)",
+        why="diff_drive needs a pose goal; the seed does not say which heading it sent",
+        notebooks=("07",))
 
     def __post_init__(self):
+        require(self.goal_heading in GOAL_HEADINGS,
+                f"goal_heading must be one of {GOAL_HEADINGS}, got {self.goal_heading!r}")
         for name in ("kp", "ka", "kb"):
             require(is_finite_number(getattr(self, name)),
                     f"{name} must be a finite number, got {getattr(self, name)!r}")
@@ -834,30 +847,32 @@ class RegulatedPurePursuit(_Tracker):
         return v, v * curvature
 
 
-def _pose_goals(px, py, first, last):
-    """diff_drive pose goals for path points first+1..last: (x, y, heading, index) each, the
-    heading along the next distinct segment (the last goal keeps its incoming heading)."""
+def _pose_goals(px, py, first, last, rule="next"):
+    """diff_drive pose goals for path points first+1..last: (x, y, heading, index) each. The
+    heading (``rule``, :data:`GOAL_HEADINGS`) is along the next distinct segment ("next"; the
+    last goal keeps its incoming heading), along the incoming one ("incoming"), or the bisector
+    of the two ("bisector")."""
     goals = []
     for k in range(first + 1, last + 1):
         if goals and math.hypot(px[k] - goals[-1][0], py[k] - goals[-1][1]) < 1e-9:
             continue
+        i = k - 1
+        while i > first and math.hypot(px[k] - px[i], py[k] - py[i]) < 1e-9:
+            i -= 1
+        incoming = math.atan2(py[k] - py[i], px[k] - px[i])
         j = k + 1
         while j <= last and math.hypot(px[j] - px[k], py[j] - py[k]) < 1e-9:
             j += 1
-        if j <= last:
-            heading = math.atan2(py[j] - py[k], px[j] - px[k])
+        following = math.atan2(py[j] - py[k], px[j] - px[k]) if j <= last else incoming
+        if rule == "incoming":
+            heading = incoming
+        elif rule == "bisector":
+            heading = math.atan2(math.sin(incoming) + math.sin(following),
+                                 math.cos(incoming) + math.cos(following))
         else:
-            heading = math.atan2(py[k] - py[k - 1], px[k] - px[k - 1])
+            heading = following
         goals.append((px[k], py[k], heading, k))
     return goals
-
-
-departure(
-    "pid_goal_heading", what="the heading of each go-to-goal pose",
-    seed="diff_drive's go-to-goal PID driven through the waypoints; headings not stated (5.11)",
-    ppbook="each waypoint's heading points along the next segment (the last keeps the final one)",
-    why="diff_drive needs a pose goal; the seed does not say which heading it sent",
-    notebooks=("07",))
 
 
 class GoToGoal:
@@ -875,7 +890,7 @@ class GoToGoal:
     def __init__(self, path, pid: GoToGoalParams, robot):
         self.px = [float(p[0]) for p in path]
         self.py = [float(p[1]) for p in path]
-        self.goals = _pose_goals(self.px, self.py, 0, len(self.px) - 1)
+        self.goals = _pose_goals(self.px, self.py, 0, len(self.px) - 1, pid.goal_heading)
         require(self.goals, "the path has no goal distinct from its start; give at least two "
                             "different points")
         self.final = self.goals[-1]
@@ -902,7 +917,7 @@ class GoToGoal:
         """Drive to the pose goals of local waypoints ``first+1..last`` from the next tick on."""
         require(0 <= first <= last < len(self.px),
                 f"span {first}..{last} is outside the {len(self.px)} local waypoints")
-        goals = _pose_goals(self.px, self.py, first, last)
+        goals = _pose_goals(self.px, self.py, first, last, self.p.goal_heading)
         self.goals = goals or [(self.px[last], self.py[last], 0.0, last)]
         self.goal = 0
 
