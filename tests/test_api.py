@@ -126,24 +126,12 @@ def _kwargs_calls():
             lambda: ppbook.planning.compare_planners(gm, (0.5, 0.5), (1.5, 1.5), bogus_name=1),
         "ppbook.compare_planners":
             lambda: ppbook.compare_planners(gm, (0.5, 0.5), (1.5, 1.5), bogus_name=1),
-        "ppbook.studies.offset_response":
-            lambda: ppbook.studies.offset_response(0.2, bogus_name=1),
         "ppbook.simulate": lambda: ppbook.simulate([[0, 0], [1, 0]], bogus_name=1),
         "ppbook.sim.simulate": lambda: ppbook.sim.simulate([[0, 0], [1, 0]], bogus_name=1),
         "ppbook.lidar.scan": lambda: ppbook.lidar.scan((0.0, 0.0, 0.0), bogus_name=1),
-        "ppbook.replan_studies.avoid": lambda: ppbook.replan_studies.avoid([], bogus_name=1),
         "ppbook.lessons.n04_replanner_modes.avoid":
             lambda: importlib.import_module("ppbook.lessons.n04_replanner_modes").avoid(
                 [], bogus_name=1),
-        "ppbook.lookahead_studies.cell_run":
-            lambda: ppbook.lookahead_studies.cell_run("l_path", bogus_name=1),
-        "ppbook.lookahead_studies.seed_figures":
-            lambda: ppbook.lookahead_studies.seed_figures(bogus_name=1),
-        "ppbook.lookahead_studies.simulate_scheduled":
-            lambda: ppbook.lookahead_studies.simulate_scheduled(ppbook.get_scenario("l_path"),
-                                                                bogus_name=1),
-        "ppbook.lookahead_studies.stopping_table":
-            lambda: ppbook.lookahead_studies.stopping_table((0.0,), bogus_name=1),
         "ppbook.lessons.n06_lookahead_and_tolerance_studies.cell_run":
             lambda: _n06().cell_run("l_path", bogus_name=1),
         "ppbook.lessons.n06_lookahead_and_tolerance_studies.seed_figures":

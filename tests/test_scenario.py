@@ -96,9 +96,11 @@ def test_register_scenario_hook(monkeypatch):
 
 
 def test_the_seeds_map_experiments_are_scenarios_too():
-    assert set(pp.list_experiments()) <= set(pp.list_scenarios())
+    from ppbook.scenario import SEED_EXPERIMENTS
+
+    assert set(SEED_EXPERIMENTS) <= set(pp.list_scenarios())
     scenario = pp.get_scenario("default_obstacle")
-    assert scenario.replan and scenario.obstacles == pp.get_experiment("default_obstacle").obstacles
+    assert scenario.replan and scenario.obstacles and scenario.plan is not None
 
 
 @pytest.fixture(scope="module")

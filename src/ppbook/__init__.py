@@ -49,7 +49,6 @@ _LAZY = {
     "InterpolationParams": "interpolation",
     "monotonicity_case": "interpolation",
     "interpolation_metrics": "interpolation",
-    "compare_methods": "interpolation",
     "RobotParams": "robot",
     "simulate": "sim",
     "Run": "sim",
@@ -62,8 +61,9 @@ _LAZY = {
     "RegulatedPurePursuitParams": "controllers",
     "GoToGoalParams": "controllers",
     "LateralPIDParams": "controllers",
-    "Finding": "findings",
-    "findings_table": "findings",
+    "Claim": "lessons",
+    "Finding": "lessons",
+    "findings_table": "lessons",
     "Box": "world",
     "Cylinder": "world",
     "World": "world",
@@ -73,17 +73,14 @@ _LAZY = {
     "get_scenario": "scenario",
     "register_scenario": "scenario",
     "sweep": "sweeps",
+    "load_rosbag": "bag",
     "make_env": "env",
-    "list_experiments": "experiments",
-    "get_experiment": "experiments",
 }
 _SUBMODULES = {
-    "analysis", "avoidance", "bag", "cli", "config", "controllers", "costmap", "departures",
-    "env", "exercises",
-    "experiments",
-    "files", "findings", "geometry", "interpolation", "lessons", "lidar", "lookahead_studies", "maps",
-    "metrics", "motion_metrics", "planning", "plots", "replan_studies", "replanner", "reroute",
-    "robot", "scenario", "sim", "studies", "sweeps", "widgets", "world",
+    "analysis", "bag", "cli", "config", "controllers", "costmap", "departures", "env", "exercises",
+    "files", "geometry", "interpolation", "lessons", "lidar", "maps", "metrics", "motion_metrics",
+    "planning", "plots", "replanner", "reroute", "robot", "scenario", "sim", "sweeps", "widgets",
+    "world",
 }
 
 __all__ = sorted(

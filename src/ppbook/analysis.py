@@ -478,7 +478,7 @@ def sampled_delay_margin(model: LinearModel, dt=0.05, max_steps=400) -> float:
 class ErrorResponse:
     """Lateral error after an initial offset, robot parallel to a straight line.
 
-    Produced by the linear models and, in :mod:`ppbook.studies`, from a simulated run, so
+    Produced by the linear models and, in :mod:`ppbook.lessons.n05_pure_pursuit_derivation`, from a simulated run, so
     both are measured with the same definitions.
 
     Attributes

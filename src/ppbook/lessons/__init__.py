@@ -480,18 +480,3 @@ def l_path(points_per_m: float = 60.0) -> np.ndarray:
 
     return np.asarray(interpolate(np.array(L_PATH_WAYPOINTS), points_per_m=points_per_m,
                                   method="linear"), dtype=float)
-
-
-# ------------------------------------------------------------------------------ transition
-
-_LEGACY = {f"findings_{n:02d}" for n in range(9)} | {
-    "lookahead_sweep", "MISSION", "QUERY_01", "BEST_TRIPLES_DEMO", "BURGER_HALF_WIDTH"}
-
-
-def __getattr__(name):
-    # the old one-module findings, until each notebook's module replaces its function
-    if name in _LEGACY:
-        from . import _legacy
-
-        return getattr(_legacy, name)
-    raise AttributeError(f"module 'ppbook.lessons' has no attribute {name!r}")
