@@ -9,6 +9,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
+import ppbook as pp
 from ppbook import ParameterError, controllers, lessons
 from ppbook.lessons import n07_pp_vs_pid as n07
 
@@ -98,23 +99,15 @@ def test_sensitivity_counts(studies):
     assert table.loc[("L path", n07.PP_TEXTBOOK), "parameters that matter"] == 1
 
 
-def test_goal_headings_swap_the_rule_and_restore_it():
-    original = controllers._pose_goals
-    px, py = [0.0, 2.0, 2.0], [0.0, 0.0, 2.0]
-    with n07.goal_headings("incoming"):
-        goals = controllers._pose_goals(px, py, 0, 2)
-    assert controllers._pose_goals is original
-    assert [round(g[2], 6) for g in goals] == [0.0, round(math.pi / 2, 6)]
-    assert round(original(px, py, 0, 2)[0][2], 6) == round(math.pi / 2, 6)   # ppbook: the next segment
-    with n07.goal_headings("bisector"):
-        assert controllers._pose_goals(px, py, 0, 2)[0][2] == pytest.approx(math.pi / 4)
-    with pytest.raises(ParameterError, match="goal heading"):
-        with n07.goal_headings("sideways"):
-            pass
-    with pytest.raises(RuntimeError):
-        with n07.goal_headings("incoming"):
-            raise RuntimeError
-    assert controllers._pose_goals is original
+def test_the_goal_heading_rules_give_their_headings():
+    px, py = [0.0, 1.0, 1.0], [0.0, 0.0, 1.0]
+    headings = {rule: controllers._pose_goals(px, py, 0, 2, rule)[0][2] for rule in n07.HEADINGS}
+    assert headings["next"] == pytest.approx(math.pi / 2)
+    assert headings["incoming"] == pytest.approx(0.0)
+    assert headings["bisector"] == pytest.approx(math.pi / 4)
+    assert set(n07.HEADINGS) == set(controllers.GOAL_HEADINGS)
+    with pytest.raises(ParameterError, match="goal_heading"):
+        pp.simulate([[0, 0], [1, 0]], controller="pid", goal_heading="sideways")
 
 
 def test_heading_table_the_ratio_depends_on_heading_and_kb(studies):

@@ -4,7 +4,7 @@
 The declared claims come first (:data:`CLAIMS`), then the studies, then :func:`findings`. No
 study reads the fast mode. The go-to-goal controller needs a heading for every pose goal; the
 seed does not say which it sent. ppbook's default (the next segment's heading, departure
-``pid_goal_heading``) is compared here with two alternatives, through :func:`goal_headings`.
+``pid_goal_heading``) is compared here with two alternatives, through the ``goal_heading`` parameter of the go-to-goal controller.
 
 >>> [c.key for c in CLAIMS][:2]
 ['faster', 'pp_one_parameter']
@@ -13,7 +13,6 @@ seed does not say which it sent. ppbook's default (the next segment's heading, d
 from __future__ import annotations
 
 import math
-from contextlib import contextmanager
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -92,50 +91,6 @@ def claim(key: str) -> Claim:
         if c.key == key:
             return c
     raise KeyError(f"notebook 07 declares no claim {key!r}; it has {[c.key for c in CLAIMS]}")
-
-
-# ------------------------------------------------------------------------------ goal headings
-
-
-def _with_headings(goals, px, py, first, rule):
-    if rule == "next":
-        return goals
-    out, prev = [], (px[first], py[first])
-    for gx, gy, h_next, k in goals:
-        h_in = math.atan2(gy - prev[1], gx - prev[0])
-        h = h_in if rule == "incoming" else math.atan2(math.sin(h_in) + math.sin(h_next),
-                                                       math.cos(h_in) + math.cos(h_next))
-        out.append((gx, gy, h, k))
-        prev = (gx, gy)
-    return out
-
-
-@contextmanager
-def goal_headings(rule="next"):
-    """Run the go-to-goal controller with another goal-heading rule inside a ``with`` block.
-
-    ppbook's controller gives each pose goal the next segment's heading (departure
-    ``pid_goal_heading``); this swaps the rule for the block and restores it after.
-
-    Parameters
-    ----------
-    rule : {"next", "incoming", "bisector"}
-        See :data:`HEADINGS`.
-    """
-    if rule not in HEADINGS:
-        raise ParameterError(f"goal heading rule must be one of {tuple(HEADINGS)}, got {rule!r}")
-    from .. import controllers
-
-    original = controllers._pose_goals
-
-    def pose_goals(px, py, first, last):
-        return _with_headings(original(px, py, first, last), px, py, first, rule)
-
-    controllers._pose_goals = pose_goals
-    try:
-        yield rule
-    finally:
-        controllers._pose_goals = original
 
 
 # ------------------------------------------------------------------------------ the comparison
@@ -299,14 +254,13 @@ def compare_controllers(waypoints=L_PATH_WAYPOINTS, *, lookahead=0.2, kp=3.0, ka
     p = Params.build()
     pid_speed = p.go_to_goal.pid_max_speed if pid_max_speed is None else float(pid_max_speed)
     common = {"gridmap": gridmap, "actuator_tau": actuator_tau}
-    with goal_headings(heading):
-        runs = {
-            PP_TEXTBOOK: _simulate(reference, lookahead=lookahead, law="textbook",
-                                   target="continuous", **common),
-            PP_SEED: _simulate(reference, lookahead=lookahead, law="seed", target="seed", **common),
-            PID: _simulate(waypoints, controller="pid", kp=kp, ka=ka, kb=kb,
-                           pid_max_speed=pid_speed, **common),
-        }
+    runs = {
+        PP_TEXTBOOK: _simulate(reference, lookahead=lookahead, law="textbook",
+                               target="continuous", **common),
+        PP_SEED: _simulate(reference, lookahead=lookahead, law="seed", target="seed", **common),
+        PID: _simulate(waypoints, controller="pid", kp=kp, ka=ka, kb=kb,
+                       pid_max_speed=pid_speed, goal_heading=heading, **common),
+    }
     caps = {PP_TEXTBOOK: p.pure_pursuit.speed_normal, PP_SEED: p.pure_pursuit.speed_normal,
             PID: pid_speed}
     nominal = {PP_TEXTBOOK: "1 (L)", PP_SEED: "1 (L)", PID: "3 (kP, kA, kB)"}
@@ -517,19 +471,19 @@ def heading_table(waypoints=L_PATH_WAYPOINTS, *, kbs=KB_VALUES, taus=(0.0, LAG_T
         pp_rms[tau] = _errors(run.log[["x", "y"]].to_numpy()[~run.log["stop"].to_numpy()], polyline)[0]
     rows = []
     for rule in HEADINGS:
-        with goal_headings(rule):
-            for kb in kbs:
-                for tau in taus:
-                    run = _simulate(waypoints, controller="pid", kb=kb, actuator_tau=tau)
-                    m, live = run.metrics, ~run.log["stop"].to_numpy()
-                    rms, mx = _errors(run.log[["x", "y"]].to_numpy()[live], polyline)
-                    ok = bool(m["reached_goal"])
-                    rows.append({"goal heading": rule, "kB [1/s]": kb, "lag [s]": tau,
-                                 "PID RMS [mm]": rms, "PID max [mm]": mx,
-                                 "pure pursuit RMS [mm]": pp_rms[tau],
-                                 "ratio PID / PP": rms / pp_rms[tau] if ok else math.nan,
-                                 "PID time [s]": m["time_to_goal"] if ok else math.inf,
-                                 "ω reversals [1/m]": m["w_reversals_per_m"], "finished": ok})
+        for kb in kbs:
+            for tau in taus:
+                run = _simulate(waypoints, controller="pid", kb=kb, actuator_tau=tau,
+                                goal_heading=rule)
+                m, live = run.metrics, ~run.log["stop"].to_numpy()
+                rms, mx = _errors(run.log[["x", "y"]].to_numpy()[live], polyline)
+                ok = bool(m["reached_goal"])
+                rows.append({"goal heading": rule, "kB [1/s]": kb, "lag [s]": tau,
+                             "PID RMS [mm]": rms, "PID max [mm]": mx,
+                             "pure pursuit RMS [mm]": pp_rms[tau],
+                             "ratio PID / PP": rms / pp_rms[tau] if ok else math.nan,
+                             "PID time [s]": m["time_to_goal"] if ok else math.inf,
+                             "ω reversals [1/m]": m["w_reversals_per_m"], "finished": ok})
     return pd.DataFrame(rows)
 
 
