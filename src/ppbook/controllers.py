@@ -28,11 +28,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+
+import numpy as np
 from typing import Protocol, runtime_checkable
 
 from .departures import departs, departure
-from .errors import (ParameterError, is_finite_number, require, require_bool, require_non_negative,
-                     require_positive)
+from .errors import (ParameterError, PPBookError, is_finite_number, require, require_bool,
+                     require_non_negative, require_positive)
 
 LAWS = ("textbook", "seed")
 TARGETS = ("seed", "sequential", "continuous")
@@ -958,6 +960,118 @@ class GoToGoal:
 def _wrap(angle):
     """Scalar twin of :func:`ppbook.geometry.wrap_angle` for the per-tick loop: [-pi, pi)."""
     return (angle + math.pi) % (2.0 * math.pi) - math.pi
+
+
+@dataclass(frozen=True)
+class Observation:
+    """What a user's controller function sees each tick (``simulate(..., controller=fn)``).
+
+    Attributes
+    ----------
+    x, y, yaw : float
+        The pose the robot believes it has [m, m, rad] (odometry).
+    t, dt : float
+        The time [s] and the control period [s].
+    path : ndarray (M, 2)
+        The local waypoints to track now [m]: the original path, or the span the replanner
+        appended and asks to follow (``/waypoints_local``).
+    scan : ndarray (360,) or None
+        The latest lidar ranges [m] (inf beyond the range, nan below it), None without the lidar.
+    speed : float
+        The cruise speed the loop asks for now [m/s] (``speed_normal``, or ``speed_replan``
+        while replanning).
+    lookahead : float
+        The L the loop asks for now [m] (the replanner's override, else ``lookahead``).
+    params : Params
+        Every parameter of the run.
+    """
+
+    x: float
+    y: float
+    yaw: float
+    t: float
+    dt: float
+    path: object
+    scan: object
+    speed: float
+    lookahead: float
+    params: object
+
+
+class FunctionController:
+    """A user's ``fn(obs) -> (v, w)`` behind the loop's :class:`Controller` protocol.
+
+    The replanner's edits change :attr:`Observation.path` (appended spans, the span to follow);
+    the goal is the original path's end, reached within ``goal_tolerance``, as for the built-in
+    controllers; the log's target columns hold the nearest waypoint of the span.
+
+    Parameters
+    ----------
+    fn : callable
+        ``fn(obs) -> (v, w)`` [m/s, rad/s]; the Burger's limits are applied after it.
+    path : array_like (N, 2)
+        Local waypoints [m].
+    params : Params
+        The run's parameters.
+    dt : float
+        Control period [s].
+    """
+
+    def __init__(self, fn, path, params, dt):
+        self.fn, self.params, self.dt = fn, params, float(dt)
+        self.points = np.asarray(path, dtype=float)
+        self.first, self.last = 0, len(self.points) - 1
+        self.gx, self.gy = self.points[-1]
+        self.ticks, self.scan = 0, None
+        self.speed = params.pure_pursuit.speed_normal
+        self.override = None
+        self.target_index, self.target_x, self.target_y = 0, math.nan, math.nan
+        self.dy, self.lookahead, self.goal_reached = math.nan, math.nan, False
+
+    def configure(self, *, speed, lookahead=None, release_passed=False):
+        self.speed, self.override = speed, lookahead
+
+    def extend(self, points):
+        self.points = np.vstack([self.points, np.asarray(points, dtype=float)])
+
+    def follow(self, first, last):
+        require(0 <= first <= last < len(self.points),
+                f"span {first}..{last} is outside the {len(self.points)} local waypoints")
+        self.first, self.last = first, last
+
+    def observe(self, ranges):
+        """The loop hands over each new scan before :meth:`step`."""
+        self.scan = ranges
+
+    def step(self, x, y, yaw):
+        t = self.ticks * self.dt
+        self.ticks += 1
+        if math.hypot(self.gx - x, self.gy - y) <= self.params.pure_pursuit.goal_tolerance:
+            self.goal_reached = True
+            return 0.0, 0.0
+        span = self.points[self.first:self.last + 1]
+        k = int(np.argmin(np.hypot(span[:, 0] - x, span[:, 1] - y)))
+        self.target_index = self.first + k
+        self.target_x, self.target_y = span[k]
+        lookahead = self.override if self.override is not None else self.params.pure_pursuit.lookahead
+        obs = Observation(x, y, yaw, t, self.dt, span, self.scan, self.speed, lookahead, self.params)
+        name = getattr(self.fn, "__name__", "controller")
+        try:
+            command = self.fn(obs)
+        except PPBookError:
+            raise
+        except Exception as exc:
+            raise ParameterError(f"your controller {name} raised {type(exc).__name__}: {exc} "
+                                 f"at t = {t:.2f} s (pose {x:.3f}, {y:.3f}, {yaw:.3f})") from exc
+        try:
+            v, w = (float(c) for c in command)
+        except (TypeError, ValueError):
+            raise ParameterError(f"your controller {name} must return two numbers (v [m/s], "
+                                 f"w [rad/s]); it returned {command!r}") from None
+        require(math.isfinite(v) and math.isfinite(w),
+                f"your controller {name} returned ({v}, {w}) at t = {t:.2f} s; v and w must be "
+                f"finite numbers")
+        return v, w
 
 
 def make_controller(name, path, params, dt):

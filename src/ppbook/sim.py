@@ -301,10 +301,13 @@ def simulate(path, *, start_pose=None, controller=None, gridmap=None, obstacles=
         ``points_per_m``, ``interp_dim``, ``method``, ``max_deviation`` (and the plan's costmap).
     start_pose : (x, y, yaw), optional
         Default: the first waypoint, heading along the first segment.
-    controller : {"pure_pursuit", "regulated_pure_pursuit", "pid", "lateral_pid"}, optional
+    controller : {"pure_pursuit", "regulated_pure_pursuit", "pid", "lateral_pid"} or callable, optional
         ``"pid"`` is diff_drive's go-to-goal controller (the seed's ``modo_pid``). Default: the
         parameters' ``controller`` (``"pure_pursuit"`` unless ``params`` says otherwise); an
-        explicit value overrides ``params``.
+        explicit value overrides ``params``. A function ``fn(obs) -> (v, w)`` is your own
+        controller: ``obs`` is a :class:`ppbook.controllers.Observation` (pose, time, the local
+        waypoints to track, the scan, the cruise speed and L asked for, the parameters); the
+        Burger's limits, the replanner, the monitor, the log and the metrics work unchanged.
     gridmap : GridMap, optional
         The walls: checked for collisions with the footprint (``footprint_model``), seen by the
         lidar, and giving ``min_clearance``.
@@ -334,10 +337,13 @@ def simulate(path, *, start_pose=None, controller=None, gridmap=None, obstacles=
     require(params is None or isinstance(params, (Params, dict, str)) or hasattr(params, "__fspath__"),
             f"params must be a Params, a dict of parameters or a parametros.yaml path, got "
             f"{type(params).__name__}")
-    top = {k: v for k, v in (("controller", controller), ("replan", replan)) if v is not None}
+    user_fn = controller if callable(controller) else None
+    top = {k: v for k, v in (("controller", None if user_fn else controller), ("replan", replan))
+           if v is not None}
     p = Params.build(params, **overrides, **top)
-    warn_ignored(p, [*overrides, *(params if isinstance(params, dict) else ())])
-    controller = p.controller
+    if user_fn is None:
+        warn_ignored(p, [*overrides, *(params if isinstance(params, dict) else ())])
+    controller = "pure_pursuit" if user_fn else p.controller
     obstacles = check_obstacles(obstacles)
     local, waypoints = _local_path(path, p)
 
@@ -349,8 +355,13 @@ def simulate(path, *, start_pose=None, controller=None, gridmap=None, obstacles=
 
     robot, dt = p.robot, p.sim.dt
     speed = p.go_to_goal.pid_max_speed if controller == "pid" else p.pure_pursuit.speed_normal
-    _check_lookahead(p, controller, speed, dt)
-    ctrl = make_controller(controller, local, p, dt)
+    if user_fn is None:
+        _check_lookahead(p, controller, speed, dt)
+        ctrl = make_controller(controller, local, p, dt)
+    else:
+        from .controllers import FunctionController
+
+        ctrl = FunctionController(user_fn, local, p, dt)
     time_limit = _time_limit(time_limit, local, min(speed, robot.max_speed,
                                                     *([p.pure_pursuit.speed_replan] if p.replan else [])))
 
@@ -401,7 +412,8 @@ def simulate(path, *, start_pose=None, controller=None, gridmap=None, obstacles=
     metrics = run_metrics(df, local, reason, dt=dt, world=world,
                           segments=[local, *chunks], events=events)
     return Run(log=df, metrics=metrics, params=p, path=local, waypoints=waypoints,
-               controller=controller, start_pose=start, time_limit=time_limit, gridmap=gridmap,
+               controller=controller if user_fn is None else getattr(user_fn, "__name__", "custom"),
+               start_pose=start, time_limit=time_limit, gridmap=gridmap,
                obstacles=obstacles, local_waypoints=vector, segments=tuple(spans),
                scans=None if scans is None else np.asarray(scans, dtype=np.float32),
                events=events, costmap=_plan_costmap(path))
@@ -439,6 +451,7 @@ def _loop(ctrl, start, robot, dt, time_limit, world, sensing, speeds, release_ru
     checks = world.static is not None or bool(world.obstacles)
     lidar, planner, monitor = sensing if sensing is not None else Sensing(None, None)
     scans = [] if lidar else None
+    observe = getattr(ctrl, "observe", None)     # a user's controller sees each scan
     chunks = []
     ctrl.configure(speed=speeds[0], release_passed=release_rule == "always")
     mode, replanning, return_index = 0, False, -1
@@ -457,6 +470,8 @@ def _loop(ctrl, start, robot, dt, time_limit, world, sensing, speeds, release_ru
         if lidar is not None:
             ranges = lidar.scan((x, y, yaw), t)
             scans.append(ranges)
+            if observe is not None:
+                observe(ranges)
         if not stopped and planner is not None:
             upd = planner.step(t, (ox, oy, oyaw), ranges, lidar.labels)
             if upd.append is not None:
