@@ -68,7 +68,10 @@ class ReplannerParams:
     ----------
     variant : {"ppbook", "seed"}
         ppbook's rules where the seed's fail avoidably, or the seed's literal rules (for the
-        lessons; :mod:`ppbook.departures` lists each difference).
+        lessons): ``"seed"`` acts as ``sighting_grace=0, goal_return=False,
+        rejoin_lookout=False, clear_corner=False, detection="seed"`` whatever those fields say
+        (:meth:`rules`). The other departures (the opening bubble, the mode-2 cap, the collision
+        monitor) keep their own settings. :mod:`ppbook.departures` lists each difference.
     strategy : {"modes", "costmap"}
         The seed's modes 1-3, or re-planning with Lazy Theta* on a costmap marked with the
         lidar's hits (:mod:`ppbook.reroute`).
@@ -86,6 +89,17 @@ class ReplannerParams:
     detect_tolerance : float
         The seed rule's coincidence tolerance [m] between a scan point and a waypoint; below
         half the waypoint spacing an obstacle can slip between waypoints (a warning says so).
+    sighting_grace : float
+        Distance [m] the robot may drive without seeing a sighted obstruction before the sighting
+        is forgotten (0: the seed's reset at every miss).
+    goal_return : bool
+        Accept a clear waypoint of the path's last ``detect_distance`` (the goal included) as a
+        return point when the probe meets none.
+    rejoin_lookout : bool
+        Do not rejoin where an obstruction lies closer than ``detect_distance`` ahead of the
+        return point: go on round it in mode 2.
+    clear_corner : bool
+        Lengthen the mode-1 segment so that its end passes the obstacle's corner by ``clearance``.
     detect_margin : float
         The footprint rule's margin [m] beyond the robot's half-width.
     ignore_map_walls : bool
@@ -115,10 +129,14 @@ class ReplannerParams:
     """
 
     variant: str = departs(
-        "ppbook", key="replanner_variant", what="replanner rules (sightings, return near the goal)",
-        seed="a sighting resets whenever a scan misses it; the return point must lie on the path",
-        ppbook="sightings kept through short gaps; the goal (last stretch) is a return point",
-        why="the seed's rules stop for obstacles seen at 2.9 m and circle near the goal",
+        "ppbook", key="replanner_variant", what="the replanner's rules, all at once",
+        seed="the seed's literal rules (4.2): its detection rule, a sighting that resets at every "
+             "miss, a return point only where the probe meets the path, a rejoin wherever that is, "
+             "the mode-1 waypoint at detect_distance",
+        ppbook="the rules sighting_grace, goal_return, rejoin_lookout, clear_corner and "
+               "detection='footprint' (each its own departure)",
+        why="the seed's rules stop for obstacles seen at 2.7 m, circle near the goal, rejoin in "
+            "front of the next obstacle and stop in front of wide boxes",
         seed_setting='variant="seed"', notebooks=("03", "04", "08"))
     strategy: str = "modes"
     front_window_deg: float = 45.0
@@ -134,6 +152,37 @@ class ReplannerParams:
         why="the seed's rule misses a box that grazes the path", seed_setting='detection="seed"',
         notebooks=("04",))
     detect_tolerance: float = 0.05
+    sighting_grace: float = departs(
+        1.0, key="sighting_grace", what="how long a sighting is kept",
+        seed="each scan that misses the obstruction resets the first sighting (SenseAndAvoid)",
+        ppbook="a sighting is kept until the robot has driven 1.0 m without seeing it",
+        why="edge points of a round obstacle flicker in and out of the detection band; each miss "
+            "made a later sighting the 'first', inside detect_distance, and the robot stopped for "
+            "an obstacle it had seen 2.7 m away",
+        seed_setting='sighting_grace=0 (or variant="seed")', notebooks=("04", "08"))
+    goal_return: bool = departs(
+        True, key="goal_return", what="a return point near the goal",
+        seed="the return point is where the mode-2 probe meets the path past the obstacle (4.2.10)",
+        ppbook="also any clear waypoint of the last detect_distance of the path (the goal "
+               "included), when the probe meets none",
+        why="with little path left past the obstacle the probe misses it and mode 2 circles "
+            "until no_return_point",
+        seed_setting='goal_return=False (or variant="seed")', notebooks=("04", "08"))
+    rejoin_lookout: bool = departs(
+        True, key="rejoin_lookout", what="rejoining in front of the next obstacle",
+        seed="the robot rejoins the path at the return point whatever lies ahead (4.2.10)",
+        ppbook="where an obstruction is closer than detect_distance ahead of the return point, "
+               "mode 2 goes on round it instead of rejoining",
+        why="after such a rejoin mode 1 started 0.6 m from the next obstacle, inside the distance "
+            "the seed's condition needs",
+        seed_setting='rejoin_lookout=False (or variant="seed")', notebooks=("04", "08"))
+    clear_corner: bool = departs(
+        True, key="mode1_clear_corner", what="where the mode-1 waypoint lies",
+        seed="detect_distance along the middle of the widest front opening (4.2.9)",
+        ppbook="as far along that direction as it takes to pass the obstacle's corner by "
+               "clearance, when the corner lies near that line",
+        why="for wide boxes the waypoint landed in front of the face and mode 2 found no opening",
+        seed_setting='clear_corner=False (or variant="seed")', notebooks=("03", "04"))
     detect_margin: float = 0.1
     ignore_map_walls: bool = True
     lateral_window_deg: float = 90.0
@@ -167,11 +216,21 @@ class ReplannerParams:
     monitor_margin: float = 0.03
     monitor_min_points: int = 3
 
+    def rules(self) -> ReplannerParams:
+        """The parameters the replanner applies: these, or with ``variant="seed"`` the seed's
+        literal rules in place of ppbook's (class docstring)."""
+        if self.variant != "seed":
+            return self
+        from dataclasses import replace
+
+        return replace(self, sighting_grace=0.0, goal_return=False, rejoin_lookout=False,
+                       clear_corner=False, detection="seed")
+
     def __post_init__(self):
         require_positive(self, "front_window_deg", "mode2_segment_length", "detect_distance",
                          "detect_tolerance", "lateral_window_deg", "lookahead_mode1",
                          "lookahead_mode2", "lookahead_mode3", "monitor_time")
-        for name in ("detect_margin", "clearance", "monitor_margin"):
+        for name in ("detect_margin", "clearance", "monitor_margin", "sighting_grace"):
             value = getattr(self, name)
             require(isinstance(value, (int, float)) and not isinstance(value, bool)
                     and math.isfinite(value) and value >= 0,
@@ -299,6 +358,7 @@ class PathWatch:
 
         from .lidar import beam_angles
 
+        params = params.rules()
         self.p = params
         self.tolerance = float(tolerance)
         self.interp = asdict(interpolation)
@@ -417,6 +477,7 @@ class Replanner(PathWatch):
         super().__init__(path, params, **kwargs)
         self.return_radius = max(self.tolerance, 0.5 * self.spacing + 1e-9)
         self.sighted = None                # (t, range) of the first sighting of the obstruction
+        self.last_seen = (0.0, 0.0)        # where the robot was when it last saw it
         self.side = 0                      # +1 obstacle on the left of the diversion, -1 right
         self.wp1 = self.wp2 = None
         self.cut = 0                       # first obstructed original waypoint
@@ -469,13 +530,53 @@ class Replanner(PathWatch):
         if not self._reached(pose, self.wp2, L):
             return self._update()
         if self.mode == 3:
-            self.mode = 0
             self.progress = self.return_index
+            ahead = self._ahead_of_rejoin(pose, ranges, labels) if self.p.rejoin_lookout else None
+            if ahead is not None:
+                update = self._go_round(t, pose, ranges, labels, ahead)
+                if update.stop is None:
+                    return update
+                del self.events[-2:]       # no way on round: rejoin, a new sighting after all
+                self.record(t, "lookout", x=ahead[1][0], y=ahead[1][1],
+                            detail=f"obstruction {ahead[0]:.2f} m past the return point, no way "
+                                   f"on round: rejoining")
+            self.mode = 0
             self.sighted = KNOWN          # an obstacle already in view is not a sudden one
+            self.last_seen = (pose[0], pose[1])
             self.avoided += 1
             self.record(t, "rejoined", x=self.wp2[0], y=self.wp2[1])
             return self._update(follow=(self.return_index, self.last))
-        return self._go_round(t, pose, ranges)
+        return self._go_round(t, pose, ranges, labels)
+
+    def _ahead_of_rejoin(self, pose, ranges, labels):
+        """(range, point, waypoint) of an obstruction on the path past the return point that a
+        mode 1 from there could not go round within the seed's condition (4.2.8: range·tan α − b
+        > 2·clearance, b the obstacle's reach across the path on its narrower side, from the run
+        of scan beams that hit it), or None (the rejoin lookout)."""
+        points, r, beams = self._points(ranges, pose, self._detection_mask(labels))
+        seen = self._obstruction(points, r)
+        if seen is None or seen[0] >= self.p.detect_distance:
+            return None
+        rng, point, j = seen
+        beam = int(beams[int(np.argmin(np.hypot(*(points - point).T)))])
+        rr = np.asarray(ranges, dtype=float)
+        n, run = len(rr), [beam]
+        for step in (1, -1):
+            k = beam
+            for _ in range(n // 2):
+                q = (k + step) % n
+                if not (np.isfinite(rr[q]) and abs(rr[q] - rr[k]) < 0.1):
+                    break
+                run.append(q)
+                k = q
+        cluster, _, _ = self._points(rr, pose, np.isin(np.arange(n), run))
+        a = self.path[max(j - 1, 0)]
+        b = self.path[min(j + 1, self.last)]
+        tx, ty = (b - a) / max(float(np.hypot(*(b - a))), 1e-9)
+        lat = tx * (cluster[:, 1] - self.path[j, 1]) - ty * (cluster[:, 0] - self.path[j, 0])
+        reach = min(max(float(lat.max()), 0.0), max(float(-lat.min()), 0.0))
+        margin = rng * math.tan(math.radians(self.p.front_window_deg)) - reach
+        return None if margin > 2 * self.p.clearance else seen
 
     def _detect(self, t, pose, ranges, labels):
         x, y, yaw = pose
@@ -483,8 +584,11 @@ class Replanner(PathWatch):
         points, r, _ = self._points(ranges, pose, self._detection_mask(labels))
         seen = self._obstruction(points, r)
         if seen is None:
-            self.sighted = None
+            if (self.sighted is not None and math.hypot(x - self.last_seen[0], y - self.last_seen[1])
+                    >= self.p.sighting_grace):
+                self.sighted = None
             return self._update()
+        self.last_seen = (x, y)
         rng, obstruction, j = seen
         if self._goal_covered(points):
             return self._stop(t, "goal_blocked", "an obstacle covers the goal")
@@ -509,7 +613,9 @@ class Replanner(PathWatch):
         if theta is None:
             return self._stop(t, "no_opening", "no opening in the front window")
         self.wp1 = np.array([x, y])
-        self.wp2 = self.wp1 + d * np.array([math.cos(yaw + theta), math.sin(yaw + theta)])
+        u = np.array([math.cos(yaw + theta), math.sin(yaw + theta)])
+        length = self._corner_length(all_points, self.wp1, u) if self.p.clear_corner else d
+        self.wp2 = self.wp1 + length * u
         u, o = self.wp2 - self.wp1, obstruction - self.wp1
         self.side = 1 if u[0] * o[1] - u[1] * o[0] > 0 else -1
         self.mode, self.segments, self.return_index = 1, 0, -1
@@ -519,29 +625,62 @@ class Replanner(PathWatch):
                            f"seen at {rng:.2f} m")
         return self._new_span(self.wp1, self.wp2)
 
-    def _go_round(self, t, pose, ranges):
-        """On reaching a mode-1/2 waypoint: mode 3 if the probe meets the path, else mode 2."""
+    def _corner_length(self, points, origin, u):
+        """Length [m] of the mode-1 segment from ``origin`` along ``u``: ``detect_distance``, or
+        longer so that its end passes by ``clearance`` every scan point lying within
+        half the robot's width + ``clearance`` of the line (the obstacle's corner), but never
+        closer than ``clearance`` to a point on the line itself."""
+        d, c = self.p.detect_distance, self.p.clearance
+        if len(points) == 0:
+            return d
+        rel = points - origin
+        along = rel @ u
+        across = np.abs(rel[:, 0] * u[1] - rel[:, 1] * u[0])
+        near = (across <= self.half_width + c) & (along > 0) & (along <= d + 2 * c + self.half_width)
+        if not near.any():
+            return d
+        on_line = (across <= self.half_width + self.p.detect_margin) & (along > 0)
+        limit = float(along[on_line].min()) - c if on_line.any() else self.range_max
+        return max(d, min(float(along[near].max()) + c, limit))
+
+    def _go_round(self, t, pose, ranges, labels=None, ahead=None):
+        """On reaching a mode-1/2 waypoint: mode 3 if the probe meets the path (or, with
+        ``goal_return``, the path's last stretch is in reach), else mode 2. ``ahead``: the
+        obstruction the rejoin lookout found past the return point, to go round next."""
         p = self.p
+        x, y, yaw = pose
+        if ahead is not None:
+            rng, obstruction, j = ahead
+            self.cut = j
+            u = (math.cos(yaw), math.sin(yaw))
+            o = (obstruction[0] - x, obstruction[1] - y)
+            self.side = 1 if u[0] * o[1] - u[1] * o[0] > 0 else -1
+            self.record(t, "lookout", x=obstruction[0], y=obstruction[1],
+                        detail=f"obstruction {rng:.2f} m past the return point: going on round")
         seg = p.mode2_segment_length
         half = 0.5 * p.lateral_window_deg
         theta, beam = self._opening(ranges, self.side * half, half, seg + p.clearance)
-        if theta is None:
+        if theta is None and not p.goal_return:
             return self._stop(t, "no_opening", "no opening in the lateral scan")
         start = self.wp2
-        x, y, yaw = pose
-        heading = yaw + theta
         points, _, _ = self._points(ranges, pose)
         if not self._clear_after(points).any():
             return self._stop(t, "goal_blocked", "no waypoint past the obstruction is clear of it")
-        back = self._return_point(pose, ranges, start, heading, beam)
+        heading = None if theta is None else yaw + theta
+        back = None if theta is None else self._return_point(pose, ranges, start, heading, beam)
+        if back is None and p.goal_return:
+            back = self._last_stretch_point(pose, ranges, start)
         if back is not None:
             self.return_index = back
             self.wp1, self.wp2 = start, self.path[back].copy()
             self.mode = 3
-            self.record(t, "mode3", angle_deg=math.degrees(theta), x=self.wp2[0], y=self.wp2[1],
-                        return_index=back, window_center_deg=self.side * half,
-                        window_half_deg=half)
+            self.record(t, "mode3", angle_deg=math.nan if theta is None else math.degrees(theta),
+                        x=self.wp2[0], y=self.wp2[1], return_index=back,
+                        window_center_deg=self.side * half, window_half_deg=half)
             return self._new_span(start, self.wp2)
+        if theta is None:
+            return self._stop(t, "no_opening", "no opening in the lateral scan and no clear "
+                                               "waypoint of the last stretch in reach")
         self.segments += 1
         if self.segments > p.max_mode2_segments:
             return self._stop(t, "no_return_point",
@@ -552,6 +691,24 @@ class Replanner(PathWatch):
                     window_center_deg=self.side * half, window_half_deg=half,
                     detail=f"segment {self.segments}")
         return self._new_span(start, self.wp2)
+
+    def _last_stretch_point(self, pose, ranges, start):
+        """The goal return: the first waypoint of the path's last ``detect_distance`` past the
+        obstruction, ``clearance`` from every
+        scan point and reached by a segment as clear, within the lidar's range; None if none."""
+        points, _, _ = self._points(ranges, pose)
+        past = max(self._past(points), self.progress)
+        first = max(past, self.last - int(math.ceil(self.p.detect_distance / max(self.spacing, 1e-9))))
+        if first > self.last:
+            return None
+        cand = self.path[first:]
+        clear = self._clear_after(points)[first - self._past(points):]
+        rel = cand - start
+        near = np.hypot(rel[:, 0], rel[:, 1]) <= self.range_max
+        for k in np.flatnonzero(clear & near):
+            if _segment_clearance(start, cand[k], points) >= self.p.clearance:
+                return first + int(k)
+        return None
 
     def _past(self, points) -> int:
         """First original waypoint index past this obstacle's obstruction: the end of the run of

@@ -54,28 +54,76 @@ class CostmapReplanner(PathWatch):
         self.avoided = 0
 
     def _replan(self, points, start):
-        """A new local path (k, 2) from ``start`` to the goal on the marked costmap, or a reason."""
-        from .costmap import inflate
+        """A new local path (k, 2) from ``start`` to the goal on the marked costmap, or a reason.
+
+        ``points`` (k, 2) are the hits to mark (not those on the map's own walls). The search
+        starts from ``start``, or, where the robot is already inside a blocked cell (it cut a
+        corner into the inscribed radius), from the nearest free cell, the leg to it
+        prepended. The plan is interpolated with the mission's method; where that curve leaves
+        the marked costmap's free space (the seed's splines overshoot on a short leg), the plan's
+        own straight legs are used, which the planner checked."""
+        from .costmap import INSCRIBED, inflate
         from .errors import NoPathError, PlanningError
         from .interpolation import interpolate
         from .maps import GridMap
         from .planning import plan
 
-        rows, cols = self.base.world_to_cell(points[:, 0], points[:, 1])
-        rows, cols = np.atleast_1d(rows), np.atleast_1d(cols)
-        inside = (rows >= 0) & (rows < self.marks.shape[0]) & (cols >= 0) & (cols < self.marks.shape[1])
-        self.marks[rows[inside], cols[inside]] = True
+        if len(points):
+            rows, cols = self.base.world_to_cell(points[:, 0], points[:, 1])
+            rows, cols = np.atleast_1d(rows), np.atleast_1d(cols)
+            inside = ((rows >= 0) & (rows < self.marks.shape[0]) & (cols >= 0)
+                      & (cols < self.marks.shape[1]))
+            self.marks[rows[inside], cols[inside]] = True
         occ = self.base.occupancy.copy()
         occ[self.marks] = 100
         cm = self.costmap
         marked = inflate(GridMap(occ, self.base.resolution, self.base.origin),
                          cm.inflation_radius, cm.cost_scaling_factor, footprint=cm.footprint)
+        blocked = marked.cost >= INSCRIBED
+        origin = self._free_start(blocked, start)
         try:
-            route = plan(marked, start, self.goal, cost_weight=self.cost_weight)
+            route = plan(marked, origin, self.goal, cost_weight=self.cost_weight)
         except (NoPathError, PlanningError) as exc:
             return None, str(exc).split(";")[0]
-        pts = np.asarray(interpolate(route.waypoints, **{**self.interp, "costmap": marked}), float)
-        return pts, f"{len(route.waypoints)} waypoints, {route.length:.2f} m"
+        wps = route.waypoints if origin == tuple(start) else np.vstack([start, route.waypoints])
+        pts = np.asarray(interpolate(wps, **{**self.interp, "costmap": marked}), float)
+        bad = self._in_blocked(blocked, pts)
+        bad[:self._lead_in(pts, start, origin)] = False     # the leg out of the blocked cell
+        if bad.any():
+            pts = np.asarray(interpolate(wps, **{**self.interp, "method": "linear"}), float)
+            detail = " (straight legs: the interpolated curve left the free space)"
+        else:
+            detail = ""
+        return pts, f"{len(route.waypoints)} waypoints, {route.length:.2f} m{detail}"
+
+    def _cells(self, xy):
+        rows, cols = self.base.world_to_cell(xy[:, 0], xy[:, 1])
+        rows = np.clip(np.atleast_1d(rows), 0, self.marks.shape[0] - 1)
+        cols = np.clip(np.atleast_1d(cols), 0, self.marks.shape[1] - 1)
+        return rows, cols
+
+    def _in_blocked(self, blocked, pts):
+        rows, cols = self._cells(pts)
+        return blocked[rows, cols]
+
+    def _free_start(self, blocked, start):
+        """``start``, or the centre of the nearest free cell when its own cell is blocked."""
+        rows, cols = self._cells(np.asarray([start], dtype=float))
+        if not blocked[rows[0], cols[0]]:
+            return tuple(start)
+        free = np.argwhere(~blocked)
+        if not len(free):
+            return tuple(start)
+        k = int(np.argmin((free[:, 0] - rows[0]) ** 2 + (free[:, 1] - cols[0]) ** 2))
+        x, y = self.base.cell_to_world(*free[k])
+        return (float(x), float(y))
+
+    def _lead_in(self, pts, start, origin):
+        """How many of ``pts`` lie on the leg from ``start`` to the free ``origin``."""
+        if origin == tuple(start):
+            return 0
+        leg = math.dist(start, origin)
+        return int(np.searchsorted(np.hypot(pts[:, 0] - start[0], pts[:, 1] - start[1]) > leg, True))
 
     def step(self, t: float, pose, ranges, labels=None):
         """One tick (as :meth:`ppbook.replanner.Replanner.step`)."""
@@ -93,7 +141,9 @@ class CostmapReplanner(PathWatch):
             return self._stop(t, "goal_blocked", "an obstacle covers the goal")
         rng, obstruction, _ = seen
         self.record(t, "sighted", x=obstruction[0], y=obstruction[1], detail=f"range {rng:.2f} m")
-        hits, _, _ = self._points(ranges, pose)
+        # mark what the map does not know: hits on its own walls are not re-marked
+        known = None if labels is None else np.asarray(labels) != 1
+        hits, _, _ = self._points(ranges, pose, known)
         pts, detail = self._replan(hits, (x, y))
         if pts is None:
             return self._stop(t, "no_path", detail)
@@ -106,3 +156,4 @@ class CostmapReplanner(PathWatch):
         self.mode = 1
         self.record(t, "replanned", x=obstruction[0], y=obstruction[1], detail=detail)
         return self._update(append=pts, follow=(first, self.n_local - 1))
+

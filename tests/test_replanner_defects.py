@@ -1,0 +1,100 @@
+"""Issue 14 §1: each avoidable failure of the replanner, failing on the old rules and passing on
+ppbook's; the seed's literal rules (``variant="seed"`` or the single setting) still show it."""
+
+from __future__ import annotations
+
+import math
+import re
+
+import numpy as np
+import pytest
+
+import ppbook as pp
+from ppbook import avoidance as av
+from ppbook.departures import all_departures
+
+PATH = pp.interpolate([[0.0, 0.0], [8.0, 0.0]], 60)
+LONG = pp.interpolate([[0.0, 0.0], [10.0, 0.0]], 60)
+
+
+def _run(obstacles, path=PATH, **kw):
+    return pp.simulate(path, obstacles=obstacles, replan=True, **kw)
+
+
+# A cylinder whose edge lies 1 cm inside the footprint rule's band (0.189 m from the path): its
+# sampled edge points fall in and out of the band from tick to tick.
+FLICKER = pp.Cylinder((4.0, 0.1 + 0.1836), 0.1)
+
+
+def test_a_flickering_sighting_is_kept_and_the_obstacle_avoided():
+    run = _run([FLICKER])
+    assert run.metrics["reached_goal"] and run.metrics["obstacles_avoided"] == 1
+    assert not run.metrics["collided"]
+    first = run.events[run.events.event == "sighted"]
+    assert float(re.search(r"range ([\d.]+)", first["detail"].iloc[0]).group(1)) > 2.5
+
+
+def test_the_seeds_reset_at_every_miss_stops_for_the_flickering_obstacle():
+    run = _run([FLICKER], sighting_grace=0.0)
+    sightings = run.events[run.events.event == "sighted"]
+    assert len(sightings) > 2                      # the sighting was lost and found again
+    assert run.metrics["stop_reason"] == "stopped_obstacle"
+    assert not run.metrics["collided"]
+
+
+@pytest.mark.parametrize("x", [6.9, 7.1, 7.3, 7.4])
+def test_a_box_near_the_goal_is_passed_and_the_goal_reached(x):
+    """Boxes whose back is 0.2-0.9 m before the goal: the last stretch is a return point."""
+    box = pp.Box((x, 0.0), (0.4, 0.4))
+    run = _run([box])
+    assert run.metrics["reached_goal"] and not run.metrics["collided"], run.metrics["stop_reason"]
+    assert (run.events["event"] == "mode3").any()
+    seed = _run([box], variant="seed")
+    assert seed.metrics["stop_reason"] == "no_return_point" and not seed.metrics["collided"]
+
+
+def _mode1_ranges(run):
+    return [float(re.search(r"seen at ([\d.]+)", d).group(1))
+            for d in run.events.loc[run.events.event == "mode1", "detail"]]
+
+
+def test_no_mode1_starts_inside_the_seeds_condition_after_a_rejoin():
+    """Two boxes 1.4 m apart, the second shifted 0.15 m left: its narrower side reaches
+    b = 0.05 m across the path, so a mode 1 needs range − b > 0.5 m (seed 4.2.8, α = 45°)."""
+    second = pp.Box((4.8, 0.15), (0.4, 0.4))
+    obstacles = [pp.Box((3.0, 0.0), (0.4, 0.4)), second]
+    b = max(0.0, 0.5 * second.size[1] - second.center[1])
+    old = _run(obstacles, path=LONG, rejoin_lookout=False)
+    assert min(_mode1_ranges(old)) - b < 0.5           # the old rule: mode 1 at 0.26 m
+    run = _run(obstacles, path=LONG)
+    assert run.metrics["reached_goal"] and not run.metrics["collided"]
+    assert all(r - b > 0.5 for r in _mode1_ranges(run))
+    assert run.metrics["min_clearance"] > 0.2
+
+
+WIDE_CELLS = sorted({(1.15, 1.7), (1.2, 1.75), (1.25, 1.8), (1.25, 1.85), (1.3, 1.85), (1.3, 1.9)})
+
+
+@pytest.mark.parametrize("b, d", WIDE_CELLS)
+def test_wide_boxes_inside_the_condition_are_avoided(b, d):
+    """The six cells tests/test_avoidance.py lists as KNOWN_FAILURES: the mode-1 waypoint now
+    clears the corner, and the box is avoided; the seed's waypoint still stops no_opening."""
+    run = av.simulate_case(b, d)
+    m = run.metrics
+    assert m["reached_goal"] and m["obstacles_avoided"] == 1 and not m["collided"]
+    ret = run.events[run.events.event == "mode3"]
+    assert float(ret["x"].iloc[-1]) > run.obstacles[0].center[0] + 0.5 * run.obstacles[0].size[0]
+    seed = av.simulate_case(b, d, params={"clear_corner": False})
+    assert seed.metrics["stop_reason"] == "no_opening" and not seed.metrics["collided"]
+
+
+def test_the_seed_variant_is_the_seeds_rules_and_each_is_a_recorded_departure():
+    p = pp.config.Params.build(variant="seed").replanner.rules()
+    assert (p.sighting_grace, p.goal_return, p.rejoin_lookout, p.clear_corner, p.detection) == \
+        (0.0, False, False, False, "seed")
+    assert pp.config.Params.build().replanner.rules() == pp.config.Params.build().replanner
+    records = {d.key: d for d in all_departures()}
+    for key, name in (("sighting_grace", "sighting_grace"), ("goal_return", "goal_return"),
+                      ("rejoin_lookout", "rejoin_lookout"), ("mode1_clear_corner", "clear_corner")):
+        assert records[key].parameter.startswith(f"{name}=")
+        assert "variant" in records[key].seed_setting
