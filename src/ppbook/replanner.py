@@ -48,7 +48,7 @@ from .errors import ParameterError, require, require_positive
 DETECTION_RULES = ("footprint", "seed")
 #: ``ReplannerParams.variant``: ppbook's fixed rules, or the seed's literal ones (for the lessons)
 VARIANTS = ("ppbook", "seed")
-STRATEGIES = ("modes", "costmap")
+STRATEGIES = ("modes", "costmap", "follow_the_gap")
 #: stop reasons the replanner can raise (Run.metrics["stop_reason"])
 REPLANNER_STOPS = ("stopped_obstacle", "goal_blocked", "no_opening", "no_return_point", "no_path")
 MODE_NAMES = {0: "detection", 1: "divert", 2: "go round", 3: "return"}
@@ -72,9 +72,10 @@ class ReplannerParams:
         rejoin_lookout=False, clear_corner=False, detection="seed"`` whatever those fields say
         (:meth:`rules`). The other departures (the opening bubble, the mode-2 cap, the collision
         monitor) keep their own settings. :mod:`ppbook.departures` lists each difference.
-    strategy : {"modes", "costmap"}
-        The seed's modes 1-3, or re-planning with Lazy Theta* on a costmap marked with the
-        lidar's hits (:mod:`ppbook.reroute`).
+    strategy : {"modes", "costmap", "follow_the_gap"}
+        The seed's modes 1-3, re-planning with Lazy Theta* on a costmap marked with the
+        lidar's hits (:mod:`ppbook.reroute`), or Follow-the-Gap on the path
+        (:mod:`ppbook.follow_gap`).
     front_window_deg : float
         Half-width of the front scan window in mode 1 [deg] (seed ``ang_ini`` 45 /
         ``ang_fin`` 315, i.e. ±45°).
@@ -270,6 +271,8 @@ class Update:
         ``/waypoint_return_index`` (-1 until a return point is known).
     stop : str or None
         A stop reason (``/parada``), one of :data:`REPLANNER_STOPS`.
+    speed_scale : float or None
+        A factor on the replanning speed (Follow-the-Gap's speed by gap depth); None: 1.
     """
 
     append: np.ndarray | None = None
@@ -279,6 +282,7 @@ class Update:
     replan: bool = False
     return_index: int = -1
     stop: str | None = None
+    speed_scale: float | None = None
 
 
 def widest_opening(open_beams) -> int | None:

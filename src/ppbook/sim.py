@@ -360,6 +360,10 @@ def simulate(path, *, start_pose=None, controller=None, gridmap=None, obstacles=
 
             planner = CostmapReplanner(local, p.replanner, costmap=_mission_costmap(path, gridmap, local),
                                        cost_weight=getattr(path, "cost_weight", 0.0), **common)
+        elif p.replanner.strategy == "follow_the_gap":
+            from .follow_gap import FollowGap
+
+            planner = FollowGap(local, p.replanner, **common)
         else:
             planner = Replanner(local, p.replanner, **common)
         monitor = CollisionMonitor(p.replanner, robot, p.lidar) if p.replanner.collision_monitor else None
@@ -440,7 +444,7 @@ def _loop(ctrl, start, robot, dt, time_limit, world, sensing, speeds, release_ru
                 ctrl.follow(*upd.follow)
             mode, replanning, return_index = upd.mode, upd.replan, upd.return_index
             ctrl.lookahead_override = upd.lookahead
-            ctrl.speed = speeds[1] if replanning else speeds[0]
+            ctrl.speed = (speeds[1] if replanning else speeds[0]) * (upd.speed_scale or 1.0)
             ctrl.release_passed = release_rule == "always" or (release_rule == "replan" and replanning)
             if upd.stop is not None:
                 reason, stopped = upd.stop, True
