@@ -98,3 +98,27 @@ def test_the_seed_variant_is_the_seeds_rules_and_each_is_a_recorded_departure():
                       ("rejoin_lookout", "rejoin_lookout"), ("mode1_clear_corner", "clear_corner")):
         assert records[key].parameter.startswith(f"{name}=")
         assert "variant" in records[key].seed_setting
+
+
+def _wall_tip_map():
+    """A wall block whose corner lies 0.095 m beside the path y = 0 at x = 3 m."""
+    occ = np.zeros((80, 160), np.int8)                 # x -1..7 m, y -2.005..1.995 m
+    occ[42:62, 80:90] = 100
+    return pp.GridMap(occ, 0.05, (-1.0, -2.005, 0.0))
+
+
+def test_a_wall_tip_the_path_passes_closer_than_the_monitor_margin_is_gone_round():
+    """The footprint (half-width 0.089 m) would clear the tip by 6 mm, inside the collision
+    monitor's 0.03 m margin: ignoring the map's walls used to end in a safety stop."""
+    gm = _wall_tip_map()
+    path = pp.interpolate([[0.0, 0.0], [6.0, 0.0]], 60)
+    tip = float(pp.World(gm).clearance([[3.0, 0.0]])[0])
+    assert tip == pytest.approx(0.095, abs=1e-9)
+    run = pp.simulate(path, gridmap=gm, replan=True)
+    every = pp.simulate(path, gridmap=gm, replan=True, ignore_map_walls=False)
+    assert run.metrics["reached_goal"] and every.metrics["reached_goal"]
+    assert not run.metrics["collided"]
+    assert run.metrics["obstacles_avoided"] == every.metrics["obstacles_avoided"] == 1
+    # walls the path clears by more than the monitor's reach are still skipped
+    far = pp.simulate(path + [0.0, -0.2], gridmap=gm, replan=True)
+    assert far.metrics["reached_goal"] and far.metrics["replans"] == 0

@@ -11,7 +11,7 @@ the gap is shallow. On a path it only diverts while the path ahead is obstructed
 * each step: beams within the bubble of the nearest point (``clearance`` + half the robot's
   width around it) and beams that do not see past one step + ``clearance`` are closed, each
   blocking reading narrowing the gaps by ``clearance`` (:func:`ppbook.replanner.open_beams`); in
-  the front ±90° the best point is the free beam nearest the bearing of the first clear
+  the front ±90° (bubble halved when the full one closes every beam) the best point is the free beam nearest the bearing of the first clear
   waypoint past the obstruction (on the side the first step chose, while that side has one);
   a segment of at most ``mode2_segment_length`` / 2 is appended
   toward it, at a speed scaled by the gap's depth (``speed_replan`` from ``detect_distance``
@@ -66,7 +66,7 @@ class FollowGap(Replanner):
         x, y, _ = pose
         if self.mode == 0:
             self._advance_progress(x, y)
-            points, r, _ = self._points(ranges, pose, self._detection_mask(labels))
+            points, r, _ = self._detection_points(ranges, pose, labels)
             seen = self._obstruction(points, r)
             if seen is None or seen[0] > self.p.detect_distance:
                 return self._update()
@@ -111,7 +111,9 @@ class FollowGap(Replanner):
         self.steps += 1
         if self.steps > self.max_steps:
             return self._stop(t, "no_return_point", f"{self.max_steps} gap steps without rejoining")
-        beam, depth = self._best_beam(ranges, pose, target)
+        beam, depth = self._best_beam(ranges, pose, target, p.clearance)
+        if beam is None:                   # close to the obstacle: a bubble the robot just fits
+            beam, depth = self._best_beam(ranges, pose, target, 0.5 * p.clearance)
         if beam is None:
             return self._stop(t, "no_opening", "no gap in the front half of the scan")
         heading = yaw + float(self.angles[beam])
@@ -125,19 +127,19 @@ class FollowGap(Replanner):
                     detail=f"gap step {self.steps}, depth {depth:.2f} m")
         return self._new_span(here, self.wp2)
 
-    def _best_beam(self, ranges, pose, target):
+    def _best_beam(self, ranges, pose, target, clearance):
         """(beam index, gap depth [m]) of the best point: in the front ±90°, after the nearest
-        point's bubble, the free beam nearest the bearing of ``target``; (None, 0) if none."""
-        p = self.p
+        point's bubble (``clearance`` [m] + half the robot's width), the free beam nearest the
+        bearing of ``target``; (None, 0) if none."""
         r = np.asarray(ranges, dtype=float)
         front = np.flatnonzero(self.front)
         front = front[np.argsort(self.angles[front])]          # right to left, across 0°
         rf, af = r[front], self.angles[front]
-        free = open_beams(rf, af, self.step_length + p.clearance, p.clearance)
+        free = open_beams(rf, af, self.step_length + clearance, clearance)
         finite = np.isfinite(rf)
         if finite.any():                               # the nearest point's safety bubble
             k = int(np.argmin(np.where(finite, rf, np.inf)))
-            bubble = p.clearance + self.half_width
+            bubble = clearance + self.half_width
             rz = np.where(finite, rf, 0.0)
             near = np.hypot(rz * np.cos(af) - rf[k] * math.cos(af[k]),
                             rz * np.sin(af) - rf[k] * math.sin(af[k]))

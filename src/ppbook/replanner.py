@@ -105,9 +105,13 @@ class ReplannerParams:
         The footprint rule's margin [m] beyond the robot's half-width.
     ignore_map_walls : bool
         Detection skips scan points on the map's own walls (the planner knew them; a perfect
-        look-up of each hit in the map, :attr:`ppbook.lidar.Lidar.labels`). The seed compared
-        every point; with a costmap-planned path walls are far from it and the result is the same,
-        only faster. Openings, return points and the collision monitor always use every point.
+        look-up of each hit in the map, :attr:`ppbook.lidar.Lidar.labels`) except those within
+        half the robot's width + ``monitor_margin`` of the path, which the collision monitor
+        would stop for (a seed spline cutting a corner 0.095 m from a wall tip leaves the
+        footprint 6 mm, inside the monitor's 0.03 m margin): those count, and are gone round.
+        The seed compared every point: the result differs only for walls between that reach and
+        the detection band, which the planned path clears and which are not gone round.
+        Openings, return points and the collision monitor always use every point.
     lateral_window_deg : float
         Width [deg] of the mode-2 lateral scan, from straight ahead toward the obstacle's side.
     clearance : float
@@ -385,6 +389,7 @@ class PathWatch:
                     stacklevel=4)
         else:
             self.radius = self.half_width + params.detect_margin
+        self.wall_reach = min(self.radius, self.half_width + params.monitor_margin)
         self.n_local = len(self.path)
         self.mode, self.return_index = 0, -1
         self.events: list[dict] = []
@@ -451,11 +456,22 @@ class PathWatch:
         self.record(t, "stop", detail=f"{reason}: {detail}" if detail else reason)
         return self._update(stop=reason)
 
-    def _detection_mask(self, labels):
-        """Beams detection looks at: the front 180°, without map walls when they are known."""
+    def _detection_points(self, ranges, pose, labels):
+        """(points, ranges, beams) detection looks at: the front 180°; with ``ignore_map_walls``
+        and known labels, hits on the map's walls only where they lie within the collision
+        monitor's reach of the path (half the robot's width + ``monitor_margin``), where the
+        monitor would stop the robot (the planner kept the path off every other wall)."""
         if labels is None or not self.p.ignore_map_walls:
-            return self.front
-        return self.front & (np.asarray(labels) == 2)
+            return self._points(ranges, pose, self.front)
+        labels = np.asarray(labels)
+        points, r, beams = self._points(ranges, pose, self.front & (labels != 0))
+        wall = labels[beams] == 1
+        if wall.any():
+            d, j = self.tree.query(points[wall], distance_upper_bound=self.wall_reach)
+            keep = ~wall
+            keep[np.flatnonzero(wall)] = (d <= self.wall_reach) & (j >= self.progress)
+            points, r, beams = points[keep], r[keep], beams[keep]
+        return points, r, beams
 
     def _obstruction(self, points, r):
         """(range [m], point, waypoint) of the nearest scan point obstructing the path ahead,
@@ -557,7 +573,7 @@ class Replanner(PathWatch):
         mode 1 from there could not go round within the seed's condition (4.2.8: range·tan α − b
         > 2·clearance, b the obstacle's reach across the path on its narrower side, from the run
         of scan beams that hit it), or None (the rejoin lookout)."""
-        points, r, beams = self._points(ranges, pose, self._detection_mask(labels))
+        points, r, beams = self._detection_points(ranges, pose, labels)
         seen = self._obstruction(points, r)
         if seen is None or seen[0] >= self.p.detect_distance:
             return None
@@ -585,7 +601,7 @@ class Replanner(PathWatch):
     def _detect(self, t, pose, ranges, labels):
         x, y, yaw = pose
         self._advance_progress(x, y)
-        points, r, _ = self._points(ranges, pose, self._detection_mask(labels))
+        points, r, _ = self._detection_points(ranges, pose, labels)
         seen = self._obstruction(points, r)
         if seen is None:
             if (self.sighted is not None and math.hypot(x - self.last_seen[0], y - self.last_seen[1])

@@ -133,7 +133,7 @@ class CostmapReplanner(PathWatch):
             self.mode = 0
             self.avoided += 1
             self.record(t, "rejoined", x=x, y=y, detail="past the obstruction")
-        points, r, _ = self._points(ranges, pose, self._detection_mask(labels))
+        points, r, _ = self._detection_points(ranges, pose, labels)
         seen = self._obstruction(points, r)
         if seen is None or seen[0] > self.p.detect_distance:
             return self._update()
