@@ -161,8 +161,12 @@ def test_a_tolerance_below_half_the_spacing_warns_and_lets_a_thin_obstacle_slip_
 
 
 def test_the_textbook_law_circles_a_held_target_unless_it_is_released():
-    held = _run([BOX], law="textbook", release_passed_target="never")
+    held = _run([BOX], law="textbook", release_passed_target="never", variant="seed")
     assert held.metrics["stop_reason"] == "time_limit" and held.metrics["obstacles_avoided"] == 0
+    # with ppbook's rules the held target ends the mission too (the monitor stops the circling)
+    ours = _run([BOX], law="textbook", release_passed_target="never")
+    assert not ours.metrics["reached_goal"] and ours.metrics["obstacles_avoided"] == 0
+    assert not ours.metrics["collided"]
     released = _run([BOX], law="textbook")
     assert released.metrics["reached_goal"] and released.metrics["obstacles_avoided"] == 1
 
@@ -173,7 +177,7 @@ def test_the_textbook_law_circles_a_held_target_unless_it_is_released():
 def test_an_obstacle_appearing_inside_the_detection_distance_stops_the_robot():
     t_app = 5.0
     x_then = 0.22 * t_app
-    run = _run([pp.Box((x_then + 0.8 + 0.2, 0.0), (0.4, 0.4), appear_at=t_app)])
+    run = _run([pp.Box((x_then + 0.8 + 0.2, 0.0), (0.4, 0.4), appear_at=t_app)], sudden_divert=False)
     m = run.metrics
     assert m["stop_reason"] == "stopped_obstacle" and not m["collided"]
     assert run.log["t"].iloc[-1] == pytest.approx(t_app, abs=0.2)
@@ -184,10 +188,10 @@ def test_an_obstacle_appearing_inside_the_detection_distance_stops_the_robot():
     ([pp.Box((0.0, 0.0), (0.4, 0.4))], "start_blocked"),
     ([pp.Box((8.0, 0.0), (0.4, 0.4))], "goal_blocked"),
     ([pp.Box((4.0, 0.0), (0.4, 6.0))], "no_opening"),       # closes the way
-    ([pp.Box((4.0, 0.0), (0.4, 2.0))], "no_opening"),       # wider than the window allows
+    ([pp.Box((4.0, 0.0), (0.4, 2.0))], "no_opening"),       # wider than the seed's window allows
 ])
 def test_impossible_missions_end_with_a_stated_reason(obstacles, reason):
-    run = _run(obstacles)
+    run = _run(obstacles, variant="seed")
     assert run.metrics["stop_reason"] == reason
     assert not run.metrics["collided"]
     assert reason == "start_blocked" or run.events["event"].iloc[-1] == "stop"

@@ -90,12 +90,13 @@ def test_wide_boxes_inside_the_condition_are_avoided(b, d):
 
 def test_the_seed_variant_is_the_seeds_rules_and_each_is_a_recorded_departure():
     p = pp.config.Params.build(variant="seed").replanner.rules()
-    assert (p.sighting_grace, p.goal_return, p.rejoin_lookout, p.clear_corner, p.detection) == \
-        (0.0, False, False, False, "seed")
+    assert (p.sighting_grace, p.goal_return, p.rejoin_lookout, p.sudden_divert, p.clear_corner,
+            p.detection) == (0.0, False, False, False, False, "seed")
     assert pp.config.Params.build().replanner.rules() == pp.config.Params.build().replanner
     records = {d.key: d for d in all_departures()}
     for key, name in (("sighting_grace", "sighting_grace"), ("goal_return", "goal_return"),
-                      ("rejoin_lookout", "rejoin_lookout"), ("mode1_clear_corner", "clear_corner")):
+                      ("rejoin_lookout", "rejoin_lookout"), ("sudden_divert", "sudden_divert"),
+                      ("mode1_clear_corner", "clear_corner")):
         assert records[key].parameter.startswith(f"{name}=")
         assert "variant" in records[key].seed_setting
 
@@ -122,3 +123,18 @@ def test_a_wall_tip_the_path_passes_closer_than_the_monitor_margin_is_gone_round
     # walls the path clears by more than the monitor's reach are still skipped
     far = pp.simulate(path + [0.0, -0.2], gridmap=gm, replan=True)
     assert far.metrics["reached_goal"] and far.metrics["replans"] == 0
+
+
+def test_an_obstacle_appearing_inside_the_detection_distance_with_room_beside_it_is_avoided():
+    """0.8 m ahead, a 0.4 m box: e = 0.8·tan 45° − 0.2 = 0.6 m > 2·clearance, so ppbook diverts
+    at once; the seed's rule stops; a wide box (e = 0.4 m) stops with ppbook's rule too."""
+    x_then = 0.22 * 5.0
+    box = pp.Box((x_then + 0.8 + 0.2, 0.0), (0.4, 0.4), appear_at=5.0)
+    run = _run([box])
+    assert run.metrics["reached_goal"] and not run.metrics["collided"]
+    assert run.metrics["obstacles_avoided"] == 1
+    assert _run([box], variant="seed").metrics["stop_reason"] == "stopped_obstacle"
+    wide = pp.Box((x_then + 0.8 + 0.4, 0.0), (0.8, 0.8), appear_at=5.0)
+    stop = _run([wide])
+    assert stop.metrics["stop_reason"] == "stopped_obstacle" and not stop.metrics["collided"]
+    assert "e = 0.4" in stop.events["detail"].iloc[-1]

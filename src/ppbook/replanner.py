@@ -69,7 +69,7 @@ class ReplannerParams:
     variant : {"ppbook", "seed"}
         ppbook's rules where the seed's fail avoidably, or the seed's literal rules (for the
         lessons): ``"seed"`` acts as ``sighting_grace=0, goal_return=False,
-        rejoin_lookout=False, clear_corner=False, detection="seed"`` whatever those fields say
+        rejoin_lookout=False, sudden_divert=False, clear_corner=False, detection="seed"`` whatever those fields say
         (:meth:`rules`). The other departures (the opening bubble, the mode-2 cap, the collision
         monitor) keep their own settings. :mod:`ppbook.departures` lists each difference.
     strategy : {"modes", "costmap", "follow_the_gap"}
@@ -99,6 +99,9 @@ class ReplannerParams:
     rejoin_lookout : bool
         Do not rejoin where an obstruction lies closer than ``detect_distance`` ahead of the
         return point: go on round it in mode 2.
+    sudden_divert : bool
+        An obstruction first seen inside ``detect_distance`` starts mode 1 at once where the
+        seed's condition holds at that range; otherwise (and always with False) the robot stops.
     clear_corner : bool
         Lengthen the mode-1 segment so that its end passes the obstacle's corner by ``clearance``.
     detect_margin : float
@@ -138,7 +141,7 @@ class ReplannerParams:
         seed="the seed's literal rules (4.2): its detection rule, a sighting that resets at every "
              "miss, a return point only where the probe meets the path, a rejoin wherever that is, "
              "the mode-1 waypoint at detect_distance",
-        ppbook="the rules sighting_grace, goal_return, rejoin_lookout, clear_corner and "
+        ppbook="the rules sighting_grace, goal_return, rejoin_lookout, sudden_divert, clear_corner and "
                "detection='footprint' (each its own departure)",
         why="the seed's rules stop for obstacles seen at 2.7 m, circle near the goal, rejoin in "
             "front of the next obstacle and stop in front of wide boxes",
@@ -181,6 +184,13 @@ class ReplannerParams:
         why="after such a rejoin mode 1 started 0.6 m from the next obstacle, inside the distance "
             "the seed's condition needs",
         seed_setting='rejoin_lookout=False (or variant="seed")', notebooks=("04", "08"))
+    sudden_divert: bool = departs(
+        True, key="sudden_divert", what="an obstacle first seen inside detect_distance",
+        seed="the robot stops (/parada, 4.2.7)",
+        ppbook="it diverts at once (mode 1) where the seed's condition holds at that range "
+               "(range·tan α − b > 2·clearance, b from the beams that hit it), else stops",
+        why="an obstacle appearing 0.7 m ahead, with room beside it, ended the mission",
+        seed_setting='sudden_divert=False (or variant="seed")', notebooks=("04", "08"))
     clear_corner: bool = departs(
         True, key="mode1_clear_corner", what="where the mode-1 waypoint lies",
         seed="detect_distance along the middle of the widest front opening (4.2.9)",
@@ -229,7 +239,7 @@ class ReplannerParams:
         from dataclasses import replace
 
         return replace(self, sighting_grace=0.0, goal_return=False, rejoin_lookout=False,
-                       clear_corner=False, detection="seed")
+                       sudden_divert=False, clear_corner=False, detection="seed")
 
     def __post_init__(self):
         require_positive(self, "front_window_deg", "mode2_segment_length", "detect_distance",
@@ -570,13 +580,19 @@ class Replanner(PathWatch):
 
     def _ahead_of_rejoin(self, pose, ranges, labels):
         """(range, point, waypoint) of an obstruction on the path past the return point that a
-        mode 1 from there could not go round within the seed's condition (4.2.8: range·tan α − b
-        > 2·clearance, b the obstacle's reach across the path on its narrower side, from the run
-        of scan beams that hit it), or None (the rejoin lookout)."""
+        mode 1 from there could not go round within the seed's condition
+        (:meth:`_condition_margin`), or None (the rejoin lookout)."""
         points, r, beams = self._detection_points(ranges, pose, labels)
         seen = self._obstruction(points, r)
         if seen is None or seen[0] >= self.p.detect_distance:
             return None
+        ok = self._condition_margin(pose, ranges, points, beams, seen) > 2 * self.p.clearance
+        return None if ok else seen
+
+    def _condition_margin(self, pose, ranges, points, beams, seen):
+        """The seed's free space e = range·tan α − b [m] (4.2.8) for the obstruction ``seen``
+        (range, point, waypoint): b is the obstacle's reach across the path on its narrower
+        side, from the run of scan beams that hit it; the condition is e > 2·clearance."""
         rng, point, j = seen
         beam = int(beams[int(np.argmin(np.hypot(*(points - point).T)))])
         rr = np.asarray(ranges, dtype=float)
@@ -595,13 +611,12 @@ class Replanner(PathWatch):
         tx, ty = (b - a) / max(float(np.hypot(*(b - a))), 1e-9)
         lat = tx * (cluster[:, 1] - self.path[j, 1]) - ty * (cluster[:, 0] - self.path[j, 0])
         reach = min(max(float(lat.max()), 0.0), max(float(-lat.min()), 0.0))
-        margin = rng * math.tan(math.radians(self.p.front_window_deg)) - reach
-        return None if margin > 2 * self.p.clearance else seen
+        return rng * math.tan(math.radians(self.p.front_window_deg)) - reach
 
     def _detect(self, t, pose, ranges, labels):
         x, y, yaw = pose
         self._advance_progress(x, y)
-        points, r, _ = self._detection_points(ranges, pose, labels)
+        points, r, beams = self._detection_points(ranges, pose, labels)
         seen = self._obstruction(points, r)
         if seen is None:
             if (self.sighted is not None and math.hypot(x - self.last_seen[0], y - self.last_seen[1])
@@ -619,8 +634,13 @@ class Replanner(PathWatch):
             self.record(t, "sighted", x=obstruction[0], y=obstruction[1],
                         detail=f"range {rng:.2f} m, waypoint {j}")
             if rng <= self.p.detect_distance:
-                return self._stop(t, "stopped_obstacle",
-                                  f"first seen {rng:.2f} m away, inside detect_distance")
+                margin = (self._condition_margin(pose, ranges, points, beams, seen)
+                          if self.p.sudden_divert else -math.inf)
+                if margin <= 2 * self.p.clearance:
+                    return self._stop(t, "stopped_obstacle",
+                                      f"first seen {rng:.2f} m away, inside detect_distance"
+                                      + ("" if margin == -math.inf else
+                                         f", and e = {margin:.2f} m is within 2·clearance"))
         if rng > self.p.detect_distance:
             return self._update()
         # mode 1: divert toward the middle of the widest front opening

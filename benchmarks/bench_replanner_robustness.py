@@ -1,0 +1,81 @@
+"""The replanner in any placement (issue 14): every strategy on random obstacle families.
+
+Run: ``python benchmarks/bench_replanner_robustness.py [--n N] [--quick] [--figure PNG]``.
+Prints, per strategy (the seed's modes with ppbook's rules, the costmap strategy,
+Follow-the-Gap, the modes with the seed's rules) and family (:data:`ppbook.robustness.FAMILIES`):
+reached / feasible with the Wilson 95 % interval, collisions (exact footprint-polygon check, and
+the simulator's own), the stop reasons of the feasible misses, the time overhead (duration over
+the same mission without obstacles: median and max); then every feasible miss with the
+replanner's own explanation, and the speed of a mission avoiding two obstacles against the plain
+one (the bench_replanner.py pattern; the bar is 8x). ``--n`` placements per family (default 5:
+about 2-3 min on one core); ``--quick`` is 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+from _timing import best_of
+
+import ppbook as pp
+from ppbook import robustness as rb
+
+
+def two_obstacle_speed():
+    """Wall-clock ratio: a 60 s mission avoiding two boxes / the plain mission, per strategy."""
+    length = 0.22 * 60.0
+    path = pp.interpolate([[0.0, 0.0], [length, 0.0]], 60)
+    boxes = [pp.Box((length / 3, 0.0), (0.4, 0.4)), pp.Box((2 * length / 3, 0.0), (0.4, 0.4))]
+    plain_t, _ = best_of(lambda: pp.simulate(path), repeat=3)
+    out = []
+    for name, kw in rb.STRATEGIES.items():
+        t, run = best_of(lambda: pp.simulate(path, obstacles=boxes, replan=True, speed_replan=0.22,
+                                             **kw), repeat=3)
+        out.append((name, t / plain_t, run.metrics["stop_reason"], run.metrics["obstacles_avoided"]))
+    return plain_t, out
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--n", type=int, default=5, help="placements per family")
+    ap.add_argument("--quick", action="store_true", help="2 placements per family")
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--figure", help="save the summary figure to this PNG")
+    args = ap.parse_args(argv)
+    n = 2 if args.quick else args.n
+    import pandas as pd
+
+    pd.set_option("display.width", 200)
+    pd.set_option("display.max_columns", 20)
+    pd.set_option("display.max_colwidth", 90)
+    t0 = time.perf_counter()
+    study = rb.robustness_study(n, seed=args.seed)
+    wall = time.perf_counter() - t0
+    s = study.summary()
+    cols = ["strategy", "family", "feasible", "reached", "reached %", "95% low %", "95% high %",
+            "collisions", "sim collisions", "overhead median", "overhead max"]
+    print(f"{len(study.runs)} runs ({n} placements per family x {len(rb.FAMILIES)} families x "
+          f"{len(rb.STRATEGIES)} strategies) in {wall:.0f} s\n")
+    print(s[cols].to_string(index=False, float_format=lambda v: f"{v:.1f}"))
+    print("\nstop reasons of the feasible misses:")
+    print(s.loc[s["misses"] != "", ["strategy", "family", "misses"]].to_string(index=False))
+    infeasible = study.runs[~study.runs["feasible"]].drop_duplicates(["family", "index"])
+    print(f"\ninfeasible placements (no route for the circumscribed disc): {len(infeasible)}")
+    misses = study.misses()
+    print(f"\nevery feasible miss ({len(misses)}), with the replanner's explanation:")
+    print(misses.to_string(index=False) if len(misses) else "(none)")
+    plain_t, speed = two_obstacle_speed()
+    print(f"\na 60 s mission avoiding two boxes against the plain mission ({plain_t * 1e3:.1f} ms):")
+    for name, ratio, reason, avoided in speed:
+        print(f"  {name:20s} {ratio:5.1f}x ({reason}, {avoided} avoided)")
+    if args.figure:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        study.plot().figure.savefig(args.figure, dpi=100)
+        print(f"figure: {args.figure}")
+
+
+if __name__ == "__main__":
+    main()
