@@ -30,17 +30,7 @@ import math
 
 import numpy as np
 
-from .departures import departure
 from .replanner import KNOWN, Replanner, _segment_clearance, open_beams
-
-departure(
-    "follow_the_gap", what="a third strategy, Follow-the-Gap on the path",
-    seed="none: the seed's modes 1-3 (its mode 1 resembles one gap-following step)",
-    ppbook="F1TENTH's gap follower (bubble, widest gap, best point, speed by depth) while the "
-           "path is obstructed; best point: the free beam nearest the path's direction; rejoin "
-           "by a clear straight leg",
-    why="the course standard the seed's mode 1 resembles, compared on equal terms (notebook 08)",
-    seed_setting='strategy="modes"', notebooks=("08",))
 
 #: the slowest gap-following speed, as a fraction of ``speed_replan``
 MIN_SPEED_SCALE = 0.5

@@ -42,13 +42,23 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .departures import departs
+from .departures import departs, departure
 from .errors import ParameterError, require, require_positive
 
 DETECTION_RULES = ("footprint", "seed")
 #: ``ReplannerParams.variant``: ppbook's fixed rules, or the seed's literal ones (for the lessons)
 VARIANTS = ("ppbook", "seed")
 STRATEGIES = ("modes", "costmap", "follow_the_gap")
+departure(
+    "follow_the_gap", what="a third strategy, Follow-the-Gap on the path",
+    seed="none: the seed's modes 1-3 (its mode 1 resembles one gap-following step)",
+    ppbook="F1TENTH's gap follower (nearest-point bubble, gaps, best point, speed by depth) "
+           "while the path is obstructed; best point: the free beam nearest the path's "
+           "direction, not the widest gap's; rejoin "
+           "by a clear straight leg",
+    why="the course standard the seed's mode 1 resembles, compared on equal terms (notebook 08)",
+    seed_setting='strategy="modes"', notebooks=("08",))
+
 #: stop reasons the replanner can raise (Run.metrics["stop_reason"])
 REPLANNER_STOPS = ("stopped_obstacle", "goal_blocked", "no_opening", "no_return_point", "no_path")
 MODE_NAMES = {0: "detection", 1: "divert", 2: "go round", 3: "return"}
