@@ -490,19 +490,20 @@ def footprint_collisions(run, robot=None) -> int:
 # --------------------------------------------------------------------------- the study
 
 
-def run_placement(placement: Placement, **kwargs) -> dict:
-    """Simulate ``placement`` with simulate keywords ``kwargs``; one row of the study.
+def run_placement(placement: Placement, settings=None) -> dict:
+    """Simulate ``placement`` with the parameters ``settings``; one row of the study.
 
     Parameters
     ----------
     placement : Placement
-    **kwargs
-        Passed to :func:`ppbook.simulate` (e.g. ``strategy="costmap"``).
+    settings : dict, optional
+        Parameters by name for :func:`ppbook.simulate` (e.g. ``{"strategy": "costmap"}``).
     """
     from .sim import simulate
 
     m = placement.mission
-    run = simulate(m.plan, gridmap=m.gridmap, obstacles=placement.obstacles, replan=True, **kwargs)
+    run = simulate(m.plan, gridmap=m.gridmap, obstacles=placement.obstacles, replan=True,
+                   **dict(settings or {}))
     met = run.metrics
     ev = run.events
     stops = ev[ev["event"] == "stop"]["detail"] if ev is not None and len(ev) else []
@@ -591,7 +592,7 @@ def robustness_study(n: int = 10, *, families=FAMILIES, strategies=None, seed: i
     for family in families:
         for pl in placements(family, n, seed=seed, maps=maps):
             for name, kw in strategies.items():
-                row = run_placement(pl, **kw)
+                row = run_placement(pl, kw)
                 row["strategy"] = name
                 if not keep_runs:
                     row.pop("run")
