@@ -35,7 +35,7 @@ def test_a_flickering_sighting_is_kept_and_the_obstacle_avoided():
 
 
 def test_the_seeds_reset_at_every_miss_stops_for_the_flickering_obstacle():
-    run = _run([FLICKER], sighting_grace=0.0)
+    run = _run([FLICKER], sighting_grace=0.0, sudden_divert=False)
     sightings = run.events[run.events.event == "sighted"]
     assert len(sightings) > 2                      # the sighting was lost and found again
     assert run.metrics["stop_reason"] == "stopped_obstacle"
