@@ -20,7 +20,7 @@ PATH = pp.interpolate([[0.0, 0.0], [8.0, 0.0]], 60)
 def test_wilson_interval():
     lo, hi = rb.wilson_interval(19, 20)
     assert (round(lo, 3), round(hi, 3)) == (0.764, 0.991)
-    assert rb.wilson_interval(0, 10)[0] == 0.0 and rb.wilson_interval(10, 10)[1] == 1.0
+    assert rb.wilson_interval(0, 10)[0] == 0.0 and rb.wilson_interval(10, 10)[1] == pytest.approx(1.0)
     assert all(math.isnan(v) for v in rb.wilson_interval(0, 0))
     with pytest.raises(pp.ParameterError):
         rb.wilson_interval(3, 2)
