@@ -104,8 +104,9 @@ class ReplannerParams:
         Distance [m] the robot may drive without seeing a sighted obstruction before the sighting
         is forgotten (0: the seed's reset at every miss).
     goal_return : bool
-        Accept a clear waypoint of the path's last ``detect_distance`` (the goal included) as a
-        return point when the probe meets none.
+        Where at most ``detect_distance + mode2_segment_length`` of path is left past the
+        obstacle and the probe meets none, accept a clear waypoint of the path's last
+        ``detect_distance`` (the goal included) as a return point.
     rejoin_lookout : bool
         Do not rejoin where an obstruction lies closer than ``detect_distance`` ahead of the
         return point: go on round it in mode 2.
@@ -181,8 +182,9 @@ class ReplannerParams:
     goal_return: bool = departs(
         True, key="goal_return", what="a return point near the goal",
         seed="the return point is where the mode-2 probe meets the path past the obstacle (4.2.10)",
-        ppbook="also any clear waypoint of the last detect_distance of the path (the goal "
-               "included), when the probe meets none",
+        ppbook="where at most detect_distance + mode2_segment_length of path is left past the "
+               "obstacle and the probe meets none, any clear waypoint of the path's last "
+               "detect_distance (the goal included)",
         why="with little path left past the obstacle the probe misses it and mode 2 circles "
             "until no_return_point",
         seed_setting='goal_return=False (or variant="seed")', notebooks=("04", "08"))
@@ -743,12 +745,16 @@ class Replanner(PathWatch):
         return self._new_span(start, self.wp2)
 
     def _last_stretch_point(self, pose, ranges, start):
-        """The goal return: the first waypoint of the path's last ``detect_distance`` past the
-        obstruction, ``clearance`` from every
+        """The goal return, where at most ``detect_distance + mode2_segment_length`` of path is
+        left past the obstruction: the first waypoint of the path's last ``detect_distance`` past
+        the obstruction, ``clearance`` from every
         scan point and reached by a segment as clear, within the lidar's range; None if none."""
         points, _, _ = self._points(ranges, pose)
         past = max(self._past(points), self.progress)
-        first = max(past, self.last - int(math.ceil(self.p.detect_distance / max(self.spacing, 1e-9))))
+        spacing = max(self.spacing, 1e-9)
+        if (self.last - past) * spacing > self.p.detect_distance + self.p.mode2_segment_length:
+            return None                    # path enough past the obstacle: mode 2 goes on
+        first = max(past, self.last - int(math.ceil(self.p.detect_distance / spacing)))
         if first > self.last:
             return None
         cand = self.path[first:]
