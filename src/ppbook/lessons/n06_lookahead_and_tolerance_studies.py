@@ -84,7 +84,7 @@ CLAIMS = (
           quote="El peligro de una L demasiada pequeña reside en las posibles oscilaciones",
           scenarios=f"the three paths, ideal robot and actuator lag {LAG:g} s; {_SEED_NODE_TXT}, "
                     f"tolerance 0.05 m",
-          measure=f"share of the 6 (path, robot) cases where the smallest L of the grid "
+          measure=f"share of the (path, robot) cases where the smallest L of the grid "
                   f"({L_GRID[0]:g} m) chatters (> {CHATTER:g} ω reversals/m) and L = 0.2 m does not"),
     Claim("large_L_needs_tolerance", "As a general rule, with a large L a larger tolerance "
           "should be allowed (too tight a one makes the robot circle around the missed waypoint, "
@@ -93,7 +93,7 @@ CLAIMS = (
           quote="si la L es grande conviene permitir una tolerancia mayor",
           scenarios=f"the three paths, ideal robot and lag {LAG:g} s; {_SEED_NODE_TXT}; the "
                     "L x tolerance grid",
-          measure="share of the 6 (path, robot) cases where the smallest loop-free tolerance at "
+          measure="share of the (path, robot) cases where the smallest loop-free tolerance at "
                   "L >= 1 m exceeds the one at L <= 0.2 m"),
     Claim("textbook_loops", "With the seed's supply at L = 0.2 m the textbook law loops where "
           "the seed law does not, because it turns too gently to reach the held waypoint.",
@@ -108,8 +108,8 @@ CLAIMS = (
                     f"tolerance 0.05 m",
           measure="share of (path, law, supply) cases whose RMS at 10 and 20 points per L is "
                   "within 2 mm of the RMS at 40 points per L"),
-    Claim("sparse_oscillates", "Waypoints too far apart for L lead to oscillations, even to "
-          "circular movements.",
+    Claim("sparse_oscillates", "Waypoints too far apart for L could result in oscillations, "
+          "even in circular movements.",
           at_least(2.0, partly=1.5, unit="x"), source="seed", section="5.5",
           quote="podría resultar en oscilaciones hasta empezar a hacer movimientos circulares",
           scenarios=f"the three paths at fixed L = {LP_L:g} m, {_SEED_NODE_TXT}, ideal robot",
@@ -126,17 +126,19 @@ CLAIMS = (
           "tolerance for reaching the waypoint.",
           at_least(1.0, partly=0.5, unit=""), source="seed", section="5.6",
           quote="si esta velocidad lineal fuese más rápida, sería prudente aumentar la tolerancia",
-          scenarios="L path, simple and curvy, L = 0.2 m, speeds 0.05-0.22 m/s, both laws, the "
-                    "seed's supply",
-          measure="share of the two laws whose mean smallest loop-free tolerance grows from the "
-                  "slowest to the fastest speed"),
+          scenarios=f"L path, simple and curvy, L = 0.2 m, speeds 0.05-0.22 m/s; {_SEED_NODE_TXT} "
+                    "(the textbook law in the detail: it needs the grid's largest tolerance at "
+                    "every speed, so the grid cannot show it grow)",
+          measure="share of the paths where the seed's node's smallest loop-free tolerance at "
+                  "the fastest speed exceeds the one at the slowest"),
     Claim("splines_track_better", "Tracking improves when the curve is smooth (the spline "
           "interpolation against straight segments).",
           at_least(0.75, partly=0.5, unit="%"), source="seed", section="4.1",
           quote="el seguimiento de la trayectoria del robot mejora en el caso de que la curva sea suave",
           scenarios="seed query, demanding and simple paths, both laws and supplies, L = 0.2 "
                     "and 0.35 m",
-          measure="share of cases where the spline beats the polyline in RMS and in control effort"),
+          measure="share of cases where the spline's RMS error is below the polyline's (control "
+                  "effort reported beside it)"),
     Claim("large_L_stalls", "With large L the robot does not reach the end point unless L "
           "adapts at the end of the path.",
           not_testable("ppbook's SeedTarget holds the last waypoint (departure "
@@ -147,10 +149,10 @@ CLAIMS = (
           measure="runs that miss the goal", departures=("seed_target_last_waypoint",)),
     Claim("stop_inertia", "On stopping, by the inertia of the movement, the robot needs an "
           "extra distance past the end point to stop completely.",
-          at_least(5.0, partly=1.0, unit="mm"), source="seed", section="5.9",
+          at_least(10.0, partly=1.0, unit="mm"), source="seed", section="5.9",
           quote="por la inercia del movimiento, el robot necesita una distancia extra",
-          scenarios=f"simple path, {_SEED_NODE_TXT}, actuator lag {LAG:g} s (the ideal robot "
-                    "has no inertia)",
+          scenarios=f"simple path, {_SEED_NODE_TXT}, the most lagged robot scored (lag {LAG:g} "
+                    "s; the ideal robot has no inertia, so the verdict is set by the lag chosen)",
           measure="distance driven after the stop signal"),
     Claim("seed_pair_good", "L = 0.2 m, tolerance 0.05 m are the best values adopted for path "
           "tracking in general.",
@@ -161,13 +163,15 @@ CLAIMS = (
           measure="mean score (worst robot's RMS, failures and chatter 1 m) of the seed's pair / "
                   "that of the best pair of the grid"),
     Claim("demanding_fig_5_20", "On the demanding path, L = 0.20 m and tolerance 0.10 m "
-          "(fig 5.20) are the candidates for the best results.",
+          "(fig 5.20) are the parameters analysed before as candidates for the best tracking "
+          "results.",
           is_true(), source="seed", section="5.10",
           quote="candidatos para obtener los mejores resultados respecto del seguimiento",
           scenarios=f"demanding path, the seed's four pairs, ideal robot and lag {LAG:g} s",
           measure="fig 5.20 has the best score of the four"),
     Claim("adaptive_beats_fixed", "Tuned on the seed's three paths with the same margin, the "
-          "curvature-adaptive L scores better on held-out paths than a fixed pair.",
+          "curvature-adaptive L (shortest L 0.1 m) scores better on held-out paths than a fixed "
+          "pair.",
           is_true(), scenarios="trained on simple, curvy, demanding; scored on the seed query, "
                                "a zigzag and a hairpin, ideal robot and lag",
           measure="mean held-out score, adaptive < robust fixed"),
@@ -353,6 +357,24 @@ class Studies:
 
     def __getitem__(self, name):
         return self.tables[name]
+
+    def with_robots(self, robots):
+        """The same tables keeping only the runs on the robots ``robots`` (actuator lags [s]),
+        e.g. ``(0.0,)`` to score on the ideal robot alone.
+
+        Parameters
+        ----------
+        robots : sequence of float
+            Actuator lags [s] kept.
+
+        Returns
+        -------
+        Studies
+        """
+        keep = [float(r) for r in robots]
+        require(keep, "with_robots needs at least one actuator lag, e.g. (0.0,)")
+        return Studies({k: df[np.isin(df["actuator_tau"].astype(float), keep)]
+                        if "actuator_tau" in df.columns else df for k, df in self.tables.items()})
 
     def heatmaps(self, scenario="simple"):
         """L × tolerance heat maps of the RMS error [mm] on one path: the seed law on the ideal
@@ -973,7 +995,8 @@ def held_out_comparison(studies: Studies):
     Returns
     -------
     table : pandas.DataFrame
-        Per (held-out path, setting): the values, failures, the worst robot's RMS [mm], ω
+        Per (held-out path, setting): the values, failed runs (one per robot), the worst
+        robot's RMS [mm], ω
         reversals / m and the :func:`score` [m].
     settings : dict
         ``tuned``, ``robust``, ``adaptive``: the settings of :func:`tune`.
@@ -1003,11 +1026,12 @@ def held_out_comparison(studies: Studies):
             sel = df[df["scenario"] == s.name]
             for n in names:
                 sel = sel[np.isclose(sel[n].astype(float), values[n])]
-            require(len(sel) == 2, f"held-out grid lacks {label} {values} on {s.name}")
+            require(len(sel) >= 1 and sel["actuator_tau"].is_unique,
+                    f"held-out grid lacks {label} {values} on {s.name}")
             bad = failed(sel) | chatters(sel)
             rows.append({"held-out path": s.name, "setting": label,
                          "values": ", ".join(f"{_SHORT[n]} {values[n]:g}" for n in names),
-                         "failed (of 2)": int(bad.sum()),
+                         "failed runs": int(bad.sum()),
                          "loops (most)": int(sel["loops"].max()),
                          "RMS worst [mm]": 1e3 * float(sel["rms_cross_track"].max()),
                          "ω rev/m (max)": float(sel["w_reversals_per_m"].max()),
@@ -1058,7 +1082,7 @@ def best_pairs(studies: Studies):
 
 
 def findings(studies: Studies | None = None, *, figures=None, loops=None, end_table=None,
-             stopping=None, end_osc=None, comparison=None):
+             stopping=None, end_osc=None, comparison=None, robots=(0.0, LAG)):
     """Notebook 06's findings table: each of :data:`CLAIMS` tested on the notebook's results.
 
     Called with no arguments it computes everything (the sweeps come from the cache after the
@@ -1079,13 +1103,19 @@ def findings(studies: Studies | None = None, *, figures=None, loops=None, end_ta
     end_osc : pandas.DataFrame, optional
         :func:`end_oscillation_table`.
     comparison : pandas.DataFrame, optional
-        The table of :func:`held_out_comparison`.
+        The table of :func:`held_out_comparison` (on ``robots``; default computed from
+        ``studies``).
+    robots : sequence of float
+        The actuator lags [s] every score and every lag-dependent measure uses (default the
+        ideal robot and :data:`LAG`; ``(0.0,)``: the ideal robot alone, as in
+        :func:`lag_sensitivity`). ``stop_inertia`` and the overshoot use the largest.
 
     Returns
     -------
     FindingsTable
     """
-    studies = run_studies(progress=False) if studies is None else studies
+    studies = (run_studies(progress=False) if studies is None else studies).with_robots(robots)
+    lag = max(float(r) for r in robots)
     figures = seed_figures() if figures is None else figures
     loops = loop_explanation() if loops is None else loops
     end_table = end_of_path_table() if end_table is None else end_table
@@ -1095,7 +1125,7 @@ def findings(studies: Studies | None = None, *, figures=None, loops=None, end_ta
     c = CLAIMS_BY_KEY
     out = []
 
-    t = figures.table
+    t = figures.table[np.isin(figures.table["lag [s]"], robots)]
     ideal = t[t["lag [s]"] == 0.0]
     simple = ideal[ideal["path"] == "simple"].set_index("L [m]")
     big, mid = simple.loc[1.0, "RMS [mm]"], simple.loc[0.2, "RMS [mm]"]
@@ -1164,37 +1194,39 @@ def findings(studies: Studies | None = None, *, figures=None, loops=None, end_ta
         f"(L = {LP_L:g} m); the other law and supply pairs below 1 point per L: median "
         f"{float(others['w_reversals_per_m'].median()):.2f}", fmt="{:.2f}"))
 
-    e0, e1 = end_osc[end_osc["lag [s]"] == 0.0], end_osc[end_osc["lag [s]"] == LAG]
+    e0, e1 = end_osc[end_osc["lag [s]"] == 0.0], end_osc[end_osc["lag [s]"] == lag]
     es = float(e0[e0["points per L"] < 1]["w reversals, last metre"].median())
     ed = float(e0[e0["points per L"] >= 10]["w reversals, last metre"].median())
     past = e1["past the goal [mm]"]
     out.append(c["end_oscillation"].test(
         (es + 1) / (ed + 1), f"median reversals in the last metre {es:.1f} below 1 point per L, "
-                             f"{ed:.1f} at >= 10 (ideal robot); lag {LAG:g} s: it comes to rest "
+                             f"{ed:.1f} at >= 10 (ideal robot); lag {lag:g} s: it comes to rest "
                              f"between {past.min():.0f} and {past.max():.0f} mm past the goal "
                              f"(negative: short of it, within the goal tolerance)",
         fmt="{:.2f}"))
 
     sp = min_loop_free_tolerance(studies["speed"], by=("law", "scenario", "speed_normal"))
     trend, grows = {}, []
-    for law, g in sp.reset_index().groupby("law"):
-        per = g.groupby("speed_normal")["min loop-free tolerance [m]"].mean()
-        trend[law] = (per.iloc[0], per.iloc[-1])
-        grows.append(bool(per.iloc[-1] > per.iloc[0]))
+    for (law, path), g in sp.fillna(np.inf).groupby(level=["law", "scenario"]):
+        g = g.droplevel(["law", "scenario"]).sort_index()
+        trend[(law, path)] = (g.iloc[0], g.iloc[-1])
+        if law == "seed":
+            grows.append(bool(g.iloc[-1] > g.iloc[0]))
     out.append(c["speed_tolerance"].test(
-        float(np.mean(grows)), "mean smallest loop-free tolerance, slowest -> fastest: " + ", ".join(
-            f"{law} law {1e3 * a:.1f} -> {1e3 * b:.1f} mm" for law, (a, b) in trend.items()),
-        fmt="{:.2f}"))
+        float(np.mean(grows)), "smallest loop-free tolerance, slowest -> fastest (inf: none "
+        f"within the grid's {1e3 * max(SPEED_TOL_GRID):g} mm): " + ", ".join(
+            f"{law} law {path} {1e3 * a:.0f} -> {1e3 * b:.0f} mm"
+            for (law, path), (a, b) in trend.items()), fmt="{:.2f}"))
 
     me = studies["method"]
     key = ["scenario", "law", "target", "lookahead"]
     a = me[me["method"] == "seed"].set_index(key)
     b = me[me["method"] == "linear"].set_index(key).loc[a.index]
-    wins = (a["rms_cross_track"] < b["rms_cross_track"]) & (a["control_effort"] < b["control_effort"])
+    rms_wins = a["rms_cross_track"] < b["rms_cross_track"]
+    effort_wins = a["control_effort"] < b["control_effort"]
     out.append(c["splines_track_better"].test(
-        float(wins.mean()), f"RMS and effort both: {int(wins.sum())} of {len(wins)}; RMS alone "
-                            f"{int((a['rms_cross_track'] < b['rms_cross_track']).sum())}, effort alone "
-                            f"{int((a['control_effort'] < b['control_effort']).sum())}"))
+        float(rms_wins.mean()), f"RMS: {int(rms_wins.sum())} of {len(rms_wins)}; control effort "
+                                f"{int(effort_wins.sum())}, both {int((rms_wins & effort_wins).sum())}"))
 
     missed = end_table[~end_table["adaptive end L"] & ~end_table["reached goal"]]["L [m]"].tolist()
     out.append(c["large_L_stalls"].test(
@@ -1204,10 +1236,10 @@ def findings(studies: Studies | None = None, *, figures=None, loops=None, end_ta
 
     st = stopping.set_index("actuator lag [s]")
     out.append(c["stop_inertia"].test(
-        float(st.loc[LAG, "driven after the stop [mm]"]), "; ".join(
+        float(st.loc[lag, "driven after the stop [mm]"]), f"at lag {lag:g} s; " + "; ".join(
             f"lag {k:g} s: {r['driven after the stop [mm]']:.1f} mm (v·τ {r['predicted v·tau [mm]']:.1f})"
-            for k, r in st.iterrows()) + f"; at lag {LAG:g} s it comes to rest "
-            f"{st.loc[LAG, 'past the goal [mm]']:+.0f} mm past the goal point (negative: short of "
+            for k, r in st.iterrows()) + f"; at lag {lag:g} s it comes to rest "
+            f"{st.loc[lag, 'past the goal [mm]']:+.0f} mm past the goal point (negative: short of "
             f"it; the stop fires within the goal tolerance)", fmt="{:.1f}"))
 
     s = score(lt[lt["law"] == "seed"], ["lookahead", "waypoint_tolerance"])
@@ -1217,13 +1249,14 @@ def findings(studies: Studies | None = None, *, figures=None, loops=None, end_ta
     ideal_lt = lt[(lt["law"] == "seed") & (lt["actuator_tau"] == 0.0)]
     s0 = score(ideal_lt, ["lookahead", "waypoint_tolerance"])
     m0 = s0.groupby(level=["lookahead", "waypoint_tolerance"]).mean()
-    lagged = sd[(sd["actuator_tau"] == LAG) & np.isclose(sd["lookahead"], SEED_PAIR[0])]
+    pair = sd[np.isclose(sd["lookahead"], SEED_PAIR[0])]
     out.append(c["seed_pair_good"].test(
         seed_mean / float(mean[best]),
         f"seed's pair {1e3 * seed_mean:.1f} mm, best pair L = {best[0]:g} m, tol = {best[1]:g} m "
-        f"{1e3 * float(mean[best]):.1f} mm; the seed's pair chatters on the lagged robot "
-        f"({', '.join(f'{r:.1f}' for r in lagged['w_reversals_per_m'])} reversals/m); on the ideal "
-        f"robot alone the ratio would be {float(m0[SEED_PAIR]) / float(m0.min()):.2f}",
+        f"{1e3 * float(mean[best]):.1f} mm; the seed's pair's ω reversals/m (chatter above "
+        f"{CHATTER:g}): " + ", ".join(f"{r['scenario']} lag {r['actuator_tau']:g} s "
+                                      f"{r['w_reversals_per_m']:.2f}" for _, r in pair.iterrows())
+        + f"; on the ideal robot alone the ratio is {float(m0[SEED_PAIR]) / float(m0.min()):.2f}",
         fmt="{:.2f}"))
 
     fs = _figure_scores(t).loc["demanding"]
@@ -1238,7 +1271,7 @@ def findings(studies: Studies | None = None, *, figures=None, loops=None, end_ta
         bool(cm["adaptive L, with a margin"] < cm["tuned with a margin"]),
         f"mean held-out score: adaptive {1e3 * cm['adaptive L, with a margin']:.1f} mm, fixed "
         f"with a margin {1e3 * cm['tuned with a margin']:.1f} mm"))
-    fails = comparison.groupby("setting")["failed (of 2)"].sum()
+    fails = comparison.groupby("setting")["failed runs"].sum()
     out.append(c["tuned_transfers"].test(
         bool(cm["tuned (no margin)"] <= cm["seed's pair"]),
         f"mean score {1e3 * cm['tuned (no margin)']:.1f} vs {1e3 * cm[SEED_LABEL]:.1f} mm; "
@@ -1253,10 +1286,44 @@ def findings(studies: Studies | None = None, *, figures=None, loops=None, end_ta
     return findings_table(out)
 
 
+def lag_sensitivity(studies: Studies, *, figures=None, loops=None, end_table=None,
+                    stopping=None, end_osc=None):
+    """The verdicts that depend on the lagged robot, scored on the ideal robot alone and on both
+    robots (ideal and :data:`LAG` s): how much of each conclusion the chosen lag decides.
+
+    Parameters
+    ----------
+    studies : Studies
+        :func:`run_studies`.
+    figures, loops, end_table, stopping, end_osc : optional
+        As for :func:`findings` (computed when absent; the held-out comparison is recomputed
+        per set of robots from the cached sweeps).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per claim whose verdict or measured value differs between the two scorings:
+        its measured value (before the detail) and verdict for each.
+    """
+    import pandas as pd
+
+    done = dict(figures=figures, loops=loops, end_table=end_table, stopping=stopping,
+                end_osc=end_osc)
+    tables = [findings(studies, robots=r, **done) for r in ((0.0,), (0.0, LAG))]
+    rows = []
+    for a, b in zip(*tables):
+        va, vb = a.measured.split("; ")[0], b.measured.split("; ")[0]
+        if (a.verdict, va) != (b.verdict, vb):
+            rows.append({"claim": a.key, "ideal robot: measured": va,
+                         "ideal robot: verdict": a.verdict, f"+ lag {LAG:g} s: measured": vb,
+                         f"+ lag {LAG:g} s: verdict": b.verdict})
+    return pd.DataFrame(rows)
+
+
 __all__ = ["CLAIMS", "SEED_NODE", "SEED_PAIRS", "SEED_PAIR", "PATHS", "LAG", "CHATTER", "grids",
            "cache_dir", "run_studies", "Studies", "failed", "chatters", "score", "cell_run",
            "SeedFigures", "seed_figures", "sampled_stability_limit", "oscillation_table",
            "curvature_shortfall", "loop_explanation", "min_loop_free_tolerance", "loop_counts",
            "end_oscillation_table", "end_of_path_table", "stopping_table", "simulate_scheduled",
            "adaptive_vs_fixed", "held_out_scenarios", "tune", "held_out_comparison",
-           "best_pairs", "findings"]
+           "best_pairs", "findings", "lag_sensitivity"]
