@@ -22,9 +22,15 @@ def both_modes(tmp_path_factory):
         mp.setenv("PPBOOK_CACHE", str(tmp_path_factory.mktemp("sweeps")))
     out = {}
     try:
-        for flag in ("1", "0"):
-            mp.setenv("PPBOOK_FAST", flag)
-            out[flag] = n06.findings()
+        mp.setenv("PPBOOK_FAST", "1")
+        out["1"] = n06.findings()
+        mp.setenv("PPBOOK_FAST", "0")              # full mode: the pieces once, for both tables
+        studies = n06.run_studies(progress=False)
+        pieces = dict(figures=n06.seed_figures(), loops=n06.loop_explanation(),
+                      end_table=n06.end_of_path_table(), stopping=n06.stopping_table(),
+                      end_osc=n06.end_oscillation_table())
+        out["0"] = n06.findings(studies, **pieces)
+        out["lag"] = n06.lag_sensitivity(studies, **pieces)
     finally:
         mp.undo()
     return out
@@ -38,6 +44,17 @@ def test_fast_and_full_verdicts_are_equal(both_modes):
 def test_verdicts(both_modes):
     """The verdicts notebook 06 shows; a change of the code that changes a conclusion fails here."""
     assert both_modes["1"].verdicts == EXPECTED
+
+
+def test_lag_sensitivity_lists_what_the_lagged_robot_decides(both_modes):
+    """Scored on the ideal robot alone, these verdicts differ (the lag 0.05 s is ppbook's choice)."""
+    lag = both_modes["lag"].set_index("claim")
+    full = both_modes["0"].verdicts
+    assert (lag[f"+ lag {n06.LAG:g} s: verdict"] == pd.Series(full)[lag.index]).all()
+    assert dict(lag["ideal robot: verdict"]) == {k: v for k, v in EXPECTED_IDEAL.items()
+                                                 if k in lag.index}
+    changed = {k for k in lag.index if lag.loc[k, "ideal robot: verdict"] != full[k]}
+    assert changed == {k for k, v in EXPECTED_IDEAL.items() if v != EXPECTED[k]}
 
 
 def test_every_claim_is_decided_once_and_renders_whole(both_modes):
@@ -186,10 +203,10 @@ EXPECTED = {
     "ten_points_per_L": "holds",              # 10 and 20 points per L within 2 mm of 40
     "sparse_oscillates": "holds",             # the seed's node chatters below 1 point per L
     "end_oscillation": "holds",               # and in the last metre (fig 5.11); no overshoot
-    "speed_tolerance": "partly",              # the seed law needs more tolerance, the textbook not
-    "splines_track_better": "does not hold",  # splines win RMS and effort in under half the cases
+    "speed_tolerance": "holds",               # the seed's node needs more tolerance when faster
+    "splines_track_better": "partly",         # splines win the RMS in two cases of three
     "large_L_stalls": "not testable here",    # SeedTarget holds the last waypoint
-    "stop_inertia": "holds",                  # the lagged robot rolls on, the ideal one does not
+    "stop_inertia": "partly",                 # the lagged robot rolls on, less than the declared 10 mm
     "seed_pair_good": "does not hold",        # the seed's pair chatters on the lagged robot
     "demanding_fig_5_20": "does not hold",    # fig 5.20's pair chatters on the lagged robot
     "adaptive_beats_fixed": "does not hold",  # its L_min lies in the chattering region

@@ -1129,15 +1129,20 @@ def findings(studies: Studies | None = None, *, figures=None, loops=None, end_ta
     ideal = t[t["lag [s]"] == 0.0]
     simple = ideal[ideal["path"] == "simple"].set_index("L [m]")
     big, mid = simple.loc[1.0, "RMS [mm]"], simple.loc[0.2, "RMS [mm]"]
-    out.append(c["large_L_error"].test(big / mid, f"RMS {big:.1f} mm at L = 1.0 m, {mid:.1f} mm "
-                                                  f"at L = 0.2 m (ideal robot)"))
+    lt = studies["lt"]
+    eq = lt[(lt["law"] == "seed") & (lt["actuator_tau"] == 0.0) & (lt["scenario"] == "simple")
+            & np.isclose(lt["waypoint_tolerance"], SEED_PAIR[1])].set_index("lookahead")
+    out.append(c["large_L_error"].test(
+        big / mid, f"RMS {big:.1f} mm at L = 1.0 m, {mid:.1f} mm at L = 0.2 m (ideal robot; the "
+                   f"figures' tolerances differ); at the same tolerance {SEED_PAIR[1]:g} m "
+                   f"{1e3 * eq.loc[1.0, 'rms_cross_track']:.1f} vs "
+                   f"{1e3 * eq.loc[0.2, 'rms_cross_track']:.1f} mm"))
 
     curvy = ideal[ideal["path"] == "curvy"].set_index("L [m]")["RMS [mm]"]
     out.append(c["curvy_small_L"].test(bool(max(curvy[0.14], curvy[0.2]) < curvy[0.35]),
                                        "RMS " + ", ".join(f"L = {k:g} m: {v:.1f} mm"
                                                           for k, v in curvy.items())))
 
-    lt = studies["lt"]
     sd = lt[(lt["law"] == "seed") & np.isclose(lt["waypoint_tolerance"], 0.05)]
     cases, rate = [], {}
     for (path, tau), g in sd.groupby(["scenario", "actuator_tau"]):
