@@ -103,8 +103,9 @@ def plot_runs_side_by_side(runs: dict, *, title=None, ncols=None, width=9.4):
     lo, hi = pts.min(axis=0) - 0.3, pts.max(axis=0) + 0.3
     side = width / ncols
     aspect = (hi[1] - lo[1]) / (hi[0] - lo[0])
-    fig, axes = plt.subplots(nrows, ncols, figsize=(width, nrows * (side * aspect + 0.75) + 0.6),
-                             layout="constrained", squeeze=False)
+    # "compressed": the equal-aspect panels close up, with the title and the legend beside them
+    fig, axes = plt.subplots(nrows, ncols, figsize=(width, nrows * (side * aspect + 0.5) + 0.45),
+                             layout="compressed", squeeze=False)
     for ax, (label, run) in zip(axes.flat, runs.items()):
         run.plot(ax=ax, title=label, legend=None)
         ax.title.set_fontsize(9)

@@ -28,8 +28,9 @@ _LABELS = {"waypoint_tolerance": "waypoint tolerance [m]", "points_per_m": "poin
 
 def cell_explorer(df, *, kind_parameter="waypoint_tolerance", height=None):
     """Dropdowns over a sweep table's path, law and robot (actuator lag), sliders over its L and
-    ``kind_parameter``; each choice re-simulates that cell and draws the seed's figure, with the
-    cell's metrics printed below.
+    ``kind_parameter``; each choice re-simulates that cell and draws its run on the path beside
+    its cross-track error along the run (:func:`ppbook.plots.analysis.plot_run_error`, so a
+    change too small to see on the map shows), with the cell's metrics printed below.
 
     Parameters
     ----------
@@ -48,6 +49,9 @@ def cell_explorer(df, *, kind_parameter="waypoint_tolerance", height=None):
         The controls above the figure of the chosen cell (``.refresh()`` redraws).
     """
     from ..lessons.n06_lookahead_and_tolerance_studies import cell_run
+    import matplotlib.pyplot as plt
+
+    from ..plots.analysis import plot_run_error
 
     def values(name):
         return sorted(df[name].unique().tolist()) if name in df.columns else [0.0]
@@ -56,8 +60,12 @@ def cell_explorer(df, *, kind_parameter="waypoint_tolerance", height=None):
         run = cell_run(scenario, law=law, target=target, actuator_tau=actuator_tau,
                        lookahead=lookahead, **{kind_parameter: second})
         m = run.metrics
-        run.plot(title=f"{scenario}: {law} law, L = {lookahead:g} m, "
-                       f"{_LABELS.get(kind_parameter, kind_parameter)} = {second:g}")
+        fig, axes = plt.subplots(1, 2, figsize=(9.4, 3.4), layout="constrained",
+                                 gridspec_kw={"width_ratios": (1.2, 1.0)})
+        plot_run_error(run, axes)         # the error beside the map: small changes show there
+        fig.suptitle(f"{scenario}: {law} law, lag {actuator_tau:g} s, L = "
+                                f"{lookahead:g} m, {_LABELS.get(kind_parameter, kind_parameter)}"
+                                f" = {second:g}", fontsize=10)
         print(f"{m['stop_reason']}: RMS {1e3 * m['rms_cross_track']:.1f} mm, loops {m['loops']}, "
               f"time to goal {m['time_to_goal']:.2f} s, max error {1e3 * m['max_cross_track']:.1f}"
               f" mm, w reversals {m['w_reversals_per_m']:.2f} /m, saturated "
