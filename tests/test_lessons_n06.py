@@ -213,3 +213,10 @@ EXPECTED = {
     "tuned_transfers": "holds",
     "robust_beats_seed": "holds",
 }
+
+#: the verdicts scored on the ideal robot alone (lag_sensitivity): the lag decides these four
+EXPECTED_IDEAL = {**EXPECTED,
+                  "small_L_oscillates": "holds",      # no chatter at 0.2 m without the lag
+                  "stop_inertia": "does not hold",    # the ideal robot stops dead
+                  "demanding_fig_5_20": "holds",      # fig 5.20 is the best of the four
+                  "robust_beats_seed": "does not hold"}  # the seed's pair no longer fails
