@@ -39,7 +39,7 @@ def studies():
                 "supply": supply, "equal": n05.equal_distance_table(supply),
                 "saturation": n05.saturation_study(), "delay": n05.delay_table(0.14, (0.0, 0.1, 0.2)),
                 "identity": n05.lateral_pid_identity(0.2), "comparison": n05.offset_response(0.2),
-                "curvature": n05.curvature_check()}
+                "curvature": n05.curvature_check(), "straight": n05.sequential_straight_table()}
 
 
 @pytest.fixture(scope="module")
@@ -219,6 +219,17 @@ def test_lag_stability_away_from_the_boundary():
     t = n05.lag_table(0.2, (0.5, 1.25))
     assert list(t["stable (continuous)"]) == [True, False]
     assert list(t["stable (simulated)"]) == [True, False]
+
+
+def test_sequential_design_on_a_straight_line_settles_later_at_large_L(studies):
+    t = studies["straight"].set_index("L [m]")
+    assert t["reached goal"].all()
+    assert t.loc[1.0, "settling distance (10 %) [m]"] > t.loc[0.2, "settling distance (10 %) [m]"] > 0
+
+
+def test_a_looping_run_does_not_count():
+    m = {"reached_goal": True, "w_reversals_per_m": 0.1, "loops": 1}
+    assert not n05._good(m) and n05._good({**m, "loops": 0})
 
 
 def test_straight_path_length_is_passed_explicitly():

@@ -16,7 +16,7 @@ EXPECTED = {
     "faster": "partly",
     "pp_one_parameter": "does not hold",
     "pid_three_parameters": "holds",
-    "tolerances": "partly",
+    "tolerances": "holds",
     "zero_error_reason": "holds",
     "ten_times": "partly",
 }
@@ -32,7 +32,7 @@ def studies():
                 "equal": n07.compare_on_paths(where, pid_max_speed=0.22),
                 "lagged": n07.compare_on_paths(where, pid_max_speed=0.22, actuator_tau=n07.LAG_TAU),
                 "sensitivities": n07.sensitivities_on_paths(where),
-                "headings": n07.heading_table()}
+                "headings": n07.heading_table(), "tolerances": n07.tolerances_on_paths(where)}
 
 
 @pytest.fixture(scope="module")
@@ -96,6 +96,17 @@ def test_sensitivity_counts(studies):
     assert n07.counted(sens)[n07.PP_TEXTBOOK] == ["lookahead"]
     table = n07.counted_table(studies["sensitivities"])
     assert table.loc[("L path", n07.PP_TEXTBOOK), "parameters that matter"] == 1
+
+
+def test_tolerance_test_and_the_time_lost_below_top_speed(studies):
+    for name, t in studies["tolerances"].items():
+        assert set(zip(t.controller, t.parameter)) == {(n07.PP_SEED, "waypoint_tolerance"),
+                                                     (n07.PID, "pid_linear_tolerance")}, name
+    for name, c in studies["equal"].items():
+        t = c.table
+        # pure pursuit never drops below its top speed while driving; the PID does at its goals
+        assert abs(t.loc[n07.PP_TEXTBOOK, "time lost below top speed [s]"]) < 0.1
+        assert t.loc[n07.PID, "time lost below top speed [s]"] > 1.0, name
 
 
 def test_goal_headings_swap_the_rule_and_restore_it():

@@ -30,6 +30,8 @@ MAX_REVERSALS_PER_M = 2.0
 LAW_SUPPLY_LOOKAHEADS = (0.14, 0.2, 0.35)
 #: the lookaheads of the supply studies (section 5.8) [m]
 SUPPLY_LOOKAHEADS = (0.2, 0.35, 0.5, 1.0)
+#: the start offset of the sequential design's straight-line test (section 5.8) [m]
+SEQUENTIAL_OFFSET = 0.1
 
 _P = "L path (2 m, 90° left, 2 m), start on the path, 0.22 m/s"
 
@@ -56,7 +58,7 @@ CLAIMS = (
           f"{LAG_TAU:g} s actuator lag",
           measure=f"share of the 12 (supply, L, robot) cases whose better law is the stated one; better: "
                   f"lower RMS among runs that finish and reverse ω at most {MAX_REVERSALS_PER_M:g} "
-                  f"times per metre (else a failure)"),
+                  f"times per metre and never loop (else a failure)"),
     Claim("shorter_lookahead_explains", "The seed's supply tracks better because holding each "
           "target shortens the effective lookahead (an explanation this notebook gave earlier).",
           at_most(1.25, partly=1.5, unit="x"), scenarios=f"{_P}; the seed's law; L = 0.2-1.0 m",
@@ -72,11 +74,15 @@ CLAIMS = (
           quote="el pure pursuit verdadero ... causando mayor error cuadrático medio",
           scenarios=f"{_P}; the seed's law; L = 0.2-1.0 m",
           measure="share of L at which the 5.3 supply's RMS exceeds the sequential design's"),
-    Claim("sequential_no_effect", "With the sequential design, varying L had no visible effect.",
+    Claim("sequential_no_effect", "With the sequential design, varying L (considerably) had no "
+          "visible effect on the tracking; only in the curves did a large L show.",
           at_most(1.2, partly=2.0, unit="x"), source="seed", section="5.8",
-          quote="Al variarlo, y considerablemente, no notamos sus efectos",
-          scenarios=f"{_P}; the seed's law; L = 0.2 and 1.0 m",
-          measure="sequential RMS at L = 1.0 m / at L = 0.2 m"),
+          quote="Al variarlo, y considerablemente, no notamos sus efectos ... Solo pudimos observar "
+                "el efecto de una L grande en las curvas",
+          scenarios=f"a straight line (no curve), start {SEQUENTIAL_OFFSET:g} m beside it, the seed's "
+                    "law, sequential supply, L = 0.2 and 1.0 m (the L path, corner included, in the detail)",
+          measure="distance driven until the error stays within 10 % of the offset, at L = 1.0 m / "
+                  "at L = 0.2 m, on the straight line"),
     Claim("saturation_small_L", "Saturation of the yaw rate limits small L.", is_true(),
           source="seed", section="5.6",
           quote="encontramos una limitación para L pequeñas",
@@ -87,7 +93,7 @@ CLAIMS = (
           scenarios="L path, start 0.05 m beside it, continuous point, L = 0.1-1.0 m",
           measure="no saturated tick in any run above the bound whose target stayed within L"),
     Claim("delay_textbook", "A command delay below the textbook law's sampled margin leaves its "
-          "run unchanged (RMS and ω reversals within 5 %).", at_most(5.0, partly=50.0, unit="%"),
+          "run unchanged (RMS and ω reversals within 5 %).", at_most(0.05, partly=0.5, unit="%"),
           scenarios="L path, L = 0.14 m, the seed's supply, delay 0 and 0.2 s",
           measure="the larger rise with the delay, of the RMS and of the ω reversals (a run that "
                   "does not finish: infinite)"),
@@ -121,8 +127,10 @@ def _simulate(path, **params):
 
 
 def _good(m) -> bool:
-    """A run counts when it finishes and does not oscillate (``MAX_REVERSALS_PER_M``)."""
-    return bool(m["reached_goal"]) and float(m["w_reversals_per_m"]) <= MAX_REVERSALS_PER_M
+    """A run counts when it finishes, does not oscillate (``MAX_REVERSALS_PER_M``) and does not
+    circle (no full loop: the seed's figure 5.10)."""
+    return (bool(m["reached_goal"]) and float(m["w_reversals_per_m"]) <= MAX_REVERSALS_PER_M
+            and int(m["loops"]) == 0)
 
 
 def _target_distance(log):
@@ -352,8 +360,8 @@ def law_supply_table(lookaheads=LAW_SUPPLY_LOOKAHEADS, *, taus=(0.0, LAG_TAU), s
     """Both laws x both supplies (the seed's 5.3, the continuous point) on the L path, same start,
     speed and path, on the nominal robot and on a lagged one.
 
-    A run scores as a failure (``counts`` False) when it does not finish or reverses ω more
-    than :data:`MAX_REVERSALS_PER_M` times per metre.
+    A run scores as a failure (``counts`` False) when it does not finish, reverses ω more
+    than :data:`MAX_REVERSALS_PER_M` times per metre, or loops round a held target.
 
     Parameters
     ----------
@@ -445,6 +453,39 @@ def supply_table(lookaheads=SUPPLY_LOOKAHEADS, *, law="seed", path=None):
                          "mean target distance [m]": float(reach.mean()),
                          "error at switches [mm]": (1000 * float(err[switches].mean())
                                                     if len(switches) else float("nan"))})
+    return pd.DataFrame(rows)
+
+
+def sequential_straight_table(lookaheads=(0.2, 1.0), *, offset=SEQUENTIAL_OFFSET, law="seed",
+                              length=8.0):
+    """The seed's 5.8 remark tested where it applies: the sequential design on a straight line
+    (no curve), starting ``offset`` [m] beside it. Per L: the distance driven until the error
+    stays within 10 % of the offset [m] (independent of the line's length), RMS / max [mm].
+
+    Parameters
+    ----------
+    lookaheads : sequence of float
+        Lookahead distances L [m].
+    offset : float
+        Initial lateral offset from the line [m].
+    law : {"textbook", "seed"}
+        The control law.
+    length : float
+        Length of the line [m].
+    """
+    import pandas as pd
+
+    path = straight_path(length)
+    rows = []
+    for lookahead in lookaheads:
+        run = _simulate(path, start_pose=(0.0, offset, 0.0), lookahead=lookahead, law=law,
+                        target="sequential")
+        m, x, e = run.metrics, run.log["x"].to_numpy(), np.abs(run.log["y"].to_numpy())
+        out = np.flatnonzero(e >= 0.1 * abs(offset))
+        settled = float(x[min(out[-1] + 1, len(x) - 1)]) if len(out) else 0.0
+        rows.append({"L [m]": lookahead, "reached goal": m["reached_goal"],
+                     "settling distance (10 %) [m]": settled,
+                     "RMS [mm]": 1000 * m["rms_cross_track"], "max [mm]": 1000 * m["max_cross_track"]})
     return pd.DataFrame(rows)
 
 
@@ -730,7 +771,7 @@ def lag_table(lookahead=0.2, fractions=(0.25, 0.5, 0.9, 0.95, 1.05, 1.2), *, spe
 
 
 def findings(*, law=None, laws=None, supply=None, equal=None, saturation=None, delay=None,
-             identity=None, comparison=None, curvature=None):
+             identity=None, comparison=None, curvature=None, straight=None):
     """Notebook 05's findings table, decided by :data:`CLAIMS` (each study computed when None).
 
     Parameters
@@ -753,6 +794,8 @@ def findings(*, law=None, laws=None, supply=None, equal=None, saturation=None, d
         :func:`offset_response` of the textbook law at L = 0.2 m.
     curvature : pandas.DataFrame, optional
         :func:`curvature_check`.
+    straight : pandas.DataFrame, optional
+        :func:`sequential_straight_table` at L = 0.2 and 1.0 m.
     """
     law = law_table((0.14, 0.2, 0.35, 0.7, 1.0)) if law is None else law
     laws = law_supply_table() if laws is None else laws
@@ -763,6 +806,7 @@ def findings(*, law=None, laws=None, supply=None, equal=None, saturation=None, d
     identity = lateral_pid_identity(0.2) if identity is None else identity
     comparison = offset_response(0.2, "textbook") if comparison is None else comparison
     curvature = curvature_check() if curvature is None else curvature
+    straight = sequential_straight_table() if straight is None else straight
     require({0.0, 0.1, 0.2} <= set(delay["delay [s]"]), "findings needs the delays 0, 0.1 and 0.2 s")
     out = []
 
@@ -820,9 +864,15 @@ def findings(*, law=None, laws=None, supply=None, equal=None, saturation=None, d
         float(worse.mean()), ", ".join(f"L = {L:g} m: sequential {r['sequential']:.1f} mm, 5.3 supply "
                                        f"{r['seed']:.1f} mm" for L, r in s.iterrows()), fmt="{:.2f}"))
     require(0.2 in s.index and 1.0 in s.index, "findings needs the supply table at L = 0.2 and 1.0 m")
-    growth = float(s.loc[1.0, "sequential"] / s.loc[0.2, "sequential"])
+    line = straight.set_index("L [m]")
+    require(0.2 in line.index and 1.0 in line.index,
+            "findings needs the straight-line sequential table at L = 0.2 and 1.0 m")
+    settle = line["settling distance (10 %) [m]"]
+    growth = float(settle.loc[1.0] / settle.loc[0.2])
     out.append(claim("sequential_no_effect").test(
-        growth, f"{s.loc[0.2, 'sequential']:.1f} mm -> {s.loc[1.0, 'sequential']:.1f} mm", fmt="{:.1f}"))
+        growth, f"straight line: settles in {settle.loc[0.2]:.2f} m -> {settle.loc[1.0]:.2f} m; "
+                f"L path, corner included: {s.loc[0.2, 'sequential']:.1f} mm -> {s.loc[1.0, 'sequential']:.1f} mm "
+                f"(x{s.loc[1.0, 'sequential'] / s.loc[0.2, 'sequential']:.1f})", fmt="{:.1f}"))
 
     t = saturation.table
     smallest, large = t["L [m]"].min(), t[t["L [m]"] >= 0.7]
@@ -842,14 +892,14 @@ def findings(*, law=None, laws=None, supply=None, equal=None, saturation=None, d
 
     d = {k: g.set_index("delay [s]") for k, g in delay.groupby("law")}
     t0, t2 = d["textbook"].loc[0.0], d["textbook"].loc[0.2]
-    rise = 100 * (t2["RMS [mm]"] / t0["RMS [mm]"] - 1)
-    more = 100 * (t2["w sign reversals"] / max(t0["w sign reversals"], 1) - 1)
+    rise = t2["RMS [mm]"] / t0["RMS [mm]"] - 1
+    more = t2["w sign reversals"] / max(t0["w sign reversals"], 1) - 1
     value = max(rise, more) if bool(t2["reached goal"]) else math.inf
     out.append(claim("delay_textbook").test(
-        value, f"RMS {t0['RMS [mm]']:.1f} -> {t2['RMS [mm]']:.1f} mm ({rise:+.0f} %), ω reversals "
-               f"{t0['w sign reversals']} -> {t2['w sign reversals']} ({more:+.0f} %); stable "
+        value, f"RMS {t0['RMS [mm]']:.1f} -> {t2['RMS [mm]']:.1f} mm ({100 * rise:+.0f} %), ω reversals "
+               f"{t0['w sign reversals']} -> {t2['w sign reversals']} ({100 * more:+.0f} %); stable "
                f"(predicted): {bool(t2['stable (predicted)'])}; sampled margin "
-               f"{t0['sampled margin [s]']:.2f} s", fmt="{:.0f}"))
+               f"{t0['sampled margin [s]']:.2f} s"))
     s0, s1 = d["seed"].loc[0.0], d["seed"].loc[0.1]
     chatter = float(s1["w sign reversals"] / max(s0["w sign reversals"], 1))
     out.append(claim("delay_seed_chatters").test(

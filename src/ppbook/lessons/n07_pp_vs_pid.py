@@ -40,6 +40,10 @@ HEADINGS = {
 KB_VALUES = (-3.0, -1.5, -1.0, -0.5, -0.25)
 #: the lagged robot of every comparison: first-order actuator lag [s]
 LAG_TAU = 0.1
+#: the tolerance test: each tolerance halved and doubled (a ±20 % change of diff_drive's 5 cm is
+#: 1 cm, and its effect on the time sits within one 0.05 s tick of the 1 % threshold)
+TOLERANCE_FACTORS = (0.5, 2.0)
+TOLERANCES = {PP_SEED: ("waypoint_tolerance",), PID: ("pid_linear_tolerance",)}
 
 _PATHS = "the L path and the seed's query planned on the default map"
 
@@ -63,15 +67,16 @@ CLAIMS = (
           "behaviour varies.", at_least(2, partly=1), source="seed", section="5.11",
           quote="podemos ... modificar las tolerancias ... el “diff_drive” también ofrece esta "
                 "posibilidad", scenarios=_PATHS,
-          measure="controllers whose tolerance (waypoint_tolerance, pid_linear_tolerance) changes "
-                  "the run by more than 1 % under ±20 % on every path"),
+          measure="controllers whose tolerance (waypoint_tolerance, pid_linear_tolerance), halved "
+                  "and doubled, changes the run (RMS > 1 % and 0.1 mm, or time > 1 %) on every path"),
     Claim("zero_error_reason", "Pure pursuit does not seek zero error at the target waypoint; this "
           "is a fundamental reason why the PID takes longer.", at_least(0.5, partly=0.25),
           source="seed", section="5.11",
           quote="no busca error 0 con respecto al waypoint objetivo, este es un motivo fundamental",
           scenarios=f"{_PATHS}; both at 0.22 m/s top speed",
-          measure="smallest share of the PID's extra time it spends below half speed (slowing onto, "
-                  "stopping and turning at its goals)", departures=("pid_goal_heading",)),
+          measure="smallest share of the PID's extra time that is time lost below its top speed "
+                  "(T - distance/v_max: slowing onto, stopping and turning at its goals; the rest is "
+                  "the length of its path)", departures=("pid_goal_heading",)),
     Claim("ten_times", "The PID's tracking error is ten times pure pursuit's (an earlier statement "
           "of this notebook), whatever goal heading and kB.", at_least(10.0, partly=1.0, unit="x"),
           scenarios="L path; three goal-heading rules x kB = -3 ... -0.25 1/s; nominal and lagged robot",
@@ -246,6 +251,9 @@ def _behaviour(run, given, reference, waypoints, speed_cap):
         "w sign reversals": m["w_sign_reversals"], "ω reversals [1/m]": m["w_reversals_per_m"],
         "stopped [s]": dt * int(np.count_nonzero(live & (np.abs(va) < 0.01))),
         "below half speed [s]": dt * int(np.count_nonzero(live & (np.abs(va) < 0.5 * speed_cap))),
+        "distance driven [m]": dt * float(np.sum(np.abs(va[live]))),
+        "time lost below top speed [s]": (m["time_to_goal"] - dt * float(np.sum(np.abs(va[live])))
+                                          / speed_cap if m["reached_goal"] else math.inf),
         "min speed near corners [m/s]": near_speed,
     }
 
@@ -318,7 +326,7 @@ def compare_controllers(waypoints=L_PATH_WAYPOINTS, *, lookahead=0.2, kp=3.0, ka
 
 
 def parameter_sensitivity(waypoints=L_PATH_WAYPOINTS, *, change=0.2, threshold=0.01, floor_mm=0.1,
-                          local=None):
+                          local=None, factors=None, names=None):
     """Which parameters change the result: each is scaled by 1 ± ``change``; it counts
     ("matters") when the RMS error against the controller's own path moves by more than
     ``threshold`` (relative) and ``floor_mm``, or (except for a top speed) the time to goal
@@ -337,6 +345,10 @@ def parameter_sensitivity(waypoints=L_PATH_WAYPOINTS, *, change=0.2, threshold=0
         Smallest RMS change that counts [mm].
     local : array_like (M, 2), optional
         The local path pure pursuit follows (default: ``waypoints`` linearly interpolated).
+    factors : sequence of float, optional
+        The scale factors applied instead of 1 ± ``change``.
+    names : dict, optional
+        Controller label -> the parameters tested (default: every tunable of the three).
 
     Returns
     -------
@@ -355,8 +367,11 @@ def parameter_sensitivity(waypoints=L_PATH_WAYPOINTS, *, change=0.2, threshold=0
     cases = [(PP_TEXTBOOK, reference, {"law": "textbook", "target": "continuous"}, PP_TUNABLES),
              (PP_SEED, reference, {"law": "seed", "target": "seed"}, PP_TUNABLES),
              (PID, waypoints, {"controller": "pid"}, PID_TUNABLES)]
+    if names is not None:
+        cases = [(label, path, fixed, tuple(names[label])) for label, path, fixed, _ in cases
+                 if label in names]
     rows = []
-    for label, path, fixed, names in cases:
+    for label, path, fixed, tested in cases:
         own = polyline if label == PID else reference
 
         def score(**extra):
@@ -365,10 +380,11 @@ def parameter_sensitivity(waypoints=L_PATH_WAYPOINTS, *, change=0.2, threshold=0
             return run.metrics, _errors(run.log[["x", "y"]].to_numpy()[live], own)[0]
 
         ref_m, ref_rms = score()
-        for name in names:
+        for name in tested:
             dt_rel = drms_rel = drms_mm = 0.0
             speed = name in SPEED_PARAMETERS
-            for factor in (1 - change,) if speed else (1 - change, 1 + change):
+            scale = tuple(factors) if factors is not None else (1 - change, 1 + change)
+            for factor in tuple(f for f in scale if f < 1) if speed else scale:
                 m, rms = score(**{name: base[name] * factor})
                 dt_rel = max(dt_rel, abs(m["time_to_goal"] / ref_m["time_to_goal"] - 1)
                              if m["reached_goal"] else math.inf)
@@ -485,6 +501,22 @@ def sensitivities_on_paths(where=None):
             for name, w in where.waypoints.items()}
 
 
+def tolerances_on_paths(where=None, *, factors=TOLERANCE_FACTORS):
+    """Each controller's tolerance halved and doubled (:data:`TOLERANCES`), on each of notebook
+    07's paths (:func:`parameter_sensitivity` with ``factors``).
+
+    Parameters
+    ----------
+    where : Paths, optional
+        Default :func:`paths`.
+    factors : sequence of float
+        Scale factors of the tolerances.
+    """
+    where = paths() if where is None else where
+    return {name: parameter_sensitivity(w, local=where.local[name], factors=factors, names=TOLERANCES)
+            for name, w in where.waypoints.items()}
+
+
 def heading_table(waypoints=L_PATH_WAYPOINTS, *, kbs=KB_VALUES, taus=(0.0, LAG_TAU), lookahead=0.2):
     """The PID's error against pure pursuit's for each goal-heading rule and kB, on the nominal
     and the lagged robot (same path, start and robot for both controllers).
@@ -559,7 +591,8 @@ def _time_ratio(c):
     return float(t.loc[PID, "time to goal [s]"] / pp_)
 
 
-def findings(comparisons=None, equal=None, lagged=None, sensitivities=None, headings=None):
+def findings(comparisons=None, equal=None, lagged=None, sensitivities=None, headings=None,
+             tolerances=None):
     """Notebook 07's findings table, decided by :data:`CLAIMS` (each study computed when None).
 
     Parameters
@@ -574,11 +607,14 @@ def findings(comparisons=None, equal=None, lagged=None, sensitivities=None, head
         Path name -> :func:`parameter_sensitivity`.
     headings : pandas.DataFrame, optional
         :func:`heading_table`.
+    tolerances : dict, optional
+        Path name -> the tolerance test (:func:`tolerances_on_paths`).
     """
     from ..config import Params
 
     where = None
-    if comparisons is None or equal is None or lagged is None or sensitivities is None:
+    if (comparisons is None or equal is None or lagged is None or sensitivities is None
+            or tolerances is None):
         where = paths()
     speed = Params.build().pure_pursuit.speed_normal
     comparisons = compare_on_paths(where) if comparisons is None else comparisons
@@ -587,7 +623,8 @@ def findings(comparisons=None, equal=None, lagged=None, sensitivities=None, head
               if lagged is None else lagged)
     sensitivities = sensitivities_on_paths(where) if sensitivities is None else sensitivities
     headings = heading_table() if headings is None else headings
-    require(set(comparisons) == set(equal) == set(lagged) == set(sensitivities),
+    tolerances = tolerances_on_paths(where) if tolerances is None else tolerances
+    require(set(comparisons) == set(equal) == set(lagged) == set(sensitivities) == set(tolerances),
             "findings needs the same paths in every study")
     out = []
 
@@ -609,25 +646,27 @@ def findings(comparisons=None, equal=None, lagged=None, sensitivities=None, head
         f"{n}: {', '.join(k.get(PID, [])) or '-'}" for n, k in counts.items()), fmt="{:.0f}"))
 
     def tolerance(controller, name):
-        rows = [s[(s.controller == controller) & (s.parameter == name)].iloc[0] for s in sensitivities.values()]
+        rows = [s[(s.controller == controller) & (s.parameter == name)].iloc[0] for s in tolerances.values()]
         change = max(max(r["max change of RMS [%]"], r["max change of time [%]"]) for r in rows)
         return all(bool(r.matters) for r in rows), change
 
     tol_pp, change_pp = tolerance(PP_SEED, "waypoint_tolerance")
     tol_pid, change_pid = tolerance(PID, "pid_linear_tolerance")
     out.append(claim("tolerances").test(
-        int(tol_pp) + int(tol_pid), f"±20 % moves the seed node's run by up to {change_pp:.1f} % "
-        f"(waypoint_tolerance), the PID's by up to {change_pid:.1f} % (pid_linear_tolerance)",
+        int(tol_pp) + int(tol_pid), f"halving or doubling moves the seed node's run by up to "
+        f"{change_pp:.1f} % (waypoint_tolerance), the PID's by up to {change_pid:.1f} % "
+        f"(pid_linear_tolerance)",
         fmt="{:.0f}"))
 
     shares, parts = [], []
     for n, c in equal.items():
         t = c.table
         gap = t.loc[PID, "time to goal [s]"] - t.loc[PP_TEXTBOOK, "time to goal [s]"]
-        slow = t.loc[PID, "below half speed [s]"]
-        share = min(1.0, slow / gap) if gap > 0 else 0.0
+        lost = t.loc[PID, "time lost below top speed [s]"] - t.loc[PP_TEXTBOOK, "time lost below top speed [s]"]
+        share = min(1.0, lost / gap) if gap > 0 else 0.0
         shares.append(share)
-        parts.append(f"{n}: gap {gap:.1f} s at equal top speed, {slow:.1f} s of it below half speed")
+        parts.append(f"{n}: gap {gap:.1f} s at equal top speed, {lost:.1f} s of it lost below top "
+                     f"speed, {gap - lost:+.1f} s from the length of its path")
     out.append(claim("zero_error_reason").test(min(shares), "; ".join(parts), fmt="{:.2f}"))
 
     done = headings[headings["finished"]]
