@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import ppbook as pp
-from ppbook import avoidance as av
+from ppbook.lessons import n03_avoidance_geometry as n03
 from ppbook.departures import all_departures
 
 PATH = pp.interpolate([[0.0, 0.0], [8.0, 0.0]], 60)
@@ -77,14 +77,14 @@ WIDE_CELLS = sorted({(1.15, 1.7), (1.2, 1.75), (1.25, 1.8), (1.25, 1.85), (1.3, 
 
 @pytest.mark.parametrize("b, d", WIDE_CELLS)
 def test_wide_boxes_inside_the_condition_are_avoided(b, d):
-    """The six cells tests/test_avoidance.py lists as KNOWN_FAILURES: the mode-1 waypoint now
+    """The six wide-box cells inside the condition (tests/test_lessons_n03.py: KNOWN_SEED_FAILURES): the mode-1 waypoint now
     clears the corner, and the box is avoided; the seed's waypoint still stops no_opening."""
-    run = av.simulate_case(b, d)
+    run = n03.simulate_case(b, d, variant="ppbook")
     m = run.metrics
     assert m["reached_goal"] and m["obstacles_avoided"] == 1 and not m["collided"]
     ret = run.events[run.events.event == "mode3"]
     assert float(ret["x"].iloc[-1]) > run.obstacles[0].center[0] + 0.5 * run.obstacles[0].size[0]
-    seed = av.simulate_case(b, d, params={"clear_corner": False})
+    seed = n03.simulate_case(b, d, variant="ppbook", params={"clear_corner": False})
     assert seed.metrics["stop_reason"] == "no_opening" and not seed.metrics["collided"]
 
 
