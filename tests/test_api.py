@@ -127,6 +127,8 @@ def _kwargs_calls():
         "ppbook.compare_planners":
             lambda: ppbook.compare_planners(gm, (0.5, 0.5), (1.5, 1.5), bogus_name=1),
         "ppbook.simulate": lambda: ppbook.simulate([[0, 0], [1, 0]], bogus_name=1),
+        "ppbook.make_env": lambda: ppbook.make_env("l_path", bogus_name=1),
+        "ppbook.env.make_env": lambda: ppbook.env.make_env("l_path", bogus_name=1),
         "ppbook.sim.simulate": lambda: ppbook.sim.simulate([[0, 0], [1, 0]], bogus_name=1),
         "ppbook.lidar.scan": lambda: ppbook.lidar.scan((0.0, 0.0, 0.0), bogus_name=1),
         "ppbook.lessons.n04_replanner_modes.avoid":

@@ -208,3 +208,18 @@ def test_the_notebook_cells_run_and_pass_and_their_student_copy_is_not_done(name
         scope = {"exercises": ex}
         exec(source, scope)                    # the cell stands on its own (its imports)
         assert eval(grading, scope).status == status
+
+
+def test_the_command_line_lists_and_releases(tmp_path, capsys):
+    from ppbook.cli import main
+
+    assert main(["exercises"]) == 0
+    listed = capsys.readouterr().out
+    assert all(name in listed for name in NAMES)
+    teacher = _notebook(tmp_path, "def f(x):\n    ### BEGIN SOLUTION\n    return x\n    ### END SOLUTION")
+    assert main(["exercises", "--release", str(tmp_path / "out"), "--notebooks",
+                 str(teacher.parent)]) == 0
+    assert "NotImplementedError" in (tmp_path / "out" / teacher.name).read_text()
+    assert main(["exercises", "--release", str(tmp_path / "o2"), "--notebooks",
+                 str(tmp_path / "missing")]) == 2
+    assert "does not exist" in capsys.readouterr().err

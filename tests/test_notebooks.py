@@ -46,9 +46,8 @@ def _errors_in(outputs):
             or (o.get("name") == "stderr" and "Traceback" in "".join(o.get("text", "")))]
 
 
-@pytest.mark.notebook
-@pytest.mark.parametrize("path", NOTEBOOKS, ids=IDS)
-def test_executes_without_errors(path, monkeypatch):
+def _execute(path, monkeypatch):
+    """Execute the notebook at ``path``; returns (notebook, seconds)."""
     monkeypatch.setenv("MPLBACKEND", "module://matplotlib_inline.backend_inline")
     monkeypatch.setenv("PPBOOK_FAST", os.environ.get("PPBOOK_FAST", "1"))
     nb = nbformat.read(path, as_version=4)
@@ -56,11 +55,49 @@ def test_executes_without_errors(path, monkeypatch):
                             resources={"metadata": {"path": str(path.parent)}})
     start = time.perf_counter()
     client.execute()
-    elapsed = time.perf_counter() - start
+    return nb, time.perf_counter() - start
+
+
+def _error_outputs(nb):
     errors = [(i, e) for i, c in enumerate(nb.cells) if c.cell_type == "code"
               for e in _errors_in(c.get("outputs", []))]
     state = nb.metadata.get("widgets", {}).get("application/vnd.jupyter.widget-state+json", {})
     for model in state.get("state", {}).values():
         errors += [("widget", e) for e in _errors_in(model.get("state", {}).get("outputs", []))]
+    return errors
+
+
+@pytest.mark.notebook
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=IDS)
+def test_executes_without_errors(path, monkeypatch):
+    nb, elapsed = _execute(path, monkeypatch)
+    errors = _error_outputs(nb)
     assert not errors, f"{path.name}: error outputs {errors[:3]}"
     print(f"{path.name}: executed in {elapsed:.1f} s")
+
+
+EXERCISED = [p for p in NOTEBOOKS if "exercises.check(" in p.read_text()]
+
+
+def test_every_notebook_from_01_has_its_exercises():
+    from ppbook import exercises
+
+    for path in NOTEBOOKS[1:]:
+        text = path.read_text()
+        for name in exercises.list_exercises(path.name[:2]):
+            assert f"exercises.check('{name}'" in text and "### BEGIN SOLUTION" in text, \
+                f"{path.name} lacks the exercise {name}"
+
+
+@pytest.mark.notebook
+@pytest.mark.parametrize("path", EXERCISED, ids=[p.stem for p in EXERCISED])
+def test_the_student_copy_executes_and_reports_not_done(path, monkeypatch, tmp_path):
+    """The released copy (solutions replaced by a stub) runs with no error output, and every
+    grading cell says "not done yet"."""
+    from ppbook.exercises.release import release_notebook
+
+    copy = release_notebook(path, tmp_path)
+    nb, _ = _execute(copy, monkeypatch)
+    assert not _error_outputs(nb), f"student copy of {path.name}: {_error_outputs(nb)[:3]}"
+    graded = [c for c in nb.cells if c.cell_type == "code" and "exercises.check(" in c.source]
+    assert graded and all("not done" in str(c.outputs) for c in graded)

@@ -35,6 +35,7 @@ commands:
   run          one mission on a map, from --start to --goal
   experiment   one of ppbook's named missions (ppbook experiment --list)
   sweep        a parameter grid over named missions, one CSV row per run
+  exercises    the graded exercises; --release DIR writes the student notebooks
 
 examples:
   ppbook run --map default --start 0,0 --goal 1,3 --out results/query
@@ -537,6 +538,33 @@ def _check_grid_values(grid: dict, fixed: dict) -> None:
                 raise BadInput(f"--grid {name}: the value {value!r} is refused: {exc}") from None
 
 
+def cmd_exercises(args):
+    """``ppbook exercises``: list the graded exercises, or ``--release DIR`` the student copies.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options of the ``exercises`` command (:func:`build_parser`).
+
+    Returns
+    -------
+    int
+        The exit status (:data:`EXIT_OK`).
+    """
+    from . import exercises
+    from .exercises.release import release
+
+    if args.release is None:
+        for name in exercises.list_exercises():
+            ex = exercises.get_exercise(name)
+            print(f"{ex.notebook}  {name:24s} {ex.title}")
+        return EXIT_OK
+    notebooks = Path(args.notebooks)
+    written = release(notebooks, args.release)
+    print(f"wrote {len(written)} student notebooks to {args.release}")
+    return EXIT_OK
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argparse parser of ``ppbook`` (its help text is the manual)."""
     from .controllers import CONTROLLERS
@@ -621,6 +649,19 @@ def build_parser() -> argparse.ArgumentParser:
                     help="on-disk cache: finished runs are kept there and not recomputed")
     common(sw, mission=False)
     sw.set_defaults(func=cmd_sweep)
+
+    ex = sub.add_parser("exercises", formatter_class=fmt, help="the graded exercises; student copies",
+                        description=textwrap.dedent("""\
+        List the graded exercises (ppbook.exercises), or write the student copies of the
+        notebooks: each solution between ### BEGIN SOLUTION and ### END SOLUTION (nbgrader's
+        markers) becomes `raise NotImplementedError`, outputs are cleared.
+
+        example:
+          ppbook exercises --release student/ --notebooks notebooks/"""))
+    ex.add_argument("--release", metavar="DIR", help="write the student copies into DIR")
+    ex.add_argument("--notebooks", metavar="DIR", default="notebooks",
+                    help="the teacher's notebooks (default: ./notebooks)")
+    ex.set_defaults(func=cmd_exercises)
     return parser
 
 

@@ -49,55 +49,48 @@ EXERCISES = (Exercise(
 ),)
 
 
+def pursuit_with(curvature):
+    """A controller for ``pp.simulate(..., controller=...)``: pure pursuit's target (the first
+    waypoint ahead at >= L) steered by ``curvature(x, y)`` of the target in the robot frame,
+    ω = v·κ (the textbook law).
+
+    Parameters
+    ----------
+    curvature : callable
+        ``curvature(x, y)`` [1/m], e.g. the student's ``pure_pursuit_curvature``.
+    """
+    import numpy as np
+
+    def controller(obs):
+        c, s = math.cos(obs.yaw), math.sin(obs.yaw)
+        ex, ey = obs.path[:, 0] - obs.x, obs.path[:, 1] - obs.y
+        ahead, left = c * ex + s * ey, -s * ex + c * ey
+        dist = np.hypot(ahead, left)
+        near = int(np.argmin(dist))
+        far = np.flatnonzero((np.arange(len(dist)) >= near) & (dist >= obs.lookahead))
+        k = int(far[0]) if len(far) else len(dist) - 1
+        return obs.speed, obs.speed * float(curvature(float(ahead[k]), float(left[k])))
+
+    controller.__name__ = getattr(curvature, "__name__", "curvature")
+    return controller
+
+
 def _figure(fn):
     """The robot driven by the student's curvature beside the reference (the L path, L = 0.3 m)."""
     import matplotlib.pyplot as plt
 
     from ..lessons import L_PATH_WAYPOINTS, l_path
+    from ..sim import simulate
 
     path = l_path()
     fig, ax = plt.subplots(figsize=(4.6, 4.0), layout="constrained")
     ax.plot(*zip(*L_PATH_WAYPOINTS), color="0.6", lw=6, alpha=0.4, label="path")
     for law, label, style in ((pure_pursuit_curvature, "reference", "-"), (fn, "yours", "--")):
-        xy = drive(law, path)
-        ax.plot(xy[:, 0], xy[:, 1], style, label=label)
+        run = simulate(path, controller=pursuit_with(law), lookahead=0.3, time_limit=40.0)
+        ax.plot(run.log["x"], run.log["y"], style, label=label)
     ax.set(aspect="equal", xlabel="x [m]", ylabel="y [m]", title="driven with each curvature law")
-    ax.legend(loc="upper left")
+    ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0))
     return fig
-
-
-def drive(curvature, path, *, lookahead=0.3, speed=0.22, dt=0.05, time_limit=40.0):
-    """Drive a unicycle along ``path`` with pure pursuit whose curvature law is ``curvature(x, y)``.
-
-    The target is the first path point at least ``lookahead`` [m] away, ahead of the last target;
-    ω = v·κ is clipped to the Burger's 2.84 rad/s. Returns the (n, 2) positions [m].
-
-    Parameters
-    ----------
-    curvature : callable
-        ``curvature(x, y)`` of the target in the robot frame [1/m].
-    path : array (N, 2)
-        Local waypoints [m].
-    lookahead, speed, dt, time_limit : float
-        L [m], v [m/s], the period [s] and the longest drive [s].
-    """
-    import numpy as np
-
-    px, py = path[:, 0], path[:, 1]
-    x, y = float(px[0]), float(py[0])
-    yaw = math.atan2(py[1] - py[0], px[1] - px[0])
-    i, out = 0, [(x, y)]
-    for _ in range(int(time_limit / dt)):
-        while i < len(px) - 1 and math.hypot(px[i] - x, py[i] - y) < lookahead:
-            i += 1
-        if i == len(px) - 1 and math.hypot(px[i] - x, py[i] - y) < 0.05:
-            break
-        ex, ey = px[i] - x, py[i] - y
-        tx, ty = math.cos(yaw) * ex + math.sin(yaw) * ey, -math.sin(yaw) * ex + math.cos(yaw) * ey
-        w = float(np.clip(speed * float(curvature(tx, ty)), -2.84, 2.84))
-        x, y, yaw = x + speed * math.cos(yaw) * dt, y + speed * math.sin(yaw) * dt, yaw + w * dt
-        out.append((x, y))
-    return np.array(out)
 
 
 figure = {"pure_pursuit_curvature": _figure}
