@@ -53,8 +53,7 @@ SIZE_RANGE = (0.1, 0.8)
 
 def wilson_interval(successes: int, trials: int, z: float = 1.959964) -> tuple[float, float]:
     """Wilson score interval of a proportion (95 % for the default ``z``); ``(nan, nan)`` for
-    no trials. (The same formula as :func:`ppbook.lessons.wilson_interval`, which core modules
-    may not import.)
+    no trials. (:func:`ppbook.lessons.wilson_interval` uses it and refuses no trials.)
 
     Parameters
     ----------

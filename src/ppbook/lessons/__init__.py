@@ -78,13 +78,11 @@ def wilson_interval(successes: int, trials: int, z: float = 1.959964) -> tuple[f
     >>> round(lo, 3), round(hi, 3)
     (0.764, 0.991)
     """
+    from ..robustness import wilson_interval as interval   # the one formula, in the core
+
     require(trials >= 1 and 0 <= successes <= trials,
             f"a proportion needs 0 <= successes <= trials and trials >= 1, got {successes}/{trials}")
-    p = successes / trials
-    denom = 1.0 + z * z / trials
-    centre = (p + z * z / (2 * trials)) / denom
-    half = z * math.sqrt(p * (1 - p) / trials + z * z / (4 * trials * trials)) / denom
-    return max(0.0, centre - half), min(1.0, centre + half)
+    return interval(successes, trials, z)
 
 
 @dataclass(frozen=True)
