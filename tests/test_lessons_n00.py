@@ -16,7 +16,8 @@ def default():
 
 def test_verdicts_by_key(default):
     assert n00.findings().verdicts == {
-        "reaches_goal": "holds", "body_clear": "holds", "larger_L_larger_rms": "holds"}
+        "reaches_goal": "holds", "body_clear": "holds", "larger_L_larger_rms": "holds",
+        "larger_L_larger_rms_family": "partly"}
 
 
 def test_fast_and_full_mode_give_the_same_verdicts(monkeypatch):
@@ -24,6 +25,7 @@ def test_fast_and_full_mode_give_the_same_verdicts(monkeypatch):
     for flag in ("1", "0"):
         monkeypatch.setenv("PPBOOK_FAST", flag)
         n00._default_runs.cache_clear()          # recompute the verdicts' data in each mode
+        n00._default_family.cache_clear()
         verdicts[flag] = n00.findings().verdicts
     assert verdicts["1"] == verdicts["0"]
 
@@ -97,3 +99,13 @@ def test_departures_render_whole_with_a_sentence_per_row():
     for key, row in table.frame.iterrows():
         assert row["what it means"] and row["what it means"] in html.replace("&#x27;", "'")
     assert "planner_cost_weight" in records.index and "points_per_m" in records.index
+
+
+def test_family_outcomes_count_a_failed_large_L_run_as_larger():
+    import pandas as pd
+
+    fam = pd.DataFrame({"stop at L = 0.2 m": ["goal", "goal", "goal", "collision"],
+                        "RMS at L = 0.2 m [mm]": [2.0, 2.0, 2.0, 2.0],
+                        "stop at L = 1 m": ["goal", "goal", "collision", "goal"],
+                        "RMS at L = 1 m [mm]": [3.0, 2.2, 1.0, 9.0]})
+    assert n00.family_outcomes(fam).tolist() == [True, False, True, False]

@@ -38,16 +38,24 @@ def _inflation(plain, aware):
     return pd.DataFrame(rows)
 
 
-@pytest.mark.parametrize("plain, aware, count, verdict", [
-    ((0.56, 0.56), (0.60, 0.80), 1, "partly"),         # only the cost-aware plan gains
-    ((0.56, 0.70), (0.60, 0.80), 2, "holds"),          # both gain: more support, a better verdict
-    ((0.56, 0.56), (0.60, 0.61), 0, "does not hold"),
+@pytest.mark.parametrize("plain, aware, verdict", [
+    ((0.56, 0.56), (0.60, 0.80), "holds"),             # the cost-aware plan gains 0.20 m
+    ((0.56, 0.70), (0.60, 0.62), "does not hold"),     # only the distance-only one (not measured)
+    ((0.56, 0.56), (0.60, 0.60), "does not hold"),
 ])
-def test_the_inflation_rule_rises_with_the_evidence(plain, aware, count, verdict):
-    gains, detail = n01.inflation_gains(_inflation(plain, aware))
-    assert gains == count and "cost_weight 5" in detail
+def test_the_inflation_rule_reads_the_cost_aware_planner(plain, aware, verdict):
+    gain, detail = n01.inflation_gain(_inflation(plain, aware))
+    assert gain == pytest.approx(aware[1] - aware[0])
+    assert "cost_weight 0" in detail and "cost_weight 5" in detail
     claim = next(c for c in n01.CLAIMS if c.key == "inflation_safer")
-    assert claim.test(gains).verdict == verdict
+    assert claim.test(gain).verdict == verdict
+
+
+def test_the_inflation_gain_needs_its_radii_and_weight():
+    with pytest.raises(ValueError, match="cost_weight 2"):
+        n01.inflation_gain(_inflation((0.5, 0.5), (0.6, 0.7)), weight=2.0)
+    with pytest.raises(ValueError, match="inflation radii"):
+        n01.inflation_gain(_inflation((0.5, 0.5), (0.6, 0.7)), high=2.0)
 
 
 def test_inflation_settings_move_only_the_cost_aware_plan():

@@ -13,7 +13,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from . import Claim, at_least, findings_table, is_true
+from . import Claim, Proportion, at_least, findings_table, is_true
 
 #: the mission of notebook 00: across the default map, seed costmap [m]
 MISSION = ((-5.5, -4.5), (-5.5, 6.2))
@@ -21,6 +21,11 @@ MISSION = ((-5.5, -4.5), (-5.5, 6.2))
 LOOKAHEADS = (0.2, 0.5, 1.0)
 #: spacing of the points on the footprint's outline where its clearance is measured [m]
 OUTLINE_SPACING = 0.005
+#: the held-out family of the L claim: random planned paths on the default map, seed costmap
+#: (fixed seed; the same in fast and full mode), each turning at least once
+L_FAMILY = dict(n=36, seed=11, min_distance=4.0, min_waypoints=3)
+#: "larger" RMS: at least this ratio to the RMS at L = 0.2 m (declared with the claims)
+RMS_RATIO = 1.2
 
 #: what each departure from the seed means for a student, one sentence per record key
 #: (a record without a sentence here is described from its own fields)
@@ -66,8 +71,8 @@ MEANINGS = {
 
 CLAIMS = (
     Claim("reaches_goal",
-          "Pure pursuit with the seed's settings (L = 0.2 m, tolerance, 0.22 m/s) reaches the goal "
-          "of the default mission.",
+          "Pure pursuit with the seed's L = 0.2 m and waypoint tolerance, at ppbook's 0.22 m/s "
+          "(the seed gives no speed), reaches the goal of the default mission.",
           is_true(),
           scenarios="the default map, start (-5.5, -4.5), goal (-5.5, 6.2), seed costmap, Lazy "
                     "Theta*, the seed's interpolator",
@@ -81,10 +86,20 @@ CLAIMS = (
                   "over the run"),
     Claim("larger_L_larger_rms",
           "With a very large L the RMS error is larger.",
-          at_least(1.2, partly=1.0, unit="x"), source="seed", section="5.5",
+          at_least(RMS_RATIO, partly=1.05, unit="x"), source="seed", section="5.5",
           quote="Con un valor de L muy grande, el error cuadrático medio es mayor",
           scenarios="the default mission at L = 0.2, 0.5 and 1.0 m, everything else equal",
           measure="RMS cross-track error at L = 1.0 m / at the seed's L = 0.2 m"),
+    Claim("larger_L_larger_rms_family",
+          "With a very large L the RMS error is larger.",
+          at_least(0.9, partly=0.5, unit="%"), source="seed", section="5.5",
+          quote="Con un valor de L muy grande, el error cuadrático medio es mayor",
+          scenarios="a held-out family of 36 random planned paths on the default map (start and "
+                    "goal free cells at least 4 m apart, each path turning at least once, seed "
+                    "11), L = 0.2 and 1.0 m, everything else equal",
+          measure="share of paths where the run at L = 1.0 m has at least 1.2 x the RMS "
+                  "cross-track error of the run at L = 0.2 m, or does not reach the goal while "
+                  "the L = 0.2 m run does"),
 )
 _BY_KEY = {c.key: c for c in CLAIMS}
 
@@ -326,6 +341,91 @@ def _default_runs():
     return p, gridmap, runs
 
 
+def lookahead_family(*, n=L_FAMILY["n"], seed=L_FAMILY["seed"],
+                     min_distance=L_FAMILY["min_distance"], min_waypoints=L_FAMILY["min_waypoints"],
+                     lookaheads=(LOOKAHEADS[0], LOOKAHEADS[-1])):
+    """The seed's L claim on a held-out family: random planned paths of the default map (seed
+    costmap, :func:`ppbook.lessons.n02_interpolation_monotonicity.planned_family`), each run at
+    the smallest and the largest L, everything else equal.
+
+    Parameters
+    ----------
+    n : int
+        Number of paths.
+    seed : int
+        Seed of the random queries.
+    min_distance : float
+        Smallest start-goal distance [m].
+    min_waypoints : int
+        Fewest global waypoints of a path (3: it turns at least once).
+    lookaheads : (float, float)
+        The small and the large L [m].
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per path: start, goal, plan length [m], and per L the stop reason and the RMS
+        cross-track error [mm].
+    """
+    import pandas as pd
+
+    from ..costmap import seed_costmap
+    from ..maps import load_map
+    from ..sim import simulate
+    from .n02_interpolation_monotonicity import planned_family
+
+    gridmap = load_map("default")
+    cases = planned_family({"seed": seed_costmap(gridmap)}, n=n, seed=seed,
+                           min_distance=min_distance, min_waypoints=min_waypoints)
+    rows = []
+    for _, start, goal, p in cases:
+        row = {"start": tuple(np.round(start, 2)), "goal": tuple(np.round(goal, 2)),
+               "plan length [m]": round(p.length, 2)}
+        for L in lookaheads:
+            m = simulate(p, gridmap=gridmap, lookahead=L).metrics
+            row[f"stop at L = {L:g} m"] = m["stop_reason"]
+            row[f"RMS at L = {L:g} m [mm]"] = round(1000 * m["rms_cross_track"], 1)
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def family_outcomes(family, lookaheads=(LOOKAHEADS[0], LOOKAHEADS[-1]), ratio=RMS_RATIO):
+    """Per path of :func:`lookahead_family`: is the large L's error larger?
+
+    Larger: the large-L run has at least ``ratio`` x the small-L run's RMS error, or it does not
+    reach the goal while the small-L run does (a run that does not finish is a failure).
+
+    Parameters
+    ----------
+    family : pandas.DataFrame
+        From :func:`lookahead_family`.
+    lookaheads : (float, float)
+        The small and the large L [m].
+    ratio : float
+        Smallest RMS ratio that counts as larger.
+
+    Returns
+    -------
+    pandas.Series of bool
+    """
+    small, large = lookaheads
+    done_s = family[f"stop at L = {small:g} m"] == "goal"
+    done_l = family[f"stop at L = {large:g} m"] == "goal"
+    rms_s, rms_l = family[f"RMS at L = {small:g} m [mm]"], family[f"RMS at L = {large:g} m [mm]"]
+    return (done_s & ~done_l) | (done_s & done_l & (rms_l >= ratio * rms_s))
+
+
+@lru_cache(maxsize=1)
+def _default_family():
+    return lookahead_family()
+
+
+def default_family():
+    """:func:`lookahead_family` with :data:`L_FAMILY` (computed once per session: the verdict's
+    data, the same in fast and full mode)."""
+    return _default_family()
+
+
 def default_runs():
     """The mission's plan, map and runs at :data:`LOOKAHEADS` (computed once per session: the
     verdicts' data, the same in fast and full mode)."""
@@ -335,8 +435,8 @@ def default_runs():
 # ------------------------------------------------------------------------------ findings
 
 
-def findings(run=None, sweep=None):
-    """Notebook 00's findings: :data:`CLAIMS` decided on the mission and the sweep.
+def findings(run=None, sweep=None, family=None):
+    """Notebook 00's findings: :data:`CLAIMS` decided on the mission, the sweep and the family.
 
     Parameters
     ----------
@@ -344,6 +444,8 @@ def findings(run=None, sweep=None):
         The default run of the mission (L = 0.2 m).
     sweep : pandas.DataFrame, optional
         :func:`lookahead_sweep` of the mission at :data:`LOOKAHEADS`.
+    family : pandas.DataFrame, optional
+        :func:`default_family` (the held-out paths of the L claim).
 
     Returns
     -------
@@ -359,6 +461,8 @@ def findings(run=None, sweep=None):
     rms = sweep["RMS cross-track [mm]"].astype(float)
     L0, L1 = float(rms.index.min()), float(rms.index.max())
     monotone = bool(np.all(np.diff(rms.to_numpy()) > 0))
+    family = default_family() if family is None else family
+    larger = family_outcomes(family, (L0, L1))
     return findings_table([
         c["reaches_goal"].test(bool(m["reached_goal"]),
                                f"stop reason {m['stop_reason']}, after {m['time_to_goal']:.1f} s"),
@@ -368,4 +472,10 @@ def findings(run=None, sweep=None):
             float(rms.loc[L1] / rms.loc[L0]),
             ", ".join(f"{v:.1f} mm at L = {L:g} m" for L, v in rms.items())
             + f"; rising at every step: {'yes' if monotone else 'no'}", fmt="{:.1f}"),
+        c["larger_L_larger_rms_family"].test(
+            Proportion(int(larger.sum()), len(larger)),
+            f"median RMS {family[f'RMS at L = {L0:g} m [mm]'].median():.1f} mm at L = {L0:g} m, "
+            f"{family[f'RMS at L = {L1:g} m [mm]'].median():.1f} mm at L = {L1:g} m; runs not "
+            f"reaching the goal: {int((family[f'stop at L = {L0:g} m'] != 'goal').sum())} at "
+            f"L = {L0:g} m, {int((family[f'stop at L = {L1:g} m'] != 'goal').sum())} at L = {L1:g} m"),
     ])

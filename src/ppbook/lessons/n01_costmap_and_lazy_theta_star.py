@@ -54,13 +54,15 @@ CLAIMS = (
                   "Burger's own (robot_radius 0.1126 m), the smaller of the two queries"),
     Claim("inflation_safer",
           "With the adjusted inflation_radius the generated paths are safer.",
-          at_least(2, partly=1, unit="of 2 planners"), source="seed", section="3.1",
+          at_least(0.05, unit="m"), source="seed", section="3.1",
           quote="se necesitó ajustar el valor del parámetro “inflation_radius”. Con ambos "
                 "cambios, se logran unas trayectorias generadas más seguras",
-          scenarios="the map crossing, seed footprint, cost_scaling_factor 1.2; the distance-only "
-                    "planner (cost_weight 0) and the cost-aware one (cost_weight 5)",
-          measure="planners whose closest approach to a wall grows by at least one cell (0.05 m) "
-                  "from inflation_radius 0.6 m to the seed's 3.0 m"),
+          scenarios="the map crossing, seed footprint, cost_scaling_factor 1.2, Lazy Theta* "
+                    "weighing the cells' costs (cost_weight 5). The distance-only planner "
+                    "(cost_weight 0) is not a test: inflation only changes costs 1..252, which "
+                    "it ignores, so its path is the same at every radius (shown in the detail)",
+          measure="gain in closest approach to a wall [m] from inflation_radius 0.6 m (about "
+                  "costmap_2d's default 0.55 m) to the seed's 3.0 m"),
     Claim("centre_clearance",
           "The planned path keeps the robot's centre at least the inscribed radius from every "
           "wall cell.",
@@ -329,42 +331,41 @@ def grid_family():
     return path_length_study(**GRID_FAMILY)
 
 
-def inflation_gains(inflation, *, low=None, high=3.0, scaling=1.2, gain=0.05):
-    """How many planners (cost weights) the seed's inflation radius makes safer, and the numbers.
-
-    A planner counts when its closest approach to a wall grows by at least ``gain`` from
-    inflation radius ``low`` (default: the smallest in the study) to ``high``, at
-    ``cost_scaling_factor`` = ``scaling``: more planners made safer is more support for the
-    claim, never less.
+def inflation_gain(inflation, *, weight=COST_AWARE_WEIGHT, low=None, high=3.0, scaling=1.2):
+    """How much closer to safe the seed's inflation radius makes the cost-aware plan, and the
+    clearances of every planner behind it.
 
     Parameters
     ----------
     inflation : pandas.DataFrame
         From :func:`inflation_study`.
+    weight : float
+        The cost weight of the planner measured (> 0: one that reads the inflated costs).
     low, high : float
-        Inflation radii compared [m].
+        Inflation radii compared [m] (``low`` default: the smallest in the study).
     scaling : float
         cost_scaling_factor [1/m].
-    gain : float
-        Smallest clearance gain that counts [m] (one cell).
 
     Returns
     -------
-    (int, str)
-        The count, and the clearances behind it.
+    (float, str)
+        The gain in closest approach to a wall [m] of the ``weight`` planner from ``low`` to
+        ``high``, and each planner's clearances.
     """
     rows = inflation[np.isclose(inflation.cost_scaling_factor, scaling)]
     low = float(rows.inflation_radius.min()) if low is None else float(low)
     require(np.isclose(rows.inflation_radius, high).any() and np.isclose(rows.inflation_radius, low).any(),
             f"the inflation study must include inflation radii {low} and {high} m at "
             f"cost_scaling_factor {scaling}")
-    count, parts = 0, []
-    for weight, g in rows.groupby("cost_weight"):
+    require(np.isclose(rows.cost_weight, weight).any(),
+            f"the inflation study must include cost_weight {weight}")
+    gains, parts = {}, []
+    for w, g in rows.groupby("cost_weight"):
         g = g.set_index("inflation_radius").min_clearance_m
         before, after = float(g.loc[low]), float(g.loc[high])
-        count += int(after - before >= gain - 1e-9)
-        parts.append(f"cost_weight {weight:g}: {before:.3f} m -> {after:.3f} m")
-    return count, "; ".join(parts)
+        gains[float(w)] = after - before
+        parts.append(f"cost_weight {w:g}: {before:.3f} m -> {after:.3f} m")
+    return gains[float(weight)], "; ".join(parts)
 
 
 def waypoint_table(plan_result):
@@ -456,8 +457,8 @@ def findings(costmap=None, planners=None, inflation=None, footprints=None, weigh
                   for q in gain.index)))
 
     # inflation radius, both planners
-    gains, detail = inflation_gains(inflation)
-    out.append(c["inflation_safer"].test(gains, detail, fmt="{:.0f}"))
+    gain, detail = inflation_gain(inflation)
+    out.append(c["inflation_safer"].test(gain, detail))
 
     # centre clearance
     clear = min(float(path_clearance(plan(costmap, *q), costmap).min()) for q in (QUERY, SEED_QUERY))

@@ -51,8 +51,8 @@ COLUMNS = {
 
 CLAIMS = (
     Claim("few_triples",
-          "The interpolator uses three points in few cases, because of how the planner places "
-          "its waypoints.",
+          "The interpolator uses three points in few cases (the seed puts this down to how its "
+          "planner places the waypoints; only the frequency is measured here).",
           at_most(0.25, partly=0.5, unit="%"), source="seed", section="4.1",
           quote="debido a los pocos casos en los que interpola con tres puntos",
           scenarios="the six planned paths and the held-out family of random planned paths",
