@@ -247,7 +247,12 @@ def compare_plans(plans, ax=None, *, title=None):
     keep = {}
     for h, lab in zip(handles, labels):
         keep.setdefault(lab, h)
-    legend_outside(ax, where="below", handles=list(keep.values()), labels=list(keep), ncol=1)
+    # anchored a fixed 0.55 in under the axes (below the x label), not a fraction of a tall axes
+    from matplotlib.transforms import ScaledTranslation
+
+    below = ax.transAxes + ScaledTranslation(0.0, -0.55, ax.figure.dpi_scale_trans)
+    legend_outside(ax, where="below", handles=list(keep.values()), labels=list(keep), ncol=1,
+                   bbox_to_anchor=(0.5, 0.0), bbox_transform=below)
     if title:
         ax.set_title(title)
     return artists
