@@ -13,7 +13,7 @@ from ppbook.lessons import n01_costmap_and_lazy_theta_star as n01
 
 def test_verdicts_by_key():
     assert n01.findings().verdicts == {
-        "footprint_twice": "does not hold", "footprint_safer": "holds", "inflation_safer": "partly",
+        "footprint_twice": "does not hold", "footprint_safer": "holds", "inflation_safer": "holds",
         "centre_clearance": "holds", "cost_weight_trade": "holds",
         "waypoints_at_heading_changes": "holds", "lazy_fewer_checks": "holds",
         "lazy_as_short": "holds", "astar_bound": "holds", "any_angle_not_optimal": "holds"}

@@ -78,10 +78,10 @@ CLAIMS = (
           at_least(0.5, partly=0.2, unit="%"), source="seed", section="4.1",
           quote="siempre se hará con los primeros tres que cumpla la condición, aunque podría "
                 "ser mejor el segundo, tercero y cuarto",
-          scenarios="the designed demonstration, the six planned paths and the held-out family; "
-                    "'best_triples' chooses the triples (and the axis of each fit) by dynamic "
-                    "programming",
-          measure="among the paths where choosing changes the path, the share where it is "
+          scenarios="the six planned paths and the held-out family ('best_triples' chooses the "
+                    "triples, and the axis of each fit, by dynamic programming); the designed "
+                    "demonstration is shown in the detail, not counted",
+          measure="among the planned paths where choosing changes the path, the share where it is "
                   "better (lower max turn per step, at most 0.01 m more deviation from the "
                   "planner's polyline)"),
     Claim("smooth_lowers_turn",
@@ -629,8 +629,8 @@ def findings(six=None, family=None, demo=None, density=None):
         f"{(used['linear max_turn_per_step_deg'] - used['seed max_turn_per_step_deg']).median():.1f}°"))
 
     o_demo, o_six, o_fam = (triples_outcomes(t) for t in (demo_row(demo), six, family))
-    differ = int(o_demo.differs.sum() + o_six.differs.sum() + o_fam.differs.sum())
-    better = int(o_demo.better.sum() + o_six.better.sum() + o_fam.better.sum())
+    differ = int(o_six.differs.sum() + o_fam.differs.sum())      # planned paths only: the
+    better = int(o_six.better.sum() + o_fam.better.sum())        # designed case is not evidence
     d = demo
     detail = (f"demonstration: turn {d.loc['best_triples', 'max_turn_per_step_deg']:.1f}° against "
               f"{d.loc['seed', 'max_turn_per_step_deg']:.1f}°, deviation "

@@ -123,7 +123,10 @@ def plot_triple(comparison, ax=None, *, name=None):
                     ha="center", va="center", fontsize="small",
                     bbox=dict(boxstyle="round,pad=0.15", fc="white", ec="none", alpha=0.8))
     ax.margins(0.15)
-    legend_outside(ax, where="below", fontsize="x-small")
+    from matplotlib.transforms import ScaledTranslation
+
+    below = ax.transAxes + ScaledTranslation(0.0, -0.5, ax.figure.dpi_scale_trans)  # under the x label
+    legend_outside(ax, where="below", fontsize=10, bbox_to_anchor=(0.5, 0.0), bbox_transform=below)
     case = comparison.case
     ax.set_title(f"{name}: seed case {case}" if name and name != case else f"seed case: {case}",
                  fontsize="medium")
