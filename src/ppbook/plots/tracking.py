@@ -30,24 +30,27 @@ def plot_lookahead_view(view, axes=None):
     """
     import matplotlib.pyplot as plt
 
-    if axes is None:
-        _, axes = plt.subplots(1, 2, figsize=(9.4, 4.2), layout="constrained",
-                               width_ratios=(1.0, 1.5))
-    axes = np.asarray(axes)
     ref, *rest = list(view.runs)
     compared = rest[0] if rest else ref
     first = view.runs[ref]
+    path = np.asarray(first.path)
+    lo, hi = path.min(axis=0) - 0.6, path.max(axis=0) + 0.6
+    if axes is None:
+        # the map panel as wide as its equal-aspect extent needs (no blank band beside it)
+        aspect = float(np.clip((hi[0] - lo[0]) / (hi[1] - lo[1]), 0.3, 1.5))
+        left = 0.7 + 3.0 * aspect                                    # [in], with the y labels
+        _, axes = plt.subplots(1, 2, figsize=(9.4, 4.2), layout="constrained",
+                               width_ratios=(left, 9.4 - left))
+    axes = np.asarray(axes)
     ax = axes[0]
     if first.gridmap is not None:
         plot_gridmap(first.gridmap, ax=ax, zorder=0)
-    path = np.asarray(first.path)
     ax.plot(path[:, 0], path[:, 1], "-", color=LOCAL_COLOR, lw=1, label="local waypoints")
     if first.waypoints is not None:
         ax.plot(first.waypoints[:, 0], first.waypoints[:, 1], "o", color=GLOBAL_COLOR, ms=3)
     for L, colour in ((ref, REFERENCE_COLOUR), (compared, COMPARED_COLOUR)):
         log = view.runs[L].log
         ax.plot(log["x"], log["y"], "-", color=colour, lw=1.6 if L == compared else 1.2)
-    lo, hi = path.min(axis=0) - 0.6, path.max(axis=0) + 0.6
     ax.set(xlim=(lo[0], hi[0]), ylim=(lo[1], hi[1]), xlabel="x [m]", ylabel="y [m]",
            title="path and odometry")
     ax.set_aspect("equal")
