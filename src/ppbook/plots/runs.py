@@ -100,7 +100,7 @@ def plot_response(run, axes=None, *, title=None):
     wmax = run.params.robot.max_yaw_rate
     for s in (-1, 1):
         axes[1].axhline(s * wmax, color="0.6", lw=0.8, ls="--")
-    axes[1].set_ylabel("w [rad/s]")
+    axes[1].set_ylabel(f"w [rad/s]\n(dashed: saturation ±{wmax:.2f})")
     axes[1].set_xlabel("t [s]")
     axes[0].set_title(title if title is not None else "controller response")
     return axes
