@@ -24,6 +24,9 @@ EXPECTED = {
     "d_min": "holds",
     "design_point": "holds",
     "design_point_ppbook": "holds",
+    # the seed's own opening rule (clearance=0, no bubble): at d = 1.3 m the boxes of b = 0.55,
+    # 0.65, 0.75 m end in the collision monitor's safety stop (5 of 8 avoided)
+    "design_point_no_bubble": "does not hold",
     "inside_grid": "partly",
     "inside_grid_ppbook": "partly",
     "inside_random": "holds",

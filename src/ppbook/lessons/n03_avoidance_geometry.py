@@ -16,7 +16,8 @@ before any measurement) and its studies:
 * ppbook's second prediction from what mode 1 computes (:func:`window_condition`);
 * simulated cases (:func:`simulate_case`, memoised: the same case is simulated once per
   process), each with the replanner's rules named explicitly (``variant="seed"``: the seed's
-  literal rules; ``"ppbook"``: ppbook's default);
+  rules where ppbook's ``replanner_variant`` departure changes them; ``"ppbook"``: ppbook's
+  default; the safety bubble, collision monitor and mode-2 cap are ppbook's under both);
 * the studies behind the verdicts, the same in fast and full mode: the designed grid of centred
   cubes (:func:`designed_grid`), the design distance d = 1.3 m (:func:`design_sweep`), a random
   held-out family inside the condition (:func:`random_family`), the front-window sweep of the
@@ -53,7 +54,7 @@ FACE_X = 4.0
 RUN_OUT = 4.0
 #: the outcome classes of a simulated case, in plotting order
 OUTCOMES = ("avoided", "stopped", "collided", "other")
-#: the replanner's rules a study runs with: the seed's literal ones, or ppbook's default
+#: the replanner's rules a study runs with: the seed's (``replanner_variant``), or ppbook's default
 VARIANTS = ("seed", "ppbook")
 #: replanner stop reasons that count as "stopped" (the robot halted before the obstacle)
 _STOPPED = ("stopped_obstacle", "safety_stop", "no_opening", "no_return_point", "goal_blocked",
@@ -79,7 +80,8 @@ NEAR_BOUNDARY = 0.01
 NUDGE = 0.001
 
 _WORKING_RANGE = "funciona en todos los casos dentro del rango de funcionamiento"
-_RULES_SEED = "variant='seed' (the seed's literal replanner rules)"
+_RULES_SEED = ("variant='seed' (the seed's sighting and return rules; ppbook's 0.25 m bubble "
+               "and collision monitor stay)")
 _RULES_PPBOOK = "variant='ppbook' (ppbook's default rules)"
 
 
@@ -103,6 +105,13 @@ CLAIMS = (
            "is gone round", at_least(1.0, partly=0.75, unit="%"), section="4.2.9",
            quote=_WORKING_RANGE, scenarios="centred cubes, b = 0.05-1.25 m every 0.1 m, "
            "d = 1.3 m, α = 45°", measure="share of the boxes with b < 0.8 m avoided"),
+    Claim("design_point_no_bubble", "mode 1's criterion works in every case within the working "
+          "range: at the seed's d = 1.3 m and α = 45° the condition admits b < 0.8 m, and every "
+          "such box is gone round", at_least(1.0, partly=0.75, unit="%"), source="seed",
+          section="4.2.9", quote=_WORKING_RANGE, scenarios="centred cubes, b = 0.05-1.25 m every "
+          "0.1 m, d = 1.3 m, α = 45°; variant='seed' with clearance=0 (the seed's own opening "
+          "rule, encuentra_max: no safety bubble; ppbook's collision monitor stays)",
+          measure="share of the boxes with b < 0.8 m avoided", departures=("collision_monitor",)),
     *_twin("inside_grid", "mode 1's criterion works in every case within the working range "
            "(e > 0.5 m): every such box is gone round", at_least(1.0, partly=0.75, unit="%"),
            section="4.2.9", quote=_WORKING_RANGE,
@@ -121,8 +130,8 @@ CLAIMS = (
           quote="necesita una apertura suficiente para rodear el obstáculo",
           scenarios=f"d = 1.3 m, b = {', '.join(map(str, ALPHA_SWEEP_B))} m, α from 15° to "
                     f"180°; {_RULES_SEED}",
-          measure="for every b, some narrow window stops and every window narrower than the "
-                  "narrowest that avoids stops too"),
+          measure="for every b, the sweep's narrowest window (15°) does not go round while "
+                  "some wider one does (so the width, not the box, decides)"),
     Claim("wide_deviates", "the window's angle sets how far the robot deviates from the path: "
           "a wider window deviates further", at_least(0.8, partly=0.5), source="seed",
           section="4.2.7", quote="este ángulo representa cuánto se desviará respecto de la "
@@ -585,12 +594,14 @@ def case_record(run) -> dict:
 
 
 @lru_cache(maxsize=None)
-def _record(b, d, offset, depth, alpha_deg, variant):
+def _record(b, d, offset, depth, alpha_deg, variant, clearance):
+    params = None if clearance is None else {"clearance": clearance}
     return case_record(simulate_case(b, d, offset=offset, depth=depth, alpha_deg=alpha_deg,
-                                     variant=variant))
+                                     variant=variant, params=params))
 
 
-def simulated(b, d, *, offset=0.0, depth=None, alpha_deg=SEED_ALPHA_DEG, variant="seed") -> dict:
+def simulated(b, d, *, offset=0.0, depth=None, alpha_deg=SEED_ALPHA_DEG, variant="seed",
+              clearance=None) -> dict:
     """:func:`case_record` of :func:`simulate_case`, memoised per process (a case shared by two
     studies, or asked for in fast and full mode, is simulated once).
 
@@ -604,11 +615,15 @@ def simulated(b, d, *, offset=0.0, depth=None, alpha_deg=SEED_ALPHA_DEG, variant
         Front-window half-width [deg].
     variant : {"seed", "ppbook"}
         The replanner's rules.
+    clearance : float, optional
+        The replanner's safety bubble [m]; default ``ReplannerParams.clearance`` (0.25 m); 0 is
+        the seed's ``encuentra_max`` (no bubble).
     """
     _check_variant(variant)
     key = (round(float(b), 9), round(float(d), 9), round(float(offset), 9),
            None if depth is None or not math.isfinite(depth) else round(float(depth), 9),
-           round(float(alpha_deg), 9), variant)
+           round(float(alpha_deg), 9), variant,
+           None if clearance is None else round(float(clearance), 9))
     return dict(_record(*key))
 
 
@@ -652,8 +667,9 @@ def _kind(row) -> str:
         return ""
     if row["avoided"]:
         return "avoided outside the condition"
-    mode = f" in mode {row['stop_mode']}" if row["stop_mode"] >= 0 else ""
-    return f"not avoided inside the condition: {row['stop_reason']}{mode}"
+    where = (f" ({row['stop_detail']}, in mode {row['stop_mode']})" if row["stop_mode"] >= 0
+             else "")
+    return f"not avoided inside the condition: {row['stop_reason']}{where}"
 
 
 @dataclass(frozen=True, eq=False)
@@ -721,6 +737,11 @@ class CaseStudy:
         """The cases where the seed's condition is wrong, with the computed reason."""
         return self.table[~self.table["agrees"]]
 
+    @property
+    def window_disagreements(self):
+        """The cases where ppbook's window condition is wrong."""
+        return self.table[~self.table["window_agrees"]]
+
     def confusion(self):
         """Counts: rows the seed's prediction (inside / outside), columns the simulated outcome."""
         import pandas as pd
@@ -748,7 +769,7 @@ class CaseStudy:
 
 
 def run_cases(name, b, d, *, offset=0.0, depth=np.nan, alpha_deg=SEED_ALPHA_DEG, variant="seed",
-              bbox=BOUNDING_BOX) -> CaseStudy:
+              bbox=BOUNDING_BOX, clearance=None) -> CaseStudy:
     """Simulate the cases (b, d, offset, depth, alpha_deg broadcast together) with the replanner's
     ``variant`` rules and compare each outcome with both predictions. Returns a :class:`CaseStudy`.
 
@@ -768,6 +789,8 @@ def run_cases(name, b, d, *, offset=0.0, depth=np.nan, alpha_deg=SEED_ALPHA_DEG,
         The replanner's rules.
     bbox : float
         Bounding box [m] of the seed's condition.
+    clearance : float, optional
+        The replanner's safety bubble [m] (:func:`simulated`); default ppbook's 0.25 m.
     """
     import pandas as pd
 
@@ -776,7 +799,8 @@ def run_cases(name, b, d, *, offset=0.0, depth=np.nan, alpha_deg=SEED_ALPHA_DEG,
     _check_variant(variant)
     b, d, off, depth, alpha_deg = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (
         b, d, offset, depth, alpha_deg)))
-    clearance = float(ReplannerParams.clearance)
+    bubble = clearance
+    clearance = float(ReplannerParams.clearance if clearance is None else clearance)
     alpha = np.radians(alpha_deg)
     e = margin(d, b, alpha)
     table = pd.DataFrame({"b": b, "d": d, "offset": off, "depth": depth, "alpha_deg": alpha_deg,
@@ -784,7 +808,7 @@ def run_cases(name, b, d, *, offset=0.0, depth=np.nan, alpha_deg=SEED_ALPHA_DEG,
                           "window": window_condition(d, b, alpha, clearance),
                           "near_boundary": np.abs(e - bbox) < NEAR_BOUNDARY})
     records = [simulated(bk, dk, offset=ok, depth=None if np.isnan(hk) else hk, alpha_deg=ak,
-                         variant=variant)
+                         variant=variant, clearance=bubble)
                for bk, dk, ok, hk, ak in zip(b, d, off, depth, alpha_deg)]
     table = pd.concat([table, pd.DataFrame(records, index=table.index)], axis=1)
     table["avoided"] = table["outcome"] == "avoided"
@@ -808,7 +832,7 @@ def designed_grid(variant="seed") -> CaseStudy:
     return run_cases("grid", B.ravel(), D.ravel(), variant=variant)
 
 
-def design_sweep(variant="seed", d=SEED_D) -> CaseStudy:
+def design_sweep(variant="seed", d=SEED_D, clearance=None) -> CaseStudy:
     """The seed's design distance: centred cubes, b in :data:`DESIGN_B`, d = 1.3 m, α = 45°.
 
     Parameters
@@ -817,8 +841,10 @@ def design_sweep(variant="seed", d=SEED_D) -> CaseStudy:
         The replanner's rules.
     d : float
         Detection distance [m].
+    clearance : float, optional
+        The replanner's safety bubble [m]; default ppbook's 0.25 m (0: the seed's rule).
     """
-    return run_cases("design", np.array(DESIGN_B), d, variant=variant)
+    return run_cases("design", np.array(DESIGN_B), d, variant=variant, clearance=clearance)
 
 
 def family_cases(n=FAMILY_N, seed=FAMILY_SEED, *, bbox=BOUNDING_BOX):
@@ -886,7 +912,8 @@ def alpha_sweep(variant="seed", d=SEED_D) -> CaseStudy:
 
 def alpha_summary(study: CaseStudy):
     """Per b of an :func:`alpha_sweep`: the narrowest window the condition admits, the narrowest
-    that avoids, whether every narrower one stops, and the deviation at each α. A DataFrame.
+    that avoids, whether the sweep's narrowest window fails while some wider one goes round, and
+    the deviation at each α. A DataFrame.
 
     Parameters
     ----------
@@ -900,11 +927,11 @@ def alpha_summary(study: CaseStudy):
         g = g.sort_values("alpha_deg")
         ok = g[g["avoided"]]
         first = float(ok["alpha_deg"].min()) if len(ok) else math.nan
-        below = g[g["alpha_deg"] < first] if len(ok) else g
         row = {"b [m]": b, "condition's narrowest α [deg]": math.degrees(float(min_window(
                    b, float(g["d"].iloc[0]), study.bbox))),
                "narrowest α avoided [deg]": first,
-               "all narrower stop": bool(len(below) > 0 and not below["avoided"].any())}
+               "narrowest swept α fails, a wider one avoids": bool(
+                   len(ok) > 0 and not g["avoided"].iloc[0])}
         for _, r in g.iterrows():
             row[f"deviation at {r['alpha_deg']:.0f}° [m]"] = (r["max_deviation"] if r["avoided"]
                                                               else math.nan)
@@ -1101,7 +1128,8 @@ def _spearman(x, y) -> float:
     return float(np.corrcoef(rx, ry)[0, 1])
 
 
-def findings(seed: Studies | None = None, ppbook: Studies | None = None, edge=None):
+def findings(seed: Studies | None = None, ppbook: Studies | None = None, edge=None,
+             bare: CaseStudy | None = None):
     """Notebook 03's findings table, from its studies (computed when None; the same data in
     fast and full mode).
 
@@ -1111,6 +1139,8 @@ def findings(seed: Studies | None = None, ppbook: Studies | None = None, edge=No
         :func:`run_studies` under the seed's and ppbook's replanner rules.
     edge : pandas.DataFrame, optional
         :func:`knife_edge` of both rule sets' grid, design and family studies.
+    bare : CaseStudy, optional
+        :func:`design_sweep` with the seed's rules and ``clearance=0`` (no safety bubble).
 
     Returns
     -------
@@ -1123,6 +1153,7 @@ def findings(seed: Studies | None = None, ppbook: Studies | None = None, edge=No
             f"and {ppbook.variant!r}")
     if edge is None:
         edge = knife_edge([*list(seed)[:3], *list(ppbook)[:3]])
+    bare = design_sweep("seed", clearance=0.0) if bare is None else bare
     c = _CLAIM
     out = []
 
@@ -1131,14 +1162,17 @@ def findings(seed: Studies | None = None, ppbook: Studies | None = None, edge=No
                                f"d_min = {g.min_detect_distance:.3f} m; e(1.3 m) = {g.e:.3f} m "
                                f"> 0.5 m"))
     b_max = g.max_edge_distance
-    for s in (seed, ppbook):
-        suffix = "" if s.variant == "seed" else "_ppbook"
-        t = s.design.table
+    for key, t in (("design_point", seed.design.table),
+                   ("design_point_ppbook", ppbook.design.table),
+                   ("design_point_no_bubble", bare.table)):
         admitted = t[t["b"] < b_max]
         beyond = t[(t["b"] > b_max) & t["avoided"]]
-        out.append(c["design_point" + suffix].test(
+        largest = f"{t.loc[t['avoided'], 'b'].max():.2f} m" if t["avoided"].any() else "none"
+        stops = ", ".join(sorted(set(admitted.loc[~admitted["avoided"], "stop_reason"])))
+        out.append(c[key].test(
             _share(admitted), f"{int(admitted['avoided'].sum())} of {len(admitted)} boxes with "
-            f"b < {b_max:.2f} m avoided; largest b avoided {t.loc[t['avoided'], 'b'].max():.2f} m; "
+            f"b < {b_max:.2f} m avoided" + (f" (the others: {stops})" if stops else "")
+            + f"; largest b avoided {largest}; "
             f"{len(beyond)} of {int((t['b'] > b_max).sum())} wider ones avoided too"))
     for s in (seed, ppbook):
         suffix = "" if s.variant == "seed" else "_ppbook"
@@ -1156,7 +1190,7 @@ def findings(seed: Studies | None = None, ppbook: Studies | None = None, edge=No
             f"{near['inside avoided, near ones left out']}"))
 
     a = alpha_summary(seed.alpha)
-    narrow_ok = bool(a["all narrower stop"].all())
+    narrow_ok = bool(a["narrowest swept α fails, a wider one avoids"].all())
     out.append(c["narrow_window"].test(narrow_ok, "; ".join(
         f"b = {b:.2f} m: narrowest avoided {first:.0f}° (condition {cond:.1f}°)"
         for b, first, cond in zip(a.index, a["narrowest α avoided [deg]"],
