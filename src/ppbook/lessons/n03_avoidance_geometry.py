@@ -667,8 +667,8 @@ def _kind(row) -> str:
         return ""
     if row["avoided"]:
         return "avoided outside the condition"
-    where = (f" ({row['stop_detail']}, in mode {row['stop_mode']})" if row["stop_mode"] >= 0
-             else "")
+    detail = str(row["stop_detail"]).removeprefix(f"{row['stop_reason']}: ")
+    where = f" ({detail}, in mode {row['stop_mode']})" if row["stop_mode"] >= 0 else ""
     return f"not avoided inside the condition: {row['stop_reason']}{where}"
 
 
