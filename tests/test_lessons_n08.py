@@ -338,8 +338,12 @@ def test_opening_narrower_than_the_robot_stops():
 
 @pytest.mark.parametrize("appear_at", [14.0, 16.5])
 def test_obstacle_appearing_inside_the_stop_distance(appear_at):
-    run = pp.simulate(PATH, obstacles=[pp.Box((4.0, 0.0), (0.4, 0.4), appear_at=appear_at)],
-                      replan=True)
-    m = _ends_safely(run)
-    assert m["stop_reason"] in ("stopped_obstacle", "safety_stop")
-    assert m["min_clearance"] > 0.1
+    """The seed stops for an obstacle first seen inside d (/parada); ppbook's rules go round it
+    where the seed's condition still holds at that range, and stop safely otherwise."""
+    box = pp.Box((4.0, 0.0), (0.4, 0.4), appear_at=appear_at)
+    seed = _ends_safely(pp.simulate(PATH, obstacles=[box], replan=True, variant="seed"))
+    assert seed["stop_reason"] in ("stopped_obstacle", "safety_stop")
+    assert seed["min_clearance"] > 0.1
+    ours = _ends_safely(pp.simulate(PATH, obstacles=[box], replan=True))
+    assert ours["reached_goal"] or ours["stop_reason"] in ("stopped_obstacle", "safety_stop")
+    assert ours["min_clearance"] > 0.1
