@@ -18,12 +18,16 @@ from ppbook.errors import ParameterError  # noqa: E402
 from ppbook.lessons import n04_replanner_modes as n04  # noqa: E402
 
 #: the verdicts the notebook's findings table must show (the lead re-runs them after issue 14's
-#: replanner variant lands)
+#: replanner variant lands). Review rev04: "two_obstacles" holds -> partly (7 of 20 pairs have the
+#: second box ahead and closer than d at the rejoin, where the seed's stop rule stops the robot:
+#: they count as stops now, not as goals); "short_curvier" holds -> partly (only lengths whose run
+#: reaches the goal are compared: a run stopped early has no whole trajectory, and among the
+#: finishing ones 0.5 m turns less per metre than 1 m)
 EXPECTED = {
     "mode1_general": "holds",
     "go_round_and_return": "holds",
-    "two_obstacles": "holds",
-    "short_curvier": "holds",
+    "two_obstacles": "partly",
+    "short_curvier": "partly",
     "short_circles": "holds",
     "long_lost": "does not hold",
     "adaptive_L": "does not hold",
@@ -124,6 +128,26 @@ def test_two_boxes_distance_at_rejoin_names_the_seeds_stop_rule():
     near = n04.avoid(n04.two_boxes(2.5), lessons.straight_path(12.0), rules="seed")
     assert n04.second_box_distance(far) > 1.3 > n04.second_box_distance(near)
     assert far.metrics["reached_goal"] and far.metrics["obstacles_avoided"] == 2
+
+
+def test_two_obstacles_scores_the_seeds_stop_rule_as_a_stop(fast_table):
+    pairs = n04.pair_family_study("seed").copy()
+    # every pair reaching the goal, but the second box 0.5 m ahead at the rejoin: the seed stops
+    pairs["reached_goal"], pairs["collided"], pairs["at rejoin [m]"] = True, False, 0.5
+    assert n04.findings(pairs=pairs).verdicts["two_obstacles"] == "does not hold"
+    pairs["at rejoin [m]"] = 2.0                       # farther than d: the seed goes on
+    assert n04.findings(pairs=pairs).verdicts["two_obstacles"] == "holds"
+    pairs["at rejoin [m]"] = -1.0                      # passed within the first detour
+    assert n04.findings(pairs=pairs).verdicts["two_obstacles"] == "holds"
+
+
+def test_curvature_is_compared_only_between_finishing_runs(fast_table):
+    seg = n04.segment_length_study().copy()
+    seg["reached_goal"] = True
+    seg["turn [deg/m]"] = np.linspace(100.0, 10.0, len(seg))      # shorter always curvier
+    assert n04.findings(segments=seg).verdicts["short_curvier"] == "holds"
+    seg.loc[seg.index[1:], "reached_goal"] = False                 # one finishing run: nothing
+    assert n04.findings(segments=seg).verdicts["short_curvier"] == "does not hold"
 
 
 def test_turning_counts_a_full_circle():

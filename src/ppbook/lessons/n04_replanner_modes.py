@@ -35,11 +35,11 @@ FAMILY_SEED = 4
 FAMILY_SIZE = 20
 #: the long box of the segment-length study [m]: centre x, length along the path, width across
 LONG_BOX = ((4.0, 0.0), (1.5, 0.5))
-#: path lengths [m]: the walkthrough (``lessons.straight_path``'s default), and one long enough
-#: for a 3 m segment's waypoint and for two boxes
 #: a time limit [s] for the segment sweep: every finishing run takes under 100 s; a circling one
 #: is stopped there
 SEGMENT_TIME_LIMIT = 150.0
+#: path lengths [m]: the walkthrough (``lessons.straight_path``'s default), and one long enough
+#: for a 3 m segment's waypoint and for two boxes
 PATH_LENGTH = 8.0
 LONG_PATH_LENGTH = 12.0
 
@@ -67,15 +67,19 @@ CLAIMS = (
           quote="tras haber evitado dos obstáculos que se interponen en ella",
           scenarios="20 random box pairs on a 12 m path, the second 1.5-5 m after the first; "
                     "seed's rules",
-          measure="share of runs that reach the goal without contact",
+          measure="share of runs that reach the goal without contact and without breaking the "
+                  "seed's stop rule (a second box first seen closer than d = 1.3 m at the rejoin "
+                  "stops the seed's robot: such a pair counts as a stop, whatever the run did)",
           departures=("replanner_variant",)),
     Claim("short_curvier",
           "A shorter mode-2 segment makes the new trajectory more curvilinear.",
           at_least(0.8, partly=0.5, unit="%"), source="seed", section="4.2.13",
           quote="si está longitud es menor la trayectoria nueva será más curvilínea",
           scenarios="1.5 m × 0.5 m box, 12 m path, segments 0.1-3 m; seed's rules, no segment cap",
-          measure="share of neighbouring lengths where the shorter one turns more per metre "
-                  "driven while replanning", departures=("mode2_segment_length",)),
+          measure="share of neighbouring lengths, among those whose run reaches the goal (a run "
+                  "that stops early has no whole new trajectory to compare), where the shorter one "
+                  "turns more per metre driven while replanning",
+          departures=("mode2_segment_length",)),
     Claim("short_circles",
           "At the short extreme a mode-2 segment can cause circular movements.",
           is_true(), source="seed", section="4.2.13",
@@ -98,7 +102,8 @@ CLAIMS = (
           scenarios="one box on the 8 m path; both laws; seed's held target; adaptive L "
                     "(0.5/0.25/0.5 m) against a constant 0.2 m",
           measure="the adaptive L does better than the constant one for some law (goal where the "
-                  "constant fails, or fewer ω reversals per metre) and worse for none",
+                  "constant fails, or fewer ω reversals per metre, by more than 0.05 /m) and "
+                  "worse for none",
           departures=("mode_lookaheads", "release_passed_target")),
     Claim("seed_law_ignores_L",
           "With the seed's law the replanner's L changes nothing: at 0.1 m/s its gain turns the "
@@ -179,14 +184,14 @@ def two_boxes(gap: float = 4.0, size: float = 0.4, first: float = 3.0):
 
 
 def avoid(obstacles, path=None, rules: str = "ppbook", **params):
-    """One replanning run on ``path`` (default the 10 m straight path) with ``obstacles``.
+    """One replanning run on ``path`` (default the 8 m straight path) with ``obstacles``.
 
     Parameters
     ----------
     obstacles : iterable of ppbook.world.Box or ppbook.world.Cylinder
         The obstacles unknown to the planner.
     path : array_like (N, 2) or Plan, optional
-        Local path [m]; default ``lessons.straight_path(10.0)``.
+        Local path [m]; default ``lessons.straight_path(8.0)`` (:data:`PATH_LENGTH`).
     rules : {"ppbook", "seed"}
         :data:`PPBOOK_RULES` or :data:`SEED_RULES` (explicit parameters override them).
     **params
@@ -336,7 +341,9 @@ def outcome(run, obstacle_index: int = 0) -> dict:
 
 @lru_cache(maxsize=None)
 def family_study(rules: str = "seed") -> "pandas.DataFrame":
-    """The replanner on each box of :func:`random_boxes` (10 m path), one row per box.
+    """The replanner on each box of :func:`random_boxes` (8 m path), one row per box, with the
+    box's ``b [m]`` (section 4.2.8: the distance from the path line to the box's edge on the
+    nearer side, the side the robot can go round).
 
     Parameters
     ----------
@@ -348,7 +355,9 @@ def family_study(rules: str = "seed") -> "pandas.DataFrame":
     rows = []
     for k, box in enumerate(random_boxes()):
         run = avoid([box], rules=rules)
+        ys = np.asarray(box.corners())[:, 1]
         rows.append({"box": k, "x [m]": box.center[0], "offset [m]": box.center[1],
+                     "b [m]": float(min(ys.max(), -ys.min())),
                      "deep [m]": box.size[0], "across [m]": box.size[1],
                      **outcome(run), **_row(run)})
     return pd.DataFrame(rows)
@@ -442,7 +451,7 @@ def segment_run(length: float, rules: str = "seed", path_length: float = LONG_PA
 @lru_cache(maxsize=None)
 def lookahead_run(law: str, adaptive: bool, rules: str = "seed",
                   release_passed_target: str | None = None):
-    """One box (:func:`one_box`) on the 10 m path with ``law`` and the adaptive L on or off.
+    """One box (:func:`one_box`) on the 8 m path with ``law`` and the adaptive L on or off.
 
     Parameters
     ----------
@@ -624,20 +633,30 @@ def findings(family=None, family_ppbook=None, pairs=None, segments=None, lookahe
         f"failures: {', '.join(f'{k} {v}' for k, v in stops.items()) or 'none'}; ppbook's rules: "
         f"{int(fam_pp['success'].sum())}/{n}"))
 
-    both = pairs["reached_goal"] & ~pairs["collided"]
-    near = int((pairs["at rejoin [m]"] < 1.3).sum())
-    once = int((pairs["obstacles_avoided"] == 1).sum())
+    from ..replanner import ReplannerParams
+
+    d = float(ReplannerParams.detect_distance)   # the seed's 1.3 m: closer at the rejoin, it stops
+    ahead = pairs["at rejoin [m]"]
+    halts = (ahead >= 0.0) & (ahead < d)
+    both = pairs["reached_goal"] & ~pairs["collided"] & ~halts
+    near = int(halts.sum())
+    once = int((ahead < 0.0).sum())     # the second box passed within the first detour
     out.append(c["two_obstacles"].test(
         Proportion(int(both.sum()), len(pairs)),
-        f"second box closer than d = 1.3 m at the rejoin in {near}/{len(pairs)} pairs (the seed's "
-        f"rule stops there, whatever the cause); both boxes in one detour in {once}"))
+        f"second box ahead and closer than d = {d:g} m at the rejoin in {near}/{len(pairs)} pairs "
+        f"(the seed's rule stops there, whatever the cause: counted as stops; the runs reached "
+        f"the goal in {int((pairs['reached_goal'] & ~pairs['collided'] & halts).sum())} of them); "
+        f"both boxes in one detour in {once}"))
 
     s = seg.sort_values("segment [m]").reset_index(drop=True)
-    turns = s["turn [deg/m]"].to_numpy()
-    curvier = float(np.mean(turns[:-1] > turns[1:]))
+    done, stopped = s[s["reached_goal"]], s[~s["reached_goal"]]
+    turns = done["turn [deg/m]"].to_numpy()
+    curvier = float(np.mean(turns[:-1] > turns[1:])) if len(turns) > 1 else math.nan
     out.append(c["short_curvier"].test(
         curvier, ", ".join(f"{r['segment [m]']:g} m: {r['turn [deg/m]']:.0f}°/m"
-                           for _, r in s.iterrows())))
+                           for _, r in done.iterrows())
+        + "; not compared (no goal): " + (", ".join(f"{r['segment [m]']:g} m {r['stop_reason']}"
+                                                   for _, r in stopped.iterrows()) or "none")))
     loops = s[s["sweep [deg]"] >= 360.0]
     short_stops = ", ".join(f"{r['segment [m]']:g} m {r['stop_reason']}"
                             for _, r in s[s["segment [m]"] < 0.5].iterrows())
@@ -666,6 +685,10 @@ def findings(family=None, family_ppbook=None, pairs=None, segments=None, lookahe
         better |= b is True
         worse |= b is False
         parts.append(f"{law} law: adaptive {a['stop_reason']}, constant {k['stop_reason']}")
+    ra, rk = t.loc[("textbook", "released", "adaptive")], t.loc[("textbook", "released", "constant")]
+    parts.append(f"with the target released (ppbook's rule, not the seed's), textbook law: adaptive "
+                 f"{ra['stop_reason']} at {ra['ω reversals /m']:.2f} ω reversals/m, constant "
+                 f"{rk['stop_reason']} at {rk['ω reversals /m']:.2f}")
     out.append(c["adaptive_L"].test(better and not worse, "; ".join(parts)))
     gap = trajectory_gap(lookahead_run("seed", True, "seed", "never"),
                          lookahead_run("seed", False, "seed", "never"))
