@@ -88,10 +88,14 @@ CLAIMS = (
                                               "replanning at any length",
           departures=("mode2_cap",)),
     Claim("long_lost",
-          "At the long extreme the robot goes too far from the obstacle and/or the path and loses "
-          "the initial path.", is_true(), source="seed", section="4.2.13",
-          quote="irse demasiado lejos del obstáculo o/y la trayectoria",
-          scenarios="the same sweep (the path long enough for the longest segment's waypoint)",
+          "At the long extreme there is the danger of going too far from the obstacle and/or the "
+          "path and so losing the initial path.",
+          is_true(), source="seed", section="4.2.13",
+          quote="en el extremo se encuentra el peligro de irse demasiado lejos del obstáculo o/y "
+                "la trayectoria",
+          scenarios="the same sweep: one designed box, the path long enough for the longest "
+                    "segment's return point (one case: 'does not hold' says the danger did not "
+                    "materialise here, not that there is none)",
           measure="the longest segment fails to rejoin the path (no goal)",
           departures=("mode2_segment_length",)),
     Claim("adaptive_L",
