@@ -201,7 +201,11 @@ def test_avoidance_panels_fit_the_output_area():
 
     runs = [n04.segment_run(L) for L in (0.1, 1.0, 3.0)]
     axes = plot_avoidances(runs, ["a", "b", "c"])
-    assert axes.ravel()[0].figure.get_size_inches()[0] <= 9.6
+    fig = axes.ravel()[0].figure
+    assert fig.get_size_inches()[0] <= 9.6
+    # the shared legend holds every panel's entries (the 0.1 m panel has no return point)
+    shown = {t.get_text() for t in fig.legends[0].get_texts()}
+    assert {lab for ax in axes.ravel() for lab in ax.get_legend_handles_labels()[1]} <= shown
     plt.close("all")
 
 

@@ -332,8 +332,12 @@ def plot_avoidances(runs, titles, *, ncols=3, width=None, height=3.6):
     spans = [(a.get_ylim()[1] - a.get_ylim()[0]) / (a.get_xlim()[1] - a.get_xlim()[0])
              for a in axes.ravel()[:n]]
     fig.set_size_inches(width * min(n, ncols), min(height, max(1.6, width * max(spans) + 0.9)) * nrows + 0.7)
-    handles, labels = axes.ravel()[0].get_legend_handles_labels()
-    fig.legend(handles, labels, loc="outside lower center", ncols=4, fontsize="small", frameon=False)
+    entries = {}                   # every panel's entries, once each (not the first panel's only)
+    for ax in axes.ravel()[:n]:
+        for handle, label in zip(*ax.get_legend_handles_labels()):
+            entries.setdefault(label, handle)
+    fig.legend(list(entries.values()), list(entries), loc="outside lower center", ncols=4,
+               fontsize="small", frameon=False)
     return axes
 
 
