@@ -51,7 +51,9 @@ CLAIMS = (
           "enough from the obstacle to go round it without losing the initial path.",
           at_least(0.8, partly=0.5, unit="%"), source="seed", section="4.2.9",
           quote="funciona en todos los casos dentro del rango de funcionamiento",
-          scenarios="20 random boxes across an 8 m straight path, b ≤ 0.5 m; seed's rules",
+          scenarios="20 random boxes across an 8 m straight path, b ≤ 0.5 m on either side (the "
+                    "nearer side's b, which the robot goes round, is in the measure: the range's "
+                    "edge is not reached); seed's rules",
           measure="share of runs whose mode-1 waypoint is reached without contact and leads to "
                   "mode 2 or 3", departures=("replanner_variant", "detection_rule")),
     Claim("go_round_and_return",
@@ -630,7 +632,9 @@ def findings(family=None, family_ppbook=None, pairs=None, segments=None, lookahe
     n = len(fam)
     out.append(c["mode1_general"].test(
         Proportion(int(fam["mode1_ok"].sum()), n),
-        f"ppbook's rules: {int(fam_pp['mode1_ok'].sum())}/{n}"))
+        f"ppbook's rules: {int(fam_pp['mode1_ok'].sum())}/{n}"
+        + (f"; b (nearer side) {fam['b [m]'].min():.2f}-{fam['b [m]'].max():.2f} m"
+           if "b [m]" in fam else "")))
     stops = fam.loc[~fam["success"], "stop_reason"].value_counts()
     out.append(c["go_round_and_return"].test(
         Proportion(int(fam["success"].sum()), n),
