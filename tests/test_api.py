@@ -128,6 +128,9 @@ def _kwargs_calls():
             lambda: ppbook.compare_planners(gm, (0.5, 0.5), (1.5, 1.5), bogus_name=1),
         "ppbook.simulate": lambda: ppbook.simulate([[0, 0], [1, 0]], bogus_name=1),
         "ppbook.make_env": lambda: ppbook.make_env("l_path", bogus_name=1),
+        "ppbook.lessons.n08_map_experiments.run":
+            lambda: importlib.import_module("ppbook.lessons.n08_map_experiments").run(
+                "default_obstacle", bogus_name=1),
         "ppbook.env.make_env": lambda: ppbook.env.make_env("l_path", bogus_name=1),
         "ppbook.sim.simulate": lambda: ppbook.sim.simulate([[0, 0], [1, 0]], bogus_name=1),
         "ppbook.lidar.scan": lambda: ppbook.lidar.scan((0.0, 0.0, 0.0), bogus_name=1),

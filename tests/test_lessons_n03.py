@@ -28,7 +28,9 @@ EXPECTED = {
     # 0.65, 0.75 m end in the collision monitor's safety stop (5 of 8 avoided)
     "design_point_no_bubble": "does not hold",
     "inside_grid": "partly",
-    "inside_grid_ppbook": "partly",
+    # ppbook's mode 1 clears the wide boxes' corners (clear_corner): every grid cell inside the
+    # condition is gone round; the seed's rules still stop at (1.3, 1.9)
+    "inside_grid_ppbook": "holds",
     "inside_random": "holds",
     "inside_random_ppbook": "holds",
     "narrow_window": "holds",

@@ -77,7 +77,7 @@ def test_reversals_per_metre_from_a_zigzag_command():
 def test_run_metrics_carry_the_new_keys_and_the_textbook_law_loops():
     """Figure 5.10 in the simulator: the textbook law with the seed's supply circles a missed
     waypoint at L = 0.2 m on the L path; the seed's law does not."""
-    path = pp.studies.l_path()
+    path = pp.lessons.l_path()
     textbook = pp.simulate(path, law="textbook", target="seed", lookahead=0.2).metrics
     seed = pp.simulate(path, law="seed", target="seed", lookahead=0.2).metrics
     assert textbook["loops"] >= 1 and seed["loops"] == 0
