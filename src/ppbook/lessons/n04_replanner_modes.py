@@ -18,6 +18,7 @@ from functools import lru_cache
 import numpy as np
 
 from . import (Claim, Proportion, at_least, at_most, findings_table, is_true, straight_path)
+from ..errors import require
 
 #: the seed's literal replanner rules (for claims about the seed's modes); the Follow-the-Gap
 #: bubble and the mode-2 cap stay ppbook's (the segment study lifts the cap: :data:`UNCAPPED`)
@@ -508,6 +509,23 @@ def trajectory_gap(a, b) -> float:
 
 
 @lru_cache(maxsize=None)
+def detection_run(box, rule: str):
+    """One grazing box run with detection ``rule`` ("seed" or "footprint"), collision monitor off.
+
+    ``variant="seed"`` brings the seed's detection rule with it, so the footprint row runs
+    ppbook's variant with the seed's other settings (monitor off, the held target).
+
+    Parameters
+    ----------
+    box : Box
+        From :func:`grazing_boxes`.
+    rule : {"seed", "footprint"}
+        The detection rule.
+    """
+    require(rule in ("seed", "footprint"), f"rule must be 'seed' or 'footprint', got {rule!r}")
+    return avoid([box], rules="seed", detection=rule, variant="seed" if rule == "seed" else "ppbook")
+
+
 def detection_study() -> "pandas.DataFrame":
     """The seed's rule and ppbook's footprint rule on each of :func:`grazing_boxes` (collision
     monitor off, so that detection alone decides). One row per (rule, box)."""
@@ -517,7 +535,7 @@ def detection_study() -> "pandas.DataFrame":
     for k, box in enumerate(grazing_boxes()):
         edge = abs(box.center[1]) - box.size[1] / 2
         for rule in ("seed", "footprint"):
-            run = avoid([box], rules="seed", detection=rule)
+            run = detection_run(box, rule)
             rows.append(_row(run, box=k, rule=rule, **{"edge from line [cm]": 100 * edge,
                                                        "replans": run.metrics["replans"]}))
     return pd.DataFrame(rows)
@@ -728,7 +746,7 @@ def findings(family=None, family_ppbook=None, pairs=None, segments=None, lookahe
 
 
 __all__ = ["CLAIMS", "SEED_RULES", "PPBOOK_RULES", "one_box", "two_boxes", "avoid", "events_at",
-           "random_boxes", "grazing_boxes", "thin_poles", "turning", "outcome", "family_study",
+           "random_boxes", "grazing_boxes", "detection_run", "thin_poles", "turning", "outcome", "family_study",
            "pair_family_study", "second_box_distance", "segment_length_study", "segment_run",
            "lookahead_run", "lookahead_study", "trajectory_gap", "detection_study", "pole_study",
            "clear_cache", "table", "summary", "findings"]
