@@ -26,6 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from . import Claim, at_least, at_most, findings_table, is_true, l_path, not_testable
+from .n05_pure_pursuit_derivation import end_of_path_table  # the seed's 5.9, written once
 from ..errors import require
 
 # ------------------------------------------------------------------------------ set-up (data)
@@ -773,42 +774,6 @@ def end_oscillation_table(ppm=PPM_GRID, *, lookahead=LP_L, paths=PATHS, taus=(0.
 
 
 # ------------------------------------------------------------------------------ the end of the path
-
-
-def end_of_path_table(lookaheads=(0.2, 0.5, 1.0, 1.5), *, law="seed", target="seed", path=None):
-    """The seed's 5.9: with large L the robot may stop short of the goal; the adaptive end L
-    (``adaptive_end_lookahead``) lets it finish. Reached, final distance [m], time [s].
-
-    Parameters
-    ----------
-    lookaheads : sequence of float
-        L [m].
-    law : {"textbook", "seed"}
-        The control law.
-    target : {"seed", "sequential", "continuous"}
-        The waypoint supply.
-    path : array_like (N, 2), optional
-        Local waypoints [m]; default the L path (:func:`ppbook.lessons.l_path`).
-
-    Returns
-    -------
-    pandas.DataFrame
-    """
-    import pandas as pd
-
-    from ..sim import simulate
-
-    path = l_path() if path is None else path
-    rows = []
-    for lookahead in lookaheads:
-        for adaptive in (False, True):
-            m = simulate(path, lookahead=lookahead, law=law, target=target,
-                         adaptive_end_lookahead=adaptive).metrics
-            rows.append({"L [m]": lookahead, "adaptive end L": adaptive,
-                         "reached goal": m["reached_goal"], "stop reason": m["stop_reason"],
-                         "final distance to goal [m]": m["final_goal_distance"],
-                         "time [s]": m["duration"]})
-    return pd.DataFrame(rows)
 
 
 def stopping_table(taus=(0.0, LAG, 0.1, 0.2), *, path="simple", **params):
