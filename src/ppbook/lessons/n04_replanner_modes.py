@@ -508,7 +508,6 @@ def trajectory_gap(a, b) -> float:
     return float(np.hypot(*(xa - xb).T).max())
 
 
-@lru_cache(maxsize=None)
 def detection_run(box, rule: str):
     """One grazing box run with detection ``rule`` ("seed" or "footprint"), collision monitor off.
 
@@ -526,6 +525,7 @@ def detection_run(box, rule: str):
     return avoid([box], rules="seed", detection=rule, variant="seed" if rule == "seed" else "ppbook")
 
 
+@lru_cache(maxsize=None)
 def detection_study() -> "pandas.DataFrame":
     """The seed's rule and ppbook's footprint rule on each of :func:`grazing_boxes` (collision
     monitor off, so that detection alone decides). One row per (rule, box)."""
