@@ -30,6 +30,19 @@ RMS_RATIO = 1.2
 #: what each departure from the seed means for a student, one sentence per record key
 #: (a record without a sentence here is described from its own fields)
 MEANINGS = {
+    "sighting_grace": "An obstacle seen once stays seen for 1 m of travel even when a scan misses "
+                      "it, so an edge that flickers in and out of view does not turn into a "
+                      "sudden obstacle the robot must stop for.",
+    "goal_return": "With little path left past the obstacle, the last stretch (goal included) "
+                   "counts as a return point, so mode 2 does not circle near the goal.",
+    "rejoin_lookout": "The robot does not rejoin the path in front of a second obstacle the seed's "
+                      "condition cannot clear from there; it keeps going round instead.",
+    "sudden_divert": "An obstacle first seen closer than d is gone round at once where the seed's "
+                     "condition still holds at that range; otherwise the robot stops, as the seed's.",
+    "mode1_clear_corner": "The mode-1 segment is lengthened until its end clears a wide box's "
+                          "corner by the bubble, so the lateral scan of mode 2 finds an opening.",
+    "follow_the_gap": "A third avoidance strategy, F1TENTH's gap follower adapted to the path, "
+                      "compared with the seed's modes on equal terms.",
     "speeds": "Every run drives at 0.22 m/s on the path and 0.1 m/s while avoiding, numbers the "
               "seed never gives: times in seconds depend on this choice.",
     "release_passed_target": "While replanning, a target the robot has already driven past is "
