@@ -115,9 +115,9 @@ CLAIMS = (
           scenarios="every run of this notebook", measure="runs without collision",
           departures=("collision_monitor",)),
     Claim("corridor_clearance",
-          "in the 2 m corridor the modes pass beside the box where re-planning detours only "
-          "because of the clearance each keeps: held to the costmap's clearance the modes do not "
-          "pass either", is_true(), scenarios="alt2_corridor",
+          "in the 2 m corridor the modes pass beside the box where re-planning detours; held to "
+          "the costmap's clearance the modes do not pass beside it either", is_true(),
+          scenarios="alt2_corridor",
           measure="re-planning detours (> 1.3x the modes' driven length) and the modes with "
                   "clearance = the costmap's inscribed radius do not reach the goal",
           departures=("gap_bubble",)),
