@@ -94,8 +94,11 @@ def plot_strategies(comp, name, schedule="own"):
         The speed schedule (``"own"`` or ``"one speed"``).
     """
     runs = [comp.runs[(name, s, schedule)] for s in comp.strategies]
-    titles = [f"{s}: {r.metrics['stop_reason']}, {r.metrics['time_to_goal']:.1f} s, "
-              f"{r.metrics['path_length_driven']:.1f} m" for s, r in zip(comp.strategies, runs)]
+    def when(t):
+        return f"{t:.1f} s" if np.isfinite(t) else "not finished"
+
+    titles = [f"{s}: {r.metrics['stop_reason']}, {when(r.metrics['time_to_goal'])}, "
+              f"{r.metrics['path_length_driven']:.1f} m driven" for s, r in zip(comp.strategies, runs)]
     return plot_runs(runs, titles)
 
 
