@@ -111,7 +111,8 @@ CLAIMS = (
           scenarios="the same cases, both strategies at 0.22 m/s throughout",
           measure="median time saved by re-planning", departures=("costmap_cruise", "speeds")),
     Claim("no_collision",
-          "neither strategy drives into an obstacle or a wall", at_least(0.95, unit="%"),
+          "with ppbook's collision monitor on (it stops the robot before contact; the seed has "
+          "none), neither strategy drives into an obstacle or a wall", at_least(0.95, unit="%"),
           scenarios="every run of this notebook", measure="runs without collision",
           departures=("collision_monitor",)),
     Claim("corridor_clearance",
