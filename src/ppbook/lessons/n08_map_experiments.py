@@ -111,13 +111,14 @@ CLAIMS = (
           scenarios="the same cases, both strategies at 0.22 m/s throughout",
           measure="median time saved by re-planning", departures=("costmap_cruise", "speeds")),
     Claim("no_collision",
-          "neither strategy drives into an obstacle or a wall", at_least(0.95, unit="%"),
+          "with ppbook's collision monitor on (it stops the robot before contact; the seed has "
+          "none), neither strategy drives into an obstacle or a wall", at_least(0.95, unit="%"),
           scenarios="every run of this notebook", measure="runs without collision",
           departures=("collision_monitor",)),
     Claim("corridor_clearance",
-          "in the 2 m corridor the modes pass beside the box where re-planning detours only "
-          "because of the clearance each keeps: held to the costmap's clearance the modes do not "
-          "pass either", is_true(), scenarios="alt2_corridor",
+          "in the 2 m corridor the modes pass beside the box where re-planning detours; held to "
+          "the costmap's clearance the modes do not pass beside it either", is_true(),
+          scenarios="alt2_corridor",
           measure="re-planning detours (> 1.3x the modes' driven length) and the modes with "
                   "clearance = the costmap's inscribed radius do not reach the goal",
           departures=("gap_bubble",)),
