@@ -16,6 +16,7 @@ cache, so an interrupted sweep resumes where it stopped.
 from __future__ import annotations
 
 import concurrent.futures as cf
+import contextlib
 import functools
 import hashlib
 import itertools
@@ -106,12 +107,44 @@ def source_digest(root=None) -> str:
     return h.hexdigest()[:16]
 
 
+def callable_identity(fn) -> str:
+    """A stable identity of a user function (a controller given as a grid value): its module,
+    qualified name and a digest of its source, so an edited function gets a new cache key.
+
+    Parameters
+    ----------
+    fn : callable
+        A module-level function (picklable, so it reaches the worker processes).
+
+    Returns
+    -------
+    str
+    """
+    import inspect
+
+    name = f"{getattr(fn, '__module__', '?')}.{getattr(fn, '__qualname__', type(fn).__name__)}"
+    try:
+        source = inspect.getsource(fn)
+    except (OSError, TypeError):       # no source (a builtin, a C extension): its name alone
+        source = ""
+    return f"{name}:{hashlib.sha256(source.encode()).hexdigest()[:16]}"
+
+
+def _split_controller(params: dict):
+    """``params`` without a callable ``controller``, and that function's identity (or None)."""
+    fn = params.get("controller")
+    if not callable(fn):
+        return params, None
+    return {k: v for k, v in params.items() if k != "controller"}, callable_identity(fn)
+
+
 def run_key(scenario, params: dict) -> str:
     """The cache key of one run: the scenario (its map by content), the run's full effective
     parameters and a digest of ppbook's own source (hex digest).
 
     A changed default, an edited map image or changed code therefore gives a new key; the
-    old cache files are simply not used.
+    old cache files are simply not used. A user controller (a function given as
+    ``controller``) enters by its qualified name and source (:func:`callable_identity`).
 
     Parameters
     ----------
@@ -127,12 +160,14 @@ def run_key(scenario, params: dict) -> str:
     """
     from .errors import PPBookError
 
+    params, user_controller = _split_controller(params)
     try:
         effective = scenario.parameters(**params).flat()
     except PPBookError:            # the run will fail with this error (failed runs are not cached)
         effective = {"refused": sorted((k, repr(v)) for k, v in params.items())}
     text = json.dumps({"scenario": scenario.key(),
                        "params": sorted((k, repr(v)) for k, v in effective.items()),
+                       "controller": user_controller,
                        "source": source_digest(), "format": CACHE_FORMAT}, sort_keys=True)
     return hashlib.sha256(text.encode()).hexdigest()[:32]
 
@@ -143,11 +178,15 @@ def _checksum(result) -> str:
 
 def _read_cache(path: Path, key: str):
     """The cached result of a run, None when absent; raises ValueError naming the damage."""
-    if not path.exists():
-        return None
     try:
-        doc = json.loads(path.read_text(encoding="utf-8"))
-    except (UnicodeDecodeError, json.JSONDecodeError) as exc:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        return None
+    except UnicodeDecodeError as exc:
+        raise ValueError(f"not valid JSON ({exc})") from exc
+    try:
+        doc = json.loads(text)
+    except json.JSONDecodeError as exc:
         raise ValueError(f"not valid JSON ({exc})") from exc
     if not isinstance(doc, dict) or not {"key", "result", "checksum"} <= set(doc):
         raise ValueError("fields missing")
@@ -158,15 +197,245 @@ def _read_cache(path: Path, key: str):
     return doc["result"]
 
 
-def _write_cache(path: Path, key: str, scenario, params, result) -> None:
+def _write_cache(path: Path, key: str, label: dict, result) -> None:
     from . import __version__
     from .files import atomic_write
 
-    doc = {"format": CACHE_FORMAT, "key": key, "version": __version__, "scenario": scenario.name,
-           "params": {k: repr(v) for k, v in params.items()}, "result": result,
-           "checksum": _checksum(result)}
+    doc = {"format": CACHE_FORMAT, "key": key, "version": __version__, **label,
+           "result": result, "checksum": _checksum(result)}
     text = json.dumps(doc)   # keys in the metrics' own order (the table's columns)
     atomic_write(path, lambda tmp: tmp.write_text(text, encoding="utf-8"))
+
+
+def default_cache_dir() -> Path:
+    """The default folder of the sweep and study caches: ``$PPBOOK_CACHE`` or
+    ``~/.cache/ppbook/sweeps`` (so a second Run All of a notebook reuses finished runs);
+    ``PPBOOK_CACHE=off`` gives None (no cache).
+
+    Returns
+    -------
+    pathlib.Path or None
+    """
+    root = os.environ.get("PPBOOK_CACHE", "").strip()
+    if root.lower() == "off":
+        return None
+    return Path(root) if root else Path.home() / ".cache" / "ppbook" / "sweeps"
+
+
+@contextlib.contextmanager
+def cache_lock(cache: Path, name: str):
+    """Hold an exclusive lock on ``cache/.locks/<name>.lock`` (POSIX ``flock``; no lock where
+    it is unavailable): two processes (pytest-xdist workers, notebook kernels) that would
+    compute the same runs take turns, and the second reads the first's results.
+
+    Parameters
+    ----------
+    cache : pathlib.Path
+        The cache folder.
+    name : str
+        The lock's name (a digest of what is computed under it).
+    """
+    try:
+        import fcntl
+    except ImportError:            # Windows: duplicates are possible, the writes stay atomic
+        yield
+        return
+    folder = Path(cache) / ".locks"
+    folder.mkdir(parents=True, exist_ok=True)
+    with open(folder / f"{name}.lock", "a+b") as handle:
+        fcntl.flock(handle, fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(handle, fcntl.LOCK_UN)
+
+
+_POOL: dict = {}
+
+
+def shared_pool(workers: int | None = None) -> cf.ProcessPoolExecutor:
+    """One process pool per Python process, reused by every :func:`sweep` and study that does
+    not bring its own executor (starting a pool costs 0.1-0.6 s; it is shut down at exit).
+
+    Parameters
+    ----------
+    workers : int, optional
+        Worker processes; default every core. A different number starts a new pool.
+
+    Returns
+    -------
+    concurrent.futures.ProcessPoolExecutor
+    """
+    import atexit
+
+    workers = int(workers or os.cpu_count() or 1)
+    require(workers >= 1, f"workers must be at least 1, got {workers}")
+    pool = _POOL.get("pool")
+    if pool is None or _POOL.get("workers") != workers or getattr(pool, "_broken", False) \
+            or _POOL.get("pid") != os.getpid():
+        if pool is not None and _POOL.get("pid") == os.getpid():
+            pool.shutdown(wait=False, cancel_futures=True)
+        pool = cf.ProcessPoolExecutor(max_workers=workers)
+        if not _POOL:
+            atexit.register(_shutdown_pool)
+        _POOL.update(pool=pool, workers=workers, pid=os.getpid())
+    return pool
+
+
+def _shutdown_pool() -> None:
+    pool = _POOL.pop("pool", None)
+    if pool is not None and _POOL.get("pid") == os.getpid():
+        pool.shutdown(wait=True, cancel_futures=True)
+
+
+def _workers_of(executor) -> int:
+    return int(getattr(executor, "_max_workers", 0) or os.cpu_count() or 1)
+
+
+def _call(fn, args):
+    """Run one task in a worker (looked up by name, so a patched module function is used)."""
+    fn = globals()[fn] if isinstance(fn, str) else fn
+    return fn(*args)
+
+
+def _call_batch(fn, batch):
+    """Run a batch of tasks in one worker: one submission and one reply for many runs."""
+    return [_call(fn, args) for args in batch]
+
+
+def _batches(todo: list, executor) -> list:
+    """``todo`` in chunks: one task each in the calling process (each result is cached at once),
+    else about four chunks per worker, at most 64 tasks each."""
+    if isinstance(executor, InlineExecutor):
+        size = 1
+    else:
+        size = max(1, min(64, -(-len(todo) // (4 * _workers_of(executor)))))
+    return [todo[i:i + size] for i in range(0, len(todo), size)]
+
+
+def compute(fn, tasks, *, cache_dir=None, executor=None, progress=False, desc="runs",
+            failed=None, on_error=None, warn_label=None):
+    """Evaluate ``fn(*args)`` for each task, in batches on an executor, with the on-disk cache.
+
+    The engine behind :func:`sweep` and the lessons' studies: each task is ``(args, key,
+    label)``; a result already in ``cache_dir/<key>.json`` is read back (a damaged file is
+    reported with :class:`SweepCacheWarning` and recomputed); the others run on ``executor``
+    (default: :func:`shared_pool` when more than one is to be computed, else the calling
+    process), batched so that a thousand short runs cost a few submissions, and each batch's
+    results are written atomically as it arrives (an interrupted computation resumes). Two
+    processes computing the same tasks take turns (:func:`cache_lock`).
+
+    Parameters
+    ----------
+    fn : callable or str
+        A picklable module-level function returning JSON-able results (a name: the function of
+        this module, looked up in the worker).
+    tasks : list of (tuple, str, dict)
+        Arguments, cache key and a label stored beside the result (JSON-able).
+    cache_dir : path, optional
+        The cache folder; None: no cache.
+    executor : concurrent.futures.Executor, optional
+        Where the tasks run; one you pass is not shut down.
+    progress : bool
+        A tqdm progress bar.
+    desc : str
+        The progress bar's title.
+    failed : callable, optional
+        ``failed(result)`` is true for a result not to cache (counted as failed).
+    on_error : callable, optional
+        ``on_error(exception)``: the result of a task whose executor raised an Exception
+        (default: the exception propagates).
+    warn_label : callable, optional
+        ``warn_label(label)``: the text naming a task in a damaged-file warning.
+
+    Returns
+    -------
+    results : list
+        One result per task, in order.
+    counts : dict
+        ``computed``, ``cached``, ``recomputed`` (damaged cache files) and ``failed``.
+    """
+    cache = Path(cache_dir) if cache_dir is not None else None
+    results: list = [None] * len(tasks)
+    counts = {"computed": 0, "cached": 0, "recomputed": 0, "failed": 0}
+    damaged = set()
+
+    def lookup(indices):
+        missing = []
+        for i in indices:
+            args, key, label = tasks[i]
+            if cache is not None:
+                path = cache / f"{key}.json"
+                try:
+                    results[i] = _read_cache(path, key)
+                except ValueError as exc:
+                    if i not in damaged:
+                        damaged.add(i)
+                        warnings.warn(f"sweep cache file {path} is damaged ({exc}); recomputing "
+                                      f"run {warn_label(label) if warn_label else label}",
+                                      SweepCacheWarning, stacklevel=3)
+                        counts["recomputed"] += 1
+                if results[i] is not None:
+                    counts["cached"] += 1
+                    continue
+            missing.append(i)
+        return missing
+
+    todo = lookup(range(len(tasks)))
+    if not todo:
+        return results, counts
+    lock = (cache_lock(cache, hashlib.sha256("".join(tasks[i][1] for i in todo).encode())
+                       .hexdigest()[:24]) if cache is not None else contextlib.nullcontext())
+    with lock:
+        if cache is not None:             # another process may have computed them meanwhile
+            todo = lookup(todo)
+        if todo:
+            _run_batches(fn, tasks, todo, results, counts, cache, executor, progress, desc,
+                         failed, on_error)
+    return results, counts
+
+
+def _run_batches(fn, tasks, todo, results, counts, cache, executor, progress, desc,
+                         failed, on_error):
+    from tqdm.auto import tqdm
+
+    if executor is None:
+        executor = shared_pool() if len(todo) > 1 else InlineExecutor()
+    bar = tqdm(total=len(tasks), initial=len(tasks) - len(todo), disable=not progress, desc=desc,
+               unit="run")
+    futures = {}
+
+    def collect(future):
+        batch = futures.pop(future)
+        try:
+            out = future.result()
+        except Exception as exc:  # noqa: BLE001 - the executor failed these runs: report them
+            if on_error is None:
+                raise
+            out = [on_error(exc)] * len(batch)
+        for i, result in zip(batch, out):
+            results[i] = result
+            args, key, label = tasks[i]
+            if failed is not None and failed(result):
+                counts["failed"] += 1
+                continue
+            counts["computed"] += 1
+            if cache is not None:
+                _write_cache(cache / f"{key}.json", key, label, result)
+        bar.update(len(batch))
+
+    try:
+        for batch in _batches(todo, executor):
+            future = executor.submit(_call_batch, fn, [tasks[i][0] for i in batch])
+            futures[future] = batch
+            if future.done():          # an inline executor: collect (and cache) at once
+                collect(future)
+        for future in cf.as_completed(list(futures)):
+            collect(future)
+    finally:
+        bar.close()
+        for future in list(futures):
+            future.cancel()
 
 
 def _clean(value):
@@ -199,6 +468,14 @@ def run_one(scenario, params: dict) -> dict:
     return {"metrics": {k: _clean(v) for k, v in run.metrics.items()}, "error": None}
 
 
+def _failed(result) -> bool:
+    return result["error"] is not None
+
+
+def _error_result(exc) -> dict:
+    return {"metrics": None, "error": f"{type(exc).__name__}: {exc}"}
+
+
 def sweep(grid, scenarios=None, *, executor=None, cache_dir=None, progress=True):
     """Run every combination of ``grid`` on every scenario; one row per run (seed section 5.10).
 
@@ -207,18 +484,23 @@ def sweep(grid, scenarios=None, *, executor=None, cache_dir=None, progress=True)
     grid : dict
         Parameter name (ppbook's or the seed's, e.g. ``lookahead`` or ``L``) -> list of values;
         the full product is run. A scalar is a one-value list.
+        ``controller`` may list picklable module-level functions (``controller=fn`` of
+        :func:`ppbook.simulate`); they enter the cache key by name and source.
     scenarios : None, str, Scenario or list of them
         Named (:func:`ppbook.list_scenarios`) or built scenarios; None: the L path.
     executor : concurrent.futures.Executor, optional
         Where runs execute: any Executor, e.g. ``ProcessPoolExecutor(4)`` or a dask.distributed
-        ``Client.get_executor()``. Default: a process pool over all cores when more than one
-        run is to be computed (shut down at the end), else the calling process. An executor you
-        pass is not shut down.
+        ``Client.get_executor()``. Default: one process pool over all cores, started once per
+        Python process and reused by later sweeps (:func:`shared_pool`), when more than one run
+        is to be computed, else the calling process. An executor you pass is not shut down.
+        Runs are submitted in batches (about four per worker).
     cache_dir : path, optional
-        Folder of the on-disk cache: one JSON file per finished run, keyed by scenario,
-        parameters and ppbook's version, written atomically as each run finishes. Runs found
-        there are not recomputed; a damaged file is reported (:class:`SweepCacheWarning`),
-        recomputed and overwritten. Failed runs are not cached.
+        Folder of the on-disk cache: one JSON file per finished run, keyed by the scenario (its
+        map by content), the run's full effective parameters and a digest of ppbook's source
+        (:func:`run_key`), written atomically as each batch finishes. Runs found there are not
+        recomputed; a damaged file is reported (:class:`SweepCacheWarning`), recomputed and
+        overwritten. Failed runs are not cached. Two processes running the same sweep on one
+        folder take turns (:func:`cache_lock`). :func:`default_cache_dir` is the lessons'.
     progress : bool
         Show a tqdm progress bar (a widget in JupyterLab).
 
@@ -237,73 +519,22 @@ def sweep(grid, scenarios=None, *, executor=None, cache_dir=None, progress=True)
         message names close matches), an unknown scenario name.
     """
     import pandas as pd
-    from tqdm.auto import tqdm
 
     grid = _check_grid(grid)
     scenarios = _scenarios(scenarios)
     names = list(grid)
     combos = [dict(zip(names, values)) for values in itertools.product(*grid.values())]
-    tasks = [(s, p, run_key(s, p)) for s in scenarios for p in combos]
-    cache = Path(cache_dir) if cache_dir is not None else None
-    results: list = [None] * len(tasks)
-    counts = {"computed": 0, "cached": 0, "recomputed": 0, "failed": 0}
-    todo = []
-    for i, (scenario, params, key) in enumerate(tasks):
-        if cache is not None:
-            path = cache / f"{key}.json"
-            try:
-                results[i] = _read_cache(path, key)
-            except ValueError as exc:
-                warnings.warn(f"sweep cache file {path} is damaged ({exc}); recomputing run "
-                              f"{scenario.name} {params}", SweepCacheWarning, stacklevel=2)
-                counts["recomputed"] += 1
-            if results[i] is not None:
-                counts["cached"] += 1
-                continue
-        todo.append(i)
-
-    own = executor is None
-    if own:
-        executor = (cf.ProcessPoolExecutor(max_workers=min(len(todo), os.cpu_count() or 1))
-                    if len(todo) > 1 else InlineExecutor())
-    bar = tqdm(total=len(tasks), initial=counts["cached"], disable=not progress, desc="sweep",
-               unit="run")
-    futures = {}
-
-    def collect(future):
-        i = futures.pop(future)
-        scenario, params, key = tasks[i]
-        try:
-            result = future.result()
-        except Exception as exc:  # noqa: BLE001 - the executor failed this run: report it
-            result = {"metrics": None, "error": f"{type(exc).__name__}: {exc}"}
-        results[i] = result
-        if result["error"] is None:
-            counts["computed"] += 1
-            if cache is not None:
-                _write_cache(cache / f"{key}.json", key, scenario, params, result)
-        else:
-            counts["failed"] += 1
-        bar.update(1)
-
-    try:
-        for i in todo:
-            scenario, params, _ = tasks[i]
-            future = executor.submit(run_one, scenario, params)
-            futures[future] = i
-            if future.done():          # an inline executor: collect (and cache) at once
-                collect(future)
-        for future in cf.as_completed(list(futures)):
-            collect(future)
-    finally:
-        bar.close()
-        for future in list(futures):
-            future.cancel()
-        if own:
-            executor.shutdown(wait=True, cancel_futures=True)
+    runs = [(s, p) for s in scenarios for p in combos]
+    tasks = [((s, p), run_key(s, p), {"scenario": s.name,
+                                      "params": {k: repr(v) for k, v in p.items()}})
+             for s, p in runs]
+    results, counts = compute("run_one", tasks, cache_dir=cache_dir, executor=executor,
+                              progress=progress, desc="sweep", failed=_failed,
+                              on_error=_error_result,
+                              warn_label=lambda label: f"{label['scenario']} {label['params']}")
 
     rows = []
-    for (scenario, params, _), result in zip(tasks, results):
+    for (scenario, params), result in zip(runs, results):
         row = {"scenario": scenario.name, **params}
         row.update(result["metrics"] or {})
         row["error"] = result["error"] or ""
@@ -389,5 +620,168 @@ def pivot(df, index, columns, values="rms_cross_track", **where):
     return sel.pivot_table(index=index, columns=columns, values=values, aggfunc="first")
 
 
+# ------------------------------------------------------------------------------ study cache
+
+
+def _identity(value) -> str:
+    """A stable text identity of a study's argument; TypeError for one without (not cached)."""
+    import numpy as np
+
+    if value is None or isinstance(value, (bool, int, float, str)):
+        return repr(value)
+    if isinstance(value, np.generic):
+        return repr(value.item())
+    if isinstance(value, (tuple, list)):
+        return f"{type(value).__name__}({','.join(_identity(v) for v in value)})"
+    if isinstance(value, dict):
+        return "dict(" + ",".join(f"{_identity(k)}:{_identity(v)}"
+                                  for k, v in sorted(value.items(), key=lambda kv: repr(kv[0]))) + ")"
+    if isinstance(value, np.ndarray) and value.dtype.kind in "biuf":
+        data = np.ascontiguousarray(value)
+        return f"array({data.dtype.str},{data.shape},{hashlib.sha256(data.tobytes()).hexdigest()})"
+    if hasattr(value, "key") and type(value).__name__ == "Scenario":
+        return f"scenario({value.key()})"
+    if callable(value) and hasattr(value, "__qualname__"):
+        return f"function({callable_identity(value)})"
+    raise TypeError(f"no stable identity for a {type(value).__name__}")
+
+
+@functools.lru_cache(maxsize=1)
+def _maps_digest() -> str:
+    """Digest of the built-in maps (names and bytes), so an edited map image is a new key."""
+    from .errors import PPBookError
+    from .maps import maps_dir
+
+    try:
+        folder = maps_dir()
+    except PPBookError:
+        return "none"
+    h = hashlib.sha256()
+    for path in sorted(folder.iterdir()):
+        if path.is_file():
+            h.update(path.name.encode() + b"\0" + path.read_bytes() + b"\0")
+    return h.hexdigest()[:16]
+
+
+def study_key(fn, *args, **kwargs) -> str:
+    """The study cache's key of ``fn(*args, **kwargs)``: the function's qualified name, every
+    argument (defaults applied) by value, the built-in maps by content and
+    :func:`source_digest` (32 hex digits).
+
+    Parameters
+    ----------
+    fn : callable
+        The study function.
+    *args, **kwargs
+        Its arguments: numbers, strings, None, tuples, lists, dicts, numeric arrays,
+        Scenarios or functions.
+
+    Returns
+    -------
+    str
+
+    Raises
+    ------
+    TypeError
+        An argument has no stable identity (the study is then computed, not cached).
+    """
+    import inspect
+
+    bound = inspect.signature(fn).bind(*args, **kwargs)
+    bound.apply_defaults()
+    text = json.dumps({"study": f"{fn.__module__}.{fn.__qualname__}",
+                       "arguments": [(k, _identity(v)) for k, v in bound.arguments.items()],
+                       "maps": _maps_digest(), "source": source_digest(),
+                       "format": CACHE_FORMAT})
+    return hashlib.sha256(text.encode()).hexdigest()[:32]
+
+
+def _read_study(path: Path, key: str):
+    """``(True, value)`` from a study file, ``(False, None)`` when absent; ValueError if damaged."""
+    import pickle
+
+    try:
+        data = path.read_bytes()
+    except FileNotFoundError:
+        return False, None
+    head, _, payload = data.partition(b"\n")
+    if head != f"{key} {hashlib.sha256(payload).hexdigest()}".encode():
+        raise ValueError("its key or checksum does not match")
+    try:
+        return True, pickle.loads(payload)
+    except Exception as exc:  # noqa: BLE001 - an unreadable pickle (e.g. a removed class)
+        raise ValueError(f"it cannot be read back ({type(exc).__name__}: {exc})") from exc
+
+
+def _write_study(path: Path, key: str, value) -> None:
+    import pickle
+
+    from .files import atomic_write
+
+    payload = pickle.dumps(value, protocol=pickle.HIGHEST_PROTOCOL)
+    data = f"{key} {hashlib.sha256(payload).hexdigest()}\n".encode() + payload
+    atomic_write(path, lambda tmp: tmp.write_bytes(data))
+
+
+def cached_study(fn):
+    """Decorate a lesson's study so that it is computed once and then read back, across
+    processes (pytest-xdist workers, notebook kernels) and sessions (a second Run All).
+
+    The result is pickled to ``<default_cache_dir()>/studies/<key>.pkl`` (atomically) under
+    :func:`study_key`, so changed arguments, code or maps give a new key and an old file is
+    never served; a damaged file is reported (:class:`SweepCacheWarning`) and recomputed; two
+    processes asking for the same study take turns (:func:`cache_lock`), the second reading
+    the first's result. A call whose arguments have no stable identity is simply computed.
+    ``PPBOOK_CACHE=off`` turns the cache off.
+
+    Parameters
+    ----------
+    fn : callable
+        A study: a function of plain arguments whose result is picklable.
+
+    Returns
+    -------
+    callable
+        ``fn`` with the cache.
+    """
+    @functools.wraps(fn)
+    def study(*args, **kwargs):
+        root = default_cache_dir()
+        try:
+            key = study_key(fn, *args, **kwargs)
+        except TypeError:
+            key = None
+        if root is None or key is None:
+            return fn(*args, **kwargs)
+        folder = root / "studies"
+        path = folder / f"{key}.pkl"
+
+        def read():
+            try:
+                return _read_study(path, key)
+            except ValueError as exc:
+                warnings.warn(f"study cache file {path} is damaged ({exc}); recomputing "
+                              f"{fn.__qualname__}", SweepCacheWarning, stacklevel=3)
+                return False, None
+
+        found, value = read()
+        if found:
+            return value
+        with cache_lock(folder, key):
+            try:                   # another process may have written it meanwhile
+                found, value = _read_study(path, key)
+            except ValueError:
+                found = False
+            if not found:
+                value = fn(*args, **kwargs)
+                _write_study(path, key, value)
+        return value
+
+    study.uncached = fn
+    return study
+
+
 __all__ = ["sweep", "InlineExecutor", "SweepCacheWarning", "run_key", "run_one", "best_rows",
+           "compute", "shared_pool", "cache_lock", "default_cache_dir", "callable_identity",
+           "cached_study", "study_key",
            "pivot"]

@@ -19,7 +19,6 @@ stalls or chatters (more than :data:`CHATTER` ω sign reversals per metre) is a 
 from __future__ import annotations
 
 import math
-import os
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -191,26 +190,25 @@ CLAIMS_BY_KEY = {c.key: c for c in CLAIMS}
 # ------------------------------------------------------------------------------ running grids
 
 
-def cache_dir() -> Path:
-    """The folder of the studies' sweep cache: ``$PPBOOK_CACHE`` or ``~/.cache/ppbook/sweeps``.
+def cache_dir() -> Path | None:
+    """The folder of the studies' sweep cache: ``$PPBOOK_CACHE`` or ``~/.cache/ppbook/sweeps``
+    (:func:`ppbook.sweeps.default_cache_dir`; None when ``PPBOOK_CACHE=off``).
 
     Returns
     -------
-    pathlib.Path
+    pathlib.Path or None
     """
-    root = os.environ.get("PPBOOK_CACHE", "").strip()
-    return Path(root) if root else Path.home() / ".cache" / "ppbook" / "sweeps"
+    from ..sweeps import default_cache_dir
+
+    return default_cache_dir()
 
 
 def _sweep(grid, scenarios, progress):
-    """One :func:`ppbook.sweep` on a pool of :data:`WORKERS` processes with the cache."""
-    from concurrent.futures import ProcessPoolExecutor
+    """One :func:`ppbook.sweep` on the shared pool of :data:`WORKERS` processes with the cache."""
+    from ..sweeps import shared_pool, sweep
 
-    from ..sweeps import sweep
-
-    with ProcessPoolExecutor(WORKERS) as pool:   # workers start only if a run is not cached
-        return sweep(grid, list(scenarios), executor=pool, cache_dir=cache_dir(),
-                     progress=progress)
+    return sweep(grid, list(scenarios), executor=shared_pool(WORKERS), cache_dir=cache_dir(),
+                 progress=progress)
 
 
 def _concat(frames):
