@@ -3,7 +3,9 @@
 Fast mode never shrinks the data behind a verdict, so this is what CI and a student both pay.
 Prints the best time of one avoided and one stopped case, then each study's wall time under
 both rule sets (``variant="seed"`` and ``"ppbook"``), the knife-edge re-runs, and the number of
-simulations (a case shared by two studies is simulated once, :func:`simulated` memoises it).
+simulations (a case shared by two studies is simulated once: :func:`records` memoises it and
+runs the rest on the shared process pool). The cache is a fresh temporary folder, so every
+figure is a cold one.
 
 Run: ``python benchmarks/bench_lessons_n03.py``.
 """
@@ -11,11 +13,13 @@ Run: ``python benchmarks/bench_lessons_n03.py``.
 from __future__ import annotations
 
 import os
+import tempfile
 import time
 
 from _timing import best_of
 
 os.environ.setdefault("MPLBACKEND", "Agg")
+os.environ["PPBOOK_CACHE"] = tempfile.mkdtemp(prefix="bench-n03-")   # a cold cache
 
 from ppbook.lessons import n03_avoidance_geometry as n03  # noqa: E402
 
@@ -43,9 +47,7 @@ def main():
     table = n03.findings(studies["seed"], studies["ppbook"], edge)
     print(f"findings from the studies: {1e3 * (time.perf_counter() - t0):.0f} ms; "
           f"{len(table)} verdicts")
-    info = n03._record.cache_info()
-    print(f"total {time.perf_counter() - total:.0f} s, {info.currsize} simulations "
-          f"({info.hits} cases served from the memo)")
+    print(f"total {time.perf_counter() - total:.0f} s, {len(n03._RECORDS)} simulations")
 
 
 if __name__ == "__main__":

@@ -1,4 +1,5 @@
-"""Shared pytest set-up: a headless matplotlib backend and the optional ../shared/realdata."""
+"""Shared pytest set-up: a headless matplotlib backend, one study cache for the whole run and
+the optional ../shared/realdata."""
 
 from __future__ import annotations
 
@@ -10,6 +11,16 @@ import pytest
 os.environ.setdefault("MPLBACKEND", "Agg")
 
 REPO = Path(__file__).resolve().parents[1]
+
+
+def pytest_configure(config):
+    """One sweep and study cache (``PPBOOK_CACHE``) for every xdist worker and the notebook
+    kernels they start: pytest's cache folder, so each study is computed once per code version
+    (the keys hold ppbook's source digest) and read back by every other test. A
+    ``PPBOOK_CACHE`` already set is kept; the cache's own tests use their tmp folders."""
+    cache = getattr(config, "cache", None)
+    if cache is not None and not os.environ.get("PPBOOK_CACHE"):
+        os.environ["PPBOOK_CACHE"] = str(cache.mkdir("ppbook-studies"))
 
 
 def _realdata_dir() -> Path | None:

@@ -33,7 +33,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from functools import lru_cache
 
 import numpy as np
 
@@ -593,17 +592,55 @@ def case_record(run) -> dict:
             "rejoined": bool(len(ev) and (ev["event"] == "rejoined").any())}
 
 
-@lru_cache(maxsize=None)
 def _record(b, d, offset, depth, alpha_deg, variant, clearance):
+    """One case's :func:`case_record` (a worker's task of :func:`records`)."""
     params = None if clearance is None else {"clearance": clearance}
     return case_record(simulate_case(b, d, offset=offset, depth=depth, alpha_deg=alpha_deg,
                                      variant=variant, params=params))
 
 
+def _case_key(b, d, offset=0.0, depth=None, alpha_deg=SEED_ALPHA_DEG, variant="seed",
+              clearance=None) -> tuple:
+    _check_variant(variant)
+    return (round(float(b), 9), round(float(d), 9), round(float(offset), 9),
+            None if depth is None or not math.isfinite(depth) else round(float(depth), 9),
+            round(float(alpha_deg), 9), variant,
+            None if clearance is None else round(float(clearance), 9))
+
+
+_RECORDS: dict = {}
+
+
+def records(cases) -> list:
+    """:func:`case_record` of each case ``(b, d, offset, depth, alpha_deg, variant, clearance)``:
+    memoised per process, read back from the study cache (:func:`ppbook.sweeps.default_cache_dir`,
+    keyed by the case and ppbook's source), the rest simulated in parallel on the shared pool.
+
+    Parameters
+    ----------
+    cases : list of tuple
+        Case keys, as :func:`simulated` builds them.
+
+    Returns
+    -------
+    list of dict
+    """
+    from ..sweeps import compute, default_cache_dir, study_key
+
+    missing = list(dict.fromkeys(k for k in cases if k not in _RECORDS))
+    if missing:
+        root = default_cache_dir()
+        tasks = [(k, study_key(_record, *k), {"case": repr(k)}) for k in missing]
+        results, _ = compute(_record, tasks, cache_dir=None if root is None else root / "cases")
+        _RECORDS.update(zip(missing, results))
+    return [dict(_RECORDS[k]) for k in cases]
+
+
 def simulated(b, d, *, offset=0.0, depth=None, alpha_deg=SEED_ALPHA_DEG, variant="seed",
               clearance=None) -> dict:
-    """:func:`case_record` of :func:`simulate_case`, memoised per process (a case shared by two
-    studies, or asked for in fast and full mode, is simulated once).
+    """:func:`case_record` of :func:`simulate_case`, computed once (a case shared by two
+    studies, asked for in fast and full mode or by another process, is simulated once:
+    :func:`records`).
 
     Parameters
     ----------
@@ -619,12 +656,7 @@ def simulated(b, d, *, offset=0.0, depth=None, alpha_deg=SEED_ALPHA_DEG, variant
         The replanner's safety bubble [m]; default ``ReplannerParams.clearance`` (0.25 m); 0 is
         the seed's ``encuentra_max`` (no bubble).
     """
-    _check_variant(variant)
-    key = (round(float(b), 9), round(float(d), 9), round(float(offset), 9),
-           None if depth is None or not math.isfinite(depth) else round(float(depth), 9),
-           round(float(alpha_deg), 9), variant,
-           None if clearance is None else round(float(clearance), 9))
-    return dict(_record(*key))
+    return records([_case_key(b, d, offset, depth, alpha_deg, variant, clearance)])[0]
 
 
 # --------------------------------------------------------------------------- a study of cases
@@ -807,10 +839,9 @@ def run_cases(name, b, d, *, offset=0.0, depth=np.nan, alpha_deg=SEED_ALPHA_DEG,
                           "e": e, "inside": e > bbox,
                           "window": window_condition(d, b, alpha, clearance),
                           "near_boundary": np.abs(e - bbox) < NEAR_BOUNDARY})
-    records = [simulated(bk, dk, offset=ok, depth=None if np.isnan(hk) else hk, alpha_deg=ak,
-                         variant=variant, clearance=bubble)
-               for bk, dk, ok, hk, ak in zip(b, d, off, depth, alpha_deg)]
-    table = pd.concat([table, pd.DataFrame(records, index=table.index)], axis=1)
+    rows = records([_case_key(bk, dk, ok, None if np.isnan(hk) else hk, ak, variant, bubble)
+                    for bk, dk, ok, hk, ak in zip(b, d, off, depth, alpha_deg)])
+    table = pd.concat([table, pd.DataFrame(rows, index=table.index)], axis=1)
     table["avoided"] = table["outcome"] == "avoided"
     table["collided"] = table["outcome"] == "collided"
     table["agrees"] = table["inside"] == table["avoided"]
@@ -1242,6 +1273,6 @@ __all__ = ["alpha_summary", "alpha_sweep", "ALPHA_SWEEP_B", "ALPHA_SWEEP_DEG",
            "design_table", "designed_grid", "family_cases", "FAMILY_N", "findings",
            "GRID_B", "GRID_D", "knife_edge", "margin", "max_edge_distance",
            "min_detect_distance", "min_window", "mode1_opening", "near_boundary_table",
-           "outcome", "OUTCOMES", "random_family", "run_cases", "run_studies",
+           "outcome", "OUTCOMES", "random_family", "records", "run_cases", "run_studies",
            "simulate_case", "simulated", "Studies", "summary_table", "VARIANTS",
            "window_condition", "wrapped", "YAML_BOUNDING_BOX"]
