@@ -187,3 +187,133 @@ def test_the_source_digest_changes_with_the_code(tmp_path):
     (pkg / "controllers.py").write_text((pkg / "controllers.py").read_text() + "\n# edit\n")
     sweeps.source_digest.cache_clear()
     assert sweeps.source_digest(pkg) != before
+
+
+# ------------------------------------------------------------------------------ batches and pool
+
+
+def test_runs_are_submitted_in_batches_and_the_pool_is_reused(reference):
+    submitted = []
+
+    class Counting(ThreadPoolExecutor):
+        def submit(self, fn, /, *args, **kwargs):
+            submitted.append(len(args[1]))          # the batch's runs
+            return super().submit(fn, *args, **kwargs)
+
+    with Counting(1) as ex:
+        df = pp.sweep({**GRID, "law": ["seed", "textbook"]}, executor=ex, progress=False)
+    assert sum(submitted) == len(df) == 12 and len(submitted) == 4     # four batches of three
+    assert sweeps.shared_pool() is sweeps.shared_pool()
+    first = pp.sweep(GRID, progress=False)
+    pool = sweeps.shared_pool()
+    pp.sweep(GRID, progress=False)
+    assert sweeps.shared_pool() is pool
+    pd.testing.assert_frame_equal(_metrics(first), _metrics(reference))
+
+
+def test_two_processes_on_one_cache_take_turns(tmp_path):
+    """The second process waits for the first's lock and reads its results."""
+    import multiprocessing as mp
+
+    ctx = mp.get_context("fork")
+    with ctx.Pool(2) as pool:
+        counts = pool.starmap(_sweep_counts, [(str(tmp_path),)] * 2)
+    assert sorted(c["computed"] for c in counts) == [0, 6]
+    assert sorted(c["cached"] for c in counts) == [0, 6]
+
+
+def _sweep_counts(cache):
+    df = pp.sweep(GRID, executor=InlineExecutor(), cache_dir=cache, progress=False)
+    return df.attrs
+
+
+# ------------------------------------------------------------------------------ user controller
+
+
+def steer_left(obs):
+    """A user controller for the sweep tests: pure pursuit of the first waypoint beyond L."""
+    import math
+
+    import numpy as np
+
+    c, s = math.cos(obs.yaw), math.sin(obs.yaw)
+    ex, ey = obs.path[:, 0] - obs.x, obs.path[:, 1] - obs.y
+    ahead, lateral = c * ex + s * ey, -s * ex + c * ey
+    dist = np.hypot(ahead, lateral)
+    far = np.flatnonzero((np.arange(len(dist)) >= int(np.argmin(dist))) & (dist >= obs.lookahead))
+    k = far[0] if len(far) else len(dist) - 1
+    return obs.speed, obs.speed * 2.0 * lateral[k] / max(dist[k] ** 2, 1e-9)
+
+
+def test_a_user_controller_is_a_sweep_grid_value(tmp_path):
+    grid = {"controller": [steer_left], "lookahead": [0.2, 0.35]}
+    with ProcessPoolExecutor(2) as ex:
+        df = pp.sweep(grid, executor=ex, cache_dir=tmp_path, progress=False)
+    assert (df["error"] == "").all() and df["reached_goal"].all()
+    direct = pp.get_scenario("l_path").simulate(controller=steer_left, lookahead=0.35)
+    assert df["rms_cross_track"].iloc[1] == pytest.approx(direct.metrics["rms_cross_track"])
+    again = pp.sweep(grid, executor=InlineExecutor(), cache_dir=tmp_path, progress=False)
+    assert again.attrs["cached"] == 2
+    # the key follows the function's name and source, not its address
+    s = pp.get_scenario("l_path")
+    assert sweeps.run_key(s, {"controller": steer_left}) != sweeps.run_key(s, {})
+    assert sweeps.run_key(s, {"controller": steer_left}) != sweeps.run_key(
+        s, {"controller": _sweep_counts})
+    assert sweeps.callable_identity(steer_left).startswith(f"{__name__}.steer_left:")
+
+
+# ------------------------------------------------------------------------------ study cache
+
+
+_CALLS = []
+
+
+@sweeps.cached_study
+def _square_study(x, *, scale=1.0):
+    _CALLS.append(x)
+    return {"x": x, "value": scale * x * x}
+
+
+def test_a_study_is_computed_once_then_read_back(tmp_path, monkeypatch):
+    monkeypatch.setenv("PPBOOK_CACHE", str(tmp_path))
+    _CALLS.clear()
+    assert _square_study(3) == {"x": 3, "value": 9.0}
+    assert _square_study(3, scale=1.0) == {"x": 3, "value": 9.0}     # defaults enter the key
+    assert _CALLS == [3]
+    assert _square_study(3, scale=2.0)["value"] == 18.0 and _CALLS == [3, 3]
+    files = sorted((tmp_path / "studies").glob("*.pkl"))
+    assert len(files) == 2
+    monkeypatch.setattr(sweeps, "source_digest", lambda root=None: "other code")
+    _square_study(3)
+    assert _CALLS == [3, 3, 3]                                          # changed code: new key
+
+
+def test_a_damaged_study_file_is_reported_and_recomputed(tmp_path, monkeypatch):
+    monkeypatch.setenv("PPBOOK_CACHE", str(tmp_path))
+    _CALLS.clear()
+    _square_study(4)
+    (path,) = (tmp_path / "studies").glob("*.pkl")
+    path.write_bytes(path.read_bytes()[:-3])
+    with pytest.warns(SweepCacheWarning, match="damaged"):
+        assert _square_study(4)["value"] == 16.0
+    assert _CALLS == [4, 4]
+    assert _square_study(4)["value"] == 16.0 and _CALLS == [4, 4]       # rewritten whole
+
+
+def test_the_study_key_follows_arguments_maps_and_code(monkeypatch):
+    import numpy as np
+
+    a = sweeps.study_key(_square_study.uncached, np.arange(3.0))
+    assert a == sweeps.study_key(_square_study.uncached, np.arange(3.0), scale=1.0)
+    assert a != sweeps.study_key(_square_study.uncached, np.arange(4.0))
+    with pytest.raises(TypeError):
+        sweeps.study_key(_square_study.uncached, object())
+    monkeypatch.setattr(sweeps, "_maps_digest", lambda: "edited map")
+    assert a != sweeps.study_key(_square_study.uncached, np.arange(3.0))
+
+
+def test_ppbook_cache_off_computes_every_time(monkeypatch):
+    monkeypatch.setenv("PPBOOK_CACHE", "off")
+    _CALLS.clear()
+    _square_study(5), _square_study(5)
+    assert _CALLS == [5, 5] and sweeps.default_cache_dir() is None

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import concurrent.futures as cf
 import contextlib
+import dataclasses
 import functools
 import hashlib
 import itertools
@@ -639,10 +640,16 @@ def _identity(value) -> str:
     if isinstance(value, np.ndarray) and value.dtype.kind in "biuf":
         data = np.ascontiguousarray(value)
         return f"array({data.dtype.str},{data.shape},{hashlib.sha256(data.tobytes()).hexdigest()})"
+    if type(value).__name__ == "GridMap" and hasattr(value, "occupancy"):
+        return (f"gridmap({_identity(value.occupancy)},{value.resolution!r},"
+                f"{_identity(tuple(value.origin))},{value.name!r})")
     if hasattr(value, "key") and type(value).__name__ == "Scenario":
         return f"scenario({value.key()})"
     if callable(value) and hasattr(value, "__qualname__"):
         return f"function({callable_identity(value)})"
+    if dataclasses.is_dataclass(value) and not isinstance(value, type):
+        return f"{type(value).__qualname__}(" + ",".join(
+            f"{f.name}={_identity(getattr(value, f.name))}" for f in dataclasses.fields(value)) + ")"
     raise TypeError(f"no stable identity for a {type(value).__name__}")
 
 

@@ -14,6 +14,7 @@ from functools import lru_cache
 import numpy as np
 
 from . import Claim, Proportion, at_least, findings_table, is_true
+from ..sweeps import cached_study
 
 #: the mission of notebook 00: across the default map, seed costmap [m]
 MISSION = ((-5.5, -4.5), (-5.5, 6.2))
@@ -160,6 +161,7 @@ def departures():
     return WholeTable(t)
 
 
+@cached_study
 def mission(gridmap=None):
     """The default mission's plan: :data:`MISSION` on the seed costmap of ``gridmap``.
 
@@ -344,6 +346,7 @@ def lookahead_view(plan, gridmap, lookahead=0.5, *, speed=0.22, reference=0.2, c
 
 
 @lru_cache(maxsize=1)
+@cached_study
 def _default_runs():
     from ..maps import load_map
     from ..sim import simulate
@@ -354,6 +357,7 @@ def _default_runs():
     return p, gridmap, runs
 
 
+@cached_study
 def lookahead_family(*, n=L_FAMILY["n"], seed=L_FAMILY["seed"],
                      min_distance=L_FAMILY["min_distance"], min_waypoints=L_FAMILY["min_waypoints"],
                      lookaheads=(LOOKAHEADS[0], LOOKAHEADS[-1])):

@@ -21,6 +21,7 @@ import numpy as np
 
 from ..errors import NoPathError, PlanningError, require
 from . import SEED_QUERY, Claim, Proportion, at_least, at_most, findings_table, is_true
+from ..sweeps import cached_study
 
 #: the query of the planner comparison (across the default map) [m]
 QUERY = ((-5.5, -4.5), (6.5, 7.0))
@@ -184,6 +185,7 @@ def cost_weight_study(costmap, start_xy, goal_xy, weights=(0.0, 1.0, 2.0, 5.0, 1
     return pd.DataFrame(rows)
 
 
+@cached_study
 def inflation_study(gridmap, start_xy, goal_xy, *, inflation_radii=INFLATION_RADII,
                     cost_scaling_factors=(1.2, 5.0), cost_weights=(0.0, COST_AWARE_WEIGHT),
                     robot_radius=None, footprint=None, footprint_padding=0.05,
@@ -280,6 +282,7 @@ def _reachable_query(shape, fraction, rng):
             continue
 
 
+@cached_study
 def path_length_study(shapes=((10, 10), (20, 20), (30, 30)), fractions=(0.05, 0.1, 0.2, 0.3),
                       n_trials=10, seed=0):
     """Path lengths of A*, Theta* and Lazy Theta* against the exact optimum on random grids.

@@ -25,6 +25,7 @@ from ..errors import NoPathError, require
 from ..geometry import polyline_lengths
 from ..interpolation import InterpolationParams, interpolate_pieces, monotonicity_case
 from . import SEED_QUERY, Claim, Proportion, at_least, at_most, findings_table, is_true
+from ..sweeps import cached_study
 
 _DEFAULTS = InterpolationParams()
 #: the methods compared, in the notebook's order
@@ -416,6 +417,7 @@ def six_plans(costmaps: dict, start=SEED_QUERY[0], goals=GOALS):
 
 
 @lru_cache(maxsize=1)
+@cached_study
 def _default_studies():
     from ..maps import load_map
 

@@ -19,6 +19,7 @@ import numpy as np
 
 from . import (Claim, Proportion, at_least, at_most, findings_table, is_true, straight_path)
 from ..errors import require
+from ..sweeps import cached_study
 
 #: the seed's literal replanner rules (for claims about the seed's modes); the Follow-the-Gap
 #: bubble and the mode-2 cap stay ppbook's (the segment study lifts the cap: :data:`UNCAPPED`)
@@ -347,6 +348,7 @@ def outcome(run, obstacle_index: int = 0) -> dict:
 
 
 @lru_cache(maxsize=None)
+@cached_study
 def family_study(rules: str = "seed") -> "pandas.DataFrame":
     """The replanner on each box of :func:`random_boxes` (8 m path), one row per box, with the
     box's ``b [m]`` (section 4.2.8: the distance from the path line to the box's edge on the
@@ -371,6 +373,7 @@ def family_study(rules: str = "seed") -> "pandas.DataFrame":
 
 
 @lru_cache(maxsize=None)
+@cached_study
 def pair_family_study(rules: str = "seed", n: int = FAMILY_SIZE) -> "pandas.DataFrame":
     """Two boxes (0.4 m) on a 12 m path, the second 1.5-5 m after the first (random, fixed seed):
     one row per pair, with the robot's distance to the second box at the first rejoin [m].
@@ -410,6 +413,7 @@ def second_box_distance(run) -> float:
 
 
 @lru_cache(maxsize=None)
+@cached_study
 def segment_length_study(lengths=(0.1, 0.15, 0.25, 0.5, 1.0, 2.0, 3.0), rules: str = "seed",
                          path_length: float = LONG_PATH_LENGTH) -> "pandas.DataFrame":
     """Outcome per mode-2 segment length [m] (seed ``longitud_tramos_modo_2``, section 4.2.13) on
@@ -436,6 +440,7 @@ def segment_length_study(lengths=(0.1, 0.15, 0.25, 0.5, 1.0, 2.0, 3.0), rules: s
 
 
 @lru_cache(maxsize=None)
+@cached_study
 def segment_run(length: float, rules: str = "seed", path_length: float = LONG_PATH_LENGTH):
     """The run of :func:`segment_length_study` for one segment length [m] (cached).
 
@@ -456,6 +461,7 @@ def segment_run(length: float, rules: str = "seed", path_length: float = LONG_PA
 
 
 @lru_cache(maxsize=None)
+@cached_study
 def lookahead_run(law: str, adaptive: bool, rules: str = "seed",
                   release_passed_target: str | None = None):
     """One box (:func:`one_box`) on the 8 m path with ``law`` and the adaptive L on or off.
@@ -526,6 +532,7 @@ def detection_run(box, rule: str):
 
 
 @lru_cache(maxsize=None)
+@cached_study
 def detection_study() -> "pandas.DataFrame":
     """The seed's rule and ppbook's footprint rule on each of :func:`grazing_boxes` (collision
     monitor off, so that detection alone decides). One row per (rule, box)."""
@@ -542,6 +549,7 @@ def detection_study() -> "pandas.DataFrame":
 
 
 @lru_cache(maxsize=None)
+@cached_study
 def pole_study(tolerance: float = 0.05, points_per_m: float = 60.0) -> "pandas.DataFrame":
     """The seed's rule on each of :func:`thin_poles`: where each is first seen. One row per pole.
 
@@ -610,7 +618,8 @@ def summary(frame, by: str, flags: dict):
 
 
 def clear_cache():
-    """Forget the cached runs and studies (the tests compare fast and full mode from scratch)."""
+    """Forget the runs and studies memoised in this process (the study cache on disk keeps
+    them under keys that hold ppbook's source, :func:`ppbook.sweeps.cached_study`)."""
     for f in (family_study, pair_family_study, segment_length_study, segment_run, lookahead_run,
               detection_study, pole_study):
         f.cache_clear()

@@ -19,6 +19,7 @@ import numpy as np
 from .. import analysis as an
 from ..errors import require
 from . import Claim, at_least, at_most, findings_table, is_true, l_path, straight_path
+from ..sweeps import cached_study
 
 #: the Burger's top speed, ppbook's ``speed_normal`` [m/s] (the seed gives no number)
 BURGER_SPEED = 0.22
@@ -273,6 +274,7 @@ class ResponseComparison:
         return plot_error_responses([self.linear, self.sampled, self.measured], ax=ax)
 
 
+@cached_study
 def offset_response(lookahead=0.2, law="textbook", *, speed=BURGER_SPEED, offset=0.02,
                     target="continuous", dt=0.05, duration=None, actuator_tau=0.0) -> ResponseComparison:
     """Start ``offset`` [m] beside a straight line, parallel to it, and compare with the model.
@@ -356,6 +358,7 @@ def law_table(lookaheads=(0.14, 0.2, 0.35, 0.7, 1.0), *, speed=BURGER_SPEED,
 # ------------------------------------------------------------------------------ laws x supplies
 
 
+@cached_study
 def law_supply_table(lookaheads=LAW_SUPPLY_LOOKAHEADS, *, taus=(0.0, LAG_TAU), speed=BURGER_SPEED):
     """Both laws x both supplies (the seed's 5.3, the continuous point) on the L path, same start,
     speed and path, on the nominal robot and on a lagged one.
@@ -417,6 +420,7 @@ def law_winners(table):
 # ------------------------------------------------------------------------------ §5.3, §5.8: supplies
 
 
+@cached_study
 def supply_table(lookaheads=SUPPLY_LOOKAHEADS, *, law="seed", path=None):
     """The seed's 5.8: the "erroneous" sequential supply against its 5.3 supply and the continuous
     lookahead point, over L: RMS / max [mm], time [s], distinct targets, the mean robot -> target
@@ -523,6 +527,7 @@ def equal_distance_table(supply, *, law="seed", path=None):
     return pd.DataFrame(rows)
 
 
+@cached_study
 def end_of_path_table(lookaheads=(0.2, 0.5, 1.0, 1.5), *, law="seed", target="seed", path=None):
     """The seed's 5.9: with large L the robot may stop short of the goal; the adaptive end
     lookahead (``adaptive_end_lookahead``) lets it finish. Reached / final distance [m] / time.
@@ -624,6 +629,7 @@ class SaturationStudy:
         return plot_saturation(self, axes=axes)
 
 
+@cached_study
 def saturation_study(lookaheads=(0.1, 0.14, 0.155, 0.2, 0.35, 0.7, 1.0), *, speed=BURGER_SPEED,
                      start_offset=0.05, target="continuous", path=None) -> SaturationStudy:
     """The seed's 5.6: share of ticks whose ω was clipped at 2.84 rad/s, both laws, against the
@@ -672,6 +678,7 @@ def saturation_study(lookaheads=(0.1, 0.14, 0.155, 0.2, 0.35, 0.7, 1.0), *, spee
 # ------------------------------------------------------------------------------ delay and lag
 
 
+@cached_study
 def delay_table(lookahead=0.14, delays=(0.0, 0.05, 0.1, 0.15, 0.2, 0.3), *, speed=BURGER_SPEED,
                 target="seed", path=None, dt=0.05):
     """Command delay: the margins python-control predicts against the chatter simulated.

@@ -27,6 +27,7 @@ import numpy as np
 from . import Claim, at_least, at_most, findings_table, is_true, l_path, not_testable
 from .n05_pure_pursuit_derivation import end_of_path_table  # the seed's 5.9, written once
 from ..errors import require
+from ..sweeps import cached_study
 
 # ------------------------------------------------------------------------------ set-up (data)
 
@@ -487,6 +488,7 @@ class SeedFigures:
                                             f"supply, ideal robot)")
 
 
+@cached_study
 def seed_figures(**params) -> SeedFigures:
     """Simulate each of the seed's (path, L, tolerance) pairs of 5.10 with its node, on the
     ideal robot and on one with an actuator lag of :data:`LAG` s.
@@ -634,6 +636,7 @@ def curvature_shortfall(run) -> float:
     return float(np.median((log["w"] / v)[ok] / needed[ok]))
 
 
+@cached_study
 def loop_explanation(lookahead=0.2, tolerance=0.05, *, path="l_path"):
     """Figure 5.10 in ppbook: both laws with the seed's supply on ``path``: loops, the curvature
     ratio (:func:`curvature_shortfall`) and the law's gain against the textbook's.
@@ -730,6 +733,7 @@ def _reversals_last_metre(run) -> int:
     return int(np.count_nonzero(np.diff(sign)))
 
 
+@cached_study
 def end_oscillation_table(ppm=PPM_GRID, *, lookahead=LP_L, paths=PATHS, taus=(0.0, LAG)):
     """Figure 5.11 measured: at a fixed L, per points per metre and actuator lag, the ω sign
     reversals in the last metre before the stop and the overshoot past the goal [mm] (the seed's
@@ -774,6 +778,7 @@ def end_oscillation_table(ppm=PPM_GRID, *, lookahead=LP_L, paths=PATHS, taus=(0.
 # ------------------------------------------------------------------------------ the end of the path
 
 
+@cached_study
 def stopping_table(taus=(0.0, LAG, 0.1, 0.2), *, path="simple", **params):
     """The seed's 5.9: after the stop the robot rolls on ("por la inercia"): distance driven
     after the stop signal [m] and position past the goal [m] per actuator lag τ [s], against

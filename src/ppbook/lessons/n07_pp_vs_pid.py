@@ -19,6 +19,7 @@ import numpy as np
 
 from ..errors import ParameterError, require
 from . import (Claim, L_PATH_WAYPOINTS, SEED_QUERY, at_least, at_most, findings_table, l_path)
+from ..sweeps import cached_study
 
 PID_TUNABLES = ("kp", "ka", "kb", "pid_max_speed", "pid_max_yaw_rate", "pid_linear_tolerance")
 PP_TUNABLES = ("lookahead", "waypoint_tolerance", "speed_normal", "goal_tolerance")
@@ -401,6 +402,7 @@ class Paths:
     gridmap: dict
 
 
+@cached_study
 def paths() -> Paths:
     """The L path and the seed's query (figure 3.4) planned by Lazy Theta* on the default map with
     the seed's costmap, interpolated with the seed's interpolator for pure pursuit."""
@@ -416,6 +418,7 @@ def paths() -> Paths:
                  gridmap={"L path": None, "map path": world})
 
 
+@cached_study
 def compare_on_paths(where=None, *, lookahead=0.2, kb=-1.5, actuator_tau=0.0, pid_max_speed=None,
                      heading="next"):
     """:func:`compare_controllers` on each of notebook 07's paths.
@@ -442,6 +445,7 @@ def compare_on_paths(where=None, *, lookahead=0.2, kb=-1.5, actuator_tau=0.0, pi
             for name, w in where.waypoints.items()}
 
 
+@cached_study
 def sensitivities_on_paths(where=None):
     """:func:`parameter_sensitivity` on each of notebook 07's paths.
 
@@ -455,6 +459,7 @@ def sensitivities_on_paths(where=None):
             for name, w in where.waypoints.items()}
 
 
+@cached_study
 def tolerances_on_paths(where=None, *, factors=TOLERANCE_FACTORS):
     """Each controller's tolerance halved and doubled (:data:`TOLERANCES`), on each of notebook
     07's paths (:func:`parameter_sensitivity` with ``factors``).
@@ -471,6 +476,7 @@ def tolerances_on_paths(where=None, *, factors=TOLERANCE_FACTORS):
             for name, w in where.waypoints.items()}
 
 
+@cached_study
 def heading_table(waypoints=L_PATH_WAYPOINTS, *, kbs=KB_VALUES, taus=(0.0, LAG_TAU), lookahead=0.2):
     """The PID's error against pure pursuit's for each goal-heading rule and kB, on the nominal
     and the lagged robot (same path, start and robot for both controllers).

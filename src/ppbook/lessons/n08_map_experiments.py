@@ -27,6 +27,7 @@ import numpy as np
 
 from ..errors import ParameterError, require
 from . import (Claim, Proportion, at_least, at_most, findings_table, is_true, not_testable)
+from ..sweeps import cached_study
 
 # ------------------------------------------------------------------------------ the claims
 
@@ -442,6 +443,7 @@ class Comparison:
         return pd.DataFrame(rows).T.rename_axis("experiment")
 
 
+@cached_study
 def comparison(names=None, strategies=STRATEGIES, *, variant: str = VARIANT) -> Comparison:
     """Run the designed cases with each strategy under each speed schedule (:data:`SCHEDULES`).
 
@@ -469,6 +471,7 @@ def comparison(names=None, strategies=STRATEGIES, *, variant: str = VARIANT) -> 
     return Comparison(table, runs, tuple(strategies))
 
 
+@cached_study
 def families(strategies=STRATEGIES, *, n: int = FAMILY_SIZE, seed: int = FAMILY_SEED,
              variant: str = VARIANT):
     """Every random family (:data:`FAMILIES`) run with every strategy (own speed rules).
@@ -522,6 +525,7 @@ def family_summary(fam):
     return out
 
 
+@cached_study
 def corridor_clearance(variant: str = VARIANT):
     """The corridor case with the clearance each method keeps, and the modes held to the
     costmap's (its inscribed radius). Returns a DataFrame; runs in ``.attrs["runs"]``.
@@ -571,6 +575,7 @@ def mode_times(r) -> dict:
     return out
 
 
+@cached_study
 def timing_table(variant: str = VARIANT):
     """The seed's figure 7.2.2 transitions beside ppbook's (the seed's 70 s is the rejoin), with
     the passed held target let go while replanning (default) and never (the seed's rule).
@@ -642,6 +647,7 @@ def turn_after(r, event: str, seconds: float = 3.0) -> float:
     return float(log.loc[sel, "w"].mean())
 
 
+@cached_study
 def segment_length_study(lengths=SEGMENT_LENGTHS, *, variant: str = VARIANT):
     """alt1_segment_length (seed 4.2.13, figure 4.17) with each ``mode2_segment_length`` [m].
     Returns a DataFrame indexed by the length; runs in ``.attrs["runs"]``.
