@@ -1,24 +1,42 @@
-"""Speed of ``pp.sweep``: a 200-run sweep of 60 s missions with 1 and 2 worker processes, and
-its cached rerun.
+"""Speed of ``pp.sweep``: a 1,000-run sweep on 2 workers, the batched path against the old one,
+in the same process; then the 200-run sweep of 60 s missions with 1 and 2 workers.
 
-Run: ``python benchmarks/bench_sweep.py``. The grid is L (10 values) x waypoint tolerance (5) x
-law (2) x waypoint supply (2) on a serpentine whose length takes 60 s at 0.22 m/s (no map, no
-obstacles). Each timing includes starting the worker processes (each imports ppbook and
-numpy/scipy/pandas once). Printed: wall time and runs per second for 1 and 2 workers, the
-scaling ratio (2 workers against 1), and the cached rerun against the first 2-worker run.
+Run: ``python benchmarks/bench_sweep.py``.
+
+1. The 1,000-run sweep (issue 17 §4, target <= 2 s on 2 workers): L (25 values) x waypoint
+   tolerance (10) x law (2) x waypoint supply (2) on the L path, with a fresh cache folder each
+   time. ``old path`` is the engine before batching, rebuilt here as the baseline: a new pool of
+   2 processes per call, one submission and one reply per run, one cache file written per
+   reply. ``new, first call`` is :func:`ppbook.sweep` starting the shared pool
+   (:func:`ppbook.sweeps.shared_pool`); ``new, pool reused`` is a second call that finds the
+   pool running; ``cached rerun`` reads all 1,000 files back. Each is the best of 2; the
+   ratios are old / new.
+2. The 200-run grid of 60 s missions (a serpentine, no map): wall time and runs per second for
+   1 and 2 workers, and the scaling ratio.
 """
 
 from __future__ import annotations
 
+import concurrent.futures as cf
 import math
 import os
 import tempfile
 import time
-from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
 
 import numpy as np
 
 import ppbook as pp
+from ppbook import sweeps
+
+from _timing import best_of
+
+GRID_1000 = {
+    "lookahead": [round(float(x), 3) for x in np.linspace(0.12, 0.6, 25)],
+    "waypoint_tolerance": [0.0, 0.02, 0.04, 0.05, 0.06, 0.08, 0.1, 0.15, 0.2, 0.3],
+    "law": ["seed", "textbook"],
+    "target": ["seed", "continuous"],
+}
 
 GRID = {
     "lookahead": [0.1, 0.14, 0.2, 0.25, 0.3, 0.4, 0.5, 0.7, 1.0, 1.5],
@@ -26,6 +44,26 @@ GRID = {
     "law": ["seed", "textbook"],
     "target": ["seed", "continuous"],
 }
+
+
+def old_sweep(grid, scenario, cache_dir, workers=2):
+    """The engine before batching (the baseline): a fresh pool per call, one submission per run,
+    one cache file written as each run's reply arrives."""
+    import itertools
+
+    names = list(grid)
+    combos = [dict(zip(names, v)) for v in itertools.product(*grid.values())]
+    tasks = [(scenario, p, sweeps.run_key(scenario, p)) for p in combos]
+    results = [None] * len(tasks)
+    with cf.ProcessPoolExecutor(workers) as pool:
+        futures = {pool.submit(sweeps.run_one, s, p): i for i, (s, p, _) in enumerate(tasks)}
+        for future in cf.as_completed(futures):
+            i = futures[future]
+            s, p, key = tasks[i]
+            results[i] = future.result()
+            label = {"scenario": s.name, "params": {k: repr(v) for k, v in p.items()}}
+            sweeps._write_cache(Path(cache_dir) / f"{key}.json", key, label, results[i])
+    return results
 
 
 def sixty_second_scenario(seconds=60.0, speed=0.22):
@@ -50,26 +88,59 @@ def timed(fn):
     return time.perf_counter() - t0, out
 
 
-def main():
+def thousand_runs():
+    scenario = pp.get_scenario("l_path")
+    runs = math.prod(len(v) for v in GRID_1000.values())
+    print(f"{runs}-run sweep on the L path, 2 workers ({os.cpu_count()} cores visible)")
+
+    def fresh(fn):
+        def call():
+            with tempfile.TemporaryDirectory() as cache:
+                return fn(cache)
+        return call
+
+    old, _ = best_of(fresh(lambda c: old_sweep(GRID_1000, scenario, c)), repeat=2)
+    sweeps._shutdown_pool()
+    first, _ = timed(fresh(lambda c: pp.sweep(GRID_1000, scenario, executor=sweeps.shared_pool(2),
+                                              cache_dir=c, progress=False)))
+    reused, df = best_of(fresh(lambda c: pp.sweep(GRID_1000, scenario,
+                                                  executor=sweeps.shared_pool(2), cache_dir=c,
+                                                  progress=False)), repeat=2)
+    with tempfile.TemporaryDirectory() as cache:
+        pp.sweep(GRID_1000, scenario, executor=sweeps.shared_pool(2), cache_dir=cache,
+                 progress=False)
+        again, hit = best_of(lambda: pp.sweep(GRID_1000, scenario, cache_dir=cache,
+                                              progress=False), repeat=2)
+    print(f"  old path (pool per call, a submission per run): {old:6.2f} s")
+    print(f"  new, first call (starts the shared pool):       {first:6.2f} s  "
+          f"{old / first:4.1f}x faster")
+    print(f"  new, pool reused:                               {reused:6.2f} s  "
+          f"{old / reused:4.1f}x faster  (reached goal {df['reached_goal'].mean():.0%})")
+    print(f"  cached rerun ({hit.attrs['cached']} runs from the cache):      {again:6.2f} s  "
+          f"{old / again:4.0f}x faster")
+    print(f"  target <= 2 s on 2 workers (pool reused): {reused <= 2.0} "
+          f"(wall time on this machine's load)")
+
+
+def sixty_second_missions():
     scenario = sixty_second_scenario()
     runs = math.prod(len(v) for v in GRID.values())
     print(f"{runs}-run sweep, mission: {scenario.simulate().metrics['time_to_goal']:.1f} s at "
-          f"the default L; {os.cpu_count()} cores visible")
+          f"the default L")
     rates = {}
     for workers in (1, 2):
-        with ProcessPoolExecutor(workers) as ex:
+        with cf.ProcessPoolExecutor(workers) as ex:
             seconds, df = timed(lambda: pp.sweep(GRID, scenario, executor=ex, progress=False))
         rates[workers] = runs / seconds
         print(f"  {workers} worker{'s' if workers > 1 else ' '}: {seconds:6.2f} s  "
               f"{rates[workers]:6.1f} runs/s  (reached goal {df['reached_goal'].mean():.0%}, "
               f"mean simulated {df['duration'].mean():.1f} s)")
     print(f"  scaling 2 workers / 1 worker: {rates[2] / rates[1]:.2f}x")
-    with tempfile.TemporaryDirectory() as cache:
-        first, _ = timed(lambda: pp.sweep(GRID, scenario, cache_dir=cache, progress=False))
-        again, df = timed(lambda: pp.sweep(GRID, scenario, cache_dir=cache, progress=False))
-    print(f"  first run with the cache (default pool): {first:6.2f} s; cached rerun: {again:6.3f} s "
-          f"({df.attrs['cached']} runs from the cache) -> {first / again:.0f}x faster")
-    print(f"  under 20 s on 2 workers: {runs / rates[2] < 20}")
+
+
+def main():
+    thousand_runs()
+    sixty_second_missions()
 
 
 if __name__ == "__main__":

@@ -29,7 +29,7 @@ from pathlib import Path
 from .errors import ParameterError, require
 
 #: version of the cache files' layout (a change invalidates old files)
-CACHE_FORMAT = 2
+CACHE_FORMAT = 3
 
 
 class SweepCacheWarning(UserWarning):
@@ -139,13 +139,27 @@ def _split_controller(params: dict):
     return {k: v for k, v in params.items() if k != "controller"}, callable_identity(fn)
 
 
-def run_key(scenario, params: dict) -> str:
+def _scenario_base(scenario) -> tuple:
+    """A scenario's identity (:meth:`ppbook.Scenario.key`) and its effective flat parameters
+    before a run's overrides, as ``(key, {name: repr(value)})``: computed once per sweep."""
+    from .errors import PPBookError
+
+    try:
+        flat = {k: repr(v) for k, v in scenario.parameters().flat().items()}
+    except PPBookError:            # its runs will fail with this error (failed runs are not cached)
+        flat = {"refused": repr(sorted(dict(scenario.params).items()))}
+    return scenario.key(), flat
+
+
+def run_key(scenario, params: dict, *, base=None) -> str:
     """The cache key of one run: the scenario (its map by content), the run's full effective
     parameters and a digest of ppbook's own source (hex digest).
 
     A changed default, an edited map image or changed code therefore gives a new key; the
-    old cache files are simply not used. A user controller (a function given as
-    ``controller``) enters by its qualified name and source (:func:`callable_identity`).
+    old cache files are simply not used. The effective parameters are the scenario's (every
+    field of its :class:`ppbook.config.Params`, defaults included) updated by ``params`` under
+    their ppbook names. A user controller (a function given as ``controller``) enters by its
+    qualified name and source (:func:`callable_identity`).
 
     Parameters
     ----------
@@ -153,21 +167,25 @@ def run_key(scenario, params: dict) -> str:
         The run's scenario (its :meth:`ppbook.Scenario.key` enters the key).
     params : dict
         The run's parameters (name -> value), as :func:`sweep` passes them.
+    base : tuple, optional
+        The scenario's identity and parameters, when a sweep has them already (internal).
 
     Returns
     -------
     str
         32 hex digits; the name of the run's cache file.
     """
+    from .config import _translate
     from .errors import PPBookError
 
     params, user_controller = _split_controller(params)
+    scenario_key, flat = base if base is not None else _scenario_base(scenario)
     try:
-        effective = scenario.parameters(**params).flat()
-    except PPBookError:            # the run will fail with this error (failed runs are not cached)
-        effective = {"refused": sorted((k, repr(v)) for k, v in params.items())}
-    text = json.dumps({"scenario": scenario.key(),
-                       "params": sorted((k, repr(v)) for k, v in effective.items()),
+        given = _translate(params)
+    except PPBookError:            # contradictory names: the run fails, the key stays stable
+        given = {f"raw:{k}": v for k, v in params.items()}
+    effective = {**flat, **{k: repr(v) for k, v in given.items()}}
+    text = json.dumps({"scenario": scenario_key, "params": sorted(effective.items()),
                        "controller": user_controller,
                        "source": source_digest(), "format": CACHE_FORMAT}, sort_keys=True)
     return hashlib.sha256(text.encode()).hexdigest()[:32]
@@ -526,7 +544,8 @@ def sweep(grid, scenarios=None, *, executor=None, cache_dir=None, progress=True)
     names = list(grid)
     combos = [dict(zip(names, values)) for values in itertools.product(*grid.values())]
     runs = [(s, p) for s in scenarios for p in combos]
-    tasks = [((s, p), run_key(s, p), {"scenario": s.name,
+    bases = {s.name: _scenario_base(s) for s in scenarios}
+    tasks = [((s, p), run_key(s, p, base=bases[s.name]), {"scenario": s.name,
                                       "params": {k: repr(v) for k, v in p.items()}})
              for s, p in runs]
     results, counts = compute("run_one", tasks, cache_dir=cache_dir, executor=executor,
