@@ -303,13 +303,13 @@ def test_a_damaged_study_file_is_reported_and_recomputed(tmp_path, monkeypatch):
 def test_the_study_key_follows_arguments_maps_and_code(monkeypatch):
     import numpy as np
 
-    a = sweeps.study_key(_square_study.uncached, np.arange(3.0))
-    assert a == sweeps.study_key(_square_study.uncached, np.arange(3.0), scale=1.0)
-    assert a != sweeps.study_key(_square_study.uncached, np.arange(4.0))
+    a = sweeps.study_key(_square_study.uncached, (np.arange(3.0),))
+    assert a == sweeps.study_key(_square_study.uncached, (np.arange(3.0),), {"scale": 1.0})
+    assert a != sweeps.study_key(_square_study.uncached, (np.arange(4.0),))
     with pytest.raises(TypeError):
-        sweeps.study_key(_square_study.uncached, object())
+        sweeps.study_key(_square_study.uncached, (object(),))
     monkeypatch.setattr(sweeps, "_maps_digest", lambda: "edited map")
-    assert a != sweeps.study_key(_square_study.uncached, np.arange(3.0))
+    assert a != sweeps.study_key(_square_study.uncached, (np.arange(3.0),))
 
 
 def test_ppbook_cache_off_computes_every_time(monkeypatch):

@@ -689,7 +689,7 @@ def _maps_digest() -> str:
     return h.hexdigest()[:16]
 
 
-def study_key(fn, *args, **kwargs) -> str:
+def study_key(fn, args=(), kwargs=None) -> str:
     """The study cache's key of ``fn(*args, **kwargs)``: the function's qualified name, every
     argument (defaults applied) by value, the built-in maps by content and
     :func:`source_digest` (32 hex digits).
@@ -698,9 +698,11 @@ def study_key(fn, *args, **kwargs) -> str:
     ----------
     fn : callable
         The study function.
-    *args, **kwargs
-        Its arguments: numbers, strings, None, tuples, lists, dicts, numeric arrays,
-        Scenarios or functions.
+    args : tuple
+        Its positional arguments: numbers, strings, None, tuples, lists, dicts, numeric
+        arrays, GridMaps, Scenarios, functions or dataclasses of them.
+    kwargs : dict, optional
+        Its keyword arguments (the same kinds).
 
     Returns
     -------
@@ -713,7 +715,7 @@ def study_key(fn, *args, **kwargs) -> str:
     """
     import inspect
 
-    bound = inspect.signature(fn).bind(*args, **kwargs)
+    bound = inspect.signature(fn).bind(*args, **(kwargs or {}))
     bound.apply_defaults()
     text = json.dumps({"study": f"{fn.__module__}.{fn.__qualname__}",
                        "arguments": [(k, _identity(v)) for k, v in bound.arguments.items()],
@@ -774,7 +776,7 @@ def cached_study(fn):
     def study(*args, **kwargs):
         root = default_cache_dir()
         try:
-            key = study_key(fn, *args, **kwargs)
+            key = study_key(fn, args, kwargs)
         except TypeError:
             key = None
         if root is None or key is None:

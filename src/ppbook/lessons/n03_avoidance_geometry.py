@@ -630,7 +630,7 @@ def records(cases) -> list:
     missing = list(dict.fromkeys(k for k in cases if k not in _RECORDS))
     if missing:
         root = default_cache_dir()
-        tasks = [(k, study_key(_record, *k), {"case": repr(k)}) for k in missing]
+        tasks = [(k, study_key(_record, k), {"case": repr(k)}) for k in missing]
         results, _ = compute(_record, tasks, cache_dir=None if root is None else root / "cases")
         _RECORDS.update(zip(missing, results))
     return [dict(_RECORDS[k]) for k in cases]

@@ -185,9 +185,35 @@ def _key(params: dict) -> tuple:
     return tuple(sorted(params.items()))
 
 
-@lru_cache(maxsize=None)
 def _simulate(scenario, strategy, variant, extra):
+    """One run (a worker's task of :func:`prefetch`)."""
     return scenario.simulate(**strategy_params(strategy, variant), **dict(extra))
+
+
+#: the runs of this process: (scenario, strategy, variant, extra) -> Run
+_RUNS: dict = {}
+
+
+def prefetch(calls) -> None:
+    """Simulate the runs of :func:`run` that ``calls`` name and this process has not run yet, in
+    parallel on the shared process pool (:func:`ppbook.sweeps.compute`); :func:`run` then finds
+    them.
+
+    Parameters
+    ----------
+    calls : iterable of tuple
+        ``(scenario, strategy, variant, params)``: what :func:`run` is called with (a dict of
+        further parameters).
+    """
+    from ..scenario import get_scenario
+    from ..sweeps import compute
+
+    keys = [(get_scenario(sc), strategy, variant, _key(params))
+            for sc, strategy, variant, params in calls]
+    todo = [k for k in dict.fromkeys(keys) if k not in _RUNS]
+    if todo:
+        results, _ = compute(_simulate, [(k, "", {}) for k in todo])
+        _RUNS.update(zip(todo, results))
 
 
 def run(scenario, strategy: str = "modes", *, variant: str = VARIANT, **params):
@@ -206,7 +232,10 @@ def run(scenario, strategy: str = "modes", *, variant: str = VARIANT, **params):
     """
     from ..scenario import get_scenario
 
-    return _simulate(get_scenario(scenario), strategy, variant, _key(params))
+    key = (get_scenario(scenario), strategy, variant, _key(params))
+    if key not in _RUNS:
+        _RUNS[key] = _simulate(*key)
+    return _RUNS[key]
 
 
 # ------------------------------------------------------------------------------ placements
@@ -459,6 +488,8 @@ def comparison(names=None, strategies=STRATEGIES, *, variant: str = VARIANT) -> 
     import pandas as pd
 
     names = list(EXPERIMENTS) if names is None else list(names)
+    prefetch((name, strategy, variant, extra) for name in names for strategy in strategies
+             for extra in SCHEDULES.values())
     runs, rows = {}, {}
     for name in names:
         for strategy in strategies:
@@ -488,6 +519,8 @@ def families(strategies=STRATEGIES, *, n: int = FAMILY_SIZE, seed: int = FAMILY_
     """
     import pandas as pd
 
+    prefetch((sc, strategy, variant, {}) for name in FAMILIES for sc in family(name, n, seed)
+             for strategy in strategies)
     rows = {}
     for name in FAMILIES:
         for k, sc in enumerate(family(name, n, seed)):
@@ -523,6 +556,27 @@ def family_summary(fam):
     out = pd.DataFrame(rows).T
     out.index.names = ["family", "strategy"]
     return out
+
+
+@cached_study
+def robustness_study(n: int = 1, *, seed: int = 0):
+    """:func:`ppbook.robustness.robustness_study` with ``n`` placements per family, computed once
+    (the notebook's figure: 1 in fast mode, 3 in full; no verdict rests on it).
+
+    Parameters
+    ----------
+    n : int
+        Placements per family.
+    seed : int
+        Random seed of the missions and placements.
+
+    Returns
+    -------
+    ppbook.robustness.RobustnessStudy
+    """
+    from ..robustness import robustness_study as study
+
+    return study(n, seed=seed)
 
 
 @cached_study
@@ -661,6 +715,8 @@ def segment_length_study(lengths=SEGMENT_LENGTHS, *, variant: str = VARIANT):
     import pandas as pd
 
     rows, runs = {}, {}
+    prefetch(("alt1_segment_length", "modes", variant, {"mode2_segment_length": float(length)})
+             for length in lengths)
     for length in lengths:
         r = run("alt1_segment_length", "modes", variant=variant, mode2_segment_length=float(length))
         runs[float(length)] = r
@@ -852,5 +908,6 @@ def findings(comp=None, fam=None, segments=None, corridor=None):
 __all__ = ["CLAIMS", "EXPERIMENTS", "FAMILIES", "STRATEGIES", "SCHEDULES", "SEED_TIMES_7_2",
            "SEGMENT_LENGTHS", "Comparison", "comparison", "corridor_clearance", "families",
            "family", "family_summary", "findings", "local_path", "mode_times", "moved", "obstacle_count",
-           "peaks_at_transitions", "place", "proportionality", "refused_returns", "run",
+           "peaks_at_transitions", "place", "prefetch", "proportionality", "refused_returns",
+           "robustness_study", "run",
            "segment_length_study", "strategy_params", "timing_table", "turn_after"]
