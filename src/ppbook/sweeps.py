@@ -3,9 +3,12 @@
 :func:`sweep` turns the seed's by-eye tuning of L, ``tolerancia_wp_replan`` and
 ``escala_npoints`` (section 5.10) into measurements: one simulated mission per grid point and
 scenario, one row per run in a tidy DataFrame. Runs go through any
-:class:`concurrent.futures.Executor` (a process pool by default, a dask.distributed
-``Client.get_executor()`` unchanged), and each finished run is written at once to an on-disk
-cache, so an interrupted sweep resumes where it stopped.
+:class:`concurrent.futures.Executor` (one process pool per Python process by default, a
+dask.distributed ``Client.get_executor()`` unchanged), submitted in batches, and each finished
+batch is written at once to an on-disk cache, so an interrupted sweep resumes where it stopped.
+The same engine (:func:`compute`) and a study-level cache (:func:`cached_study`) make the
+lessons' studies computed once and then read back, by every process and every Run All; every
+key holds the full parameters and a digest of ppbook's source, so a cache cannot go stale.
 
 >>> import ppbook as pp
 >>> df = pp.sweep({"lookahead": [0.2, 0.35]}, progress=False)
@@ -742,11 +745,15 @@ def _read_study(path: Path, key: str):
 
 
 def _write_study(path: Path, key: str, value) -> None:
+    """Pickle ``value`` to ``path`` atomically (a value that cannot be pickled is not cached)."""
     import pickle
 
     from .files import atomic_write
 
-    payload = pickle.dumps(value, protocol=pickle.HIGHEST_PROTOCOL)
+    try:
+        payload = pickle.dumps(value, protocol=pickle.HIGHEST_PROTOCOL)
+    except (pickle.PicklingError, TypeError, AttributeError):
+        return
     data = f"{key} {hashlib.sha256(payload).hexdigest()}\n".encode() + payload
     atomic_write(path, lambda tmp: tmp.write_bytes(data))
 
