@@ -1,6 +1,6 @@
 """The compute behind each notebook's findings, on a cold and on a warm study cache.
 
-Run: ``python benchmarks/bench_notebooks.py [--modules n03 n06 ...] [--notebook 06]``.
+Run: ``python benchmarks/bench_notebooks.py [--modules n03 n06 ...] [--notebook 06] [--cache DIR]``.
 
 For each lesson module ``ppbook.lessons.nXX_*`` a fresh Python process times ``findings()``
 (every study behind the notebook's verdicts) with ``PPBOOK_CACHE`` on a new temporary folder
@@ -67,12 +67,16 @@ def main(argv=None):
     args.add_argument("--modules", nargs="*", default=None,
                       help="module prefixes, e.g. n03 n06 (default: all nine)")
     args.add_argument("--notebook", default=None, help="also execute this notebook twice, e.g. 06")
+    args.add_argument("--cache", default=None,
+                      help="use this cache folder instead of a new one (kept; the first column is "
+                           "then the first call on it, not a cold one)")
     opts = args.parse_args(argv)
     modules = [m for m in MODULES if not opts.modules or any(m.startswith(p) for p in opts.modules)]
     total = {"cold": 0.0, "warm": 0.0}
     print(f"{'module':40s} {'cold [s]':>9s} {'warm [s]':>9s} {'cold/warm':>10s}  same verdicts")
     for module in modules:
-        with tempfile.TemporaryDirectory(prefix="bench-notebooks-") as cache:
+        with tempfile.TemporaryDirectory(prefix="bench-notebooks-") as fresh:
+            cache = opts.cache or fresh
             cold, v1 = findings_seconds(module, cache)
             warm, v2 = findings_seconds(module, cache)
         total["cold"] += cold
