@@ -632,7 +632,9 @@ def records(cases) -> list:
         root = default_cache_dir()
         tasks = [(k, study_key(_record, k), {"case": repr(k)}) for k in missing]
         results, _ = compute(_record, tasks, cache_dir=None if root is None else root / "cases")
-        _RECORDS.update(zip(missing, results))
+        _RECORDS.update((k, {name: math.nan if isinstance(v, float) and math.isnan(v) else v
+                             for name, v in r.items()})     # NaN read back is math.nan again,
+                        for k, r in zip(missing, results))  # as case_record writes it
     return [dict(_RECORDS[k]) for k in cases]
 
 
