@@ -312,6 +312,7 @@ def offset_response(lookahead=0.2, law="textbook", *, speed=BURGER_SPEED, offset
         measured=_measured_response(run, offset, speed, length - 3.0 * lookahead), run=run)
 
 
+@cached_study
 def law_table(lookaheads=(0.14, 0.2, 0.35, 0.7, 1.0), *, speed=BURGER_SPEED,
               target="continuous", offset=0.02):
     """Both laws over L: linear ζ, ωn, predicted vs simulated undershoot and settling, and the
@@ -460,6 +461,7 @@ def supply_table(lookaheads=SUPPLY_LOOKAHEADS, *, law="seed", path=None):
     return pd.DataFrame(rows)
 
 
+@cached_study
 def sequential_straight_table(lookaheads=(0.2, 1.0), *, offset=SEQUENTIAL_OFFSET, law="seed",
                               length=8.0):
     """The seed's 5.8 remark tested where it applies: the sequential design on a straight line
@@ -561,6 +563,7 @@ def end_of_path_table(lookaheads=(0.2, 0.5, 1.0, 1.5), *, law="seed", target="se
 # ------------------------------------------------------------------------------ §5.6: speed, saturation
 
 
+@cached_study
 def speed_table(speeds=(0.05, 0.1, 0.22), lookahead=0.2, *, target="continuous", path=None):
     """The seed's 5.6, the speed's influence: both laws at several speeds on the L path.
 
@@ -723,6 +726,7 @@ def delay_table(lookahead=0.14, delays=(0.0, 0.05, 0.1, 0.15, 0.2, 0.3), *, spee
     return pd.DataFrame(rows)
 
 
+@cached_study
 def lag_table(lookahead=0.2, fractions=(0.25, 0.5, 0.9, 0.95, 1.05, 1.2), *, speed=BURGER_SPEED,
               law="textbook", target="continuous", offset=0.02, dt=0.05):
     """First-order actuator lag τ = fraction·L/v: the predicted stability boundary against the
