@@ -25,6 +25,7 @@ seed (section 4.2.12)                       ppbook
 
 from __future__ import annotations
 
+import bisect
 import math
 from dataclasses import dataclass
 
@@ -150,11 +151,30 @@ def _kernel():
     if _SCAN is None:
         from numba import njit
 
+        global _beam_span
+        _beam_span = njit(cache=True)(_beam_span)
         _SCAN = njit(cache=True, fastmath=False)(_scan_py)
     return _SCAN
 
 
 _SCAN = None
+
+
+def _beam_span(ex, ey, dist, radius, yaw, n):
+    """Beam indices (first, last; last - first < n, wrapped mod n) that may meet a circle of
+    ``radius`` [m] whose centre is (ex, ey) [m] from the sensor, ``dist`` [m] away: its angular
+    extent seen from the sensor, widened by a beam either side; every beam when the sensor is
+    inside the circle."""
+    step = 2.0 * math.pi / n
+    if dist <= radius * (1.0 + 1e-9) + 1e-12:
+        return 0, n - 1
+    half = math.asin(radius / dist)
+    bearing = math.atan2(ey, ex) - yaw
+    first = int(math.floor((bearing - half) / step)) - 1
+    last = int(math.ceil((bearing + half) / step)) + 1
+    if last - first + 1 >= n:
+        return 0, n - 1
+    return first, last
 
 
 def _scan_py(x, y, yaw, occupied, skip, res, ox, oy, oyaw, boxes, circles, n, rmin, rmax, out,
@@ -167,14 +187,19 @@ def _scan_py(x, y, yaw, occupied, skip, res, ox, oy, oyaw, boxes, circles, n, rm
     jump from each cell without meeting a wall (the distance transform less √2, see
     :class:`Lidar`); ``boxes`` rows (cx, cy, hx, hy, yaw), ``circles`` rows (cx, cy, r). Between
     jumps the grid walk is Amanatides & Woo's: it visits every cell a ray crosses, in order, so
-    the first occupied one is the exact hit.
+    the first occupied one is the exact hit. Each obstacle is then tested only on the beams
+    that may meet its bounding circle (:func:`_beam_span`), and not at all when it lies wholly
+    beyond ``rmax``; per beam the nearest hit wins (the map's wall, then the boxes and the
+    circles in their order, on a tie).
     """
     rows, cols = occupied.shape
     co, so = math.cos(oyaw), math.sin(oyaw)
     gx, gy = co * (x - ox) + so * (y - oy), -so * (x - ox) + co * (y - oy)   # metres, map frame
+    dirs = np.empty((n, 2))
     for i in range(n):
         a = yaw + i * (2.0 * math.pi / n)
         dxw, dyw = math.cos(a), math.sin(a)
+        dirs[i, 0], dirs[i, 1] = dxw, dyw
         best = math.inf
         what = 0
         # --- static map
@@ -232,11 +257,21 @@ def _scan_py(x, y, yaw, occupied, skip, res, ox, oy, oyaw, boxes, circles, n, rm
                     t = t_r
                     t_r += t_dr
                     row += step_r
-        # --- boxes (slab test in the box frame)
-        for b in range(boxes.shape[0]):
-            bx, by, hx, hy, byaw = boxes[b, 0], boxes[b, 1], boxes[b, 2], boxes[b, 3], boxes[b, 4]
-            cb, sb = math.cos(byaw), math.sin(byaw)
-            px, py = cb * (x - bx) + sb * (y - by), -sb * (x - bx) + cb * (y - by)
+        out[i] = best
+        kind[i] = what
+    # --- boxes (slab test in the box frame)
+    for b in range(boxes.shape[0]):
+        bx, by, hx, hy, byaw = boxes[b, 0], boxes[b, 1], boxes[b, 2], boxes[b, 3], boxes[b, 4]
+        ex, ey = bx - x, by - y
+        dist, radius = math.sqrt(ex * ex + ey * ey), math.sqrt(hx * hx + hy * hy)
+        if dist - radius > rmax * (1.0 + 1e-9) + 1e-9:           # wholly out of range
+            continue
+        cb, sb = math.cos(byaw), math.sin(byaw)
+        px, py = cb * (x - bx) + sb * (y - by), -sb * (x - bx) + cb * (y - by)
+        first, last = _beam_span(ex, ey, dist, radius, yaw, n)
+        for j in range(first, last + 1):
+            i = j % n
+            dxw, dyw = dirs[i, 0], dirs[i, 1]
             ux, uy = cb * dxw + sb * dyw, -sb * dxw + cb * dyw
             t0, t1 = -math.inf, math.inf
             hit = True
@@ -252,23 +287,34 @@ def _scan_py(x, y, yaw, occupied, skip, res, ox, oy, oyaw, boxes, circles, n, rm
                 t0, t1 = max(t0, min(ta, tb)), min(t1, max(ta, tb))
             if hit and t0 <= t1 and t1 >= 0.0:
                 d = max(t0, 0.0)
-                if d < best:
-                    best, what = d, 2
-        # --- cylinders
-        for c in range(circles.shape[0]):
-            qx, qy = x - circles[c, 0], y - circles[c, 1]
-            b2 = qx * dxw + qy * dyw
-            cc = qx * qx + qy * qy - circles[c, 2] * circles[c, 2]
+                if d < out[i]:
+                    out[i], kind[i] = d, 2
+    # --- cylinders
+    for c in range(circles.shape[0]):
+        qx, qy = x - circles[c, 0], y - circles[c, 1]
+        radius = circles[c, 2]
+        dist = math.sqrt(qx * qx + qy * qy)
+        if dist - radius > rmax * (1.0 + 1e-9) + 1e-9:
+            continue
+        first, last = _beam_span(-qx, -qy, dist, radius, yaw, n)
+        for j in range(first, last + 1):
+            i = j % n
+            b2 = qx * dirs[i, 0] + qy * dirs[i, 1]
+            cc = qx * qx + qy * qy - radius * radius
             disc = b2 * b2 - cc
             if disc >= 0.0:
                 root = math.sqrt(disc)
                 t0, t1 = -b2 - root, -b2 + root
                 if t1 >= 0.0:
                     d = max(t0, 0.0)
-                    if d < best:
-                        best, what = d, 2
-        out[i] = math.inf if best > rmax else (math.nan if best < rmin else best)
-        kind[i] = what if best <= rmax else 0
+                    if d < out[i]:
+                        out[i], kind[i] = d, 2
+    for i in range(n):
+        best = out[i]
+        if best > rmax:
+            out[i], kind[i] = math.inf, 0
+        elif best < rmin:
+            out[i] = math.nan
 
 
 _EMPTY_GRID = np.zeros((0, 0), dtype=np.uint8)
@@ -329,16 +375,17 @@ class Lidar:
         self._kernel = _kernel() if compiled else _scan_py
         self._rng = np.random.default_rng(self.params.lidar_seed)
         self._arrays = {}
-        self._no_boxes, self._no_circles = obstacle_arrays(())
+        # the distinct appearance times: how many have passed tells which obstacles are present
+        self._appear = sorted({o.appear_at for o in self.obstacles if o.appear_at is not None})
         self.labels = np.zeros(self.params.lidar_beams, dtype=np.uint8)
 
     def _present(self, t):
-        if not self.obstacles:
-            return self._no_boxes, self._no_circles
-        key = tuple(o.present(t) for o in self.obstacles)
-        if key not in self._arrays:
-            self._arrays[key] = obstacle_arrays(self.obstacles, t)
-        return self._arrays[key]
+        """(boxes, circles) arrays of the obstacles present at ``t`` [s], built once per set."""
+        key = bisect.bisect_right(self._appear, t)
+        arrays = self._arrays.get(key)
+        if arrays is None:
+            arrays = self._arrays[key] = obstacle_arrays(self.obstacles, t)
+        return arrays
 
     def scan(self, pose, t: float = math.inf) -> np.ndarray:
         """Ranges (n,) [m] seen from ``pose`` = (x, y, yaw) at time ``t`` [s]."""

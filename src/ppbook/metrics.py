@@ -7,6 +7,7 @@ Everything here is vectorised over the whole log. Collisions and clearance are t
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 
@@ -16,13 +17,46 @@ from .geometry import polyline_length
 W_ZERO = 0.01
 
 
-def cross_track(points, path, *, spacing: float = 0.02) -> np.ndarray:
-    """Distance (m,) [m] from each point (m, 2) to the polyline ``path`` (n, 2).
+class PathProjection(NamedTuple):
+    """Points projected once onto a polyline, for every metric that needs it
+    (:func:`project_onto_path`)."""
 
-    A cKDTree on the path densified to ``spacing`` [m] proposes the 4 nearest samples; the
-    exact point-to-segment distance is then taken over their segments and the neighbours of
-    those, so the result equals :func:`ppbook.geometry.point_to_polyline_distance` in
-    O(m log n) instead of O(m·n).
+    distance: np.ndarray
+    """Exact distance (m,) [m] from each point to the polyline (the cross-track error)."""
+    progress: np.ndarray
+    """Arc length (m,) [m] of each point's nearest path sample (1 cm apart)."""
+    offset: np.ndarray
+    """Signed distance (m,) [m] to that sample, positive on the path's left."""
+
+
+def _samples(q, spacing):
+    """The polyline ``q`` (n, 2) sampled every ``spacing`` [m] or less, zero-length segments
+    skipped: points (S, 2), segment index into ``q`` (S,), arc length (S,), unit tangent (S, 2)."""
+    d = np.diff(q, axis=0)
+    seg = np.hypot(d[:, 0], d[:, 1])
+    keep = np.flatnonzero(seg > 0)
+    if len(keep) == 0:
+        return q[:1], np.zeros(1, dtype=int), np.zeros(1), np.array([[1.0, 0.0]])
+    a, d, seg = q[:-1][keep], d[keep], seg[keep]
+    pieces = np.maximum(1, np.ceil(seg / spacing).astype(int))
+    which = np.repeat(np.arange(len(seg)), pieces)
+    frac = (np.arange(len(which)) - np.repeat(np.cumsum(pieces) - pieces, pieces)) / np.repeat(
+        pieces, pieces)
+    points = a[which] + frac[:, None] * d[which]
+    cum = np.concatenate([[0.0], np.cumsum(seg)])
+    s = cum[which] + frac * seg[which]
+    tangent = d[which] / seg[which, None]
+    return (np.vstack([points, q[-1:]]), np.append(keep[which], keep[-1]), np.append(s, cum[-1]),
+            np.vstack([tangent, tangent[-1:]]))
+
+
+def project_onto_path(points, path, *, spacing: float = 0.01, neighbours: int = 8) -> PathProjection:
+    """Project points (m, 2) onto the polyline ``path`` (n, 2) with one k-d tree.
+
+    The path is sampled every ``spacing`` [m]; the nearest sample gives the arc length and the
+    signed offset, and the ``neighbours`` nearest samples propose segments whose exact
+    point-to-segment distances (with those of their neighbour segments) give the distance, so
+    it equals :func:`ppbook.geometry.point_to_polyline_distance` in O(m log n) instead of O(m·n).
 
     Parameters
     ----------
@@ -31,28 +65,34 @@ def cross_track(points, path, *, spacing: float = 0.02) -> np.ndarray:
     path : array_like (n, 2)
         The polyline [m]; one point gives the distance to that point.
     spacing : float
-        Densification step [m] of the k-d tree's samples along the path.
+        Step [m] of the samples along the path.
+    neighbours : int
+        Samples per point whose segments are measured exactly.
 
-    >>> float(cross_track([[0.5, 0.3]], [[0, 0], [1, 0]])[0])
-    0.3
+    Returns
+    -------
+    PathProjection
+        ``distance``, ``progress`` and ``offset`` [m], one of each per point.
+
+    >>> r = project_onto_path([[0.5, 0.3]], [[0, 0], [1, 0]])
+    >>> float(r.distance[0]), float(r.progress[0]), float(r.offset[0])
+    (0.3, 0.5, 0.3)
     """
     from scipy.spatial import cKDTree
 
     p = np.atleast_2d(np.asarray(points, dtype=float))
     q = np.asarray(path, dtype=float)
+    samples, seg_of, s, tangent = _samples(q, spacing)
+    k = min(neighbours, len(samples))
+    dist, idx = cKDTree(samples).query(p, k=k)
+    dist, idx = dist.reshape(len(p), k), idx.reshape(len(p), k)
+    near, dnear = idx[:, 0], dist[:, 0]
+    off = p - samples[near]
+    side = np.sign(tangent[near, 0] * off[:, 1] - tangent[near, 1] * off[:, 0])
+    offset = np.where(side == 0, 1.0, side) * dnear
     if len(q) == 1:
-        return np.hypot(*(p - q[0]).T)
+        return PathProjection(np.hypot(*(p - q[0]).T), s[near], offset)
     a, b = q[:-1], q[1:]
-    seg_len = np.hypot(*(b - a).T)
-    pieces = np.maximum(1, np.ceil(seg_len / spacing).astype(int))
-    seg_of = np.repeat(np.arange(len(a)), pieces)
-    frac = (np.arange(len(seg_of)) - np.repeat(np.cumsum(pieces) - pieces, pieces)) / np.repeat(
-        pieces, pieces)
-    samples = np.vstack([a[seg_of] + frac[:, None] * (b - a)[seg_of], q[-1:]])
-    seg_of = np.append(seg_of, len(a) - 1)
-    k = min(4, len(samples))
-    _, idx = cKDTree(samples).query(p, k=k)
-    idx = idx.reshape(len(p), k)
     cand = seg_of[idx]
     cand = np.concatenate([cand - 1, cand, cand + 1], axis=1).clip(0, len(a) - 1)
     sa, sb = a[cand], b[cand]                              # (m, 3k, 2)
@@ -61,7 +101,26 @@ def cross_track(points, path, *, spacing: float = 0.02) -> np.ndarray:
     ap = p[:, None, :] - sa
     t = np.clip(np.einsum("mkj,mkj->mk", ap, ab) / np.where(ab2 > 0, ab2, 1.0), 0.0, 1.0)
     d = np.hypot(*(ap - t[..., None] * ab).transpose(2, 0, 1))
-    return d.min(axis=1)
+    return PathProjection(d.min(axis=1), s[near], offset)
+
+
+def cross_track(points, path, *, spacing: float = 0.01) -> np.ndarray:
+    """Distance (m,) [m] from each point (m, 2) to the polyline ``path`` (n, 2): the
+    ``distance`` of :func:`project_onto_path`.
+
+    Parameters
+    ----------
+    points : array_like (m, 2) or (2,)
+        Points [m], e.g. a run's logged (x, y).
+    path : array_like (n, 2)
+        The polyline [m]; one point gives the distance to that point.
+    spacing : float
+        Step [m] of the k-d tree's samples along the path.
+
+    >>> float(cross_track([[0.5, 0.3]], [[0, 0], [1, 0]])[0])
+    0.3
+    """
+    return project_onto_path(points, path, spacing=spacing).distance
 
 
 def sign_reversals(w, threshold: float = W_ZERO) -> int:
@@ -83,12 +142,13 @@ def sign_reversals(w, threshold: float = W_ZERO) -> int:
 
 
 def run_metrics(log, path, stop_reason, *, dt, world=None, segments=None, events=None) -> dict:
-    """The metrics dict of a run (keys below), all from the log in one vectorised pass.
+    """The metrics dict of a run (keys below), all from the log's columns in one vectorised pass.
 
     Parameters
     ----------
-    log : pandas.DataFrame
-        The run's log (:class:`ppbook.sim.Run`).
+    log : pandas.DataFrame or mapping of column name -> array
+        The run's log (:class:`ppbook.sim.Run`), or its columns as arrays (what the loop
+        records: no DataFrame is needed).
     path : array (N, 2)
         The original local waypoints; the goal is its last point.
     stop_reason : str
@@ -100,8 +160,8 @@ def run_metrics(log, path, stop_reason, *, dt, world=None, segments=None, events
     segments : list of arrays, optional
         The polylines the controller was given (the original path and each appended segment);
         cross-track errors are measured to the nearest of them. Default: ``[path]``.
-    events : pandas.DataFrame, optional
-        The replanner's events (counts of diversions and rejoins).
+    events : pandas.DataFrame or mapping, optional
+        The replanner's events, with an ``event`` column (counts of diversions and rejoins).
 
     Keys: reached_goal (bool), collided (bool), stop_reason, time_to_goal [s] (nan unless the
     goal was reached), rms_cross_track and max_cross_track [m] (true pose against the commanded
@@ -110,21 +170,23 @@ def run_metrics(log, path, stop_reason, *, dt, world=None, segments=None, events
     saturated_fraction (share of controlled ticks whose command was clipped), w_sign_reversals
     (of the commanded w, |w| >= 0.01 rad/s), path_length_driven [m], control_effort ∫w²dt
     [rad²/s], final_goal_distance [m], duration [s], ticks, replans (mode-1 diversions or re-plans),
-    obstacles_avoided (rejoins of the original path).
+    obstacles_avoided (rejoins of the original path). The trajectory is projected onto ``path``
+    once (:func:`project_onto_path`) for the cross-track errors and the motion metrics.
     """
-    xy = log[["x", "y"]].to_numpy()
-    ct_original = cross_track(xy, path)
+    xy = np.column_stack([np.asarray(log["x"], dtype=float), np.asarray(log["y"], dtype=float)])
+    projection = project_onto_path(xy, path)
+    ct_original = projection.distance
     ct = ct_original
     for seg in (segments or [])[1:]:
         ct = np.minimum(ct, cross_track(xy, seg))
-    stop = log["stop"].to_numpy()
+    stop = np.asarray(log["stop"], dtype=bool)
     controlled = ~stop
-    w = log["w"].to_numpy()
-    t = log["t"].to_numpy()
+    w = np.asarray(log["w"], dtype=float)
+    t = np.asarray(log["t"], dtype=float)
     goal = stop_reason == "goal"
     end = np.asarray(path, dtype=float)[-1]
     has_walls = world is not None and (world.static is not None or world.obstacles)
-    kinds = events["event"].to_numpy() if events is not None and len(events) else np.array([])
+    kinds = np.asarray(events["event"]) if events is not None and len(events) else np.array([])
     return {
         "reached_goal": bool(goal),
         "collided": stop_reason == "collision",
@@ -134,7 +196,7 @@ def run_metrics(log, path, stop_reason, *, dt, world=None, segments=None, events
         "max_cross_track": float(ct.max()),
         "max_deviation_original": float(ct_original.max()),
         "min_clearance": float(world.clearance(xy, t).min()) if has_walls else math.nan,
-        "saturated_fraction": (float(np.mean(log["saturated"].to_numpy()[controlled]))
+        "saturated_fraction": (float(np.mean(np.asarray(log["saturated"], dtype=bool)[controlled]))
                                if controlled.any() else 0.0),
         "w_sign_reversals": sign_reversals(w[controlled]),
         "path_length_driven": polyline_length(xy),
@@ -144,12 +206,13 @@ def run_metrics(log, path, stop_reason, *, dt, world=None, segments=None, events
         "ticks": int(len(t)),
         "replans": int(np.count_nonzero((kinds == "mode1") | (kinds == "replanned"))),
         "obstacles_avoided": int(np.count_nonzero(kinds == "rejoined")),
-        **_motion_metrics(log, path),   # oscillation, loops, stagnation, past the goal (notebook 06)
+        # oscillation, loops, stagnation, past the goal (notebook 06)
+        **_motion_metrics(log, path, projection),
     }
 
 
-def _motion_metrics(log, path) -> dict:
+def _motion_metrics(log, path, projection) -> dict:
     """The parameter studies' metrics (:func:`ppbook.motion_metrics.motion_metrics`)."""
     from .motion_metrics import motion_metrics
 
-    return motion_metrics(log, path)
+    return motion_metrics(log, path, projection=projection)

@@ -26,33 +26,12 @@ STAGNATION_S = 5.0
 LOBE_DEADBAND = 0.002
 
 
-def _samples(path, spacing=0.01):
-    """Path densified to ``spacing`` [m]: points (S, 2), arc length (S,), unit tangent (S, 2)."""
-    q = np.asarray(path, dtype=float)
-    d = np.diff(q, axis=0)
-    seg = np.hypot(d[:, 0], d[:, 1])
-    keep = seg > 0
-    a, d, seg = q[:-1][keep], d[keep], seg[keep]
-    if len(seg) == 0:
-        return q[:1], np.zeros(1), np.array([[1.0, 0.0]])
-    pieces = np.maximum(1, np.ceil(seg / spacing).astype(int))
-    which = np.repeat(np.arange(len(seg)), pieces)
-    frac = (np.arange(len(which)) - np.repeat(np.cumsum(pieces) - pieces, pieces)) / np.repeat(
-        pieces, pieces)
-    points = a[which] + frac[:, None] * d[which]
-    cum = np.concatenate([[0.0], np.cumsum(seg)])
-    s = cum[which] + frac * seg[which]
-    tangent = d[which] / seg[which, None]
-    end = q[-1:]
-    return (np.vstack([points, end]), np.append(s, cum[-1]),
-            np.vstack([tangent, tangent[-1:]]))
-
-
 def path_projection(points, path):
     """Arc length [m] of each point's nearest path sample and its signed offset [m] (left +).
 
     The path is densified to 1 cm; the sign is that of the cross product of the local tangent
-    with the point's offset (positive on the path's left, as the robot frame's y).
+    with the point's offset (positive on the path's left, as the robot frame's y). The
+    ``progress`` and ``offset`` of :func:`ppbook.metrics.project_onto_path`.
 
     Parameters
     ----------
@@ -68,14 +47,10 @@ def path_projection(points, path):
     offset : array (N,)
         Signed distance [m] to that sample (left of the path +).
     """
-    from scipy.spatial import cKDTree
+    from .metrics import project_onto_path
 
-    p = np.atleast_2d(np.asarray(points, dtype=float))
-    samples, s, tangent = _samples(path)
-    dist, idx = cKDTree(samples).query(p)
-    off = p - samples[idx]
-    side = np.sign(tangent[idx, 0] * off[:, 1] - tangent[idx, 1] * off[:, 0])
-    return s[idx], np.where(side == 0, 1.0, side) * dist
+    projection = project_onto_path(points, path)
+    return projection.progress, projection.offset
 
 
 def reversals_per_metre(reversals: int, driven: float) -> float:
@@ -182,8 +157,10 @@ def longest_stall(t, progress, moving=None, eps: float = PROGRESS_EPS) -> float:
     if len(t) < 2:
         return 0.0
     longest, anchor = 0.0, 0
+    rises = (np.flatnonzero(np.diff(best) > 0) + 1).tolist()
+    t, best = t.tolist(), best.tolist()          # Python floats: the same IEEE sums, faster
     # anchor: first tick of the current stall; a stall ends when progress exceeds anchor + eps
-    for k in np.flatnonzero(np.diff(best) > 0) + 1:
+    for k in rises:
         if best[k] - best[anchor] >= eps:
             longest = max(longest, t[k] - t[anchor])
             anchor = k
@@ -212,7 +189,7 @@ def past_goal(xy_final, path) -> float:
     return round(float(np.dot(np.asarray(xy_final, dtype=float) - q[-1], u)), 12)
 
 
-def motion_metrics(log, path) -> dict:
+def motion_metrics(log, path, *, projection=None) -> dict:
     """The studies' metrics of one run (keys below); :func:`ppbook.metrics.run_metrics` adds them.
 
     w_reversals_per_m [1/m] (ω sign reversals per metre driven), overshoot [m]
@@ -223,11 +200,14 @@ def motion_metrics(log, path) -> dict:
 
     Parameters
     ----------
-    log : pandas.DataFrame
-        A run's log (:attr:`ppbook.Run.log`): columns ``t`` [s], ``x``, ``y`` [m], ``yaw``
-        [rad], ``w`` [rad/s], ``stop`` and ``target_index``.
+    log : pandas.DataFrame or mapping of column name -> array
+        A run's log (:attr:`ppbook.Run.log`) or its columns: ``t`` [s], ``x``, ``y`` [m],
+        ``yaw`` [rad], ``w`` [rad/s], ``stop`` and ``target_index``.
     path : array (M, 2)
         The local path's waypoints (x, y) [m] the run tracked.
+    projection : ppbook.metrics.PathProjection, optional
+        The log's (x, y) already projected onto ``path`` (:func:`ppbook.metrics.project_onto_path`;
+        :func:`ppbook.metrics.run_metrics` shares its own); computed here when None.
 
     Returns
     -------
@@ -235,13 +215,15 @@ def motion_metrics(log, path) -> dict:
         The metrics named above.
     """
     from .geometry import polyline_length
-    from .metrics import sign_reversals
+    from .metrics import project_onto_path, sign_reversals
 
-    xy = log[["x", "y"]].to_numpy()
-    stop = log["stop"].to_numpy()
-    t = log["t"].to_numpy()
-    reversals = sign_reversals(log["w"].to_numpy()[~stop])
-    progress, signed = path_projection(xy, path)
+    xy = np.column_stack([np.asarray(log["x"], dtype=float), np.asarray(log["y"], dtype=float)])
+    stop = np.asarray(log["stop"], dtype=bool)
+    t = np.asarray(log["t"], dtype=float)
+    reversals = sign_reversals(np.asarray(log["w"], dtype=float)[~stop])
+    if projection is None:
+        projection = project_onto_path(xy, path)
+    progress, signed = projection.progress, projection.offset
     stall = longest_stall(t, progress, ~stop)
     if stop.any():
         after = xy[int(np.argmax(stop)):]
@@ -251,8 +233,8 @@ def motion_metrics(log, path) -> dict:
     return {
         "w_reversals_per_m": reversals_per_metre(reversals, polyline_length(xy)),
         "overshoot": overshoot(signed[~stop]),
-        "loops": loops_per_target(log["target_index"].to_numpy()[~stop],
-                                  log["yaw"].to_numpy()[~stop]),
+        "loops": loops_per_target(np.asarray(log["target_index"])[~stop],
+                                  np.asarray(log["yaw"], dtype=float)[~stop]),
         "stagnation_time": stall,
         "stagnated": bool(stall >= STAGNATION_S),
         "stop_travel": travel,

@@ -67,14 +67,88 @@ class Sensing(NamedTuple):
 COLUMNS = Tick._fields
 _INT_COLUMNS = ("target_index", "mode", "return_index")
 _BOOL_COLUMNS = ("replan", "stop", "saturated")
-#: every stop reason: the loop's own and the replanner's (:data:`ppbook.replanner.REPLANNER_STOPS`)
-STOP_REASONS = ("goal", "time_limit", "collision", "left_map", "safety_stop", *REPLANNER_STOPS,
+#: stop reasons of a robot that halted in front of an obstacle: the collision monitor's and the
+#: replanner's (:data:`ppbook.replanner.REPLANNER_STOPS`)
+OBSTACLE_STOPS = ("safety_stop", *REPLANNER_STOPS)
+#: every stop reason of a run (``Run.metrics["stop_reason"]``), the one list: the loop's own
+#: (``stagnated``: see ``stagnation_stop`` of :class:`ppbook.config.SimParams`) and
+#: :data:`OBSTACLE_STOPS`
+STOP_REASONS = ("goal", "time_limit", "stagnated", "collision", "left_map", *OBSTACLE_STOPS,
                 "start_blocked")
 #: columns of Run.events (the replanner's decisions)
 EVENT_COLUMNS = ("t", "event", "mode", "angle_deg", "window_center_deg", "window_half_deg", "x",
                  "y", "return_index", "detail")
 #: stop reasons after which the drive still coasts to rest (and may still collide)
-_SOFT_STOPS = ("goal", "safety_stop", *REPLANNER_STOPS)
+_SOFT_STOPS = ("goal", *OBSTACLE_STOPS)
+
+
+class _Table:
+    """A table as the loop recorded it (numpy columns, or dict rows), until its DataFrame is needed.
+
+    ``table[name]`` is one column as an array (what the metrics read: no pandas);
+    :meth:`frame` builds the DataFrame (:class:`Run` does, once, when it is first read).
+    """
+
+    __slots__ = ("names", "columns", "rows")
+
+    def __init__(self, names, *, columns=None, rows=None):
+        self.names, self.columns, self.rows = tuple(names), columns, rows
+
+    def __len__(self):
+        return len(self.rows) if self.columns is None else len(self.columns[self.names[0]])
+
+    def __getitem__(self, name):
+        if self.columns is not None:
+            return self.columns[name]
+        return np.array([row.get(name) for row in self.rows])
+
+    def frame(self):
+        """The pandas DataFrame of the table."""
+        import pandas as pd
+
+        if self.columns is None:
+            return pd.DataFrame(self.rows, columns=list(self.names))
+        return pd.DataFrame(self.columns, columns=list(self.names))
+
+
+class _Lazy:
+    """A :class:`Run` field that may hold a :class:`_Table`: reading it gives the table's
+    DataFrame, built on the first read and kept (in the instance's ``_<name>``)."""
+
+    def __init__(self, default=None, *, required=False):
+        self.default, self.required = default, required
+
+    def __set_name__(self, owner, name):
+        self.slot = "_" + name
+
+    def __get__(self, run, owner=None):
+        if run is None:
+            if self.required:                 # the dataclass then gives the field no default
+                raise AttributeError(self.slot[1:])
+            return self
+        value = run.__dict__[self.slot]
+        if isinstance(value, _Table):
+            value = run.__dict__[self.slot] = value.frame()
+        return value
+
+    def __set__(self, run, value):
+        # a dataclass passes the field's default, this descriptor, when the field is not given
+        run.__dict__[self.slot] = self.default if value is self else value
+
+
+def _record(flat):
+    """The loop's flat per-tick values -> a :class:`_Table` of the log's numpy columns."""
+    block = np.array(flat, dtype=float).reshape(-1, len(COLUMNS)).T    # one float block
+    columns = {}
+    for name, values in zip(COLUMNS, block):
+        if name in _INT_COLUMNS:
+            values = values.astype(np.int64)
+        elif name in _BOOL_COLUMNS:
+            values = values.astype(bool)
+        else:
+            values = np.ascontiguousarray(values)
+        columns[name] = values
+    return _Table(COLUMNS, columns=columns)
 
 
 @dataclass(frozen=True, eq=False)
@@ -124,7 +198,7 @@ class Run:
         ``sighted``: the obstruction point), the return index, and a note.
     """
 
-    log: object
+    log: object = _Lazy(required=True)
     metrics: dict
     params: object
     path: np.ndarray
@@ -137,7 +211,7 @@ class Run:
     local_waypoints: np.ndarray | None = field(default=None, repr=False)
     segments: tuple = ()
     scans: np.ndarray | None = field(default=None, repr=False)
-    events: object = field(default=None, repr=False)
+    events: object = field(default=_Lazy(), repr=False)
     costmap: object = field(default=None, repr=False)
 
     @property
@@ -395,27 +469,20 @@ def simulate(path, *, start_pose=None, controller=None, gridmap=None, obstacles=
         monitor = CollisionMonitor(p.replanner, robot, p.lidar) if p.replanner.collision_monitor else None
         sensing = Sensing(lidar, planner, monitor)
     speeds = (speed, min(speed, p.pure_pursuit.speed_replan))
-    rows, reason, scans, chunks = _loop(ctrl, start, robot, dt, time_limit, world, sensing, speeds,
+    flat, reason, scans, chunks = _loop(ctrl, start, robot, dt, time_limit, world, sensing, speeds,
                                         p.pure_pursuit.release_passed_target)
-    import pandas as pd
-
     from .metrics import run_metrics
 
-    df = pd.DataFrame(np.array(rows, dtype=float), columns=COLUMNS)   # one float block, then cast
-    for c in _INT_COLUMNS:
-        df[c] = df[c].astype(np.int64)
-    for c in _BOOL_COLUMNS:
-        df[c] = df[c].astype(bool)
+    log = _record(flat)
     vector = np.vstack([local, *chunks]) if chunks else local
     spans, first = [], len(local)
     for c in chunks:
         spans.append((first, first + len(c) - 1))
         first += len(c)
-    events = pd.DataFrame(sensing.planner.events if sensing is not None else [],
-                          columns=EVENT_COLUMNS)
-    metrics = run_metrics(df, local, reason, dt=dt, world=world,
+    events = _Table(EVENT_COLUMNS, rows=list(sensing.planner.events) if sensing is not None else [])
+    metrics = run_metrics(log, local, reason, dt=dt, world=world,
                           segments=[local, *chunks], events=events)
-    return Run(log=df, metrics=metrics, params=p, path=local, waypoints=waypoints,
+    return Run(log=log, metrics=metrics, params=p, path=local, waypoints=waypoints,
                controller=controller if user_fn is None else getattr(user_fn, "__name__", "custom"),
                start_pose=start, time_limit=time_limit, gridmap=gridmap,
                obstacles=obstacles, local_waypoints=vector, segments=tuple(spans),
@@ -432,10 +499,11 @@ def _plan_costmap(path):
 
 
 def _loop(ctrl, start, robot, dt, time_limit, world, sensing, speeds, release_rule):
-    """The per-tick loop; returns (rows, stop_reason, scans or None, appended chunks).
+    """The per-tick loop; returns (flat values, stop_reason, scans or None, appended chunks).
 
     ``ctrl`` is any :class:`ppbook.controllers.Controller`; ``sensing`` a :class:`Sensing`
     record (None without the replanner); ``speeds`` the cruise speeds (normal, replanning).
+    The log is recorded as one flat list, :data:`COLUMNS` values a tick (:func:`_record`).
 
     Per tick: collision and map checks, then (with the replanner) a scan, the replanner's
     update applied to the controller, the controller's command, the collision monitor, the
@@ -453,20 +521,22 @@ def _loop(ctrl, start, robot, dt, time_limit, world, sensing, speeds, release_ru
     if noisy:
         noise = np.random.default_rng(robot.seed).standard_normal((n_max, 2)).tolist()
     checks = world.static is not None or bool(world.obstacles)
+    checked = frozenset((*_SOFT_STOPS, "time_limit"))    # reasons under which checks go on
     lidar, planner, monitor = sensing if sensing is not None else Sensing(None, None)
     scans = [] if lidar else None
     observe = getattr(ctrl, "observe", None)     # a user's controller sees each scan
     chunks = []
     ctrl.configure(speed=speeds[0], release_passed=release_rule == "always")
+    step = ctrl.step
     mode, replanning, return_index = 0, False, -1
     va = wa = 0.0
-    rows = []
-    append = rows.append
+    flat = []
+    record = flat.extend
     reason = "time_limit"
     stopped = False
     for k in range(n_max):
         t = k * dt
-        if checks and reason in _SOFT_STOPS + ("time_limit",):
+        if checks and reason in checked:
             if not world.inside(x, y):
                 reason, stopped = "left_map", True
             elif world.collides(x, y, yaw, t):
@@ -491,7 +561,7 @@ def _loop(ctrl, start, robot, dt, time_limit, world, sensing, speeds, release_ru
             if upd.stop is not None:
                 reason, stopped = upd.stop, True
         if not stopped:
-            v, w = ctrl.step(ox, oy, oyaw)
+            v, w = step(ox, oy, oyaw)
             if ctrl.goal_reached:
                 reason, stopped = "goal", True
             elif monitor is not None and monitor.triggered(ranges, v):
@@ -510,9 +580,9 @@ def _loop(ctrl, start, robot, dt, time_limit, world, sensing, speeds, release_ru
             va_cmd, wa_cmd = v, w
         va += alpha * (va_cmd - va)
         wa += alpha * (wa_cmd - wa)
-        append(Tick(t, x, y, yaw, v, w, va, wa, ctrl.target_index, ctrl.target_x, ctrl.target_y,
-                    ctrl.dy, ctrl.lookahead, mode, replanning, return_index, stopped, sat,
-                    ox, oy, oyaw))
+        record((t, x, y, yaw, v, w, va, wa, ctrl.target_index, ctrl.target_x, ctrl.target_y,
+                ctrl.dy, ctrl.lookahead, mode, replanning, return_index, stopped, sat,
+                ox, oy, oyaw))
         if stopped and (reason not in _SOFT_STOPS or (abs(va) < 1e-3 and abs(wa) < 1e-3
                                                       and not any(c != (0.0, 0.0) for c in queue))):
             break
@@ -526,4 +596,4 @@ def _loop(ctrl, start, robot, dt, time_limit, world, sensing, speeds, release_ru
         else:
             ox, oy, oyaw = nx, ny, nyaw
         x, y, yaw = nx, ny, nyaw
-    return rows, reason, scans, chunks
+    return flat, reason, scans, chunks

@@ -31,6 +31,8 @@ from .errors import ParameterError, finite_numbers, is_finite_number, require
 
 #: occupancy values >= this count as obstacles (costmap_2d's lethal_cost_threshold, as the planner)
 OCCUPIED = 100
+#: slack [m] of :meth:`World.collides`' culling of far obstacles (chosen again every half of it)
+NEAR_MARGIN = 0.5
 
 
 def _point(value, name) -> tuple[float, float]:
@@ -375,6 +377,10 @@ class World:
         self.robot = robot if robot is not None else RobotParams()
         self.footprint = Footprint(self.robot)
         self.static = static_map(gridmap) if gridmap is not None else None
+        ob = self.obstacles
+        self._centres = np.array([o.center for o in ob], dtype=float).reshape(-1, 2)
+        self._reach = np.array([self.footprint.radius + o.bounding_radius for o in ob])
+        self._anchor, self._near = None, ()
 
     def present(self, t: float) -> tuple:
         """The obstacles that exist at time ``t`` [s]."""
@@ -388,7 +394,26 @@ class World:
         """Whether the footprint at (x, y, yaw) touches a wall or an obstacle present at ``t`` [s]."""
         if self.static is not None and self.static.collides(x, y, yaw, self.footprint):
             return True
-        return any(self.footprint.touches(ob, x, y, yaw) for ob in self.obstacles if ob.present(t))
+        if not self.obstacles:
+            return False
+        return any(self.footprint.touches(ob, x, y, yaw) for ob in self._nearby(x, y)
+                   if ob.present(t))
+
+    def _nearby(self, x, y) -> tuple:
+        """The obstacles whose bounding circle may reach the footprint at (x, y), in their order.
+
+        They are those within the footprint's and their own bounding radii plus
+        :data:`NEAR_MARGIN` of an anchor point, chosen again (vectorised) once (x, y) is more
+        than half that margin from it: the robot moves millimetres a tick, so most ticks test
+        no obstacle at all, and no obstacle the exact test could find touching is left out.
+        """
+        a = self._anchor
+        if a is None or math.hypot(x - a[0], y - a[1]) > 0.5 * NEAR_MARGIN:
+            self._anchor = (x, y)
+            d = np.hypot(self._centres[:, 0] - x, self._centres[:, 1] - y)
+            self._near = tuple(self.obstacles[k] for k in
+                               np.flatnonzero(d <= self._reach + NEAR_MARGIN))
+        return self._near
 
     def clearance(self, points, t=None) -> np.ndarray:
         """Distance (m,) [m] from world points (m, 2) to the nearest wall cell or obstacle.
