@@ -40,13 +40,19 @@ class SimParams:
     ----------
     dt : float
         Control period [s]; the seed's ``rospy.Rate(20)`` gives 0.05.
+    stagnation_stop : float
+        End a run early, stop reason ``"stagnated"``, once its progress along the path has
+        stalled this long [s] (:func:`ppbook.sim.simulate`); 0, the default, never does.
     """
 
     dt: float = 0.05
+    stagnation_stop: float = 0.0
 
     def __post_init__(self):
         require(is_finite_number(self.dt) and self.dt > 0,
                 f"dt must be a positive number of seconds, got {self.dt!r}; the seed uses 0.05")
+        require(is_finite_number(self.stagnation_stop) and self.stagnation_stop >= 0,
+                f"stagnation_stop must be a time >= 0 [s] (0: off), got {self.stagnation_stop!r}")
 
 
 GROUPS = {

@@ -621,17 +621,30 @@ class ContinuousTarget(_Target):
             self.seg, self.u = self._nearest(x, y)
             self.cseg, self.cu = self.seg, self.u
             self.searched = True
-        k = self.seg
-        u, d = self._project(k, x, y)
-        while k + 1 < last:
-            u2, d2 = self._project(k + 1, x, y)
-            if d2 > d:
+        j = self.seg
+        d = math.inf
+        while True:                         # _project inlined: the hot path of every tick
+            ax, ay = px[j], py[j]
+            bx, by = px[j + 1] - ax, py[j + 1] - ay
+            ab2 = bx * bx + by * by
+            if ab2 == 0.0:
+                uj = 0.0
+            else:
+                uj = ((x - ax) * bx + (y - ay) * by) / ab2
+                uj = uj if uj > 0.0 else 0.0
+                uj = uj if uj < 1.0 else 1.0
+            dj = math.hypot(ax + uj * bx - x, ay + uj * by - y)
+            if dj > d:
                 break
-            k, u, d = k + 1, u2, d2
+            k, u, d = j, uj, dj
+            if j + 1 >= last:
+                break
+            j += 1
         self.seg, self.u = k, u
-        self.remaining = self.cum[last] - (self.cum[k] + u * (self.cum[k + 1] - self.cum[k]))
+        cum = self.cum
+        self.remaining = cum[last] - (cum[k] + u * (cum[k + 1] - cum[k]))
         # 2. carrot: start at the later of the projection and the previous carrot
-        if (k, u) > (self.cseg, self.cu):
+        if k > self.cseg or (k == self.cseg and u > self.cu):
             self.cseg, self.cu = k, u
         k, u = self.cseg, self.cu
         r2 = lookahead * lookahead

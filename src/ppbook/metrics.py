@@ -50,13 +50,78 @@ def _samples(q, spacing):
             np.vstack([tangent, tangent[-1:]]))
 
 
-def project_onto_path(points, path, *, spacing: float = 0.01, neighbours: int = 8) -> PathProjection:
+class PathProjector:
+    """A polyline sampled every ``spacing`` [m] and put in a k-d tree once; :meth:`project`
+    (and :meth:`progress`) then project any number of point batches onto it.
+
+    Parameters
+    ----------
+    path : array_like (n, 2)
+        The polyline [m]; one point is a point.
+    spacing : float
+        Step [m] of the samples along the path.
+    """
+
+    def __init__(self, path, spacing: float = 0.01):
+        from scipy.spatial import cKDTree
+
+        self.path = np.asarray(path, dtype=float)
+        self.samples, self.segment, self.arc, self.tangent = _samples(self.path, spacing)
+        self.tree = cKDTree(self.samples)
+
+    def progress(self, points) -> np.ndarray:
+        """Arc length (m,) [m] of each point's nearest sample (the ``progress`` of :meth:`project`).
+
+        Parameters
+        ----------
+        points : array_like (m, 2) or (2,)
+            Points [m].
+        """
+        _, idx = self.tree.query(np.atleast_2d(np.asarray(points, dtype=float)))
+        return self.arc[idx]
+
+    def project(self, points, neighbours: int = 4) -> PathProjection:
+        """``points`` (m, 2) projected: see :func:`project_onto_path`.
+
+        Parameters
+        ----------
+        points : array_like (m, 2) or (2,)
+            Points [m].
+        neighbours : int
+            Samples per point whose segments are measured exactly.
+        """
+        p = np.atleast_2d(np.asarray(points, dtype=float))
+        q, samples, tangent = self.path, self.samples, self.tangent
+        k = min(neighbours, len(samples))
+        dist, idx = self.tree.query(p, k=k)
+        dist, idx = dist.reshape(len(p), k), idx.reshape(len(p), k)
+        near, dnear = idx[:, 0], dist[:, 0]
+        off = p - samples[near]
+        side = np.sign(tangent[near, 0] * off[:, 1] - tangent[near, 1] * off[:, 0])
+        offset = np.where(side == 0, 1.0, side) * dnear
+        if len(q) == 1:
+            return PathProjection(np.hypot(*(p - q[0]).T), self.arc[near], offset)
+        a, b = q[:-1], q[1:]
+        ax, ay = a[:, 0], a[:, 1]
+        abx, aby = b[:, 0] - ax, b[:, 1] - ay
+        ab2 = abx * abx + aby * aby
+        cand = self.segment[idx]
+        cand = np.concatenate([cand - 1, cand, cand + 1], axis=1).clip(0, len(a) - 1)  # (m, 3k)
+        apx, apy = p[:, :1] - ax[cand], p[:, 1:] - ay[cand]
+        bx, by, l2 = abx[cand], aby[cand], ab2[cand]
+        t = np.clip((apx * bx + apy * by) / np.where(l2 > 0, l2, 1.0), 0.0, 1.0)
+        d = np.hypot(apx - t * bx, apy - t * by)
+        return PathProjection(d.min(axis=1), self.arc[near], offset)
+
+
+def project_onto_path(points, path, *, spacing: float = 0.01, neighbours: int = 4) -> PathProjection:
     """Project points (m, 2) onto the polyline ``path`` (n, 2) with one k-d tree.
 
     The path is sampled every ``spacing`` [m]; the nearest sample gives the arc length and the
     signed offset, and the ``neighbours`` nearest samples propose segments whose exact
-    point-to-segment distances (with those of their neighbour segments) give the distance, so
-    it equals :func:`ppbook.geometry.point_to_polyline_distance` in O(m log n) instead of O(m·n).
+    point-to-segment distances (with those of their neighbour segments) give the distance, which
+    matches :func:`ppbook.geometry.point_to_polyline_distance` (to rounding; the tests compare
+    them) in O(m log n) instead of O(m·n).
 
     Parameters
     ----------
@@ -78,30 +143,7 @@ def project_onto_path(points, path, *, spacing: float = 0.01, neighbours: int = 
     >>> float(r.distance[0]), float(r.progress[0]), float(r.offset[0])
     (0.3, 0.5, 0.3)
     """
-    from scipy.spatial import cKDTree
-
-    p = np.atleast_2d(np.asarray(points, dtype=float))
-    q = np.asarray(path, dtype=float)
-    samples, seg_of, s, tangent = _samples(q, spacing)
-    k = min(neighbours, len(samples))
-    dist, idx = cKDTree(samples).query(p, k=k)
-    dist, idx = dist.reshape(len(p), k), idx.reshape(len(p), k)
-    near, dnear = idx[:, 0], dist[:, 0]
-    off = p - samples[near]
-    side = np.sign(tangent[near, 0] * off[:, 1] - tangent[near, 1] * off[:, 0])
-    offset = np.where(side == 0, 1.0, side) * dnear
-    if len(q) == 1:
-        return PathProjection(np.hypot(*(p - q[0]).T), s[near], offset)
-    a, b = q[:-1], q[1:]
-    cand = seg_of[idx]
-    cand = np.concatenate([cand - 1, cand, cand + 1], axis=1).clip(0, len(a) - 1)
-    sa, sb = a[cand], b[cand]                              # (m, 3k, 2)
-    ab = sb - sa
-    ab2 = np.einsum("mkj,mkj->mk", ab, ab)
-    ap = p[:, None, :] - sa
-    t = np.clip(np.einsum("mkj,mkj->mk", ap, ab) / np.where(ab2 > 0, ab2, 1.0), 0.0, 1.0)
-    d = np.hypot(*(ap - t[..., None] * ab).transpose(2, 0, 1))
-    return PathProjection(d.min(axis=1), s[near], offset)
+    return PathProjector(path, spacing).project(points, neighbours)
 
 
 def cross_track(points, path, *, spacing: float = 0.01) -> np.ndarray:

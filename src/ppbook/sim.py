@@ -392,7 +392,10 @@ def simulate(path, *, start_pose=None, controller=None, gridmap=None, obstacles=
         The seed's ``modo_replanificar``: the lidar replanner (:mod:`ppbook.replanner`) and the
         collision monitor run every tick. Default: the parameters' ``replan``.
     time_limit : float, optional
-        Hard stop [s]; default :func:`default_time_limit`.
+        Hard stop [s]; default :func:`default_time_limit`. The parameter ``stagnation_stop``
+        [s] (:class:`ppbook.config.SimParams`, default 0: off) ends a run earlier, stop reason
+        ``"stagnated"``, once its progress along the path has stalled that long (the
+        ``stagnation_time`` metric's rule, checked every simulated second).
     params : Params, dict or YAML path, optional
         Base parameters (e.g. :func:`ppbook.load_params`); ``overrides`` change single fields.
     **overrides
@@ -469,8 +472,9 @@ def simulate(path, *, start_pose=None, controller=None, gridmap=None, obstacles=
         monitor = CollisionMonitor(p.replanner, robot, p.lidar) if p.replanner.collision_monitor else None
         sensing = Sensing(lidar, planner, monitor)
     speeds = (speed, min(speed, p.pure_pursuit.speed_replan))
+    stall = _StallWatch(local, p.sim.stagnation_stop, dt) if p.sim.stagnation_stop > 0 else None
     flat, reason, scans, chunks = _loop(ctrl, start, robot, dt, time_limit, world, sensing, speeds,
-                                        p.pure_pursuit.release_passed_target)
+                                        p.pure_pursuit.release_passed_target, stall)
     from .metrics import run_metrics
 
     log = _record(flat)
@@ -498,12 +502,58 @@ def _plan_costmap(path):
     return source if isinstance(source, Costmap) else None
 
 
-def _loop(ctrl, start, robot, dt, time_limit, world, sensing, speeds, release_rule):
+class _StallWatch:
+    """``stagnation_stop`` online: the stall of :func:`ppbook.motion_metrics.longest_stall`
+    (best progress along the path grown by less than :data:`~ppbook.motion_metrics.PROGRESS_EPS`)
+    kept up to date from the log, checked every simulated second.
+
+    Parameters
+    ----------
+    path : array (N, 2)
+        The original local waypoints [m] (progress is measured along them, as the metric does).
+    limit : float
+        The stall [s] that ends the run.
+    dt : float
+        Control period [s].
+    """
+
+    def __init__(self, path, limit, dt):
+        from .metrics import PathProjector
+
+        self.progress = PathProjector(path).progress
+        self.limit, self.every = limit, max(1, int(round(1.0 / dt)))
+        self.seen = 0                       # ticks of the log already counted
+        self.best = self.anchor_best = self.anchor_t = None
+
+    def stalled(self, flat) -> bool:
+        """Count the log's new ticks (``flat``, :data:`COLUMNS` values a tick); whether the
+        current stall has lasted ``limit`` seconds."""
+        from .motion_metrics import PROGRESS_EPS
+
+        width = len(COLUMNS)
+        start = self.seen * width
+        ts = flat[start::width]
+        s = self.progress(np.column_stack([flat[start + 1::width], flat[start + 2::width]]))
+        self.seen += len(ts)
+        best, anchor_best, anchor_t = self.best, self.anchor_best, self.anchor_t
+        for t, p in zip(ts, s.tolist()):
+            if best is None:
+                best, anchor_best, anchor_t = p, p, t
+            elif p > best:
+                best = p
+                if best - anchor_best >= PROGRESS_EPS:
+                    anchor_best, anchor_t = best, t
+        self.best, self.anchor_best, self.anchor_t = best, anchor_best, anchor_t
+        return ts[-1] - anchor_t >= self.limit
+
+
+def _loop(ctrl, start, robot, dt, time_limit, world, sensing, speeds, release_rule, stall=None):
     """The per-tick loop; returns (flat values, stop_reason, scans or None, appended chunks).
 
     ``ctrl`` is any :class:`ppbook.controllers.Controller`; ``sensing`` a :class:`Sensing`
-    record (None without the replanner); ``speeds`` the cruise speeds (normal, replanning).
-    The log is recorded as one flat list, :data:`COLUMNS` values a tick (:func:`_record`).
+    record (None without the replanner); ``speeds`` the cruise speeds (normal, replanning);
+    ``stall`` a :class:`_StallWatch` (None: no early stop). The log is recorded as one flat
+    list, :data:`COLUMNS` values a tick (:func:`_record`).
 
     Per tick: collision and map checks, then (with the replanner) a scan, the replanner's
     update applied to the controller, the controller's command, the collision monitor, the
@@ -585,6 +635,9 @@ def _loop(ctrl, start, robot, dt, time_limit, world, sensing, speeds, release_ru
                 ox, oy, oyaw))
         if stopped and (reason not in _SOFT_STOPS or (abs(va) < 1e-3 and abs(wa) < 1e-3
                                                       and not any(c != (0.0, 0.0) for c in queue))):
+            break
+        if stall is not None and not stopped and (k + 1) % stall.every == 0 and stall.stalled(flat):
+            reason = "stagnated"
             break
         nx, ny, nyaw = arc_step(x, y, yaw, va, wa, dt)
         if noisy:
