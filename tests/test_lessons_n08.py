@@ -10,9 +10,9 @@ import pytest
 
 import ppbook as pp
 from ppbook.lessons import VERDICTS, n08_map_experiments as n08
-from ppbook.replanner import REPLANNER_STOPS
+from ppbook.sim import OBSTACLE_STOPS
 
-STATED = set(REPLANNER_STOPS) | {"safety_stop", "goal"}
+STATED = {*OBSTACLE_STOPS, "goal"}
 
 
 @pytest.fixture(scope="module")

@@ -69,16 +69,21 @@ class PathProjector:
         self.samples, self.segment, self.arc, self.tangent = _samples(self.path, spacing)
         self.tree = cKDTree(self.samples)
 
-    def progress(self, points) -> np.ndarray:
-        """Arc length (m,) [m] of each point's nearest sample (the ``progress`` of :meth:`project`).
+    def progress(self, points, neighbours: int = 4) -> np.ndarray:
+        """Arc length (m,) [m] of each point's nearest sample: the ``progress`` of :meth:`project`
+        (the same query, so a tie between two samples is broken the same way).
 
         Parameters
         ----------
         points : array_like (m, 2) or (2,)
             Points [m].
+        neighbours : int
+            As in :meth:`project`.
         """
-        _, idx = self.tree.query(np.atleast_2d(np.asarray(points, dtype=float)))
-        return self.arc[idx]
+        p = np.atleast_2d(np.asarray(points, dtype=float))
+        k = min(neighbours, len(self.samples))
+        _, idx = self.tree.query(p, k=k)
+        return self.arc[idx.reshape(len(p), k)[:, 0]]
 
     def project(self, points, neighbours: int = 4) -> PathProjection:
         """``points`` (m, 2) projected: see :func:`project_onto_path`.

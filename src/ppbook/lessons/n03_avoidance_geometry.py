@@ -38,6 +38,7 @@ from functools import lru_cache
 import numpy as np
 
 from ..errors import require
+from ..sim import OBSTACLE_STOPS
 from . import Claim, Proportion, at_least, findings_table, is_true, straight_path
 
 #: the seed's bounding box around the Burger [m] (section 4.2.6): a 0.5 m x 0.5 m square
@@ -57,8 +58,7 @@ OUTCOMES = ("avoided", "stopped", "collided", "other")
 #: the replanner's rules a study runs with: the seed's (``replanner_variant``), or ppbook's default
 VARIANTS = ("seed", "ppbook")
 #: replanner stop reasons that count as "stopped" (the robot halted before the obstacle)
-_STOPPED = ("stopped_obstacle", "safety_stop", "no_opening", "no_return_point", "goal_blocked",
-            "no_path")
+_STOPPED = OBSTACLE_STOPS
 
 # The data behind the verdicts, fixed (equal in fast and full mode). No grid point lies on the
 # seed's boundary, and the grids are symmetric about it: e − 0.5 m takes the values ±0.1, ±0.3,
