@@ -83,32 +83,43 @@ _SOFT_STOPS = ("goal", *OBSTACLE_STOPS)
 
 
 class _Table:
-    """A table as the loop recorded it (numpy columns, or dict rows), until its DataFrame is needed.
+    """A table as the loop recorded it, until its DataFrame is needed: the log's flat values
+    (one row after another) or the replanner's event rows (dicts).
 
-    ``table[name]`` is one column as an array (what the metrics read: no pandas);
-    :meth:`frame` builds the DataFrame (:class:`Run` does, once, when it is first read).
+    ``table[name]`` is one column as a numpy array, made on first use and kept (what the metrics
+    read: no pandas, and only the columns they need); :meth:`frame` builds the DataFrame
+    (:class:`Run` does, once, when it is first read).
     """
 
-    __slots__ = ("names", "columns", "rows")
+    __slots__ = ("names", "flat", "rows", "dtypes", "columns")
 
-    def __init__(self, names, *, columns=None, rows=None):
-        self.names, self.columns, self.rows = tuple(names), columns, rows
+    def __init__(self, names, *, flat=None, rows=None, dtypes=None):
+        self.names, self.flat, self.rows = tuple(names), flat, rows
+        self.dtypes, self.columns = dtypes or {}, {}
 
     def __len__(self):
-        return len(self.rows) if self.columns is None else len(self.columns[self.names[0]])
+        return len(self.rows) if self.flat is None else len(self.flat) // len(self.names)
 
     def __getitem__(self, name):
-        if self.columns is not None:
-            return self.columns[name]
-        return np.array([row.get(name) for row in self.rows])
+        column = self.columns.get(name)
+        if column is None:
+            if self.flat is None:
+                column = np.array([row.get(name) for row in self.rows])
+            else:
+                values = self.flat[self.names.index(name)::len(self.names)]
+                column = np.array(values, dtype=float)
+                if name in self.dtypes:
+                    column = column.astype(self.dtypes[name])
+            self.columns[name] = column
+        return column
 
     def frame(self):
         """The pandas DataFrame of the table."""
         import pandas as pd
 
-        if self.columns is None:
+        if self.flat is None:
             return pd.DataFrame(self.rows, columns=list(self.names))
-        return pd.DataFrame(self.columns, columns=list(self.names))
+        return pd.DataFrame({name: self[name] for name in self.names}, columns=list(self.names))
 
 
 class _Lazy:
@@ -136,19 +147,8 @@ class _Lazy:
         run.__dict__[self.slot] = self.default if value is self else value
 
 
-def _record(flat):
-    """The loop's flat per-tick values -> a :class:`_Table` of the log's numpy columns."""
-    block = np.array(flat, dtype=float).reshape(-1, len(COLUMNS)).T    # one float block
-    columns = {}
-    for name, values in zip(COLUMNS, block):
-        if name in _INT_COLUMNS:
-            values = values.astype(np.int64)
-        elif name in _BOOL_COLUMNS:
-            values = values.astype(bool)
-        else:
-            values = np.ascontiguousarray(values)
-        columns[name] = values
-    return _Table(COLUMNS, columns=columns)
+#: dtypes of the log's columns that are not float
+_DTYPES = {**{c: np.int64 for c in _INT_COLUMNS}, **{c: bool for c in _BOOL_COLUMNS}}
 
 
 @dataclass(frozen=True, eq=False)
@@ -477,7 +477,7 @@ def simulate(path, *, start_pose=None, controller=None, gridmap=None, obstacles=
                                         p.pure_pursuit.release_passed_target, stall)
     from .metrics import run_metrics
 
-    log = _record(flat)
+    log = _Table(COLUMNS, flat=flat, dtypes=_DTYPES)
     vector = np.vstack([local, *chunks]) if chunks else local
     spans, first = [], len(local)
     for c in chunks:
@@ -553,7 +553,7 @@ def _loop(ctrl, start, robot, dt, time_limit, world, sensing, speeds, release_ru
     ``ctrl`` is any :class:`ppbook.controllers.Controller`; ``sensing`` a :class:`Sensing`
     record (None without the replanner); ``speeds`` the cruise speeds (normal, replanning);
     ``stall`` a :class:`_StallWatch` (None: no early stop). The log is recorded as one flat
-    list, :data:`COLUMNS` values a tick (:func:`_record`).
+    list, :data:`COLUMNS` values a tick (:class:`_Table`).
 
     Per tick: collision and map checks, then (with the replanner) a scan, the replanner's
     update applied to the controller, the controller's command, the collision monitor, the
