@@ -2,14 +2,21 @@
 
 Run: ``python benchmarks/bench_sim.py``. Prints the best-of-N wall time of
 
-* ppbook: ``pp.simulate`` (scalar-math loop, incremental target search, one DataFrame at the end,
-  vectorised metrics), textbook pure pursuit with the continuous lookahead;
+* ppbook: ``pp.simulate`` (scalar-math loop, incremental target search, the log recorded as plain
+  values and turned into a DataFrame only when read, vectorised metrics on arrays), textbook pure
+  pursuit with the continuous lookahead;
 * (a) the same algorithm written as a plain per-tick loop that calls numpy on every tick
   (numpy distances over a window, ``geometry.world_to_robot``, ``np.clip``, preallocated arrays);
 * (b) PythonRobotics-style code (a ``State`` class, the nearest index searched over the whole
   path with numpy on every tick, list appends);
 
 and the time to re-simulate and redraw the run figure (what a slider callback costs).
+
+The fixed cost of a run (issue 17): the 60 s mission with its log and metrics against the 6 ms
+target (10,000x real time), beside the loop alone and beside the same run whose log DataFrame is
+then read (``Run.log`` is built lazily; the metrics never need it); and the mission with the lidar
+and the replanner among 20 obstacles beside the path against the same with one (target <= 2x),
+with the lidar's own share (its scans over the same poses).
 """
 
 from __future__ import annotations
@@ -22,6 +29,7 @@ import numpy as np
 
 import ppbook as pp
 from ppbook.geometry import polyline_lengths, world_to_robot
+from ppbook.lidar import Lidar
 
 DT, V, L = 0.05, 0.22, 0.3
 MAX_W = 2.84
@@ -101,7 +109,7 @@ def python_robotics(path):
 
 
 def ppbook_loop(path, kw):
-    """ppbook's per-tick loop alone (what the peers below measure): no log DataFrame, no metrics."""
+    """ppbook's per-tick loop alone (what the peers below measure), its tick count: no metrics."""
     from ppbook import sim
     from ppbook.config import Params
     from ppbook.controllers import make_controller
@@ -111,8 +119,8 @@ def ppbook_loop(path, kw):
     ctrl = make_controller("pure_pursuit", path, p, DT)
     start = sim._default_start(path)
     limit = sim.default_time_limit(path, V)
-    rows, _, _, _ = sim._loop(ctrl, start, p.robot, DT, limit, World(), None, (V, V), "never")
-    return rows
+    flat, _, _, _ = sim._loop(ctrl, start, p.robot, DT, limit, World(), None, (V, V), "never")
+    return len(flat) // len(sim.COLUMNS)
 
 
 def compare(points_per_m):
@@ -120,20 +128,64 @@ def compare(points_per_m):
     kw = dict(target="continuous", law="textbook", lookahead=L, speed_normal=V, dt=DT)
     pp.simulate(path, **kw)                               # warm-up (imports, caches)
     t_pp, run = best_of(lambda: pp.simulate(path, **kw), 7)
-    t_loop, rows = best_of(lambda: ppbook_loop(path, kw), 7)
+    t_loop, ticks = best_of(lambda: ppbook_loop(path, kw), 7)
     t_a, log_a = best_of(lambda: numpy_per_tick(path), 3)
     t_b, log_b = best_of(lambda: python_robotics(path), 3)
     sim_s = run.log.t.iloc[-1]
     print(f"\nmission at {points_per_m} waypoints/m: {polyline_lengths(path)[-1]:.1f} m serpentine, {len(path)} waypoints, "
           f"{sim_s:.1f} s simulated, {len(run.log)} ticks, reached_goal={run.metrics['reached_goal']}")
-    print(f"ppbook simulate (loop + DataFrame + metrics): {1000 * t_pp:7.1f} ms  "
+    print(f"ppbook simulate (loop + log + metrics):       {1000 * t_pp:7.1f} ms  "
           f"({sim_s / t_pp:,.0f}x real time)")
-    print(f"ppbook's loop alone:                          {1000 * t_loop:7.1f} ms  ({len(rows)} ticks)")
+    print(f"ppbook's loop alone:                          {1000 * t_loop:7.1f} ms  ({ticks} ticks)")
     print(f"(a) numpy on every tick (loop only):           {1000 * t_a:7.1f} ms  "
           f"-> ppbook's loop is {t_a / t_loop:.1f}x faster ({len(log_a)} ticks)")
     print(f"(b) PythonRobotics style (loop only):          {1000 * t_b:7.1f} ms  "
           f"-> ppbook's loop is {t_b / t_loop:.1f}x faster ({len(log_b)} ticks)")
     return path, kw
+
+
+def obstacle_field(path, n, offset=0.8):
+    """``n`` 0.3 m boxes beside ``path``, evenly spread along it, ``offset`` [m] off it, on
+    alternating sides (none on the path: the replanner is not triggered)."""
+    s = polyline_lengths(path)
+    boxes = []
+    for k in range(n):
+        i = int(np.searchsorted(s, s[-1] * (k + 0.5) / n))
+        d = path[min(i + 1, len(path) - 1)] - path[max(i - 1, 0)]
+        normal = np.array([-d[1], d[0]]) / np.hypot(*d)
+        boxes.append(pp.Box(tuple(path[i] + (offset if k % 2 else -offset) * normal), (0.3, 0.3)))
+    return boxes
+
+
+def fixed_cost(path, kw):
+    """The mission's fixed cost against its target, and the lidar among many obstacles."""
+    sim_s = pp.simulate(path, **kw).metrics["duration"]
+    t_run, run = best_of(lambda: pp.simulate(path, **kw), 15)
+    t_metrics, _ = best_of(lambda: pp.simulate(path, **kw).metrics, 15)
+    t_log, _ = best_of(lambda: pp.simulate(path, **kw).log, 7)
+    t_loop, _ = best_of(lambda: ppbook_loop(path, kw), 15)
+    print(f"\nthe fixed cost of a run ({sim_s:.1f} s mission, {run.metrics['ticks']} ticks):")
+    print(f"simulate + metrics (log not read):   {1000 * t_metrics:6.2f} ms = {sim_s / t_metrics:8,.0f}x "
+          f"real time; target 6 ms (10,000x): {t_metrics / 0.006:.2f}x the target")
+    print(f"  beside the loop alone:             {1000 * t_loop:6.2f} ms -> the run costs "
+          f"{t_metrics / t_loop:.2f}x its loop")
+    print(f"  beside the same run, log read:     {1000 * t_log:6.2f} ms -> reading the DataFrame "
+          f"adds {t_log / t_run - 1:+.0%}")
+    times = {}
+    for n in (1, 20):
+        field = obstacle_field(path, n)
+        pp.simulate(path, obstacles=field, replan=True, **kw)
+        t, r = best_of(lambda: pp.simulate(path, obstacles=field, replan=True, **kw), 5)
+        lidar = Lidar(pp.World(None, field))
+        poses = r.log[["x", "y", "yaw"]].to_numpy()
+        t_scan, _ = best_of(lambda: [lidar.scan(q, 0.0) for q in poses], 5)
+        times[n] = (t, t_scan, r)
+    (t1, s1, r1), (t20, s20, r20) = times[1], times[20]
+    print(f"lidar + replanner, 1 obstacle beside the path:   {1000 * t1:6.1f} ms "
+          f"({r1.metrics['stop_reason']}, {r1.metrics['replans']} replans; scans {1000 * s1:5.1f} ms)")
+    print(f"lidar + replanner, 20 obstacles beside the path: {1000 * t20:6.1f} ms "
+          f"({r20.metrics['stop_reason']}, {r20.metrics['replans']} replans; scans {1000 * s20:5.1f} ms)")
+    print(f"  20 against 1 obstacle: the run {t20 / t1:.2f}x (target <= 2x), its scans {s20 / s1:.2f}x")
 
 
 def main():
@@ -144,6 +196,7 @@ def main():
 
     path, kw = compare(20)
     compare(100)
+    fixed_cost(path, kw)
 
     fig, ax = plt.subplots(figsize=(6, 4))
 
