@@ -157,12 +157,9 @@ def cross_track(points, path, *, spacing: float = 0.01) -> np.ndarray:
 
     Parameters
     ----------
-    points : array_like (m, 2) or (2,)
-        Points [m], e.g. a run's logged (x, y).
-    path : array_like (n, 2)
-        The polyline [m]; one point gives the distance to that point.
-    spacing : float
-        Step [m] of the k-d tree's samples along the path.
+    points, path, spacing
+        The points [m], the polyline [m] and the samples' step [m], as for
+        :func:`project_onto_path`.
 
     >>> float(cross_track([[0.5, 0.3]], [[0, 0], [1, 0]])[0])
     0.3

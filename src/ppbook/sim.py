@@ -6,8 +6,10 @@ per-tick pandas log whose columns are the seed's topics (``/cmd_vel`` -> ``v, w`
 ``/odom`` -> ``x, y, yaw``, ``/replan``, ``/wp_return_index``, ``/parada`` -> ``stop``),
 the metrics of :mod:`ppbook.metrics`, and plots.
 
-The loop is scalar ``math`` on Python floats with the log appended as tuples and turned into
-a DataFrame once at the end, so a 60 s mission costs a few milliseconds.
+The loop is scalar ``math`` on Python floats; it records the log as one flat list of values,
+the metrics read the columns they need as numpy arrays, and the DataFrame ``Run.log`` is built
+only when it is first read (a sweep never builds one), so a 60 s mission costs a few
+milliseconds.
 
 >>> import ppbook as pp
 >>> run = pp.simulate([[0, 0], [2, 0], [2, 2]], target="continuous", law="textbook")
