@@ -26,7 +26,9 @@ Control law, selected by ``law``: ``"textbook"`` (Coulter) w = v·2·dy/L²; ``"
 
 from __future__ import annotations
 
+import itertools
 import math
+import operator
 from dataclasses import dataclass
 
 import numpy as np
@@ -570,20 +572,25 @@ class ContinuousTarget(_Target):
         super().__init__(path)
         self.seg, self.u = 0, 0.0
         self.cseg, self.cu = 0, 0.0
-        cum = [0.0]
-        for k in range(self.last):
-            cum.append(cum[-1] + math.hypot(self.px[k + 1] - self.px[k],
-                                            self.py[k + 1] - self.py[k]))
-        self.cum = cum
-        self.remaining = cum[-1]
+        self.cum = [0.0]
+        self._accumulate(1)
+        self.remaining = self.cum[-1]
         self.searched = False
+
+    def _accumulate(self, start):
+        """Append to :attr:`cum` the arc length [m] at local waypoints ``start..`` (each step's
+        ``math.hypot``, summed in order: the plain loop's floats, at C speed)."""
+        px, py = self.px, self.py
+        steps = map(math.hypot, map(operator.sub, px[start:], px[start - 1:-1]),
+                    map(operator.sub, py[start:], py[start - 1:-1]))
+        sums = itertools.accumulate(steps, initial=self.cum[-1])
+        next(sums)
+        self.cum.extend(sums)
 
     def extend(self, points):
         n = len(self.px)
         super().extend(points)
-        for k in range(n, len(self.px)):
-            self.cum.append(self.cum[-1] + math.hypot(self.px[k] - self.px[k - 1],
-                                                      self.py[k] - self.py[k - 1]))
+        self._accumulate(n)
 
     def follow(self, first, last):
         super().follow(first, last)
@@ -591,23 +598,22 @@ class ContinuousTarget(_Target):
         self.u = self.cu = 0.0
         self.searched = False
 
-    def _project(self, k, x, y):
-        ax, ay = self.px[k], self.py[k]
-        bx, by = self.px[k + 1] - ax, self.py[k + 1] - ay
-        ab2 = bx * bx + by * by
-        u = 0.0 if ab2 == 0.0 else min(1.0, max(0.0, ((x - ax) * bx + (y - ay) * by) / ab2))
-        return u, math.hypot(ax + u * bx - x, ay + u * by - y)
-
     def _nearest(self, x, y):
-        """Global search of the span for the robot's projection (segment, parameter)."""
-        best = (math.inf, self.first, 0.0)
-        for k in range(self.first, max(self.first + 1, self.last)):
-            if k + 1 > self.last:
-                break
-            u, d = self._project(k, x, y)
-            if d < best[0]:
-                best = (d, k, u)
-        return best[1], best[2]
+        """Global search of the span for the robot's projection (segment, parameter): the
+        arithmetic of :meth:`update`'s descent on every segment at once (numpy for the
+        parameters, ``math.hypot`` for the distances), the first of equal minima."""
+        first, last = self.first, self.last
+        if last <= first:
+            return first, 0.0
+        ax, ay = np.array(self.px[first:last]), np.array(self.py[first:last])
+        bx, by = np.array(self.px[first + 1:last + 1]) - ax, np.array(self.py[first + 1:last + 1]) - ay
+        ab2 = bx * bx + by * by
+        u = np.zeros(len(ab2))
+        np.divide((x - ax) * bx + (y - ay) * by, ab2, out=u, where=ab2 != 0.0)
+        u = np.minimum(1.0, np.maximum(0.0, u))
+        d = list(map(math.hypot, (ax + u * bx - x).tolist(), (ay + u * by - y).tolist()))
+        k = min(range(len(d)), key=d.__getitem__)
+        return first + k, float(u[k])
 
     def update(self, x, y, lookahead, yaw=None):
         px, py, last = self.px, self.py, self.last
@@ -623,7 +629,7 @@ class ContinuousTarget(_Target):
             self.searched = True
         j = self.seg
         d = math.inf
-        while True:                         # _project inlined: the hot path of every tick
+        while True:                         # the projection on segment j (the hot path)
             ax, ay = px[j], py[j]
             bx, by = px[j + 1] - ax, py[j + 1] - ay
             ab2 = bx * bx + by * by
