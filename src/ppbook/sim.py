@@ -160,7 +160,8 @@ class Run:
     Attributes
     ----------
     log : pandas.DataFrame
-        One row per control tick: ``t`` [s]; true pose ``x, y`` [m], ``yaw`` [rad];
+        Built from the loop's record when first read (the metrics do not need it). One row per
+        control tick: ``t`` [s]; true pose ``x, y`` [m], ``yaw`` [rad];
         commanded ``v`` [m/s], ``w`` [rad/s] (after saturation, what ``/cmd_vel`` carries; 0 on
         stop rows); ``v_actual, w_actual`` applied over the tick (after delay and lag);
         ``target_index`` (local waypoint index of the target), ``target_x, target_y`` [m];
