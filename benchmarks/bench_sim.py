@@ -24,6 +24,7 @@ from __future__ import annotations
 from _timing import best_of
 
 import math
+import time
 
 import numpy as np
 
@@ -157,34 +158,45 @@ def obstacle_field(path, n, offset=0.8):
     return boxes
 
 
+def interleaved(fns, repeat):
+    """Best CPU time [s] of each of ``fns`` (one thread: its wall time on an idle machine),
+    run in turns so that a load that drifts hits them alike (their ratios are the figures)."""
+    best = [math.inf] * len(fns)
+    for _ in range(repeat):
+        for i, fn in enumerate(fns):
+            t0 = time.process_time()
+            fn()
+            best[i] = min(best[i], time.process_time() - t0)
+    return best
+
+
 def fixed_cost(path, kw):
     """The mission's fixed cost against its target, and the lidar among many obstacles."""
-    sim_s = pp.simulate(path, **kw).metrics["duration"]
-    t_run, run = best_of(lambda: pp.simulate(path, **kw), 15)
-    t_metrics, _ = best_of(lambda: pp.simulate(path, **kw).metrics, 15)
-    t_log, _ = best_of(lambda: pp.simulate(path, **kw).log, 7)
-    t_loop, _ = best_of(lambda: ppbook_loop(path, kw), 15)
-    print(f"\nthe fixed cost of a run ({sim_s:.1f} s mission, {run.metrics['ticks']} ticks):")
+    run = pp.simulate(path, **kw)
+    sim_s = run.metrics["duration"]
+    t_metrics, t_log, t_loop = interleaved([lambda: pp.simulate(path, **kw).metrics,
+                                            lambda: pp.simulate(path, **kw).log,
+                                            lambda: ppbook_loop(path, kw)], 25)
+    print(f"\nthe fixed cost of a run ({sim_s:.1f} s mission, {run.metrics['ticks']} ticks; CPU time):")
     print(f"simulate + metrics (log not read):   {1000 * t_metrics:6.2f} ms = {sim_s / t_metrics:8,.0f}x "
           f"real time; target 6 ms (10,000x): {t_metrics / 0.006:.2f}x the target")
     print(f"  beside the loop alone:             {1000 * t_loop:6.2f} ms -> the run costs "
           f"{t_metrics / t_loop:.2f}x its loop")
     print(f"  beside the same run, log read:     {1000 * t_log:6.2f} ms -> reading the DataFrame "
-          f"adds {t_log / t_run - 1:+.0%}")
-    times = {}
-    for n in (1, 20):
-        field = obstacle_field(path, n)
-        pp.simulate(path, obstacles=field, replan=True, **kw)
-        t, r = best_of(lambda: pp.simulate(path, obstacles=field, replan=True, **kw), 5)
-        lidar = Lidar(pp.World(None, field))
-        poses = r.log[["x", "y", "yaw"]].to_numpy()
-        t_scan, _ = best_of(lambda: [lidar.scan(q, 0.0) for q in poses], 5)
-        times[n] = (t, t_scan, r)
-    (t1, s1, r1), (t20, s20, r20) = times[1], times[20]
-    print(f"lidar + replanner, 1 obstacle beside the path:   {1000 * t1:6.1f} ms "
-          f"({r1.metrics['stop_reason']}, {r1.metrics['replans']} replans; scans {1000 * s1:5.1f} ms)")
-    print(f"lidar + replanner, 20 obstacles beside the path: {1000 * t20:6.1f} ms "
-          f"({r20.metrics['stop_reason']}, {r20.metrics['replans']} replans; scans {1000 * s20:5.1f} ms)")
+          f"adds {t_log / t_metrics - 1:+.0%}")
+    fields = {n: obstacle_field(path, n) for n in (1, 20)}
+    runs = {n: pp.simulate(path, obstacles=fields[n], replan=True, **kw) for n in fields}
+    lidars = {n: Lidar(pp.World(None, fields[n])) for n in fields}
+    poses = runs[20].log[["x", "y", "yaw"]].to_numpy()
+    t1, t20, s1, s20 = interleaved(
+        [lambda: pp.simulate(path, obstacles=fields[1], replan=True, **kw),
+         lambda: pp.simulate(path, obstacles=fields[20], replan=True, **kw),
+         lambda: [lidars[1].scan(q, 0.0) for q in poses],
+         lambda: [lidars[20].scan(q, 0.0) for q in poses]], 7)
+    for n, t, s in ((1, t1, s1), (20, t20, s20)):
+        m = runs[n].metrics
+        print(f"lidar + replanner, {n:2d} obstacle(s) beside the path: {1000 * t:6.1f} ms "
+              f"({m['stop_reason']}, {m['replans']} replans; its {len(poses)} scans {1000 * s:5.1f} ms)")
     print(f"  20 against 1 obstacle: the run {t20 / t1:.2f}x (target <= 2x), its scans {s20 / s1:.2f}x")
 
 
