@@ -127,9 +127,47 @@ def test_line_of_sight_kernel_agrees_with_segment_is_free(query, segments, doubl
     pinch = _pinch(grid, double_corners)
     seg = np.array(segments) % np.array([cols + 1, rows + 1, cols + 1, rows + 1])
     expected = segments_are_free(grid, seg[:, :2], seg[:, 2:], double_corners=double_corners)
+    clear = _search.clearance(pad)
+    no_jumps = np.zeros_like(clear)
     for (x0, y0, x1, y1), free in zip(seg, expected):
-        visible, _ = _search.line_of_sight(pad, pinch, np.zeros((1, 1)), False, x0, y0, x1, y1)
-        assert visible == free, (grid.astype(int), (x0, y0, x1, y1))
+        for jumps in (clear, no_jumps):
+            visible, _ = _search.line_of_sight(pad, pinch, jumps, np.zeros((1, 1)), False, x0, y0, x1, y1)
+            assert visible == free, (grid.astype(int), (x0, y0, x1, y1), jumps is clear)
+        assert _search.segments_visible(pad, pinch, clear, *np.array([[x0], [y0], [x1], [y1]]))[0] == free
+
+
+@pytest.mark.parametrize("kind, fraction", [("cells", 0.01), ("cells", 0.05), ("rectangles", 0.2)])
+def test_line_of_sight_jumps_agree_with_segment_is_free_in_open_space(kind, fraction):
+    """Open grids, where the walk jumps across free squares: same answers as the exact check."""
+    from ppbook import _search
+    from ppbook.planning import _pinch
+
+    grid = random_grid((40, 50), fraction, seed=7, kind=kind)
+    pad = np.pad(grid, 1, constant_values=True).astype(np.uint8)
+    clear = _search.clearance(pad)
+    assert clear.max() >= 4  # there is open space to jump across
+    seg = np.random.default_rng(1).integers(0, [51, 41, 51, 41], size=(3000, 4))
+    for double_corners in ("pass", "block"):
+        pinch = _pinch(grid, double_corners)
+        expected = segments_are_free(grid, seg[:, :2], seg[:, 2:], double_corners=double_corners)
+        assert 0.1 < expected.mean() < 0.9
+        got = _search.segments_visible(pad, pinch, clear, *seg.T)
+        np.testing.assert_array_equal(got, expected)
+
+
+def test_clearance_is_the_largest_free_square():
+    from ppbook import _search
+
+    grid = random_grid((23, 31), 0.04, seed=2)
+    pad = np.pad(grid, 1, constant_values=True)
+    clear = _search.clearance(pad.astype(np.uint8))
+    rows, cols = grid.shape
+    for y in range(rows + 1):
+        for x in range(cols + 1):
+            m = int(clear[y, x])
+            # vertex (x, y): the square of half-side m covers cells x-m..x+m-1 = pad columns x-m+1..x+m
+            assert not pad[y - m + 1:y + m + 1, x - m + 1:x + m + 1].any()
+            assert pad[y - m:y + m + 2, x - m:x + m + 2].any()  # and one more ring is not free
 
 
 def test_segment_is_free_conventions():
@@ -187,8 +225,9 @@ def test_pure_python_run_agrees_with_compiled():
     pinch = _pinch(grid, "block")
     assert pinch.any()  # the grid has double corners, so the blocking branch runs
     for name, mode in _search.MODES.items():
-        compiled = _search.search(pad, pinch, np.zeros((1, 1)), 0.0, 0, 0, 7, 6, mode, True)
-        python = _search.search.py_func(pad, pinch, np.zeros((1, 1)), 0.0, 0, 0, 7, 6, mode, True)
+        clear = _search.clearance(pad)
+        compiled = _search.search(pad, pinch, clear, np.zeros((1, 1)), 0.0, 0, 0, 7, 6, mode, True)
+        python = _search.search.py_func(pad, pinch, clear, np.zeros((1, 1)), 0.0, 0, 0, 7, 6, mode, True)
         assert compiled[0] == python[0], name
         for a, b in zip(compiled[1:], python[1:]):
             np.testing.assert_array_equal(a, b)

@@ -2,16 +2,19 @@
 and Lazy Theta* on the corner lattice, with the Theta* paper's line-of-sight walk.
 
 Private module: import it only inside functions (it imports numba). Every function here is
-``@njit(cache=True)``; ``search.py_func`` runs the same search loop as plain Python (it still
+``@njit(cache=True, error_model="numpy")``; ``search.py_func`` runs the same search loop as plain Python (it still
 calls the compiled helpers), which the tests use to check the compiled and interpreted runs agree.
 
 Conventions (see :mod:`ppbook.planning`): vertex (x, y) is a cell corner, x = 0..cols, y = 0..rows,
 vertex index ``y * (cols + 1) + x``. ``pad`` is the blocked grid padded with one ring of blocked
 cells, so cell (x, y) is ``pad[y + 1, x + 1]`` and everything outside the grid is blocked.
-``cost`` is padded the same way (normalised cell costs in [0, 1]; outside = 1).
+``cost`` is padded the same way (normalised cell costs in [0, 1]; outside = 1). ``clear`` is the
+vertices' clearance (:func:`clearance`): the line-of-sight walk jumps across free squares.
 """
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 from numba import njit
@@ -23,10 +26,41 @@ SQRT2 = np.sqrt(2.0)
 # the 8 lattice moves
 MOVE_X = np.array([1, 1, 0, -1, -1, -1, 0, 1], dtype=np.int64)
 MOVE_Y = np.array([0, 1, 1, 1, 0, -1, -1, -1], dtype=np.int64)
+# the walk jumps only when it saves at least this many steps (a jump costs a division)
+MIN_JUMP = 2
+MAX_CLEARANCE = 255
 
 
-@njit(cache=True)
-def line_of_sight(pad, pinch, cost, weighted, x0, y0, x1, y1):
+@njit(cache=True, error_model="numpy")
+def clearance(pad):
+    """Vertex clearance, uint8 (rows + 1, cols + 1) indexed [y, x]: the largest m (at most 255)
+    such that every cell of the square [x - m, x + m] x [y - m, y + m] is free (0 next to a
+    blocked cell or the border). Two-pass chessboard distance transform of the cells, then the
+    minimum over the four cells around each vertex."""
+    n_rows, n_cols = pad.shape
+    d = np.empty((n_rows, n_cols), np.int32)
+    for i in range(n_rows):
+        for j in range(n_cols):
+            d[i, j] = 0 if pad[i, j] else n_rows + n_cols
+    for i in range(1, n_rows - 1):  # the padded ring is blocked: 0, never updated
+        for j in range(1, n_cols - 1):
+            if d[i, j]:
+                d[i, j] = min(d[i, j], d[i - 1, j - 1] + 1, d[i - 1, j] + 1, d[i - 1, j + 1] + 1,
+                              d[i, j - 1] + 1)
+    for i in range(n_rows - 2, 0, -1):
+        for j in range(n_cols - 2, 0, -1):
+            if d[i, j]:
+                d[i, j] = min(d[i, j], d[i + 1, j + 1] + 1, d[i + 1, j] + 1, d[i + 1, j - 1] + 1,
+                              d[i, j + 1] + 1)
+    out = np.empty((n_rows - 1, n_cols - 1), np.uint8)
+    for y in range(n_rows - 1):
+        for x in range(n_cols - 1):
+            out[y, x] = min(d[y, x], d[y, x + 1], d[y + 1, x], d[y + 1, x + 1], MAX_CLEARANCE)
+    return out
+
+
+@njit(cache=True, error_model="numpy")
+def line_of_sight(pad, pinch, clear, cost, weighted, x0, y0, x1, y1):
     """Exact corner-to-corner visibility by the integer walk of Daniel et al. (JAIR 2010, Alg. 4).
 
     Checks every cell whose interior the segment crosses, and for a segment along a grid line
@@ -34,6 +68,11 @@ def line_of_sight(pad, pinch, cost, weighted, x0, y0, x1, y1):
     blocked cells touch diagonally crosses no interior and is visible, unless that corner is
     marked in ``pinch`` (uint8, (rows + 1, cols + 1), indexed [y, x]): then passing through it
     (not ending at it) is not allowed.
+
+    Unless ``weighted``, the walk jumps: at vertex (x, y) with clearance m (``clear[y, x]``,
+    uint8 (rows + 1, cols + 1); all zeros disables the jumps) the next m - 1 steps along the
+    major axis stay inside the free square of half-side m, which holds no blocked cell and no
+    pinched corner, so they are skipped at once (same result, far fewer steps in open space).
 
     Returns ``(visible, mean_cost)``; ``mean_cost`` is the mean normalised cost of the cells the
     walk visits (for a piece along a grid line, the cheaper of the two cells beside it),
@@ -59,6 +98,17 @@ def line_of_sight(pad, pinch, cost, weighted, x0, y0, x1, y1):
     count = 0
     if dx >= dy:
         while x != x1:
+            if not weighted:
+                jump = np.int64(clear[y, x]) - 1
+                if jump >= MIN_JUMP:
+                    left = (x1 - x) * sx
+                    if jump > left:
+                        jump = left
+                    x += sx * jump
+                    f += jump * dy
+                    y += sy * (f // dx)
+                    f = f % dx
+                    continue
             f += dy
             if f >= dx:
                 if pad[y + oy, x + ox]:
@@ -85,6 +135,17 @@ def line_of_sight(pad, pinch, cost, weighted, x0, y0, x1, y1):
                 return False, 0.0
     else:
         while y != y1:
+            if not weighted:
+                jump = np.int64(clear[y, x]) - 1
+                if jump >= MIN_JUMP:
+                    left = (y1 - y) * sy
+                    if jump > left:
+                        jump = left
+                    y += sy * jump
+                    f += jump * dx
+                    x += sx * (f // dy)
+                    f = f % dy
+                    continue
             f += dx
             if f >= dy:
                 if pad[y + oy, x + ox]:
@@ -112,7 +173,17 @@ def line_of_sight(pad, pinch, cost, weighted, x0, y0, x1, y1):
     return True, (total / count if count > 0 else 0.0)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
+def segments_visible(pad, pinch, clear, x0, y0, x1, y1):
+    """:func:`line_of_sight` of many lattice segments (x0[i], y0[i]) -> (x1[i], y1[i]); bool (N,)."""
+    out = np.empty(x0.shape[0], np.bool_)
+    no_cost = np.zeros((1, 1))
+    for i in range(x0.shape[0]):
+        out[i] = line_of_sight(pad, pinch, clear, no_cost, False, x0[i], y0[i], x1[i], y1[i])[0]
+    return out
+
+
+@njit(cache=True, error_model="numpy")
 def move_is_valid(pad, x, y, mx, my):
     """A lattice move (mx, my) in {-1, 0, 1}^2 from vertex (x, y): a diagonal move needs the cell
     it crosses free; an axis move needs one of the two cells beside the edge free."""
@@ -125,73 +196,100 @@ def move_is_valid(pad, x, y, mx, my):
     return not (pad[cy, x] and pad[cy, x + 1])
 
 
-@njit(cache=True)
-def edge_cost(pad, pinch, cost, weight, x0, y0, x1, y1):
+@njit(cache=True, error_model="numpy")
+def edge_cost(pad, pinch, clear, cost, weight, x0, y0, x1, y1):
     """Cost of a visible segment: its length times (1 + weight * mean normalised cell cost)."""
-    length = np.hypot(x1 - x0, y1 - y0)
+    length = distance(x0, y0, x1, y1)
     if weight == 0.0:
         return length
-    _, mean_cost = line_of_sight(pad, pinch, cost, True, x0, y0, x1, y1)
+    _, mean_cost = line_of_sight(pad, pinch, clear, cost, True, x0, y0, x1, y1)
     return length * (1.0 + weight * mean_cost)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
+def distance(x0, y0, x1, y1):
+    """Euclidean distance between lattice points (integers: the square root is correctly rounded)."""
+    dx = float(x1 - x0)
+    dy = float(y1 - y0)
+    return math.sqrt(dx * dx + dy * dy)
+
+
+@njit(cache=True, error_model="numpy")
 def heuristic(x, y, gx, gy, mode):
     """Octile distance for A*, Euclidean for the any-angle modes (admissible: costs >= lengths)."""
-    dx = abs(gx - x)
-    dy = abs(gy - y)
     if mode == ASTAR:
+        dx = abs(gx - x)
+        dy = abs(gy - y)
         return max(dx, dy) + (SQRT2 - 1.0) * min(dx, dy)
-    return np.hypot(dx, dy)
+    return distance(x, y, gx, gy)
 
 
-@njit(cache=True)
-def heap_push(hf, hg, hv, size, f, g, v):
-    """Push (f, g, v) on the binary min-heap ordered by f, ties to the larger g; returns arrays, size."""
-    if size == hf.shape[0]:
-        nf = np.empty(2 * size, np.float64)
-        ng = np.empty(2 * size, np.float64)
-        nv = np.empty(2 * size, np.int64)
-        nf[:size] = hf
-        ng[:size] = hg
-        nv[:size] = hv
-        hf, hg, hv = nf, ng, nv
-    i = size
+# The open list: an indexed binary min-heap (each vertex at most once, decrease-key in place)
+# ordered by f, ties to the larger g. ``keys[i] = (f, g)`` and ``vertex[i]`` of heap slot i;
+# ``slot[v]`` is vertex v's slot, -1 when v is not in the heap.
+
+
+@njit(cache=True, error_model="numpy")
+def heap_update(keys, vertex, slot, size, f, g, v):
+    """Insert v with key (f, g), or lower its key when it is queued (f never rises); returns size."""
+    i = slot[v]
+    if i < 0:
+        i = size
+        size += 1
     while i > 0:
-        up = (i - 1) // 2
-        if hf[up] < f or (hf[up] == f and hg[up] >= g):
+        up = (i - 1) >> 1
+        if keys[up, 0] < f or (keys[up, 0] == f and keys[up, 1] >= g):
             break
-        hf[i], hg[i], hv[i] = hf[up], hg[up], hv[up]
+        keys[i, 0] = keys[up, 0]
+        keys[i, 1] = keys[up, 1]
+        w = vertex[up]
+        vertex[i] = w
+        slot[w] = i
         i = up
-    hf[i], hg[i], hv[i] = f, g, v
-    return hf, hg, hv, size + 1
+    keys[i, 0] = f
+    keys[i, 1] = g
+    vertex[i] = v
+    slot[v] = i
+    return size
 
 
-@njit(cache=True)
-def heap_pop(hf, hg, hv, size):
-    """Pop the smallest entry; returns (f, g, v, new_size)."""
-    f, g, v = hf[0], hg[0], hv[0]
+@njit(cache=True, error_model="numpy")
+def heap_pop(keys, vertex, slot, size):
+    """Remove the smallest entry; returns (its vertex, new size)."""
+    v = vertex[0]
+    slot[v] = -1
     size -= 1
-    lf, lg, lv = hf[size], hg[size], hv[size]
+    if size == 0:
+        return v, size
+    lf = keys[size, 0]
+    lg = keys[size, 1]
+    lv = vertex[size]
     i = 0
     while True:
         child = 2 * i + 1
         if child >= size:
             break
         right = child + 1
-        if right < size and (hf[right] < hf[child] or (hf[right] == hf[child] and hg[right] > hg[child])):
+        if right < size and (keys[right, 0] < keys[child, 0]
+                             or (keys[right, 0] == keys[child, 0] and keys[right, 1] > keys[child, 1])):
             child = right
-        if lf < hf[child] or (lf == hf[child] and lg >= hg[child]):
+        if lf < keys[child, 0] or (lf == keys[child, 0] and lg >= keys[child, 1]):
             break
-        hf[i], hg[i], hv[i] = hf[child], hg[child], hv[child]
+        keys[i, 0] = keys[child, 0]
+        keys[i, 1] = keys[child, 1]
+        w = vertex[child]
+        vertex[i] = w
+        slot[w] = i
         i = child
-    if size > 0:
-        hf[i], hg[i], hv[i] = lf, lg, lv
-    return f, g, v, size
+    keys[i, 0] = lf
+    keys[i, 1] = lg
+    vertex[i] = lv
+    slot[lv] = i
+    return v, size
 
 
-@njit(cache=True)
-def search(pad, pinch, cost, weight, start_x, start_y, goal_x, goal_y, mode, trace):
+@njit(cache=True, error_model="numpy")
+def search(pad, pinch, clear, cost, weight, start_x, start_y, goal_x, goal_y, mode, trace):
     """Best-first search from start to goal on the corner lattice.
 
     Parameters
@@ -201,6 +299,8 @@ def search(pad, pinch, cost, weight, start_x, start_y, goal_x, goal_y, mode, tra
     pinch : uint8 (rows + 1, cols + 1)
         Corners a path may not pass through (double corners, when they are to be blocked);
         such a corner is never expanded unless it is the start, and reached only as the goal.
+    clear : uint8 (rows + 1, cols + 1)
+        Vertex clearance (:func:`clearance`) for the line-of-sight jumps; zeros walk every step.
     cost : float64, same shape as ``pad`` (or any 2-D array when ``weight == 0``)
         Normalised cell costs in [0, 1].
     weight : float
@@ -220,15 +320,16 @@ def search(pad, pinch, cost, weight, start_x, start_y, goal_x, goal_y, mode, tra
     width = cols + 1
     n_vertices = (rows + 1) * width
     weighted = weight > 0.0
+    pinched = pinch.any()  # no pinched corner: skip the per-neighbour look-up
     g = np.full(n_vertices, np.inf)
-    parent = np.full(n_vertices, -1, np.int64)
+    parent = np.full(n_vertices, -1, np.int32)
     closed = np.zeros(n_vertices, np.bool_)
     verified = np.zeros(n_vertices, np.bool_)  # Lazy Theta*: line of sight to parent confirmed
     order = np.empty(n_vertices if trace else 0, np.int64)
     order_parent = np.empty(n_vertices if trace else 0, np.int64)
-    hf = np.empty(1024, np.float64)
-    hg = np.empty(1024, np.float64)
-    hv = np.empty(1024, np.int64)
+    keys = np.empty((n_vertices, 2), np.float64)
+    vertex = np.empty(n_vertices, np.int32)
+    slot = np.full(n_vertices, -1, np.int32)
     size = 0
 
     start = start_y * width + start_x
@@ -236,15 +337,12 @@ def search(pad, pinch, cost, weight, start_x, start_y, goal_x, goal_y, mode, tra
     g[start] = 0.0
     parent[start] = start
     verified[start] = True
-    hf, hg, hv, size = heap_push(hf, hg, hv, size,
-                                 heuristic(start_x, start_y, goal_x, goal_y, mode), 0.0, start)
+    size = heap_update(keys, vertex, slot, size, heuristic(start_x, start_y, goal_x, goal_y, mode), 0.0, start)
     expansions = 0
     los_checks = 0
     found = False
     while size > 0:
-        _, g_key, s, size = heap_pop(hf, hg, hv, size)
-        if closed[s] or g_key != g[s]:
-            continue  # stale entry (lazy deletion)
+        s, size = heap_pop(keys, vertex, slot, size)
         x = s % width
         y = s // width
         if mode == LAZY_THETA_STAR and not verified[s]:
@@ -255,11 +353,11 @@ def search(pad, pinch, cost, weight, start_x, start_y, goal_x, goal_y, mode, tra
             px = p % width
             py = p // width
             los_checks += 1
-            visible, mean_cost = line_of_sight(pad, pinch, cost, weighted, px, py, x, y)
+            visible, mean_cost = line_of_sight(pad, pinch, clear, cost, weighted, px, py, x, y)
             best = np.inf
             best_parent = -1
             if visible:
-                best = g[p] + np.hypot(x - px, y - py) * (1.0 + weight * mean_cost)
+                best = g[p] + distance(px, py, x, y) * (1.0 + weight * mean_cost)
                 best_parent = p
             if best > g[s]:
                 for k in range(8):
@@ -270,7 +368,7 @@ def search(pad, pinch, cost, weight, start_x, start_y, goal_x, goal_y, mode, tra
                     n = (y + my) * width + x + mx
                     if not closed[n]:
                         continue
-                    candidate = g[n] + edge_cost(pad, pinch, cost, weight, x + mx, y + my, x, y)
+                    candidate = g[n] + edge_cost(pad, pinch, clear, cost, weight, x + mx, y + my, x, y)
                     if candidate < best:
                         best = candidate
                         best_parent = n
@@ -279,8 +377,8 @@ def search(pad, pinch, cost, weight, start_x, start_y, goal_x, goal_y, mode, tra
             if best > g[s]:
                 # the key was optimistic: re-queue with the true key, never expand on a stale one
                 g[s] = best
-                hf, hg, hv, size = heap_push(hf, hg, hv, size,
-                                             best + heuristic(x, y, goal_x, goal_y, mode), best, s)
+                size = heap_update(keys, vertex, slot, size, best + heuristic(x, y, goal_x, goal_y, mode),
+                                   best, s)
                 continue
         closed[s] = True
         if trace:
@@ -293,6 +391,7 @@ def search(pad, pinch, cost, weight, start_x, start_y, goal_x, goal_y, mode, tra
         p = parent[s]
         px = p % width
         py = p // width
+        gp = g[p]
         for k in range(8):
             mx = MOVE_X[k]
             my = MOVE_Y[k]
@@ -301,33 +400,34 @@ def search(pad, pinch, cost, weight, start_x, start_y, goal_x, goal_y, mode, tra
             nx = x + mx
             ny = y + my
             n = ny * width + nx
-            if closed[n] or (pinch[ny, nx] and n != goal):
+            if closed[n] or (pinched and pinch[ny, nx] and n != goal):
                 continue
-            if mode == ASTAR or p == s:
-                candidate = g[s] + edge_cost(pad, pinch, cost, weight, x, y, nx, ny)
-                candidate_parent = s
-            elif mode == THETA_STAR:
-                candidate = g[s] + edge_cost(pad, pinch, cost, weight, x, y, nx, ny)
-                candidate_parent = s
-                los_checks += 1
-                visible, mean_cost = line_of_sight(pad, pinch, cost, weighted, px, py, nx, ny)
-                if visible:
-                    through_parent = g[p] + np.hypot(nx - px, ny - py) * (1.0 + weight * mean_cost)
-                    if weight == 0.0 or through_parent <= candidate:
-                        candidate = through_parent
-                        candidate_parent = p
-            else:
+            if mode == LAZY_THETA_STAR and p != s:
                 # Lazy Theta*: assume line of sight to the parent; its length is a lower bound
                 # of the edge cost, so the key stays optimistic until SetVertex checks it.
-                candidate = g[p] + np.hypot(nx - px, ny - py)
+                candidate = gp + distance(px, py, nx, ny)
                 candidate_parent = p
+            else:
+                # the lattice move (Theta*: unless the path through the parent is shorter, below)
+                if weighted:
+                    candidate = g[s] + edge_cost(pad, pinch, clear, cost, weight, x, y, nx, ny)
+                else:
+                    candidate = g[s] + (SQRT2 if mx != 0 and my != 0 else 1.0)
+                candidate_parent = s
+                if mode == THETA_STAR and p != s:
+                    los_checks += 1
+                    visible, mean_cost = line_of_sight(pad, pinch, clear, cost, weighted, px, py, nx, ny)
+                    if visible:
+                        through_parent = gp + distance(px, py, nx, ny) * (1.0 + weight * mean_cost)
+                        if weight == 0.0 or through_parent <= candidate:
+                            candidate = through_parent
+                            candidate_parent = p
             if candidate < g[n]:
                 g[n] = candidate
                 parent[n] = candidate_parent
                 verified[n] = candidate_parent == s
-                hf, hg, hv, size = heap_push(hf, hg, hv, size,
-                                             candidate + heuristic(nx, ny, goal_x, goal_y, mode),
-                                             candidate, n)
+                size = heap_update(keys, vertex, slot, size,
+                                   candidate + heuristic(nx, ny, goal_x, goal_y, mode), candidate, n)
     if not found:
         return (False, np.empty(0, np.int64), np.inf, expansions, los_checks,
                 order[:expansions], order_parent[:expansions])

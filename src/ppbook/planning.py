@@ -254,8 +254,11 @@ def plan_grid(blocked, start, goal, algorithm="lazy_theta_star", *, trace=False,
     else:
         cost = np.zeros((1, 1))
     pinch = _pinch(grid, double_corners)
+    pad = _padded(grid, 1, np.uint8)
+    # the line-of-sight walk jumps across free squares (A* walks only to weigh cells, never jumps)
+    clear = _search.clearance(pad) if algorithm != "astar" else np.zeros((1, 1), np.uint8)
     found, vertices, path_cost, expansions, los_checks, order, order_parent = _search.search(
-        _padded(grid, 1, np.uint8), pinch, cost, weight, sx, sy, gx, gy, _search.MODES[algorithm], bool(trace))
+        pad, pinch, clear, cost, weight, sx, sy, gx, gy, _search.MODES[algorithm], bool(trace))
     if not found:
         raise NoPathError(
             f"no path from start {(sx, sy)} to goal {(gx, gy)}: they lie in regions of free space "
