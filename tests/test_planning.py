@@ -332,6 +332,22 @@ def test_visibility_graph_known_optimum():
     assert plan_grid(blocked, (0, 0), (3, 3)).length == pytest.approx(best.length)
 
 
+@pytest.mark.parametrize("double_corners", ["pass", "block"])
+def test_visibility_graph_check_agrees_with_segments_are_free(double_corners):
+    """The compiled check behind visibility_graph_path against the exact oracle, on every pair
+    of lattice corners of a small grid with double corners."""
+    from ppbook.planning import _lattice_segments_free, _pinch
+
+    grid = random_grid((9, 11), 0.3, seed=4)
+    assert _pinch(grid, "block").any()
+    ys, xs = np.mgrid[0:10, 0:12]
+    corners = np.column_stack([xs.ravel(), ys.ravel()])
+    a, b = np.triu_indices(len(corners), k=1)
+    expected = segments_are_free(grid, corners[a], corners[b], double_corners=double_corners)
+    assert 0.05 < expected.mean() < 0.95
+    np.testing.assert_array_equal(_lattice_segments_free(grid, corners[a], corners[b], double_corners), expected)
+
+
 def test_random_grid_fraction_and_determinism():
     for kind in ("cells", "rectangles"):
         a = random_grid((100, 80), 0.2, seed=1, kind=kind)

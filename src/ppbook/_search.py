@@ -224,9 +224,9 @@ def heuristic(x, y, gx, gy, mode):
     return distance(x, y, gx, gy)
 
 
-# The open list: an indexed binary min-heap (each vertex at most once, decrease-key in place)
-# ordered by f, ties to the larger g. ``keys[i] = (f, g)`` and ``vertex[i]`` of heap slot i;
-# ``slot[v]`` is vertex v's slot, -1 when v is not in the heap.
+# The open list: an indexed 4-ary min-heap (each vertex at most once, decrease-key in place;
+# half the depth of a binary heap) ordered by f, ties to the larger g. ``keys[i] = (f, g)`` and
+# ``vertex[i]`` of heap slot i; ``slot[v]`` is vertex v's slot, -1 when v is not in the heap.
 
 
 @njit(cache=True, error_model="numpy")
@@ -237,7 +237,7 @@ def heap_update(keys, vertex, slot, size, f, g, v):
         i = size
         size += 1
     while i > 0:
-        up = (i - 1) >> 1
+        up = (i - 1) >> 2
         if keys[up, 0] < f or (keys[up, 0] == f and keys[up, 1] >= g):
             break
         keys[i, 0] = keys[up, 0]
@@ -266,17 +266,24 @@ def heap_pop(keys, vertex, slot, size):
     lv = vertex[size]
     i = 0
     while True:
-        child = 2 * i + 1
-        if child >= size:
+        first = 4 * i + 1
+        if first >= size:
             break
-        right = child + 1
-        if right < size and (keys[right, 0] < keys[child, 0]
-                             or (keys[right, 0] == keys[child, 0] and keys[right, 1] > keys[child, 1])):
-            child = right
-        if lf < keys[child, 0] or (lf == keys[child, 0] and lg >= keys[child, 1]):
+        child = first
+        cf = keys[first, 0]
+        cg = keys[first, 1]
+        last = min(first + 4, size)
+        for c in range(first + 1, last):
+            kf = keys[c, 0]
+            kg = keys[c, 1]
+            if kf < cf or (kf == cf and kg > cg):
+                child = c
+                cf = kf
+                cg = kg
+        if lf < cf or (lf == cf and lg >= cg):
             break
-        keys[i, 0] = keys[child, 0]
-        keys[i, 1] = keys[child, 1]
+        keys[i, 0] = cf
+        keys[i, 1] = cg
         w = vertex[child]
         vertex[i] = w
         slot[w] = i

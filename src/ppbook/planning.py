@@ -410,6 +410,17 @@ def path_is_free(blocked, path, *, double_corners="pass") -> bool:
     return not pinch[v[:, 1], v[:, 0]].any()
 
 
+def _lattice_segments_free(grid, p, q, double_corners) -> np.ndarray:
+    """:func:`segments_are_free` for segments between lattice corners, by the compiled walk of
+    the search kernel (the tests check the two agree); p, q (N, 2) integer-valued."""
+    from . import _search
+
+    pad = _padded(grid, 1, np.uint8)
+    p, q = np.asarray(p, np.int64), np.asarray(q, np.int64)
+    return _search.segments_visible(pad, _pinch(grid, double_corners), _search.clearance(pad),
+                                    p[:, 0], p[:, 1], q[:, 0], q[:, 1])
+
+
 # --------------------------------------------------------------------------------------------
 # exact optimum on small grids
 
@@ -420,8 +431,9 @@ def visibility_graph_path(blocked, start, goal, *, double_corners="pass") -> Gri
     Vertices: start, goal and the obstacle corners a shortest path can bend at (lattice points
     with exactly one blocked cell among their four, or, with ``double_corners="pass"``, two
     blocked cells touching diagonally);
-    edges: the pairs joined by a valid segment (:func:`segments_are_free`), weighted by length;
-    Dijkstra with ``scipy.sparse.csgraph``. The cost is O(n^2) segment checks for n corners.
+    edges: the pairs joined by a valid segment (the compiled line-of-sight walk, which the tests
+    hold to :func:`segments_are_free`), weighted by length; Dijkstra with ``scipy.sparse.csgraph``.
+    The cost is O(n^2) segment checks for n corners.
 
     Returns a :class:`GridPlan` with ``algorithm="visibility_graph"``, ``expansions`` = graph
     vertices and ``los_checks`` = segments checked.
@@ -439,7 +451,6 @@ def visibility_graph_path(blocked, start, goal, *, double_corners="pass") -> Gri
     from scipy.sparse.csgraph import dijkstra
 
     grid = _as_blocked(blocked)
-    rows, cols = grid.shape
     s = _check_vertex(start, grid, "start")
     g = _check_vertex(goal, grid, "goal")
     pad = _padded(grid, True, bool)
@@ -453,11 +464,7 @@ def visibility_graph_path(blocked, start, goal, *, double_corners="pass") -> Gri
     i_goal = int(np.flatnonzero((nodes == g).all(axis=1))[0])
     n = len(nodes)
     a, b = np.triu_indices(n, k=1)
-    free = np.zeros(len(a), bool)
-    chunk = max(1, 2_000_000 // (rows + cols + 3))
-    for lo in range(0, len(a), chunk):
-        free[lo:lo + chunk] = segments_are_free(grid, nodes[a[lo:lo + chunk]], nodes[b[lo:lo + chunk]],
-                                                double_corners=double_corners)
+    free = _lattice_segments_free(grid, nodes[a], nodes[b], double_corners)
     a, b = a[free], b[free]
     w = np.hypot(*(nodes[a] - nodes[b]).T)
     graph = coo_matrix((w, (a, b)), shape=(n, n)).tocsr()
