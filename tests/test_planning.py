@@ -507,3 +507,32 @@ def test_compare_planners_rejects_unknown_keywords():
         compare_planners(gm, gm.grid_to_world(10, 20), gm.grid_to_world(50, 21), cost_weigth=1.0)
     with pytest.raises(ParameterError, match="did you mean 'blocked_cost'"):
         compare_planners(gm, gm.grid_to_world(10, 20), gm.grid_to_world(50, 21), blocked_cots=250)
+
+
+def test_compile_note_once_and_only_for_a_cold_cache(monkeypatch, capsys):
+    from ppbook import _search, kernels
+
+    class Index:
+        def __init__(self, entries):
+            self._cache_file = self
+            self.entries = entries
+
+        def _load_index(self):
+            return self.entries
+
+    class Kernel:
+        def __init__(self, signatures, entries):
+            self.signatures, self._cache = signatures, Index(entries)
+
+    monkeypatch.setattr(kernels, "_noted", False)
+    warm, loaded, cold = Kernel([], {"sig": "file"}), Kernel(["sig"], {}), Kernel([], {})
+    assert not kernels.cache_is_cold(warm) and not kernels.cache_is_cold(loaded) and kernels.cache_is_cold(cold)
+    assert not kernels.cache_is_cold(object())  # no numba internals to read: no note
+    assert not kernels.note_if_compiling(warm, loaded)
+    assert capsys.readouterr().err == ""
+    assert kernels.note_if_compiling(warm, cold)
+    assert not kernels.note_if_compiling(cold)  # once per process
+    assert capsys.readouterr().err.strip() == kernels.COMPILING_NOTE
+    # the search kernels are cached (compiled in this process by now, or on disk)
+    plan_grid(np.zeros((2, 2), bool), (0, 0), (2, 2))
+    assert not kernels.cache_is_cold(_search.search)

@@ -75,6 +75,7 @@ _LAZY = {
     "sweep": "sweeps",
     "load_rosbag": "bag",
     "make_env": "env",
+    "warmup": "kernels",
 }
 _SUBMODULES = {
     "analysis", "bag", "cli", "config", "controllers", "costmap", "departures", "env", "exercises",

@@ -36,6 +36,7 @@ commands:
   experiment   one of ppbook's named missions (ppbook experiment --list)
   sweep        a parameter grid over named missions, one CSV row per run
   exercises    the graded exercises; --release DIR writes the student notebooks
+  warmup       compile the numba kernels (planner, lidar) once, ahead of a class
 
 examples:
   ppbook run --map default --start 0,0 --goal 1,3 --out results/query
@@ -565,6 +566,26 @@ def cmd_exercises(args):
     return EXIT_OK
 
 
+def cmd_warmup(args):
+    """``ppbook warmup``: compile every numba kernel now (:func:`ppbook.warmup`), ahead of a class.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options of the ``warmup`` command (:func:`build_parser`).
+
+    Returns
+    -------
+    int
+        The exit status (:data:`EXIT_OK`).
+    """
+    from .kernels import warmup
+
+    seconds = warmup(verbose=not args.quiet)
+    print(f"ppbook's kernels are compiled and cached ({sum(seconds.values()):.1f} s)")
+    return EXIT_OK
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argparse parser of ``ppbook`` (its help text is the manual)."""
     from .controllers import CONTROLLERS
@@ -662,6 +683,17 @@ def build_parser() -> argparse.ArgumentParser:
     ex.add_argument("--notebooks", metavar="DIR", default="notebooks",
                     help="the teacher's notebooks (default: ./notebooks)")
     ex.set_defaults(func=cmd_exercises)
+
+    warm = sub.add_parser("warmup", formatter_class=fmt, help="compile the numba kernels ahead of a class",
+                          description=textwrap.dedent("""\
+        Compile (or load from numba's on-disk cache) every numba kernel of ppbook: the planner,
+        the lidar and the simulation, so that the first plan of a class starts at once instead
+        of compiling for several seconds. Run it once after installing or updating ppbook.
+
+        example:
+          ppbook warmup"""))
+    warm.add_argument("--quiet", action="store_true", help="only the final line")
+    warm.set_defaults(func=cmd_warmup)
     return parser
 
 

@@ -237,6 +237,7 @@ def plan_grid(blocked, start, goal, algorithm="lazy_theta_star", *, trace=False,
     ([[0.0, 0.0], [1.0, 2.0], [3.0, 3.0]], 4.4721)
     """
     from . import _search
+    from .kernels import note_if_compiling
 
     grid = _as_blocked(blocked)
     algorithm = _check_algorithm(algorithm)
@@ -257,6 +258,7 @@ def plan_grid(blocked, start, goal, algorithm="lazy_theta_star", *, trace=False,
     pad = _padded(grid, 1, np.uint8)
     # the line-of-sight walk jumps across free squares (A* walks only to weigh cells, never jumps)
     clear = _search.clearance(pad) if algorithm != "astar" else np.zeros((1, 1), np.uint8)
+    note_if_compiling(_search.search, _search.clearance)
     found, vertices, path_cost, expansions, los_checks, order, order_parent = _search.search(
         pad, pinch, clear, cost, weight, sx, sy, gx, gy, _search.MODES[algorithm], bool(trace))
     if not found:
@@ -414,7 +416,9 @@ def _lattice_segments_free(grid, p, q, double_corners) -> np.ndarray:
     """:func:`segments_are_free` for segments between lattice corners, by the compiled walk of
     the search kernel (the tests check the two agree); p, q (N, 2) integer-valued."""
     from . import _search
+    from .kernels import note_if_compiling
 
+    note_if_compiling(_search.segments_visible, _search.clearance)
     pad = _padded(grid, 1, np.uint8)
     p, q = np.asarray(p, np.int64), np.asarray(q, np.int64)
     return _search.segments_visible(pad, _pinch(grid, double_corners), _search.clearance(pad),
