@@ -1,10 +1,16 @@
 """Speed and path quality of ppbook's planners against peers run in the same process.
 
-Map: 400 x 400 cells, 20% random rectangles (ppbook.planning.random_grid, seed 0), corner (0, 0)
-to corner (400, 400). Timed (best of REPEATS): ppbook's Lazy Theta*, Theta* and A*; the
-`pathfinding` package's A* (cells, diagonal moves without corner cutting; its grid building is
-timed separately); and a plain heapq Lazy Theta* written the obvious way below (the baseline).
-When ../shared/realdata is present, also the MovingAI any-angle quality summary.
+1. Scale: Lazy Theta* on 100² to 1600² cells (20% random rectangles, ppbook.planning.random_grid
+   seed 0, corner (0, 0) to the opposite corner), this tree against the search kernel of commit
+   BEFORE (loaded from git into a temporary module, timed in this run), with the growth exponents
+   of time and of expansions from 400² to 1600² (time ∝ side^k; the expansions' k is 2).
+2. The C++ original: on an idle machine the BEFORE kernel took 25.9 ms on the 400² map and the
+   C++ Lazy Theta* 25 ms (FACTS.md), so its time in this run is estimated as BEFORE's x 25 / 25.9.
+3. Peers on the 400² map (best of REPEATS): ppbook's Lazy Theta*, Theta* and A*; the
+   `pathfinding` package's A* (cells, diagonal moves without corner cutting; its grid building is
+   timed separately); and a plain heapq Lazy Theta* written the obvious way below.
+4. When $PPBOOK_SHARED/realdata (or ../shared/realdata) is present, the MovingAI any-angle
+   quality summary: mean length / optimum, this tree and BEFORE.
 
 Run:  python benchmarks/bench_planning.py
 """
@@ -14,19 +20,107 @@ from __future__ import annotations
 from _timing import best_of
 
 import heapq
+import importlib.util
 import math
 import os
+import subprocess
+import sys
+import tempfile
 import time
 from pathlib import Path
 
 import numpy as np
 
-from ppbook.planning import plan_grid, random_grid
+from ppbook.planning import _padded, _pinch, plan_grid, random_grid
 
 REPEATS = 3
 SHAPE = (400, 400)
+SIDES = (100, 200, 400, 800, 1600)
+BEFORE = "0d619fb"  # main before issue 17's planner work
+CPP_MS, BEFORE_IDLE_MS = 25.0, 25.9  # 400² map, idle machine: C++ Lazy Theta*, BEFORE's kernel
 
 
+# ---------------------------------------------------------------------------------------------
+# the kernel of commit BEFORE, and this tree's, on the same query
+
+
+def before_kernel():
+    """The ``_search`` module of commit BEFORE (from git), or None when git cannot give it."""
+    repo = Path(__file__).resolve().parents[1]
+    try:
+        source = subprocess.run(["git", "-C", str(repo), "show", f"{BEFORE}:src/ppbook/_search.py"],
+                                capture_output=True, text=True, check=True).stdout
+    except (OSError, subprocess.CalledProcessError):
+        return None
+    path = Path(tempfile.gettempdir()) / f"ppbook_bench_search_{BEFORE}.py"
+    if not path.is_file() or path.read_text() != source:  # rewrite only when it changed: numba's cache stays valid
+        path.write_text(source)
+    spec = importlib.util.spec_from_file_location(path.stem, path)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module  # numba's cache finds the kernel's module by name
+    spec.loader.exec_module(module)
+    return module
+
+
+def before_plan(kernel, blocked, start, goal, double_corners="pass"):
+    """Lazy Theta* of the BEFORE kernel, with plan_grid's input preparation; (length, expansions, los)."""
+    found, vertices, _, expansions, los, _, _ = kernel.search(
+        _padded(blocked, 1, np.uint8), _pinch(blocked, double_corners), np.zeros((1, 1)), 0.0,
+        *start, *goal, kernel.LAZY_THETA_STAR, False)
+    width = blocked.shape[1] + 1
+    path = np.column_stack([vertices % width, vertices // width]).astype(float)
+    return float(np.hypot(*np.diff(path, axis=0).T).sum()), int(expansions), int(los)
+
+
+def interleaved_cpu_best(runs, repeats):
+    """Best CPU time [s] of this thread (``time.thread_time``: the time other processes take
+    from a loaded machine is not counted) of each of ``runs`` {name: fn}, run in turn ``repeats``
+    times so that the load weighs on all alike; returns ({name: time}, {name: last result})."""
+    times, results = {name: math.inf for name in runs}, {}
+    for _ in range(repeats):
+        for name, fn in runs.items():
+            t0 = time.thread_time()
+            results[name] = fn()
+            times[name] = min(times[name], time.thread_time() - t0)
+    return times, results
+
+
+def corner_query(side):
+    blocked = random_grid((side, side), 0.2, seed=0, kind="rectangles")
+    blocked[0, 0] = blocked[-1, -1] = False
+    return blocked, (0, 0), (side, side)
+
+
+def scale_table(kernel):
+    """Lazy Theta* from 100² to 1600²: times (this tree and BEFORE), expansions, growth exponents."""
+    print(f"\nLazy Theta* at scale (20% random rectangles, corner to corner), this tree against "
+          f"commit {BEFORE}; CPU time, best of 7 interleaved (1600²: 3):")
+    print(f"{'cells':>6} {'before [ms]':>12} {'now [ms]':>9} {'speed-up':>9} {'expanded':>9} {'LOS':>8}")
+    rows = {}
+    for side in SIDES:
+        blocked, start, goal = corner_query(side)
+        runs = {"now": lambda b=blocked, s=start, g=goal: plan_grid(b, s, g)}
+        if kernel is not None:
+            runs["before"] = lambda b=blocked, s=start, g=goal: before_plan(kernel, b, s, g)
+        times, results = interleaved_cpu_best(runs, 3 if side >= 1600 else 7)
+        now, result, before = times["now"], results["now"], times.get("before", math.nan)
+        if kernel is not None:
+            length, expansions, _ = results["before"]
+            if abs(length - result.length) > 1e-9 or expansions != result.expansions:
+                print(f"  ({side}²: BEFORE's path differs: length {length:.4f} vs {result.length:.4f}, "
+                      f"expanded {expansions} vs {result.expansions})")
+        rows[side] = (before, now, result.expansions)
+        print(f"{side:>5}² {1e3 * before:12.1f} {1e3 * now:9.1f} {before / now:8.2f}x "
+              f"{result.expansions:9d} {result.los_checks:8d}")
+    k = {name: math.log(rows[1600][i] / rows[400][i]) / math.log(4) for i, name in enumerate(("before", "now", "expanded"))}
+    print(f"growth exponent 400² -> 1600² (time ∝ side^k): now {k['now']:.2f}, before {k['before']:.2f}, "
+          f"expansions {k['expanded']:.2f}")
+    if kernel is not None:
+        before, now = rows[400][0], rows[400][1]
+        cpp = before * CPP_MS / BEFORE_IDLE_MS
+        print(f"400²: the C++ original's time in this run ≈ BEFORE's {1e3 * before:.1f} ms x {CPP_MS:g} / "
+              f"{BEFORE_IDLE_MS:g} = {1e3 * cpp:.1f} ms; ppbook {1e3 * now:.1f} ms = {cpp / now:.2f}x faster "
+              f"than the C++ original (target 2x); on an idle machine ≈ {BEFORE_IDLE_MS * now / before:.1f} ms")
 
 
 # ---------------------------------------------------------------------------------------------
@@ -142,11 +236,11 @@ def pathfinding_astar(blocked, start_cell, goal_cell):
     return build, search, float(np.hypot(*np.diff(pts, axis=0).T).sum())
 
 
-def movingai_summary(rows_per_map=40):
+def movingai_summary(kernel, rows_per_map=40):
     shared = Path(os.environ.get("PPBOOK_SHARED", Path(__file__).resolve().parents[2] / "shared"))
     bench = shared / "realdata" / "movingai"
     if not bench.is_dir():
-        print("\n(MovingAI summary skipped: ../shared/realdata not present)")
+        print("\n(MovingAI summary skipped: $PPBOOK_SHARED/realdata not present)")
         return
     import pandas as pd
 
@@ -154,23 +248,29 @@ def movingai_summary(rows_per_map=40):
 
     table = pd.read_csv(bench / "anyangle_benchmark" / "expected_lengths.csv")
     print(f"\nMovingAI any-angle benchmark, mean length / optimal (Polyanya), {rows_per_map} trusted rows "
-          "per map, double_corners='block':")
-    print(f"{'map':<16} {'A*':>9} {'Lazy Theta*':>12} {'ref Theta*':>11}")
+          "per map, double_corners='block' (goal: Lazy Theta* <= 1.001):")
+    print(f"{'map':<16} {'A*':>9} {'Lazy Theta*':>12} {'before':>9} {'ref Theta*':>11} {'paths changed':>14}")
     for name in ("AR0500SR", "maze512-2-5", "Milan_1_1024", "random512-20-0"):
         path = bench / "anyangle_benchmark" / "maps" / f"{name}.map"
         blocked = load_movingai(path if path.is_file() else bench / name / f"{name}.map")
         rows = table[(table["map"] == f"{name}.map") & (table["polyanya_anya_agree"] == 1)
                      & (table["theta_star_length"] >= table["polyanya_length"] - 1e-6)]
         rows = rows.iloc[np.linspace(0, len(rows) - 1, rows_per_map).round().astype(int)]
-        ratios = {"astar": [], "lazy_theta_star": []}
+        ratios = {"astar": [], "lazy_theta_star": [], "before": []}
         for r in rows.itertuples():
-            for algorithm in ratios:
-                length = plan_grid(blocked, (r.start_x, r.start_y), (r.goal_x, r.goal_y), algorithm,
-                                   double_corners="block").length
+            start, goal = (r.start_x, r.start_y), (r.goal_x, r.goal_y)
+            for algorithm in ("astar", "lazy_theta_star"):
+                length = plan_grid(blocked, start, goal, algorithm, double_corners="block").length
                 ratios[algorithm].append(length / r.polyanya_length)
+            if kernel is not None:
+                length = before_plan(kernel, blocked, start, goal, "block")[0]
+                ratios["before"].append(length / r.polyanya_length)
         reference = (rows["theta_star_length"] / rows["polyanya_length"]).mean()
+        changed = (np.abs(np.subtract(ratios["lazy_theta_star"], ratios["before"])) > 1e-12).sum() \
+            if kernel is not None else "?"
         print(f"{name:<16} {np.mean(ratios['astar']):9.4f} {np.mean(ratios['lazy_theta_star']):12.5f} "
-              f"{reference:11.5f}")
+              f"{np.mean(ratios['before']) if kernel is not None else math.nan:9.5f} {reference:11.5f} "
+              f"{changed:>14}")
 
 
 def main():
@@ -184,6 +284,14 @@ def main():
     t0 = time.perf_counter()
     plan_grid(blocked, start, goal)
     print(f"first call (numba compile or cache load): {time.perf_counter() - t0:.2f} s")
+    kernel = before_kernel()
+    if kernel is None:
+        print(f"(commit {BEFORE} not available from git: no before figures)")
+    else:
+        t0 = time.perf_counter()
+        before_plan(kernel, blocked, start, goal)
+        print(f"first call of the {BEFORE} kernel: {time.perf_counter() - t0:.2f} s")
+    scale_table(kernel)
 
     results = {}
     for algorithm in ("lazy_theta_star", "theta_star", "astar"):
@@ -209,7 +317,7 @@ def main():
     print(f"Lazy Theta* is {results['pathfinding A* (search)'][0] / lazy_t:.1f}x faster than pathfinding's "
           f"A* search ({results['pathfinding A* (+ grid build)'][0] / lazy_t:.1f}x with its grid build) "
           f"and {results['heapq Lazy Theta* (baseline)'][0] / lazy_t:.1f}x faster than the heapq baseline")
-    movingai_summary()
+    movingai_summary(kernel)
 
 
 if __name__ == "__main__":

@@ -193,10 +193,13 @@ def plan_grid(blocked, start, goal, algorithm="lazy_theta_star", *, trace=False,
     """Plan on a boolean grid's corner lattice with A*, Theta* or Lazy Theta*.
 
     Replaces the seed's planner core (Heuristic_path_planners ``LazyThetaStar::findPath``).
-    All three algorithms are one kernel with a binary heap and lazy deletion; ties between
-    equal f go to the larger g. Lazy Theta* checks line of sight once per expanded vertex and
-    does SetVertex as Nash et al. (2010); a vertex whose key turns out optimistic is re-queued
-    with its true key instead of being expanded on a stale one.
+    All three algorithms are one kernel with an indexed 4-ary heap (decrease-key, each vertex
+    queued once); ties between equal f go to the larger g. Lazy Theta* checks line of sight
+    once per expanded vertex and does SetVertex as Nash et al. (2010); a vertex whose key turns
+    out optimistic is re-queued with its true key instead of being expanded on a stale one. The
+    line-of-sight walk visits every cell a segment crosses, except that it jumps across squares
+    known to be free (each corner's clearance, computed once per call), so a long check in open
+    space costs a few steps.
 
     Parameters
     ----------
