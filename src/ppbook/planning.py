@@ -237,7 +237,7 @@ def plan_grid(blocked, start, goal, algorithm="lazy_theta_star", *, trace=False,
     >>> blocked = np.zeros((3, 3), bool); blocked[1, 1] = True
     >>> p = plan_grid(blocked, (0, 0), (3, 3))
     >>> p.path.tolist(), round(p.length, 4)
-    ([[0.0, 0.0], [1.0, 2.0], [3.0, 3.0]], 4.4721)
+    ([[0.0, 0.0], [2.0, 1.0], [3.0, 3.0]], 4.4721)
     """
     from . import _search
     from .kernels import note_if_compiling
