@@ -60,6 +60,19 @@ def clearance(pad):
 
 
 @njit(cache=True, error_model="numpy")
+def jump_ahead(clearance_here, a, b, f, da, db, sa, sb, a_end):
+    """One jump of the line-of-sight walk along its major axis a (minor axis b, error term f,
+    steps sa, sb, |deltas| da >= db > 0 or db = 0): from a corner of clearance m, m - 1 steps
+    (at most to a_end) stay inside its free square. Returns (jumped, a, b, f)."""
+    jump = np.int64(clearance_here) - 1
+    if jump < MIN_JUMP:
+        return False, a, b, f
+    jump = min(jump, (a_end - a) * sa)
+    f += jump * db
+    return True, a + sa * jump, b + sb * (f // da), f % da
+
+
+@njit(cache=True, error_model="numpy")
 def line_of_sight(pad, pinch, clear, cost, weighted, x0, y0, x1, y1):
     """Exact corner-to-corner visibility by the integer walk of Daniel et al. (JAIR 2010, Alg. 4).
 
@@ -99,15 +112,8 @@ def line_of_sight(pad, pinch, clear, cost, weighted, x0, y0, x1, y1):
     if dx >= dy:
         while x != x1:
             if not weighted:
-                jump = np.int64(clear[y, x]) - 1
-                if jump >= MIN_JUMP:
-                    left = (x1 - x) * sx
-                    if jump > left:
-                        jump = left
-                    x += sx * jump
-                    f += jump * dy
-                    y += sy * (f // dx)
-                    f = f % dx
+                jumped, x, y, f = jump_ahead(clear[y, x], x, y, f, dx, dy, sx, sy, x1)
+                if jumped:
                     continue
             f += dy
             if f >= dx:
@@ -136,15 +142,8 @@ def line_of_sight(pad, pinch, clear, cost, weighted, x0, y0, x1, y1):
     else:
         while y != y1:
             if not weighted:
-                jump = np.int64(clear[y, x]) - 1
-                if jump >= MIN_JUMP:
-                    left = (y1 - y) * sy
-                    if jump > left:
-                        jump = left
-                    y += sy * jump
-                    f += jump * dx
-                    x += sx * (f // dy)
-                    f = f % dy
+                jumped, y, x, f = jump_ahead(clear[y, x], y, x, f, dy, dx, sy, sx, y1)
+                if jumped:
                     continue
             f += dx
             if f >= dy:
