@@ -112,7 +112,8 @@ def scale_table(kernel):
         rows[side] = (before, now, result.expansions)
         print(f"{side:>5}² {1e3 * before:12.1f} {1e3 * now:9.1f} {before / now:8.2f}x "
               f"{result.expansions:9d} {result.los_checks:8d}")
-    k = {name: math.log(rows[1600][i] / rows[400][i]) / math.log(4) for i, name in enumerate(("before", "now", "expanded"))}
+    k = {name: math.log(rows[1600][i] / rows[400][i]) / math.log(4)
+         for i, name in enumerate(("before", "now", "expanded"))}
     print(f"growth exponent 400² -> 1600² (time ∝ side^k): now {k['now']:.2f}, before {k['before']:.2f}, "
           f"expansions {k['expanded']:.2f}")
     if kernel is not None:
