@@ -154,6 +154,9 @@ def _kernel():
         global _beam_span
         _beam_span = njit(cache=True)(_beam_span)
         _SCAN = njit(cache=True, fastmath=False)(_scan_py)
+        from .kernels import note_if_compiling
+
+        note_if_compiling(_SCAN)
     return _SCAN
 
 
