@@ -39,6 +39,8 @@ MIN_SPEED_SCALE = 0.5
 class FollowGap(Replanner):
     """Follow-the-Gap on the path (module docstring); parameters as :class:`Replanner`."""
 
+    uses_openings = False             # its best point is not the widest opening's middle
+
     def __init__(self, path, params, **kwargs):
         super().__init__(path, params, **kwargs)
         self.step_length = 0.5 * self.p.mode2_segment_length

@@ -380,15 +380,28 @@ class PathWatch:
     lidar : LidarParams
     lookahead : float
         The normal L [m].
+    opening_finder : callable, optional
+        ``finder(open_beams) -> index or None`` in place of :func:`widest_opening` (the
+        ``strategy="modes"`` replanner's; the other strategies refuse one).
     """
 
+    #: whether the strategy picks openings with :func:`widest_opening` (``opening_finder``)
+    uses_openings = False
+
     def __init__(self, path, params: ReplannerParams, *, tolerance, interpolation, robot, lidar,
-                 lookahead):
+                 lookahead, opening_finder=None):
         from dataclasses import asdict
 
         from .lidar import beam_angles
 
         params = params.rules()
+        require(opening_finder is None or callable(opening_finder),
+                f"opening_finder must be a function open_beams -> index or None, got "
+                f"{type(opening_finder).__name__}")
+        require(opening_finder is None or type(self).uses_openings,
+                f"opening_finder is used by strategy='modes' only; strategy={params.strategy!r} "
+                f"does not look for the widest opening")
+        self.opening_finder = opening_finder
         self.p = params
         self.tolerance = float(tolerance)
         self.interp = asdict(interpolation)
@@ -515,6 +528,8 @@ class PathWatch:
 class Replanner(PathWatch):
     """The seed's SenseAndAvoid + ``replanificar`` (modes 1-3, module docstring)."""
 
+    uses_openings = True
+
     def __init__(self, path, params: ReplannerParams, **kwargs):
         super().__init__(path, params, **kwargs)
         self.return_radius = max(self.tolerance, 0.5 * self.spacing + 1e-9)
@@ -542,8 +557,20 @@ class Replanner(PathWatch):
         win = window_indices(center_deg, half_deg, len(ranges))
         free = open_beams(np.asarray(ranges, dtype=float)[win], self.angles[win], reach,
                           self.p.clearance)
-        k = widest_opening(free)
+        k = widest_opening(free) if self.opening_finder is None else self._found(free)
         return (None, None) if k is None else (float(self.angles[win[k]]), int(win[k]))
+
+    def _found(self, free):
+        """The user's ``opening_finder`` on ``free`` (a list of bool), checked: an index of the
+        window or None."""
+        k = self.opening_finder([bool(b) for b in free])
+        if k is None:
+            return None
+        require(isinstance(k, (int, np.integer)) and not isinstance(k, bool)
+                and 0 <= k < len(free),
+                f"opening_finder returned {k!r} for a window of {len(free)} beams: it must "
+                f"return an index 0..{len(free) - 1} or None")
+        return int(k)
 
     def _segment(self, a, b):
         from .interpolation import interpolate

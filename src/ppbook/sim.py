@@ -290,7 +290,7 @@ def _check_lookahead(p, controller, speed, dt):
 
 
 def simulate(path, *, start_pose=None, controller=None, gridmap=None, obstacles=(),
-             replan=None, time_limit=None, params=None, **overrides) -> Run:
+             replan=None, time_limit=None, params=None, opening_finder=None, **overrides) -> Run:
     """Simulate one mission of the Burger along ``path`` at 20 Hz; the seed's whole control side.
 
     Parameters
@@ -321,6 +321,10 @@ def simulate(path, *, start_pose=None, controller=None, gridmap=None, obstacles=
         Hard stop [s]; default :func:`default_time_limit`.
     params : Params, dict or YAML path, optional
         Base parameters (e.g. :func:`ppbook.load_params`); ``overrides`` change single fields.
+    opening_finder : callable, optional
+        Your own ``widest_opening(open_beams) -> index or None`` (the seed's ``encuentra_max``)
+        for the replanner's modes 1-2 (``strategy="modes"``, ``replan=True``); default
+        :func:`ppbook.replanner.widest_opening`. A module-level function pickles for sweeps.
     **overrides
         Any parameter by name (``ppbook.config.parameter_names()``), e.g. ``lookahead=0.35,
         law="textbook", target="continuous", waypoint_tolerance=0.05, dt=0.05, kp=3.0,
@@ -374,13 +378,16 @@ def simulate(path, *, start_pose=None, controller=None, gridmap=None, obstacles=
             f"start into free space")
 
     sensing = None
+    require(opening_finder is None or p.replan,
+            "opening_finder is used by the replanner: pass replan=True with it")
     if p.replan:
         from .lidar import Lidar
         from .replanner import CollisionMonitor, Replanner
 
         lidar = Lidar(world, p.lidar)
         common = dict(tolerance=p.pure_pursuit.waypoint_tolerance, interpolation=p.interpolation,
-                      robot=robot, lidar=p.lidar, lookahead=p.pure_pursuit.lookahead)
+                      robot=robot, lidar=p.lidar, lookahead=p.pure_pursuit.lookahead,
+                      opening_finder=opening_finder)
         if p.replanner.strategy == "costmap":
             from .reroute import CostmapReplanner
 

@@ -69,6 +69,10 @@ class Exercise:
         ``equal(expected, got) -> bool``; default :func:`close`.
     stub : str
         The body a released student notebook starts from.
+    simulation : callable, optional
+        ``simulation(fn) -> SimulationScore``: the student's function run inside
+        :func:`ppbook.simulate` on a real scenario and scored against the reference run (where it
+        plugs into the simulator); its verdict joins the checks and its figure is shown.
     """
 
     name: str
@@ -81,6 +85,7 @@ class Exercise:
     mistakes: tuple = ()
     equal: Callable = None
     stub: str = "raise NotImplementedError"
+    simulation: Callable = None
 
     def same(self, expected, got) -> bool:
         return (self.equal or close)(expected, got)
@@ -109,6 +114,25 @@ def close(expected, got, *, rtol: float = 1e-6, atol: float = 1e-9) -> bool:
         return False
     both_nan = np.isnan(e) & np.isnan(g)
     return bool(np.all(both_nan | np.isclose(e, g, rtol=rtol, atol=atol)))
+
+
+@dataclass
+class SimulationScore:
+    """The student's function inside :func:`ppbook.simulate` against the reference run.
+
+    Attributes
+    ----------
+    passed : bool
+        The run agrees with the reference's (the exercise's own rule).
+    text : str
+        One or two sentences: what was run and how it compares (goal, clearance, path).
+    figure : matplotlib Figure or None
+        Both runs.
+    """
+
+    passed: bool
+    text: str
+    figure: Any = None
 
 
 @dataclass
@@ -311,18 +335,36 @@ def grade(exercise: Exercise, fn, *, figure: Callable | None = None) -> CheckRes
         if small is not None:
             got, error, _ = _call(fn, small)
             failures.append(Failure(small, exercise.reference(*small), got, error))
+    score = _simulated(exercise, fn)
+    fig = score.figure if score is not None and score.figure is not None else _figure(figure, fn)
+    in_sim = "" if score is None else f"\n{score.text}"
     if failures:
         generated = _generated(exercise, DIAGNOSIS_INPUTS)
         hint = _diagnose(exercise, fn, [f.args for f in failures] + generated)
         first = failures[0]
         received = first.error or _short(first.got)
         text = (f"{hint}\nFirst failing input {_short(first.args)}: expected "
-                f"{_short(first.expected)}, received {received}.")
-        fig = _figure(figure, fn)
+                f"{_short(first.expected)}, received {received}.{in_sim}")
         return CheckResult(name, False, "failed", text, failures, tried + len(generated), fig)
+    if score is not None and not score.passed:
+        return CheckResult(name, False, "failed", f"The seed's cases and {EXAMPLES} generated "
+                           f"inputs agree with the reference, but in simulation:{in_sim}",
+                           [], tried, fig)
     return CheckResult(name, True, "passed",
                        f"passed: the seed's {len(exercise.cases)} cases and {EXAMPLES} generated "
-                       f"inputs agree with the reference.", [], tried, _figure(figure, fn))
+                       f"inputs agree with the reference.{in_sim}", [], tried, fig)
+
+
+def _simulated(exercise: Exercise, fn) -> SimulationScore | None:
+    """The exercise's simulation score of ``fn`` (None without one); a function that raises
+    inside the simulator fails it, with the error."""
+    if exercise.simulation is None:
+        return None
+    try:
+        return exercise.simulation(fn)
+    except Exception as exc:  # the student's function may raise anything inside the loop
+        return SimulationScore(False, f"In simulation your function made the run fail: "
+                                      f"{type(exc).__name__}: {exc}")
 
 
 def _figure(figure, fn):

@@ -3,11 +3,18 @@ widest opening (``encuentra_max``), sections 4.2.7 and 4.2.9."""
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
 
-from ._grader import Exercise, Mistake
+from ._grader import Exercise, Mistake, SimulationScore
+
+#: the real scenario the opening finder drives (seed 6.2.1: one box in alternative map 2's room)
+OPENING_SCENARIO = "alt2_test1"
+#: the student's run passes when it reaches the goal and keeps within this distance [m] of the
+#: reference run's track, its least clearance within it of the reference's
+OPENING_PATH_TOLERANCE = 0.05
 
 
 def front_window(half_width_deg, n=360):
@@ -45,6 +52,74 @@ def widest_opening(open_beams):
     if best_start is None:
         return None
     return best_start + (best_length - 1) // 2
+
+
+def _narrowest(runs):
+    return min(runs, key=lambda r: (r[1], r[0]))
+
+
+def _finder_run(finder):
+    """The opening finder's run of :data:`OPENING_SCENARIO` (the modes replanner)."""
+    from ..scenario import get_scenario
+
+    return get_scenario(OPENING_SCENARIO).simulate(opening_finder=finder)
+
+
+@functools.lru_cache(maxsize=1)
+def _reference_run():
+    return _finder_run(widest_opening)
+
+
+def opening_in_simulation(finder) -> SimulationScore:
+    """``finder`` as the replanner's opening finder (``simulate(..., opening_finder=finder)``)
+    on :data:`OPENING_SCENARIO`, scored against the reference's run: it passes when it reaches
+    the goal, its track stays within :data:`OPENING_PATH_TOLERANCE` of the reference's, and its
+    least clearance is no smaller than the reference's by more than that.
+
+    Parameters
+    ----------
+    finder : callable
+        ``finder(open_beams) -> index or None``, the student's ``widest_opening``.
+    """
+    from scipy.spatial import cKDTree
+
+    ref, run = _reference_run(), _finder_run(finder)
+    xy_ref, xy = (r.log[["x", "y"]].to_numpy() for r in (ref, run))
+    off = float(cKDTree(xy_ref).query(xy)[0].max())
+    mr, m = ref.metrics, run.metrics
+    drop = float(mr["min_clearance"] - m["min_clearance"])
+    passed = bool(m["reached_goal"]) and off <= OPENING_PATH_TOLERANCE and \
+        drop <= OPENING_PATH_TOLERANCE
+    text = (f"In simulation ({OPENING_SCENARIO}, one box on the path): your finder "
+            f"{'reached the goal' if m['reached_goal'] else 'stopped: ' + str(m['stop_reason'])}"
+            f" in {m['duration']:.1f} s, least clearance {m['min_clearance']:.2f} m, track up to "
+            f"{off:.2f} m from the reference run's (goal in {mr['duration']:.1f} s, clearance "
+            f"{mr['min_clearance']:.2f} m): {'agrees' if passed else 'differs'} (tolerance "
+            f"{OPENING_PATH_TOLERANCE} m).")
+    return SimulationScore(passed, text, _runs_figure(ref, run))
+
+
+def _runs_figure(ref, run):
+    """Both runs near the box: the reference's track and the student's."""
+    import matplotlib.pyplot as plt
+
+    from ..plots.maps import plot_gridmap
+    from ..plots.replanner import draw_obstacles
+
+    fig, ax = plt.subplots(figsize=(5.2, 4.2), layout="constrained")
+    plot_gridmap(ref.gridmap, ax=ax, title="")
+    draw_obstacles(ax, ref.obstacles, label="box")
+    ax.plot(ref.log["x"], ref.log["y"], "-", lw=3, alpha=0.5, label="reference finder")
+    ax.plot(run.log["x"], run.log["y"], "--", label="your finder")
+    xs = np.concatenate([ref.log["x"], run.log["x"]])
+    ys = np.concatenate([ref.log["y"], run.log["y"]])
+    box = np.array([ob.center for ob in ref.obstacles])
+    cx, cy = box.mean(axis=0)
+    ax.set(xlim=(max(xs.min(), cx - 2.5) - 0.3, min(xs.max(), cx + 2.5) + 0.3),
+           ylim=(max(ys.min(), cy - 2.5) - 0.3, min(ys.max(), cy + 2.5) + 0.3),
+           aspect="equal", xlabel="x [m]", ylabel="y [m]", title=f"{OPENING_SCENARIO}: the box avoided")
+    ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0))
+    return fig
 
 
 def _window_strategy():
@@ -141,7 +216,11 @@ EXERCISES = (
                     _opening_model(_first_longest, _lower_middle, none=-1)),
             Mistake("closed_runs", "Look for the longest run of OPEN beams (True).",
                     _longest_closed),
+            Mistake("narrowest_run", "Take the LONGEST run of open beams: the narrowest gap is "
+                                     "the one the robot is least likely to fit through.",
+                    _opening_model(_narrowest, _lower_middle)),
         ),
+        simulation=opening_in_simulation,
     ),
 )
 
