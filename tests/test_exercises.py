@@ -223,3 +223,75 @@ def test_the_command_line_lists_and_releases(tmp_path, capsys):
     assert main(["exercises", "--release", str(tmp_path / "o2"), "--notebooks",
                  str(tmp_path / "missing")]) == 2
     assert "does not exist" in capsys.readouterr().err
+
+
+# ---------------------------------------------------------------- the opening finder in simulate
+
+def _opening_reference():
+    return ex.get_exercise("widest_opening").reference
+
+
+def test_the_reference_finder_in_simulate_is_the_replanner_s_own_run():
+    import ppbook as pp
+    from ppbook.exercises import n04_replanner_modes as n04
+
+    scenario = pp.get_scenario(n04.OPENING_SCENARIO)
+    own = scenario.simulate()
+    theirs = scenario.simulate(opening_finder=_opening_reference())
+    assert own.metrics["reached_goal"] and own.metrics["obstacles_avoided"] >= 1
+    assert np.array_equal(own.log[["x", "y", "yaw"]].to_numpy(),
+                          theirs.log[["x", "y", "yaw"]].to_numpy())
+
+
+def test_the_reference_finder_passes_in_simulation_and_shows_both_runs():
+    from ppbook.exercises import n04_replanner_modes as n04
+
+    score = n04.opening_in_simulation(_opening_reference())
+    assert score.passed and "reached the goal" in score.text and "agrees" in score.text
+    assert len(score.figure.axes[0].lines) >= 2
+    result = ex.check("widest_opening", _opening_reference())
+    assert result.passed and "In simulation" in result.feedback and result.figure is not None
+
+
+@pytest.mark.parametrize("mistake", ["run_start", "closed_runs"])
+def test_a_wrong_finder_fails_in_simulation_with_its_hint(mistake):
+    model = next(m for m in ex.get_exercise("widest_opening").mistakes if m.name == mistake)
+    result = ex.check("widest_opening", model.model)
+    assert not result.passed and result.feedback.startswith(model.hint)
+    assert "In simulation" in result.feedback and "differs" in result.feedback
+    assert result.figure is not None
+
+
+def test_the_narrowest_opening_fails_with_its_hint():
+    model = next(m for m in ex.get_exercise("widest_opening").mistakes if m.name == "narrowest_run")
+    result = ex.check("widest_opening", model.model)
+    assert not result.passed and result.feedback.startswith(model.hint)
+
+
+def test_a_finder_right_on_short_windows_only_fails_in_simulation():
+    ref = _opening_reference()
+
+    def short_only(open_beams):           # the generated inputs hold at most 40 beams
+        return ref(open_beams) if len(open_beams) <= 40 else (0 if any(open_beams) else None)
+
+    result = ex.check("widest_opening", short_only)
+    assert not result.passed and result.status == "failed" and not result.failures
+    assert "but in simulation" in result.feedback and "differs" in result.feedback
+
+
+def test_simulate_refuses_an_opening_finder_it_cannot_use():
+    import ppbook as pp
+
+    path = pp.interpolate([[0.0, 0.0], [3.0, 0.0]], 60)
+    ref = _opening_reference()
+    with pytest.raises(ParameterError, match="replan=True"):
+        pp.simulate(path, opening_finder=ref)
+    with pytest.raises(ParameterError, match="strategy='modes' only"):
+        pp.simulate(path, replan=True, strategy="costmap", opening_finder=ref)
+    with pytest.raises(ParameterError, match="strategy='modes' only"):
+        pp.simulate(path, replan=True, strategy="follow_the_gap", opening_finder=ref)
+    with pytest.raises(ParameterError, match="must be a function"):
+        pp.simulate(path, replan=True, opening_finder=3)
+    box = [pp.Box((1.8, 0.0), (0.3, 0.3))]
+    with pytest.raises(ParameterError, match="returned 999"):
+        pp.simulate(path, obstacles=box, replan=True, opening_finder=lambda beams: 999)
