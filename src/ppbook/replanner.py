@@ -62,6 +62,10 @@ departure(
 #: stop reasons the replanner can raise (Run.metrics["stop_reason"])
 REPLANNER_STOPS = ("stopped_obstacle", "goal_blocked", "no_opening", "no_return_point", "no_path")
 MODE_NAMES = {0: "detection", 1: "divert", 2: "go round", 3: "return"}
+#: re-plans a mission may make where the modes find no way on (``ReplannerParams.recovery``)
+MAX_RECOVERIES = 3
+#: stop reasons the recovery re-plans for
+RECOVERABLE = ("no_opening", "no_return_point")
 #: ``Replanner.sighted`` after a rejoin: an obstacle in view then was seen before, not suddenly
 KNOWN = "known"
 
@@ -79,7 +83,8 @@ class ReplannerParams:
     variant : {"ppbook", "seed"}
         ppbook's rules where the seed's fail avoidably, or the seed's literal rules (for the
         lessons): ``"seed"`` acts as ``sighting_grace=0, goal_return=False,
-        rejoin_lookout=False, sudden_divert=False, clear_corner=False, detection="seed"`` whatever those fields say
+        rejoin_lookout=False, sudden_divert=False, clear_corner=False, recovery=False,
+        detection="seed"`` whatever those fields say
         (:meth:`rules`). The other departures (the opening bubble, the mode-2 cap, the collision
         monitor) keep their own settings. :mod:`ppbook.departures` lists each difference.
     strategy : {"modes", "costmap", "follow_the_gap"}
@@ -115,6 +120,11 @@ class ReplannerParams:
         seed's condition holds at that range; otherwise (and always with False) the robot stops.
     clear_corner : bool
         Lengthen the mode-1 segment so that its end passes the obstacle's corner by ``clearance``.
+    recovery : bool
+        Where the modes would stop with ``no_opening`` or ``no_return_point`` and the mission has
+        a map, re-plan from the pose to the goal on it with the scan's hits marked (cells within
+        ``clearance`` blocked) and follow that path, the modes watching it (at most
+        :data:`MAX_RECOVERIES` times).
     detect_margin : float
         The footprint rule's margin [m] beyond the robot's half-width.
     ignore_map_walls : bool
@@ -210,6 +220,16 @@ class ReplannerParams:
                "clearance, when the corner lies near that line",
         why="for wide boxes the waypoint landed in front of the face and mode 2 found no opening",
         seed_setting='clear_corner=False (or variant="seed")', notebooks=("03", "04"))
+    recovery: bool = departs(
+        True, key="replanner_recovery", what="when the modes find no way on",
+        seed="the mission ends (no opening, no return point: 4.2.9-4.2.10)",
+        ppbook="with a map, re-plan once per stop (up to 3 times) with Lazy Theta* from the pose "
+               "to the goal on the map with the scan's hits marked, cells within clearance of "
+               "them blocked (the seed's 0.5 m box), and follow that path with the modes on",
+        why="in doorways and between two obstacles the fixed-length mode-1/2 segments end where "
+            "no opening is left although a route for the 0.5 m box exists (issue 14's benchmark: "
+            "17 of 60 pairs)",
+        seed_setting='recovery=False (or variant="seed")', notebooks=("08",))
     detect_margin: float = 0.1
     ignore_map_walls: bool = True
     lateral_window_deg: float = 90.0
@@ -251,7 +271,7 @@ class ReplannerParams:
         from dataclasses import replace
 
         return replace(self, sighting_grace=0.0, goal_return=False, rejoin_lookout=False,
-                       sudden_divert=False, clear_corner=False, detection="seed")
+                       sudden_divert=False, clear_corner=False, recovery=False, detection="seed")
 
     def __post_init__(self):
         require_positive(self, "front_window_deg", "mode2_segment_length", "detect_distance",
@@ -526,12 +546,31 @@ class PathWatch:
 
 
 class Replanner(PathWatch):
-    """The seed's SenseAndAvoid + ``replanificar`` (modes 1-3, module docstring)."""
+    """The seed's SenseAndAvoid + ``replanificar`` (modes 1-3, module docstring).
+
+    Parameters
+    ----------
+    path, params, **kwargs
+        As :class:`PathWatch`.
+    gridmap : GridMap, optional
+        The mission's map, for the recovery re-plan (``ReplannerParams.recovery``); none, none.
+    """
 
     uses_openings = True
 
-    def __init__(self, path, params: ReplannerParams, **kwargs):
+    def __init__(self, path, params: ReplannerParams, *, gridmap=None, **kwargs):
         super().__init__(path, params, **kwargs)
+        self.recovery = None
+        if gridmap is not None and self.p.recovery:
+            from .costmap import footprint_from_radius
+            from .reroute import MarkedMap
+
+            c = self.p.clearance
+            self.recovery = MarkedMap(gridmap, c + gridmap.resolution, 1.0,
+                                      footprint_from_radius(c), self.interp)
+        self.recoveries = 0
+        self.offset = 0                    # local index of self.path[0] (a recovery moves it)
+        self._tick = None                  # (pose, ranges, labels) of the tick being decided
         self.return_radius = max(self.tolerance, 0.5 * self.spacing + 1e-9)
         self.sighted = None                # (t, range) of the first sighting of the obstruction
         self.last_seen = (0.0, 0.0)        # where the robot was when it last saw it
@@ -593,6 +632,7 @@ class Replanner(PathWatch):
     def step(self, t: float, pose, ranges, labels=None) -> Update:
         """One tick: ``pose`` (x, y, yaw) the robot believes it has, ``ranges`` the scan and, if
         known, ``labels`` (what each beam hit: :attr:`ppbook.lidar.Lidar.labels`)."""
+        self._tick = (pose, ranges, labels)
         if self.mode == 0:
             return self._detect(t, pose, ranges, labels)
         L = self._lookahead() or self.lookahead
@@ -614,8 +654,32 @@ class Replanner(PathWatch):
             self.last_seen = (pose[0], pose[1])
             self.avoided += 1
             self.record(t, "rejoined", x=self.wp2[0], y=self.wp2[1])
-            return self._update(follow=(self.return_index, self.last))
+            return self._update(follow=(self.offset + self.return_index, self.offset + self.last))
         return self._go_round(t, pose, ranges, labels)
+
+    def _stop(self, t, reason, detail=""):
+        """Stop, or with the recovery (class docstring) re-plan where the modes found no way on."""
+        if (self.recovery is None or reason not in RECOVERABLE or self._tick is None
+                or self.recoveries >= MAX_RECOVERIES):
+            return super()._stop(t, reason, detail)
+        pose, ranges, labels = self._tick
+        known = None if labels is None else np.asarray(labels) != 1
+        hits, _, _ = self._points(ranges, pose, known)   # not the map's own walls
+        self.recovery.mark(hits)
+        pts, how = self.recovery.route((pose[0], pose[1]), self.goal)
+        if pts is None:
+            return super()._stop(t, reason, f"{detail}; recovery re-plan: {how}")
+        self.recoveries += 1
+        first = self.n_local
+        self.n_local += len(pts)
+        self._watch(pts)
+        self.offset = first
+        self.mode, self.return_index, self.segments = 0, -1, 0
+        self.sighted = KNOWN               # what is in view now was seen before
+        self.last_seen = (pose[0], pose[1])
+        self.record(t, "replanned", x=pose[0], y=pose[1],
+                    detail=f"recovery {self.recoveries} ({reason}: {detail}): {how}")
+        return self._update(append=pts, follow=(first, self.n_local - 1))
 
     def _ahead_of_rejoin(self, pose, ranges, labels):
         """(range, point, waypoint) of an obstruction on the path past the return point that a
@@ -882,4 +946,4 @@ class CollisionMonitor:
 
 
 __all__ = ["ReplannerParams", "PathWatch", "Replanner", "Update", "CollisionMonitor", "widest_opening",
-           "open_beams", "REPLANNER_STOPS", "MODE_NAMES", "ReplannerWarning"]
+           "open_beams", "REPLANNER_STOPS", "MODE_NAMES", "ReplannerWarning", "MAX_RECOVERIES"]

@@ -31,36 +31,49 @@ departure(
     notebooks=("08",))
 
 
-class CostmapReplanner(PathWatch):
-    """Re-planning on a costmap marked with lidar hits (module docstring).
+class MarkedMap:
+    """A copy of a map whose cells the lidar's hits mark (the marks accumulate, as costmap_2d's
+    obstacle layer without clearing), re-inflated and re-planned with Lazy Theta* on request.
 
     Parameters
     ----------
-    path, params, **kwargs
-        As :class:`ppbook.replanner.PathWatch`.
-    costmap : Costmap
-        The mission's costmap: its map and inflation settings are re-used for every re-plan.
+    gridmap : GridMap
+        The map the planner knew.
+    inflation_radius, cost_scaling_factor : float
+        The inflation of every re-plan (:func:`ppbook.costmap.inflate`).
+    footprint
+        The footprint whose inscribed radius blocks cells (:func:`ppbook.costmap.inflate`).
+    interpolation : dict
+        How a re-plan is densified (:func:`ppbook.interpolation.interpolate`'s keywords).
     cost_weight : float
         The planner's cell-cost weight (:func:`ppbook.plan`).
     """
 
-    def __init__(self, path, params, *, costmap, cost_weight=0.0, **kwargs):
-        super().__init__(path, params, **kwargs)
-        self.costmap = costmap
-        self.base = costmap.gridmap
-        self.marks = np.zeros(self.base.occupancy.shape, dtype=bool)
+    def __init__(self, gridmap, inflation_radius, cost_scaling_factor, footprint, interpolation,
+                 cost_weight=0.0):
+        self.base = gridmap
+        self.marks = np.zeros(gridmap.occupancy.shape, dtype=bool)
+        self.inflation = (float(inflation_radius), float(cost_scaling_factor), footprint)
+        self.interp = dict(interpolation)
         self.cost_weight = float(cost_weight)
-        self.release = -1
-        self.avoided = 0
 
-    def _replan(self, points, start):
-        """A new local path (k, 2) from ``start`` to the goal on the marked costmap, or a reason.
+    def mark(self, points):
+        """Mark the cells of ``points`` (k, 2) [m] as obstacles (those off the map are ignored)."""
+        if not len(points):
+            return
+        rows, cols = self.base.world_to_cell(points[:, 0], points[:, 1])
+        rows, cols = np.atleast_1d(rows), np.atleast_1d(cols)
+        inside = ((rows >= 0) & (rows < self.marks.shape[0]) & (cols >= 0)
+                  & (cols < self.marks.shape[1]))
+        self.marks[rows[inside], cols[inside]] = True
 
-        ``points`` (k, 2) are the hits to mark (not those on the map's own walls). The search
-        starts from ``start``, or, where the robot is already inside a blocked cell (it cut a
-        corner into the inscribed radius), from the nearest free cell, the leg to it
+    def route(self, start, goal):
+        """A new local path (k, 2) from ``start`` to ``goal`` on the marked map, or (None, reason).
+
+        The search starts from ``start``, or, where the robot is already inside a blocked cell
+        (it cut a corner into the inscribed radius), from the nearest free cell, the leg to it
         prepended. The plan is interpolated with the mission's method; where that curve leaves
-        the marked costmap's free space (the seed's splines overshoot on a short leg), the plan's
+        the marked map's free space (the seed's splines overshoot on a short leg), the plan's
         own straight legs are used, which the planner checked."""
         from .costmap import INSCRIBED, inflate
         from .errors import NoPathError, PlanningError
@@ -68,24 +81,18 @@ class CostmapReplanner(PathWatch):
         from .maps import GridMap
         from .planning import plan
 
-        if len(points):
-            rows, cols = self.base.world_to_cell(points[:, 0], points[:, 1])
-            rows, cols = np.atleast_1d(rows), np.atleast_1d(cols)
-            inside = ((rows >= 0) & (rows < self.marks.shape[0]) & (cols >= 0)
-                      & (cols < self.marks.shape[1]))
-            self.marks[rows[inside], cols[inside]] = True
         occ = self.base.occupancy.copy()
         occ[self.marks] = 100
-        cm = self.costmap
-        marked = inflate(GridMap(occ, self.base.resolution, self.base.origin),
-                         cm.inflation_radius, cm.cost_scaling_factor, footprint=cm.footprint)
+        radius, scaling, footprint = self.inflation
+        marked = inflate(GridMap(occ, self.base.resolution, self.base.origin), radius, scaling,
+                         footprint=footprint)
         blocked = marked.cost >= INSCRIBED
         origin = self._free_start(blocked, start)
         try:
-            route = plan(marked, origin, self.goal, cost_weight=self.cost_weight)
+            found = plan(marked, origin, tuple(goal), cost_weight=self.cost_weight)
         except (NoPathError, PlanningError) as exc:
             return None, str(exc).split(";")[0]
-        wps = route.waypoints if origin == tuple(start) else np.vstack([start, route.waypoints])
+        wps = found.waypoints if origin == tuple(start) else np.vstack([start, found.waypoints])
         pts = np.asarray(interpolate(wps, **{**self.interp, "costmap": marked}), float)
         bad = self._in_blocked(blocked, pts)
         bad[:self._lead_in(pts, start, origin)] = False     # the leg out of the blocked cell
@@ -94,7 +101,7 @@ class CostmapReplanner(PathWatch):
             detail = " (straight legs: the interpolated curve left the free space)"
         else:
             detail = ""
-        return pts, f"{len(route.waypoints)} waypoints, {route.length:.2f} m{detail}"
+        return pts, f"{len(found.waypoints)} waypoints, {found.length:.2f} m{detail}"
 
     def _cells(self, xy):
         rows, cols = self.base.world_to_cell(xy[:, 0], xy[:, 1])
@@ -124,6 +131,36 @@ class CostmapReplanner(PathWatch):
             return 0
         leg = math.dist(start, origin)
         return int(np.searchsorted(np.hypot(pts[:, 0] - start[0], pts[:, 1] - start[1]) > leg, True))
+
+
+class CostmapReplanner(PathWatch):
+    """Re-planning on a costmap marked with lidar hits (module docstring).
+
+    Parameters
+    ----------
+    path, params, **kwargs
+        As :class:`ppbook.replanner.PathWatch`.
+    costmap : Costmap
+        The mission's costmap: its map and inflation settings are re-used for every re-plan.
+    cost_weight : float
+        The planner's cell-cost weight (:func:`ppbook.plan`).
+    """
+
+    def __init__(self, path, params, *, costmap, cost_weight=0.0, **kwargs):
+        super().__init__(path, params, **kwargs)
+        self.costmap = costmap
+        self.map = MarkedMap(costmap.gridmap, costmap.inflation_radius,
+                             costmap.cost_scaling_factor, costmap.footprint, self.interp,
+                             cost_weight)
+        self.release = -1
+        self.avoided = 0
+
+    def _replan(self, points, start):
+        """A new local path (k, 2) from ``start`` to the goal on the costmap with ``points``
+        (k, 2; not those on the map's own walls) marked, or (None, reason):
+        :meth:`MarkedMap.route`."""
+        self.map.mark(points)
+        return self.map.route(start, self.goal)
 
     def step(self, t: float, pose, ranges, labels=None):
         """One tick (as :meth:`ppbook.replanner.Replanner.step`)."""

@@ -362,19 +362,77 @@ def _mission_pool(maps, per_map, seed):
     return _POOLS[key]
 
 
-def _feasible(mission, obstacles):
-    from .robot import RobotParams
-
-    start = mission.path[0]
+def _route_start(mission, obstacles):
+    """Where a route must start: the mission's start, or for an obstacle that appears, where the
+    robot is (in the mission without it) when it appears."""
     appear = [ob.appear_at for ob in obstacles if ob.appear_at is not None]
-    if appear:                                  # from where the robot is when it appears
-        log = mission.plain.log
-        row = log[log["t"] <= min(appear)].iloc[-1]
-        start = np.array([row["x"], row["y"]])
-    radius = RobotParams().circumscribed_radius
+    if not appear:
+        return mission.path[0]
+    log = mission.plain.log
+    row = log[log["t"] <= min(appear)].iloc[-1]
+    return np.array([row["x"], row["y"]])
+
+
+def route_exists(mission, obstacles, radius) -> bool:
+    """Whether a disc of ``radius`` [m] has a route on the true world (map + ``obstacles``) from
+    the route's start (:func:`_route_start`) to the goal (:func:`disc_route_exists`).
+
+    Parameters
+    ----------
+    mission : Mission
+    obstacles : sequence of Box / Cylinder
+    radius : float
+        [m]
+    """
+    start = _route_start(mission, obstacles)
     if any(ob.distance([start])[0] <= radius for ob in obstacles):
         return False
     return disc_route_exists(mission.gridmap, obstacles, start, mission.path[-1], radius)
+
+
+def _feasible(mission, obstacles):
+    from .robot import RobotParams
+
+    return route_exists(mission, obstacles, RobotParams().circumscribed_radius)
+
+
+def explain_miss(placement: Placement, row: dict, params) -> str:
+    """Why a feasible placement was not reached (one reason per stop), from checks of its own:
+
+    * the stop is one of the replanner's rules at work (the seed's stop for an obstacle first
+      seen inside ``detect_distance``; ppbook's where the seed's condition fails at that range);
+    * ``narrow``: every route passes a gap narrower than the replanner's own design width, a disc
+      of radius ``clearance`` (the seed's 0.5 m bounding box, which the openings' bubble and the
+      return points keep free), or for the costmap strategy its costmap's inscribed radius (the
+      seed's 1 m footprint + padding): :func:`route_exists` with that radius fails;
+    * otherwise ``not explained``, with the replanner's own stop detail.
+
+    Parameters
+    ----------
+    placement : Placement
+    row : dict
+        :func:`run_placement`'s row (``stop_reason``, ``detail``).
+    params : Params
+        The run's parameters.
+    """
+    reason, detail = row["stop_reason"], row["detail"]
+    r = params.replanner
+    if reason == "stopped_obstacle":
+        return f"rule: {detail.split(': ', 1)[-1]}"
+    if r.strategy == "costmap":
+        width = placement.mission.plan.source.inscribed_radius
+        what = "the mission costmap's inscribed radius"
+    else:
+        width, what = r.clearance, "clearance (the seed's 0.5 m bounding box)"
+    key = (id(placement), round(width, 6))
+    if key not in _WIDE:
+        _WIDE[key] = route_exists(placement.mission, placement.obstacles, width)
+    if not _WIDE[key]:
+        return f"narrow: no route for a disc of {what}, {width:.2f} m"
+    return f"not explained: a route for a {width:.2f} m disc exists ({detail or reason})"
+
+
+_WIDE: dict = {}
 
 
 # --------------------------------------------------------------------------- the exact check
@@ -506,12 +564,15 @@ def run_placement(placement: Placement, settings=None) -> dict:
     met = run.metrics
     ev = run.events
     stops = ev[ev["event"] == "stop"]["detail"] if ev is not None and len(ev) else []
-    return {"family": placement.family, "index": placement.index, "map": m.map_name,
-            "feasible": placement.feasible, "reached": bool(met["reached_goal"]),
-            "stop_reason": met["stop_reason"], "collided": bool(met["collided"]),
-            "exact_collisions": footprint_collisions(run),
-            "duration": float(met["duration"]), "plain_duration": float(m.plain.metrics["duration"]),
-            "detail": "; ".join(stops) if len(stops) else "", "run": run}
+    row = {"family": placement.family, "index": placement.index, "map": m.map_name,
+           "feasible": placement.feasible, "reached": bool(met["reached_goal"]),
+           "stop_reason": met["stop_reason"], "collided": bool(met["collided"]),
+           "exact_collisions": footprint_collisions(run),
+           "duration": float(met["duration"]), "plain_duration": float(m.plain.metrics["duration"]),
+           "detail": "; ".join(stops) if len(stops) else "", "run": run}
+    row["explanation"] = (explain_miss(placement, row, run.params)
+                          if placement.feasible and not row["reached"] else "")
+    return row
 
 
 @dataclass(frozen=True, eq=False)
@@ -551,11 +612,11 @@ class RobustnessStudy:
         return pd.DataFrame(rows)
 
     def misses(self):
-        """The feasible placements not reached: strategy, family, index, map, stop reason and
-        the replanner's own explanation (its stop event)."""
+        """The feasible placements not reached: strategy, family, index, map, stop reason, the
+        replanner's own account (its stop event) and the reason found (:func:`explain_miss`)."""
         r = self.runs
         return r.loc[r["feasible"] & ~r["reached"],
-                     ["strategy", "family", "index", "map", "stop_reason", "detail"]]
+                     ["strategy", "family", "index", "map", "stop_reason", "detail", "explanation"]]
 
     def plot(self, ax=None):
         """Reached / feasible per family and strategy with the 95 % intervals

@@ -398,7 +398,7 @@ def simulate(path, *, start_pose=None, controller=None, gridmap=None, obstacles=
 
             planner = FollowGap(local, p.replanner, **common)
         else:
-            planner = Replanner(local, p.replanner, **common)
+            planner = Replanner(local, p.replanner, gridmap=gridmap, **common)
         monitor = CollisionMonitor(p.replanner, robot, p.lidar) if p.replanner.collision_monitor else None
         sensing = Sensing(lidar, planner, monitor)
     speeds = (speed, min(speed, p.pure_pursuit.speed_replan))
