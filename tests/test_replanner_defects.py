@@ -138,3 +138,47 @@ def test_an_obstacle_appearing_inside_the_detection_distance_with_room_beside_it
     stop = _run([wide])
     assert stop.metrics["stop_reason"] == "stopped_obstacle" and not stop.metrics["collided"]
     assert "e = 0.4" in stop.events["detail"].iloc[-1]
+
+
+# ---------------------------------------------------------------- the recovery re-plan
+# issue 14's benchmark, single family, placement 20: a cylinder in alternative map 2's door. The
+# mode-1 waypoint lands beside the wall left of the door, where the lateral scan finds no opening
+# although the door's 0.8 m gap beside the cylinder holds the seed's 0.5 m box.
+DOOR_START, DOOR_GOAL = (-5.775, 4.925), (-8.225, 0.175)
+DOOR_CYLINDER = pp.Cylinder((-7.08, 1.275), 0.131)
+
+
+def _door(**kw):
+    gm = pp.load_map("alt2")
+    route = pp.plan(pp.seed_costmap(gm), DOOR_START, DOOR_GOAL)
+    return pp.simulate(route, gridmap=gm, obstacles=[DOOR_CYLINDER], replan=True, **kw)
+
+
+def test_without_the_recovery_the_modes_stop_in_the_door():
+    run = _door(recovery=False)
+    assert run.metrics["stop_reason"] == "no_opening" and not run.metrics["collided"]
+
+
+def test_the_recovery_replans_through_the_door_and_reaches_the_goal():
+    from ppbook.robustness import footprint_collisions
+
+    run = _door()
+    assert run.metrics["reached_goal"] and footprint_collisions(run) == 0
+    replans = run.events[run.events.event == "replanned"]
+    assert len(replans) == 1 and "recovery 1 (no_opening" in replans["detail"].iloc[0]
+    # the re-planned path keeps the seed's 0.5 m box off the cylinder
+    assert run.metrics["min_clearance"] > 0.25 - 0.05
+
+
+def test_the_seed_variant_has_no_recovery():
+    from ppbook.replanner import ReplannerParams
+
+    assert ReplannerParams(variant="seed").rules().recovery is False
+    assert "replanner_recovery" in {d.key for d in all_departures()}
+
+
+def test_without_a_map_the_recovery_cannot_replan_and_the_modes_stop_as_before():
+    wide = [pp.Box((4.0, 0.0), (0.6, 3.0))]       # wider than the front window: no opening
+    with_rec, without = _run(wide), _run(wide, recovery=False)
+    assert with_rec.metrics["stop_reason"] == without.metrics["stop_reason"] == "no_opening"
+    assert with_rec.log.equals(without.log)
