@@ -4,11 +4,13 @@ Run: ``python benchmarks/bench_replanner_robustness.py [--n N] [--quick] [--figu
 Prints, per strategy (the seed's modes with ppbook's rules, the costmap strategy,
 Follow-the-Gap, the modes with the seed's rules) and family (:data:`ppbook.robustness.FAMILIES`):
 reached / feasible with the Wilson 95 % interval, collisions (exact footprint-polygon check, and
-the simulator's own), the stop reasons of the feasible misses, the time overhead (duration over
-the same mission without obstacles: median and max); then every feasible miss with the
-replanner's own explanation, and the speed of a mission avoiding two obstacles against the plain
-one (the bench_replanner.py pattern; the bar is 8x). ``--n`` placements per family (default 5:
-about 2-3 min on one core); ``--quick`` is 2.
+the simulator's own), the stop reasons of the feasible misses and why each happened
+(:func:`ppbook.robustness.explain_miss`: a rule, a route narrower than the strategy's design
+width, or not explained), the time overhead (duration over the same mission without obstacles:
+median and max); then every feasible miss with the replanner's own account and the reason found,
+and the speed of a mission avoiding two obstacles against the plain one (the bench_replanner.py
+pattern; the bar is 8x). ``--n`` placements per family (default 60, the size at which a family's
+Wilson interval can reach 95 %: 1,440 runs, about 30 min on one loaded core); ``--quick`` is 2.
 """
 
 from __future__ import annotations
@@ -38,7 +40,7 @@ def two_obstacle_speed():
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--n", type=int, default=5, help="placements per family")
+    ap.add_argument("--n", type=int, default=60, help="placements per family")
     ap.add_argument("--quick", action="store_true", help="2 placements per family")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--figure", help="save the summary figure to this PNG")
@@ -48,7 +50,7 @@ def main(argv=None):
 
     pd.set_option("display.width", 200)
     pd.set_option("display.max_columns", 20)
-    pd.set_option("display.max_colwidth", 90)
+    pd.set_option("display.max_colwidth", 160)
     t0 = time.perf_counter()
     study = rb.robustness_study(n, seed=args.seed)
     wall = time.perf_counter() - t0
@@ -58,12 +60,13 @@ def main(argv=None):
     print(f"{len(study.runs)} runs ({n} placements per family x {len(rb.FAMILIES)} families x "
           f"{len(rb.STRATEGIES)} strategies) in {wall:.0f} s\n")
     print(s[cols].to_string(index=False, float_format=lambda v: f"{v:.1f}"))
-    print("\nstop reasons of the feasible misses:")
-    print(s.loc[s["misses"] != "", ["strategy", "family", "misses"]].to_string(index=False))
+    print("\nstop reasons of the feasible misses, and why (rule / narrow / not explained):")
+    print(s.loc[s["misses"] != "", ["strategy", "family", "misses", "why"]].to_string(index=False))
+    print(f"\nfeasible misses not explained: {int(s['unexplained'].sum())}")
     infeasible = study.runs[~study.runs["feasible"]].drop_duplicates(["family", "index"])
     print(f"\ninfeasible placements (no route for the circumscribed disc): {len(infeasible)}")
     misses = study.misses()
-    print(f"\nevery feasible miss ({len(misses)}), with the replanner's explanation:")
+    print(f"\nevery feasible miss ({len(misses)}), the replanner's account and the reason found:")
     print(misses.to_string(index=False) if len(misses) else "(none)")
     plain_t, speed = two_obstacle_speed()
     print(f"\na 60 s mission avoiding two boxes against the plain mission ({plain_t * 1e3:.1f} ms):")

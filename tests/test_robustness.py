@@ -90,3 +90,41 @@ def test_the_study_table(study):
     assert set(study.misses().columns) >= {"stop_reason", "detail"}
     ax = study.plot()
     assert len(ax.patches) == len(s) and "feasible" in ax.get_title()
+
+
+def _open_mission():
+    occ = np.zeros((60, 120), np.int8)
+    gm = pp.GridMap(occ, 0.05, (0.0, -1.5, 0.0))
+    route = pp.plan(pp.seed_costmap(gm), (0.5, 0.0), (5.5, 0.0))
+    path = pp.interpolate(route.waypoints, 60)
+    return rb.Mission("open", route, path, pp.geometry.polyline_lengths(path), plain=None)
+
+
+def test_every_feasible_miss_gets_a_reason_of_its_own():
+    from ppbook.config import Params
+
+    mission = _open_mission()
+    r = pp.RobotParams().circumscribed_radius
+    # a 0.35 m slit: the robot's disc fits, the seed's 0.5 m box does not
+    slit = (pp.Box((3.0, 1.025), (0.4, 1.7)), pp.Box((3.0, -1.025), (0.4, 1.7)))
+    assert rb.route_exists(mission, slit, r) and not rb.route_exists(mission, slit, 0.25)
+    narrow = rb.Placement("single", 0, mission, slit, True)
+    row = {"stop_reason": "no_opening", "detail": "no_opening: no opening in the front window"}
+    assert rb.explain_miss(narrow, row, Params.build()).startswith("narrow: ")
+    costmap = rb.explain_miss(narrow, {**row, "stop_reason": "no_path"}, Params.build(strategy="costmap"))
+    assert costmap.startswith("narrow: ") and "inscribed" in costmap
+    open_box = rb.Placement("single", 1, mission, (pp.Box((3.0, 0.0), (0.3, 0.3)),), True)
+    why = rb.explain_miss(open_box, row, Params.build())
+    assert why.startswith("not explained: ") and "no opening in the front window" in why
+    stop = {"stop_reason": "stopped_obstacle",
+            "detail": "stopped_obstacle: first seen 0.66 m away, inside detect_distance"}
+    assert rb.explain_miss(open_box, stop, Params.build(variant="seed")) == \
+        "rule: first seen 0.66 m away, inside detect_distance"
+
+
+def test_the_reader_s_table(study):
+    t = study.table()
+    assert list(t.columns) == ["reached / feasible", "95 % interval", "collisions", "stop reasons",
+                               "why", "overhead"]
+    assert len(t) == len(study.summary())
+    assert (study.runs["explanation"] == "").sum() >= (study.runs["feasible"] & study.runs["reached"]).sum()

@@ -589,8 +589,9 @@ class RobustnessStudy:
 
     def summary(self):
         """Per strategy and family: feasible placements, reached, the Wilson 95 % interval,
-        collisions (exact check), stop reasons of the feasible misses, and the median time
-        overhead (duration / plain duration) of the reached runs."""
+        collisions (exact check), stop reasons of the feasible misses and their explanations
+        (:func:`explain_miss`: ``rule``, ``narrow`` or ``not explained``, counted), and the median
+        time overhead (duration / plain duration) of the reached runs."""
         import pandas as pd
 
         rows = []
@@ -601,15 +602,36 @@ class RobustnessStudy:
             reached = f[f["reached"]]
             ratio = (reached["duration"] / reached["plain_duration"])
             misses = f.loc[~f["reached"], "stop_reason"].value_counts()
+            why = f.loc[~f["reached"], "explanation"].str.split(":").str[0].value_counts()
             rows.append({"strategy": strategy, "family": family, "placements": len(g),
                          "feasible": n, "reached": k, "reached %": 100.0 * k / n if n else math.nan,
                          "95% low %": 100 * lo, "95% high %": 100 * hi,
                          "collisions": int((g["exact_collisions"] > 0).sum()),
                          "sim collisions": int(g["collided"].sum()),
                          "misses": ", ".join(f"{r} {c}" for r, c in misses.items()),
+                         "why": ", ".join(f"{r} {c}" for r, c in why.items()),
+                         "unexplained": int(why.get("not explained", 0)),
                          "overhead median": float(ratio.median()) if len(ratio) else math.nan,
                          "overhead max": float(ratio.max()) if len(ratio) else math.nan})
         return pd.DataFrame(rows)
+
+    def table(self):
+        """The summary as a reader reads it: per strategy and family, reached / feasible, the
+        95 % interval [%], collisions, the stop reasons of the feasible misses with their
+        explanations, and the median overhead (× the plain mission's time)."""
+        import pandas as pd
+
+        s = self.summary()
+        return pd.DataFrame({
+            "strategy": s["strategy"], "family": s["family"],
+            "reached / feasible": [f"{k} / {n}" for k, n in zip(s["reached"], s["feasible"])],
+            "95 % interval": [f"{lo:.0f}-{hi:.0f} %" if n else "-"
+                              for lo, hi, n in zip(s["95% low %"], s["95% high %"], s["feasible"])],
+            "collisions": s["collisions"],
+            "stop reasons": s["misses"].replace("", "-"),
+            "why": s["why"].replace("", "-"),
+            "overhead": [f"{v:.2f}×" if v == v else "-" for v in s["overhead median"]],
+        }).set_index(["strategy", "family"])
 
     def misses(self):
         """The feasible placements not reached: strategy, family, index, map, stop reason, the
@@ -661,5 +683,6 @@ def robustness_study(n: int = 10, *, families=FAMILIES, strategies=None, seed: i
 
 
 __all__ = ["FAMILIES", "MAPS", "STRATEGIES", "Mission", "Placement", "RobustnessStudy",
-           "disc_route_exists", "footprint_collisions", "placements", "random_obstacle",
-           "robustness_study", "run_placement", "wilson_interval"]
+           "disc_route_exists", "explain_miss", "footprint_collisions", "placements",
+           "random_obstacle", "robustness_study", "route_exists", "run_placement",
+           "wilson_interval"]
