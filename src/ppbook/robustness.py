@@ -429,7 +429,27 @@ def explain_miss(placement: Placement, row: dict, params) -> str:
         _WIDE[key] = route_exists(placement.mission, placement.obstacles, width)
     if not _WIDE[key]:
         return f"narrow: no route for a disc of {what}, {width:.2f} m"
-    return f"not explained: a route for a {width:.2f} m disc exists ({detail or reason})"
+    where = _stop_context(row.get("run")) if reason == "safety_stop" else ""
+    return f"not explained: a route for a {width:.2f} m disc exists ({detail or reason}{where})"
+
+
+def _stop_context(run) -> str:
+    """Where the collision monitor stopped ``run``: how far from a wall or the obstacle, and how
+    long after the replanner's last decision."""
+    if run is None:
+        return ""
+    from .world import static_map
+
+    last = run.log.iloc[-1]
+    xy = np.array([[last["x"], last["y"]]])
+    wall = float(static_map(run.gridmap).distances(xy)[0]) if run.gridmap is not None else math.inf
+    obs = min((float(ob.distance(xy)[0]) for ob in run.obstacles), default=math.inf)
+    near = f"{min(wall, obs):.2f} m from {'a wall' if wall < obs else 'the obstacle'}"
+    ev = run.events[run.events["event"] != "stop"] if run.events is not None else None
+    if ev is None or not len(ev):
+        return f"; centre {near}"
+    e = ev.iloc[-1]
+    return f"; centre {near}, {float(last['t']) - float(e['t']):.1f} s after '{e['event']}'"
 
 
 _WIDE: dict = {}
