@@ -66,8 +66,8 @@ MODE_NAMES = {0: "detection", 1: "divert", 2: "go round", 3: "return"}
 BAND_CELL = 0.05
 #: re-plans a mission may make where the modes find no way on (``ReplannerParams.recovery``)
 MAX_RECOVERIES = 3
-#: stop reasons the recovery re-plans for
-RECOVERABLE = ("no_opening", "no_return_point")
+#: stop reasons the recovery re-plans for (the stop for an obstacle first seen too close too)
+RECOVERABLE = ("no_opening", "no_return_point", "stopped_obstacle")
 #: ``Replanner.sighted`` after a rejoin: an obstacle in view then was seen before, not suddenly
 KNOWN = "known"
 
