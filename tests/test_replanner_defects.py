@@ -182,3 +182,15 @@ def test_without_a_map_the_recovery_cannot_replan_and_the_modes_stop_as_before()
     with_rec, without = _run(wide), _run(wide, recovery=False)
     assert with_rec.metrics["stop_reason"] == without.metrics["stop_reason"] == "no_opening"
     assert with_rec.log.equals(without.log)
+
+
+def test_an_obstacle_appearing_too_close_is_replanned_round_on_a_map():
+    from ppbook.robustness import footprint_collisions
+
+    gm = pp.GridMap(np.zeros((80, 220), np.int8), 0.05, (-1.0, -2.0, 0.0))
+    wide = [pp.Box((4.0, 0.0), (0.4, 1.0), appear_at=13.0)]   # e = 0.44 m < 2·clearance at 0.94 m
+    stopped = pp.simulate(PATH, gridmap=gm, obstacles=wide, replan=True, recovery=False)
+    assert stopped.metrics["stop_reason"] == "stopped_obstacle"
+    run = pp.simulate(PATH, gridmap=gm, obstacles=wide, replan=True)
+    assert run.metrics["reached_goal"] and footprint_collisions(run) == 0
+    assert "recovery 1 (stopped_obstacle" in run.events[run.events.event == "replanned"]["detail"].iloc[0]

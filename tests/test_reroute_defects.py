@@ -53,7 +53,7 @@ def test_a_replan_from_beside_a_wall_stays_in_the_free_space(start):
     assert pts is not None, detail
     blocked = seed_costmap(gm).cost >= INSCRIBED
     rows, cols = gm.world_to_cell(pts[:, 0], pts[:, 1])
-    lead = rp._lead_in(pts, start, rp._free_start(blocked, start))
+    lead = rp.map._lead_in(pts, start, rp.map._free_start(blocked, start))
     assert not blocked[rows[lead:], cols[lead:]].any()
 
 
@@ -69,6 +69,6 @@ def test_hits_on_the_maps_own_walls_are_not_marked():
         if upd.append is not None:
             break
     assert upd.append is not None
-    rows, cols = np.nonzero(rp.marks)
+    rows, cols = np.nonzero(rp.map.marks)
     xy = np.column_stack(gm.cell_to_world(rows, cols))
     assert len(xy) and box.distance(xy).max() < 0.1     # every mark is on the box
