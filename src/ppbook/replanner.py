@@ -27,6 +27,12 @@ Modes (the log's ``mode`` column):
     segment to that point is appended and its index published (``return_index``); on reaching
     it the controller rejoins the original path there and detection resumes.
 
+Recovery (ppbook's, ``recovery``; not under ``variant="seed"``): where the modes would stop
+(``no_opening``, ``no_return_point``, or the stop for an obstacle first seen too close) and the
+mission has a map, the scan's hits are marked into it and Lazy Theta* re-plans from the pose to
+the goal, cells within ``clearance`` of a hit blocked; the new path replaces the one watched
+and the modes go on along it (event ``replanned``). Without a map the modes stop as the seed's.
+
 An opening is a run of beams that see farther than the distance to travel plus ``clearance``,
 narrowed on both sides by the angle ``clearance`` subtends at each blocking reading (the
 "safety bubble" of Follow-the-Gap, which the seed lacks): a gap narrower than the robot is no

@@ -27,7 +27,9 @@ exact footprint-polygon test of the logged poses (:func:`footprint_collisions`),
 the simulator's own. :func:`robustness_study` runs every strategy on every placement and
 :meth:`RobustnessStudy.summary` gives, per strategy and family, reached / feasible with its
 Wilson 95 % interval, collisions, stop reasons and the time overhead against the same mission
-without obstacles.
+without obstacles; :func:`explain_miss` gives each feasible miss its reason (a rule at work, a
+route narrower than the strategy's design width, or not explained) and
+:meth:`RobustnessStudy.table` the table a reader reads.
 """
 
 from __future__ import annotations
