@@ -6,6 +6,8 @@ Run: ``python benchmarks/bench_replanner.py``. Prints
   Python ray marcher (1 cm steps, the straightforward first version), on the default map;
 * a 60 s mission at 20 Hz with the lidar and the replanner (one box avoided) against the same
   mission without obstacles or lidar, and against the lidar alone (replan on, nothing to avoid);
+  and, per strategy, the same mission avoiding two boxes (issue 14's bar: at most 8x the plain
+  mission; :func:`bench_replanner_robustness.two_obstacle_speed`);
   and a planned mission on the default map (walls in view all the way) with and without them;
 * the latency of notebook 04's explorer with the replanner on (simulate + draw + PNG).
 """
@@ -81,6 +83,12 @@ def main():
           f"replanner, nothing to avoid {lidar_t * 1e3:.1f} ms ({lidar_t / plain_t:.1f}x); one box "
           f"avoided ({avoid.metrics['stop_reason']}) {avoid_t * 1e3:.1f} ms "
           f"({avoid_t / plain_t:.1f}x the plain mission)")
+
+    from bench_replanner_robustness import two_obstacle_speed
+
+    plain_t, speed = two_obstacle_speed()
+    print(f"the same mission avoiding two boxes, per strategy (bar 8x the plain {plain_t * 1e3:.1f} ms): "
+          + "; ".join(f"{name} {ratio:.1f}x ({reason})" for name, ratio, reason, _ in speed))
 
     cm = pp.seed_costmap(gm)
     plan = pp.plan(cm, (-5.5, -4.5), (-5.5, 6.2))

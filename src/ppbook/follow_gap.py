@@ -21,7 +21,8 @@ the gap is shallow. On a path it only diverts while the path ahead is obstructed
   follows the original path again (``rejoined``).
 
 Stops: ``goal_blocked`` (the goal is covered), ``no_opening`` (no gap), ``no_return_point``
-(``4 · max_mode2_segments`` steps without rejoining).
+(``4 · max_mode2_segments`` steps without rejoining); with a map, the last two re-plan first
+(the modes' recovery, :attr:`ppbook.replanner.ReplannerParams.recovery`).
 """
 
 from __future__ import annotations
@@ -56,6 +57,7 @@ class FollowGap(Replanner):
     def step(self, t: float, pose, ranges, labels=None):
         """One tick (as :meth:`ppbook.replanner.Replanner.step`)."""
         x, y, _ = pose
+        self._tick = (pose, ranges, labels)
         if self.mode == 0:
             self._advance_progress(x, y)
             points, r, _ = self._detection_points(ranges, pose, labels)
@@ -78,7 +80,7 @@ class FollowGap(Replanner):
             self.sighted = KNOWN
             self.avoided += 1
             self.record(t, "rejoined", x=self.wp2[0], y=self.wp2[1])
-            return self._update(follow=(self.return_index, self.last))
+            return self._update(follow=(self.offset + self.return_index, self.offset + self.last))
         return self._gap_step(t, pose, ranges)
 
     def _gap_step(self, t, pose, ranges):

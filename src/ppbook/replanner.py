@@ -233,7 +233,8 @@ class ReplannerParams:
         seed="the mission ends (no opening, no return point: 4.2.9-4.2.10)",
         ppbook="with a map, re-plan once per stop (up to 3 times) with Lazy Theta* from the pose "
                "to the goal on the map with the scan's hits marked, cells within clearance of "
-               "them blocked (the seed's 0.5 m box), and follow that path with the modes on",
+               "them blocked (the seed's 0.5 m box), and follow that path with the modes on "
+               "(Follow-the-Gap's no_opening / no_return_point too)",
         why="in doorways and between two obstacles the fixed-length mode-1/2 segments end where "
             "no opening is left although a route for the 0.5 m box exists (issue 14's benchmark: "
             "17 of 60 pairs)",

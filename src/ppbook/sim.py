@@ -396,7 +396,7 @@ def simulate(path, *, start_pose=None, controller=None, gridmap=None, obstacles=
         elif p.replanner.strategy == "follow_the_gap":
             from .follow_gap import FollowGap
 
-            planner = FollowGap(local, p.replanner, **common)
+            planner = FollowGap(local, p.replanner, gridmap=gridmap, **common)
         else:
             planner = Replanner(local, p.replanner, gridmap=gridmap, **common)
         monitor = CollisionMonitor(p.replanner, robot, p.lidar) if p.replanner.collision_monitor else None
