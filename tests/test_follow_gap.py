@@ -57,3 +57,28 @@ def test_a_closed_way_ends_with_a_stated_stop_and_no_contact():
     assert not run.metrics["collided"]
     goal = _ftg([pp.Box((8.0, 0.0), (0.4, 0.4))])
     assert goal.metrics["stop_reason"] == "goal_blocked"
+
+
+# issue 14's benchmark, corner family, placement 0: a box at a corner of a planned path on
+# alternative map 1; the gap follower keeps to the open side beside a wall and never rejoins.
+CORNER_START, CORNER_GOAL = (2.425, -4.425), (-4.175, -0.725)
+CORNER_BOX = pp.Box((-2.7524, 0.4097), (0.325, 0.322), yaw=0.9398)
+
+
+def _corner(**kw):
+    gm = pp.load_map("alt1")
+    route = pp.plan(pp.seed_costmap(gm), CORNER_START, CORNER_GOAL)
+    return pp.simulate(route, gridmap=gm, obstacles=[CORNER_BOX], replan=True,
+                       strategy="follow_the_gap", **kw)
+
+
+def test_at_a_path_corner_the_gap_follower_alone_finds_no_rejoin():
+    assert _corner(recovery=False).metrics["stop_reason"] == "no_return_point"
+
+
+def test_at_a_path_corner_the_recovery_replans_and_the_goal_is_reached():
+    from ppbook.robustness import footprint_collisions
+
+    run = _corner()
+    assert run.metrics["reached_goal"] and footprint_collisions(run) == 0
+    assert run.events["detail"].str.contains("recovery 1 \\(no_return_point").any()
