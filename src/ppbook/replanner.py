@@ -170,8 +170,8 @@ class ReplannerParams:
         seed="the seed's literal rules (4.2): its detection rule, a sighting that resets at every "
              "miss, a return point only where the probe meets the path, a rejoin wherever that is, "
              "the mode-1 waypoint at detect_distance",
-        ppbook="the rules sighting_grace, goal_return, rejoin_lookout, sudden_divert, clear_corner and "
-               "detection='footprint' (each its own departure)",
+        ppbook="the rules sighting_grace, goal_return, rejoin_lookout, sudden_divert, clear_corner, "
+               "recovery and detection='footprint' (each its own departure)",
         why="the seed's rules stop for obstacles seen at 2.7 m, circle near the goal, rejoin in "
             "front of the next obstacle and stop in front of wide boxes",
         seed_setting='variant="seed"', notebooks=("03", "04", "08"))
