@@ -87,7 +87,7 @@ def main():
     from bench_replanner_robustness import two_obstacle_speed
 
     plain_t, speed = two_obstacle_speed()
-    print(f"the same mission avoiding two boxes, per strategy (bar 8x the plain {plain_t * 1e3:.1f} ms): "
+    print(f"the same mission avoiding two boxes, per strategy, CPU time (bar 8x the plain {plain_t * 1e3:.1f} ms): "
           + "; ".join(f"{name} {ratio:.1f}x ({reason})" for name, ratio, reason, _ in speed))
 
     cm = pp.seed_costmap(gm)

@@ -18,24 +18,36 @@ from __future__ import annotations
 import argparse
 import time
 
-from _timing import best_of
-
 import ppbook as pp
 from ppbook import robustness as rb
 
 
-def two_obstacle_speed():
-    """Wall-clock ratio: a 60 s mission avoiding two boxes / the plain mission, per strategy."""
+def _cpu_best_of(fn, repeat):
+    """(best process CPU time [s], the last result): on a shared machine the CPU time of a run
+    moves less with the other processes' load than its wall time."""
+    best, out = float("inf"), None
+    for _ in range(repeat):
+        t0 = time.process_time()
+        out = fn()
+        best = min(best, time.process_time() - t0)
+    return best, out
+
+
+def two_obstacle_speed(repeat=5):
+    """Ratio of best-of-``repeat`` process CPU times: a 60 s mission avoiding two boxes / the
+    plain mission, per strategy (the plain mission re-timed beside each; its best time of all
+    is the baseline)."""
     length = 0.22 * 60.0
     path = pp.interpolate([[0.0, 0.0], [length, 0.0]], 60)
     boxes = [pp.Box((length / 3, 0.0), (0.4, 0.4)), pp.Box((2 * length / 3, 0.0), (0.4, 0.4))]
-    plain_t, _ = best_of(lambda: pp.simulate(path), repeat=3)
+    plain_t = _cpu_best_of(lambda: pp.simulate(path), repeat)[0]
     out = []
     for name, kw in rb.STRATEGIES.items():
-        t, run = best_of(lambda: pp.simulate(path, obstacles=boxes, replan=True, speed_replan=0.22,
-                                             **kw), repeat=3)
-        out.append((name, t / plain_t, run.metrics["stop_reason"], run.metrics["obstacles_avoided"]))
-    return plain_t, out
+        t, run = _cpu_best_of(lambda: pp.simulate(path, obstacles=boxes, replan=True,
+                                                  speed_replan=0.22, **kw), repeat)
+        plain_t = min(plain_t, _cpu_best_of(lambda: pp.simulate(path), repeat)[0])
+        out.append((name, t, run.metrics["stop_reason"], run.metrics["obstacles_avoided"]))
+    return plain_t, [(name, t / plain_t, reason, avoided) for name, t, reason, avoided in out]
 
 
 def main(argv=None):
@@ -69,7 +81,8 @@ def main(argv=None):
     print(f"\nevery feasible miss ({len(misses)}), the replanner's account and the reason found:")
     print(misses.to_string(index=False) if len(misses) else "(none)")
     plain_t, speed = two_obstacle_speed()
-    print(f"\na 60 s mission avoiding two boxes against the plain mission ({plain_t * 1e3:.1f} ms):")
+    print(f"\na 60 s mission avoiding two boxes against the plain mission ({plain_t * 1e3:.1f} ms of "
+          f"CPU, best of 5):")
     for name, ratio, reason, avoided in speed:
         print(f"  {name:20s} {ratio:5.1f}x ({reason}, {avoided} avoided)")
     if args.figure:

@@ -483,13 +483,13 @@ class PathWatch:
                                  lo[1] + (np.arange(n[1]) + 0.5) * BAND_CELL, indexing="ij")
             d, _ = self.tree.query(np.column_stack([gx.ravel(), gy.ravel()]),
                                    distance_upper_bound=reach)
-            self._band = (lo, (d <= reach).reshape(n))
+            self._band = (lo, (d <= reach).reshape(n))   # its border cells are all False
         lo, band = self._band
-        ij = np.floor((points - lo) / BAND_CELL).astype(int)
-        ok = (ij[:, 0] >= 0) & (ij[:, 0] < band.shape[0]) & (ij[:, 1] >= 0) & (ij[:, 1] < band.shape[1])
-        near = np.zeros(len(points), dtype=bool)
-        near[ok] = band[ij[ok, 0], ij[ok, 1]]
-        return near
+        i = ((points[:, 0] - lo[0]) * (1.0 / BAND_CELL)).astype(np.intp)
+        j = ((points[:, 1] - lo[1]) * (1.0 / BAND_CELL)).astype(np.intp)
+        np.clip(i, 0, band.shape[0] - 1, out=i)          # off the raster: onto its border
+        np.clip(j, 0, band.shape[1] - 1, out=j)
+        return band[i, j]
 
     # ------------------------------------------------------------------ helpers
     def record(self, t, event, **info):
@@ -522,7 +522,9 @@ class PathWatch:
     def _obstructed(self, points, first):
         """For each point the nearest original waypoint index (>= ``first``) it obstructs, or -1."""
         out = np.full(len(points), -1, dtype=int)
-        near = self._near_path(points) if len(points) else out.astype(bool)
+        if not len(points):
+            return out
+        near = self._near_path(points)
         if near.any():
             d, j = self.tree.query(points[near], distance_upper_bound=self.radius)
             out[near] = np.where((d <= self.radius) & (j >= first), j, -1)
