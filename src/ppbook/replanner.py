@@ -68,8 +68,6 @@ departure(
 #: stop reasons the replanner can raise (Run.metrics["stop_reason"])
 REPLANNER_STOPS = ("stopped_obstacle", "goal_blocked", "no_opening", "no_return_point", "no_path")
 MODE_NAMES = {0: "detection", 1: "divert", 2: "go round", 3: "return"}
-#: cell [m] of the raster that pre-selects scan points near the path (:meth:`PathWatch._near_path`)
-BAND_CELL = 0.05
 #: re-plans a mission may make where the modes find no way on (``ReplannerParams.recovery``)
 MAX_RECOVERIES = 3
 #: stop reasons the recovery re-plans for (the stop for an obstacle first seen too close too)
@@ -469,27 +467,6 @@ class PathWatch:
         self.spacing = (float(np.median(np.hypot(*np.diff(self.path, axis=0).T)))
                         if self.last else 0.0)
         self.progress = 0
-        self._band = None                  # built on first use (:meth:`_near_path`)
-
-    def _near_path(self, points) -> np.ndarray:
-        """Mask (k,) of ``points`` that may lie within the detection radius of a waypoint: a
-        superset, from a raster of :data:`BAND_CELL` cells whose centres lie within the radius
-        plus half a cell diagonal of the path, so that only these need the exact query."""
-        if self._band is None:
-            reach = self.radius + BAND_CELL * math.sqrt(0.5) + 1e-9
-            lo = self.path.min(axis=0) - reach - BAND_CELL
-            n = np.ceil((self.path.max(axis=0) + reach + BAND_CELL - lo) / BAND_CELL).astype(int)
-            gx, gy = np.meshgrid(lo[0] + (np.arange(n[0]) + 0.5) * BAND_CELL,
-                                 lo[1] + (np.arange(n[1]) + 0.5) * BAND_CELL, indexing="ij")
-            d, _ = self.tree.query(np.column_stack([gx.ravel(), gy.ravel()]),
-                                   distance_upper_bound=reach)
-            self._band = (lo, (d <= reach).reshape(n))   # its border cells are all False
-        lo, band = self._band
-        i = ((points[:, 0] - lo[0]) * (1.0 / BAND_CELL)).astype(np.intp)
-        j = ((points[:, 1] - lo[1]) * (1.0 / BAND_CELL)).astype(np.intp)
-        np.clip(i, 0, band.shape[0] - 1, out=i)          # off the raster: onto its border
-        np.clip(j, 0, band.shape[1] - 1, out=j)
-        return band[i, j]
 
     # ------------------------------------------------------------------ helpers
     def record(self, t, event, **info):
@@ -521,14 +498,10 @@ class PathWatch:
 
     def _obstructed(self, points, first):
         """For each point the nearest original waypoint index (>= ``first``) it obstructs, or -1."""
-        out = np.full(len(points), -1, dtype=int)
-        if not len(points):
-            return out
-        near = self._near_path(points)
-        if near.any():
-            d, j = self.tree.query(points[near], distance_upper_bound=self.radius)
-            out[near] = np.where((d <= self.radius) & (j >= first), j, -1)
-        return out
+        if len(points) == 0:
+            return np.empty(0, dtype=int)
+        d, j = self.tree.query(points, distance_upper_bound=self.radius)
+        return np.where((d <= self.radius) & (j >= first), j, -1)
 
     def _advance_progress(self, x, y):
         """Nearest original waypoint, searched forward from the last one (monotone progress)."""
@@ -556,12 +529,9 @@ class PathWatch:
         points, r, beams = self._points(ranges, pose, self.front & (labels != 0))
         wall = labels[beams] == 1
         if wall.any():
+            d, j = self.tree.query(points[wall], distance_upper_bound=self.wall_reach)
             keep = ~wall
-            near = np.flatnonzero(wall)
-            near = near[self._near_path(points[near])]     # wall_reach <= radius: a superset
-            if len(near):
-                d, j = self.tree.query(points[near], distance_upper_bound=self.wall_reach)
-                keep[near] = (d <= self.wall_reach) & (j >= self.progress)
+            keep[np.flatnonzero(wall)] = (d <= self.wall_reach) & (j >= self.progress)
             points, r, beams = points[keep], r[keep], beams[keep]
         return points, r, beams
 
