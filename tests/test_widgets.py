@@ -133,3 +133,35 @@ def test_printed_text_is_shown_under_the_figure():
     assert "a = 1.0 &lt;m&gt;" in text.value
     box.controls["a"].value = 1.5
     assert "a = 1.5" in text.value
+
+
+def _pixels(png):
+    import io
+
+    from PIL import Image
+
+    return np.asarray(Image.open(io.BytesIO(png)).convert("RGB"), dtype=int)
+
+
+@pytest.mark.parametrize("which", ["planner", "costmap"])
+def test_a_kept_figure_moved_shows_what_a_new_explorer_shows(which):
+    """The costmap and planner explorers update one kept figure and redraw only what moves
+    (blitting); the picture after a move equals the first picture of an explorer built there."""
+    from ppbook.widgets import maps, planning
+
+    gridmap = pp.load_map("default")
+    if which == "planner":
+        costmap = pp.seed_costmap(gridmap)
+        build = lambda **kw: planning.planner_explorer(costmap, (0.0, 0.0), (1.0, 3.0), **kw)
+        key, value = "cost_weight", 4.0
+    else:
+        build, key, value = (lambda **kw: maps.costmap_explorer(gridmap, **kw)), "inflation_radius", 1.5
+    box = build()
+    first = bytes(box.figures.children[0].value)
+    box.controls[key].value = value
+    moved = _pixels(bytes(box.figures.children[0].value))
+    fresh = _pixels(bytes(build(**{key: value}).figures.children[0].value))
+    assert moved.shape == fresh.shape
+    assert np.mean(np.any(moved != fresh, axis=-1)) < 1e-3      # a few antialiased edge pixels
+    assert bytes(box.figures.children[0].value) != first
+    assert not plt.get_fignums()                                 # kept figures live outside pyplot

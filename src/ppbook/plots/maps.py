@@ -90,8 +90,7 @@ def plot_costmap(costmap, ax=None, *, title=None, colorbar=True, **imshow_kwargs
     kwargs.update(imshow_kwargs)
     image = ax.imshow(costmap.cost, origin="lower", extent=costmap.gridmap.extent, **kwargs)
     if title is None:
-        title = (f"costmap: r_inscribed {costmap.inscribed_radius:.3f} m, "
-                 f"inflation {costmap.inflation_radius:g} m, k {costmap.cost_scaling_factor:g}")
+        title = _costmap_title(costmap)
     _finish(ax, costmap.gridmap, title)
     if colorbar:
         import matplotlib as mpl
@@ -125,19 +124,11 @@ def plot_cost_profile(costmap, ax=None, *, max_distance=None):
     -------
     list of matplotlib artists
     """
-    from ..costmap import cell_inflation_radius, inflation_cost
-
     ax = axes_for(ax, figsize=(6.0, 3.5), equal=False)
-    res = costmap.resolution
-    reach = max_distance if max_distance is not None else 1.2 * max(costmap.inflation_radius, res)
-    cells = np.arange(0, int(np.ceil(reach / res)) + 1, dtype=float)
-    cost = inflation_cost(cells, res, costmap.inscribed_radius, costmap.cost_scaling_factor)
-    cost = np.where(cells > cell_inflation_radius(costmap.inflation_radius, res), 0, cost)
-    artists = ax.step(cells * res, cost, where="mid", label="cost at a cell centre")
-    for r, name, style in ((costmap.inscribed_radius, "inscribed", ":"),
-                           (costmap.circumscribed_radius, "circumscribed", "--"),
-                           (costmap.inflation_radius, "inflation radius", "-.")):
-        artists.append(ax.axvline(r, color="0.4", linestyle=style, label=f"{name} {r:.3f} m"))
+    distance, cost = _cost_profile(costmap, max_distance)
+    artists = ax.step(distance, cost, where="mid", label="cost at a cell centre")
+    for (r, label), style in zip(_profile_radii(costmap), (":", "--", "-.")):
+        artists.append(ax.axvline(r, color="0.4", linestyle=style, label=label))
     ax.set_xlabel("distance to the nearest lethal cell [m]")
     ax.set_ylabel("cost")
     ax.set_ylim(-5, 260)
@@ -145,7 +136,30 @@ def plot_cost_profile(costmap, ax=None, *, max_distance=None):
     return artists
 
 
-def plot_costmap_and_profile(costmap, *, figsize=(11.0, 4.8)):
+def _cost_profile(costmap, max_distance=None):
+    """(distance [m], cost) at the cell centres of the costmap's settings, to ``max_distance``."""
+    from ..costmap import cell_inflation_radius, inflation_cost
+
+    res = costmap.resolution
+    reach = max_distance if max_distance is not None else 1.2 * max(costmap.inflation_radius, res)
+    cells = np.arange(0, int(np.ceil(reach / res)) + 1, dtype=float)
+    cost = inflation_cost(cells, res, costmap.inscribed_radius, costmap.cost_scaling_factor)
+    return cells * res, np.where(cells > cell_inflation_radius(costmap.inflation_radius, res), 0, cost)
+
+
+def _profile_radii(costmap):
+    """The (radius [m], legend label) the profile marks: inscribed, circumscribed, inflation."""
+    return [(r, f"{name} {r:.3f} m") for r, name in
+            ((costmap.inscribed_radius, "inscribed"), (costmap.circumscribed_radius, "circumscribed"),
+             (costmap.inflation_radius, "inflation radius"))]
+
+
+def _costmap_title(costmap):
+    return (f"costmap: r_inscribed {costmap.inscribed_radius:.3f} m, "
+            f"inflation {costmap.inflation_radius:g} m, k {costmap.cost_scaling_factor:g}")
+
+
+def plot_costmap_and_profile(costmap, *, figsize=(11.0, 4.8), fig=None):
     """The costmap explorer's figure: the costmap (left) and its cost profile (right).
 
     Parameters
@@ -153,16 +167,47 @@ def plot_costmap_and_profile(costmap, *, figsize=(11.0, 4.8)):
     costmap : Costmap
         The costmap to draw.
     figsize : (float, float)
-        Figure size [in].
+        Figure size [in] of a new figure.
+    fig : matplotlib Figure, optional
+        An empty figure to draw into (the explorer's kept figure); a new pyplot figure when None.
 
     Returns
     -------
     matplotlib.figure.Figure
+        Redraw it for another costmap with :func:`update_costmap_and_profile`.
     """
     import matplotlib.pyplot as plt
 
-    fig, (left, right) = plt.subplots(1, 2, figsize=figsize, layout="constrained",
-                                      gridspec_kw={"width_ratios": [1.1, 1.0]})
+    options = dict(gridspec_kw={"width_ratios": [1.1, 1.0]})
+    if fig is None:
+        fig, (left, right) = plt.subplots(1, 2, figsize=figsize, layout="constrained", **options)
+    else:
+        left, right = fig.subplots(1, 2, **options)
     plot_costmap(costmap, ax=left)
     plot_cost_profile(costmap, ax=right)
+    return fig
+
+
+def update_costmap_and_profile(fig, costmap):
+    """Show another costmap in a :func:`plot_costmap_and_profile` figure, changing only its
+    image, title, profile line, radius markers and legend (same map size); returns ``fig``.
+
+    Parameters
+    ----------
+    fig : matplotlib Figure
+        From :func:`plot_costmap_and_profile`.
+    costmap : Costmap
+        The costmap to show (on the same map as the figure's).
+    """
+    left, right = fig.axes[:2]
+    left.images[0].set_data(costmap.cost)
+    left.set_title(_costmap_title(costmap))
+    step, *markers = right.lines
+    step.set_data(*_cost_profile(costmap))
+    legend = right.get_legend()
+    for line, text, (r, label) in zip(markers, legend.get_texts()[1:], _profile_radii(costmap)):
+        line.set_xdata([r, r])
+        text.set_text(label)
+    right.relim()
+    right.autoscale_view(scaley=False)
     return fig

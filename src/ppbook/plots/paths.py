@@ -201,9 +201,8 @@ def plot_plan(world_plan, ax=None, *, show_map=True, label=None, color=None, leg
         else:
             plot_gridmap(source, ax)
     w = world_plan.waypoints
-    style = PLANNER_STYLE.get(world_plan.algorithm, {})
-    color = color or style.get("color", "tab:blue")
-    label = label or f"{style.get('label', world_plan.algorithm)}: {world_plan.length:.2f} m, {len(w)} waypoints"
+    default_color, default_label = _plan_style(world_plan)
+    color, label = color or default_color, label or default_label
     artists = ax.plot(w[:, 0], w[:, 1], linestyle=linestyle, color=color, lw=lw, label=label)
     artists += ax.plot(w[:, 0], w[:, 1], "o", color=color, ms=3.5, mec="k", mew=0.4)
     artists += ax.plot(*w[0], "o", color="limegreen", ms=9, mec="k", zorder=5, label="start")
@@ -211,6 +210,46 @@ def plot_plan(world_plan, ax=None, *, show_map=True, label=None, color=None, leg
     if legend:
         legend_outside(ax, where="below")
     return artists
+
+
+def _plan_style(world_plan):
+    """(colour, legend label) of a plan: its planner's colour, name, length and waypoint count."""
+    style = PLANNER_STYLE.get(world_plan.algorithm, {})
+    return (style.get("color", "tab:blue"), f"{style.get('label', world_plan.algorithm)}: "
+            f"{world_plan.length:.2f} m, {len(world_plan.waypoints)} waypoints")
+
+
+def update_plan(ax, world_plan):
+    """Show another plan on axes drawn by :func:`plot_plan` (its defaults, same map size),
+    changing only the lines, the legend and, when the plan's costmap differs, the image and
+    its title; returns the axes' figure.
+
+    Parameters
+    ----------
+    ax : matplotlib Axes
+        Axes :func:`plot_plan` drew on.
+    world_plan : Plan
+        The plan to show.
+    """
+    from .maps import _costmap_title
+
+    path, dots, start, goal = ax.lines[-4:]
+    w = world_plan.waypoints
+    color, label = _plan_style(world_plan)
+    for line, points in ((path, w), (dots, w), (start, w[:1]), (goal, w[-1:])):
+        line.set_data(points[:, 0], points[:, 1])
+    path.set_color(color)
+    dots.set_color(color)
+    dots.set_markeredgecolor("k")
+    path.set_label(label)
+    source = world_plan.source
+    if hasattr(source, "cost") and ax.images:          # a costmap: its settings may differ
+        ax.images[0].set_data(source.cost)
+        ax.set_title(_costmap_title(source))
+    if ax.get_legend() is not None:
+        ax.get_legend().remove()
+        legend_outside(ax, where="below")
+    return ax.figure
 
 
 def compare_plans(plans, ax=None, *, title=None):

@@ -68,15 +68,14 @@ def figure_png(fig, *, max_width=MAX_WIDTH, max_height=MAX_HEIGHT, pixel_ratio=P
     would need. PNG with fast zlib level 1, since it only travels to the browser.
     """
     import numpy as np
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.colors import to_rgba
     from PIL import Image
 
     width_in, height_in = fig.get_size_inches()
-    css_dpi = min(fig.dpi, max_width / width_in, max_height / height_in)
+    css_dpi = min(getattr(fig, "_css_dpi", fig.dpi), max_width / width_in, max_height / height_in)
+    fig._css_dpi = css_dpi        # a kept figure rendered again keeps its size
     fig.set_dpi(css_dpi * pixel_ratio)
-    canvas = FigureCanvasAgg(fig)
-    canvas.draw()
+    canvas = _render(fig)
     rgba = np.asarray(canvas.buffer_rgba())
     background = np.round(255 * np.asarray(to_rgba(fig.get_facecolor()))).astype(np.uint8)
     ink = rgba.view(np.uint32)[..., 0] != background.view(np.uint32)[0]  # one compare a pixel
@@ -126,6 +125,48 @@ class _LayoutCache:
                                      [ax.get_position(original=True) for ax in fig.axes])
 
 
+def kept_figure(**kwargs):
+    """A Figure an explorer keeps and updates in place between redraws (``draw`` returns it).
+
+    It lives outside pyplot, so it never shows itself at the end of a cell and is never closed
+    by :func:`explorer`; a redraw then changes only the artists that moved (no new figure, axes,
+    ticks or layout). Its attribute ``moving`` lists the artists a redraw may change: the rest
+    is rendered once and reused (blitting, :func:`figure_png`); empty, every render is full.
+    ``kwargs`` go to :class:`matplotlib.figure.Figure`.
+    """
+    from matplotlib.figure import Figure
+
+    fig = Figure(**kwargs)
+    fig.moving = []
+    return fig
+
+
+def _render(fig):
+    """Render ``fig`` with Agg; the canvas (RGBA buffer). A kept figure with ``moving``
+    artists draws the rest once (kept as a background) and then only those, in their order."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    moving = getattr(fig, "moving", None)
+    if not moving:
+        canvas = FigureCanvasAgg(fig)
+        canvas.draw()
+        return canvas
+    canvas = fig.canvas if isinstance(fig.canvas, FigureCanvasAgg) else FigureCanvasAgg(fig)
+    size = tuple(fig.bbox.size.round()) + (fig.dpi,)
+    saved = getattr(fig, "_background", None)
+    for artist in moving:
+        artist.set_animated(True)              # not part of the background
+    if saved is None or saved[0] != size:
+        canvas.draw()
+        fig._background = (size, canvas.copy_from_bbox(fig.bbox))
+    else:
+        canvas.restore_region(saved[1])
+    renderer = canvas.get_renderer()
+    for artist in sorted(moving, key=lambda a: a.get_zorder()):
+        artist.draw(renderer)
+    return canvas
+
+
 def _show(image, png, width, height):
     """Put a PNG into an Image widget at ``width`` × ``height`` CSS px (layout only if changed)."""
     size = (f"{width}px", f"{height}px")
@@ -147,7 +188,8 @@ def explorer(draw, controls: dict, *, height=None, pixel_ratio=PIXEL_RATIO):
     ----------
     draw : callable
         ``draw(**values)`` computes (one ppbook call) and plots (one plot call), creating its
-        own figure(s). It is called once immediately with the controls' initial values, and an
+        own figure(s), or returns the :func:`kept_figure` (or a list of them) it updated in
+        place. It is called once immediately with the controls' initial values, and an
         exception there fails the cell (so CI sees it).
     controls : dict
         Keyword -> ipywidget with a ``value``.
@@ -165,6 +207,8 @@ def explorer(draw, controls: dict, *, height=None, pixel_ratio=PIXEL_RATIO):
         (the exception of the latest redraw, or None).
     """
     import matplotlib.pyplot as plt
+    from matplotlib.figure import Figure
+    from matplotlib.layout_engine import PlaceHolderLayoutEngine
 
     figures = W.Box(layout=W.Layout(display="flex", flex_flow="row wrap", align_items="flex-start",
                                     justify_content="flex-start",
@@ -176,7 +220,7 @@ def explorer(draw, controls: dict, *, height=None, pixel_ratio=PIXEL_RATIO):
 
     def refresh(*_, raise_errors=False):
         """Redraw with the controls' current values; with ``raise_errors`` re-raise a failure."""
-        error = None
+        error, kept = None, []
         printed = io.StringIO()
         before = set(plt.get_fignums())
         with messages:
@@ -185,7 +229,9 @@ def explorer(draw, controls: dict, *, height=None, pixel_ratio=PIXEL_RATIO):
                 state["error_shown"] = False
             try:
                 with contextlib.redirect_stdout(printed):
-                    draw(**{k: w.value for k, w in controls.items()})
+                    result = draw(**{k: w.value for k, w in controls.items()})
+                kept = [f for f in (result if isinstance(result, (list, tuple)) else [result])
+                        if isinstance(f, Figure)]
             except Exception as exc:  # the traceback is shown in the Output widget
                 error = exc
                 state["error_shown"] = True
@@ -193,8 +239,14 @@ def explorer(draw, controls: dict, *, height=None, pixel_ratio=PIXEL_RATIO):
             finally:
                 box.last_error = error
                 new = [plt.figure(n) for n in plt.get_fignums() if n not in before]
+                shown = kept + [f for f in new if f not in kept]
                 pngs = []
-                for index, fig in enumerate(new if error is None else []):
+                for index, fig in enumerate(shown if error is None else []):
+                    if fig in kept:
+                        pngs.append(figure_png(fig, pixel_ratio=pixel_ratio))
+                        if not isinstance(fig.get_layout_engine(), (type(None), PlaceHolderLayoutEngine)):
+                            fig.set_layout_engine("none")   # laid out once: later renders are plain
+                        continue
                     layouts.apply(index, fig)
                     pngs.append(figure_png(fig, pixel_ratio=pixel_ratio))
                     layouts.remember(index, fig)

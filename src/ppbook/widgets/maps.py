@@ -5,8 +5,8 @@ from __future__ import annotations
 import functools
 
 from ..costmap import inflate, square_footprint
-from ..plots.maps import plot_costmap_and_profile
-from ._common import explorer, float_slider
+from ..plots.maps import plot_costmap_and_profile, update_costmap_and_profile
+from ._common import explorer, float_slider, kept_figure
 
 
 def costmap_explorer(gridmap=None, *, inflation_radius=3.0, cost_scaling_factor=1.2,
@@ -15,8 +15,9 @@ def costmap_explorer(gridmap=None, *, inflation_radius=3.0, cost_scaling_factor=
     half side [m] and footprint_padding [m]; redraws :func:`ppbook.inflate` of ``gridmap``.
 
     Each redraw is ``inflate(gridmap, r, k, footprint=square_footprint(h), footprint_padding=p)``
-    (kept per setting, so a setting seen before is only re-plotted) followed by
-    :func:`ppbook.plots.maps.plot_costmap_and_profile`. Defaults are the seed's
+    (kept per setting, so a setting seen before is only re-plotted) shown in one
+    :func:`ppbook.plots.maps.plot_costmap_and_profile` figure, kept and updated in place
+    (:func:`~ppbook.plots.maps.update_costmap_and_profile`). Defaults are the seed's
     settings; ``gridmap`` defaults to the built-in "default" map.
 
     Parameters
@@ -50,9 +51,18 @@ def costmap_explorer(gridmap=None, *, inflation_radius=3.0, cost_scaling_factor=
         return inflate(gridmap, inflation_radius, cost_scaling_factor,
                        footprint=square_footprint(half_side), footprint_padding=footprint_padding)
 
+    view = {}
+
     def draw(inflation_radius, cost_scaling_factor, half_side, footprint_padding):
-        plot_costmap_and_profile(costmap(inflation_radius, cost_scaling_factor, half_side,
-                                         footprint_padding))
+        shown = costmap(inflation_radius, cost_scaling_factor, half_side, footprint_padding)
+        if "fig" not in view:      # built once; later moves redraw only what moves
+            fig = plot_costmap_and_profile(
+                shown, fig=kept_figure(figsize=(11.0, 4.8), layout="constrained"))
+            left, right = fig.axes[:2]
+            fig.moving = [*left.images, left.title, *left.spines.values(), right]
+            view["fig"] = fig
+            return fig
+        return update_costmap_and_profile(view["fig"], shown)
 
     controls = {
         "inflation_radius": float_slider(inflation_radius, 0.0, 4.0, 0.05, "inflation_radius [m]"),

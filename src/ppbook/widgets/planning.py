@@ -11,8 +11,8 @@ import functools
 
 from ..errors import PPBookError
 from ..planning import ALGORITHMS, compare_planners, plan, plan_grid, plan_inflated
-from ..plots.paths import plot_expansion_trace
-from ._common import dropdown, explorer, float_slider, int_slider
+from ..plots.paths import plot_expansion_trace, plot_plan, update_plan
+from ._common import dropdown, explorer, float_slider, int_slider, kept_figure
 
 __all__ = ["planner_explorer", "compare_planners", "trace_explorer", "inflation_planner_explorer"]
 
@@ -61,14 +61,34 @@ def planner_explorer(costmap_or_gridmap, start, goal, *, algorithm="lazy_theta_s
         except PPBookError as error:
             return error
 
+    show = _plan_view()
+
     def draw(algorithm, cost_weight, start_x, start_y, goal_x, goal_y):
         result = planned(algorithm, cost_weight, start_x, start_y, goal_x, goal_y)
         if isinstance(result, PPBookError):
             print(f"{type(result).__name__}: {result}")
-            return
-        result.plot()
+            return None
+        return show(result)
 
     return explorer(draw, controls, height=height)
+
+
+def _plan_view():
+    """``show(plan) -> Figure``: the plan drawn once on a kept figure, then updated in place."""
+    view = {}
+
+    def show(world_plan):
+        if "ax" not in view:
+            view["ax"] = kept_figure(figsize=(7.0, 7.0), layout="constrained").add_subplot()
+            plot_plan(world_plan, view["ax"])
+        else:
+            update_plan(view["ax"], world_plan)
+        ax = view["ax"]               # what a move can change; the rest is drawn once
+        ax.figure.moving = [*ax.images, ax.title, *ax.spines.values(), *ax.lines[-4:],
+                            ax.get_legend()]
+        return ax.figure
+
+    return show
 
 
 def trace_explorer(blocked, start, goal, *, algorithm="lazy_theta_star", height=None):
@@ -138,7 +158,9 @@ def inflation_planner_explorer(gridmap, start, goal, *, inflation_radius=3.0, co
         return plan_inflated(gridmap, start, goal, inflation_radius=inflation_radius,
                              cost_scaling_factor=cost_scaling_factor, cost_weight=cost_weight)
 
+    show = _plan_view()
+
     def draw(inflation_radius, cost_scaling_factor, cost_weight):
-        planned(inflation_radius, cost_scaling_factor, cost_weight).plot()
+        return show(planned(inflation_radius, cost_scaling_factor, cost_weight))
 
     return explorer(draw, controls, height=height)
