@@ -90,6 +90,52 @@ def test_a_wrong_answer_found_only_by_generated_inputs_is_shrunk_to_a_small_case
     assert not result.passed and result.failures[0].args[1] != 360
 
 
+# ------------------------------------------------------------------ go_to_goal in the simulator
+
+
+def test_go_to_goal_s_reference_drives_notebook_07_s_map_path_in_the_simulator():
+    result = ex.check("go_to_goal", ex.get_exercise("go_to_goal").reference)
+    assert result.passed and "In the simulator: your law reached the goal" in result.feedback
+    assert "farthest 0 mm from the reference run" in result.feedback
+    axes = result.figure.axes[0]
+    assert {t.get_text() for t in axes.get_legend().get_texts()} >= {"reference", "yours"}
+    assert "<img" in result._repr_html_()
+
+
+@pytest.mark.parametrize("mistake", ["beta_sign", "kb_sign", "gains_swapped", "degrees",
+                                     "world_bearing"])
+def test_go_to_goal_s_typical_mistakes_also_fail_in_the_simulator(mistake):
+    from ppbook.exercises.n07_pp_vs_pid import PATH_TOLERANCE, simulated_trial
+
+    model = next(m for m in ex.get_exercise("go_to_goal").mistakes if m.name == mistake)
+    trial = simulated_trial(model.model)
+    assert not trial.passed and trial.figure is not None
+    stray_mm = float(trial.summary.split("farthest ")[1].split(" mm")[0])
+    assert stray_mm > 1e3 * PATH_TOLERANCE          # each leaves the reference's trajectory
+    result = ex.check("go_to_goal", model.model)
+    assert result.feedback.startswith(model.hint) and "In the simulator:" in result.feedback
+
+
+def test_a_go_to_goal_law_right_on_the_inputs_but_not_in_the_simulator_fails():
+    from ppbook.exercises.n07_pp_vs_pid import go_to_goal
+
+    calls = []
+
+    def drifts(*args):           # right on the checked inputs, then ω drifts: a hidden state
+        calls.append(1)
+        v, w = go_to_goal(*args)
+        return v, w + (2.0 if len(calls) > 300 else 0.0)
+
+    result = ex.check("go_to_goal", drifts)
+    assert not result.passed and "but not in the simulator" in result.feedback
+
+
+def test_a_go_to_goal_law_that_raises_in_the_simulator_is_reported():
+    result = ex.check("go_to_goal", lambda *args: 1 / 0)
+    assert not result.passed and "In the simulator: the run stopped with" in result.feedback
+    assert "ZeroDivisionError" in result.feedback.split("In the simulator:")[1]
+
+
 # ------------------------------------------------------------------ the references are ppbook's own
 
 

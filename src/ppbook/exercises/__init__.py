@@ -22,7 +22,7 @@ import importlib
 import inspect
 
 from ..errors import ParameterError
-from ._grader import CheckResult, Exercise, Mistake, close, grade
+from ._grader import CheckResult, Exercise, Mistake, Trial, close, grade
 
 #: the modules that define exercises, one per notebook
 MODULES = ("n01_costmap_and_lazy_theta_star", "n02_interpolation_monotonicity",
@@ -124,5 +124,5 @@ def notebook_cells(name: str) -> tuple[str, str, str]:
     return markdown, code, f"exercises.check({name!r}, {exercise.reference.__name__})"
 
 
-__all__ = ["CheckResult", "Exercise", "Mistake", "check", "close", "get_exercise",
+__all__ = ["CheckResult", "Exercise", "Mistake", "Trial", "check", "close", "get_exercise",
            "list_exercises", "notebook_cells", "solution"]

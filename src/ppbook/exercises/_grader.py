@@ -44,6 +44,25 @@ class Mistake:
 
 
 @dataclass(frozen=True)
+class Trial:
+    """The student's function run inside :func:`ppbook.simulate`, scored against the reference's run.
+
+    Parameters
+    ----------
+    passed : bool
+        The student's run does what the reference's does (the exercise's criteria).
+    summary : str
+        One or two sentences: what each run did (reached goal, final error, path).
+    figure : matplotlib Figure or None
+        Both runs drawn together.
+    """
+
+    passed: bool
+    summary: str
+    figure: Any = None
+
+
+@dataclass(frozen=True)
 class Exercise:
     """One graded exercise.
 
@@ -69,6 +88,9 @@ class Exercise:
         ``equal(expected, got) -> bool``; default :func:`close`.
     stub : str
         The body a released student notebook starts from.
+    simulation : callable, optional
+        ``simulation(fn) -> Trial``: the function plugged into the simulator on a real scenario
+        and scored against the reference's run (its figure is the feedback's figure).
     """
 
     name: str
@@ -81,6 +103,7 @@ class Exercise:
     mistakes: tuple = ()
     equal: Callable = None
     stub: str = "raise NotImplementedError"
+    simulation: Callable = None
 
     def same(self, expected, got) -> bool:
         return (self.equal or close)(expected, got)
@@ -311,18 +334,33 @@ def grade(exercise: Exercise, fn, *, figure: Callable | None = None) -> CheckRes
         if small is not None:
             got, error, _ = _call(fn, small)
             failures.append(Failure(small, exercise.reference(*small), got, error))
+    trial = _trial(exercise, fn)
+    simulated = f"\nIn the simulator: {trial.summary}" if trial else ""
+    fig = trial.figure if trial else _figure(figure, fn)
     if failures:
         generated = _generated(exercise, DIAGNOSIS_INPUTS)
         hint = _diagnose(exercise, fn, [f.args for f in failures] + generated)
         first = failures[0]
         received = first.error or _short(first.got)
         text = (f"{hint}\nFirst failing input {_short(first.args)}: expected "
-                f"{_short(first.expected)}, received {received}.")
-        fig = _figure(figure, fn)
+                f"{_short(first.expected)}, received {received}.{simulated}")
         return CheckResult(name, False, "failed", text, failures, tried + len(generated), fig)
-    return CheckResult(name, True, "passed",
-                       f"passed: the seed's {len(exercise.cases)} cases and {EXAMPLES} generated "
-                       f"inputs agree with the reference.", [], tried, _figure(figure, fn))
+    agree = (f"the seed's {len(exercise.cases)} cases and {EXAMPLES} generated inputs agree with "
+             f"the reference")
+    if trial and not trial.passed:
+        return CheckResult(name, False, "failed", f"Your function is right on the inputs tried "
+                           f"({agree}), but not in the simulator: {trial.summary}", [], tried, fig)
+    return CheckResult(name, True, "passed", f"passed: {agree}.{simulated}", [], tried, fig)
+
+
+def _trial(exercise: Exercise, fn) -> Trial | None:
+    """The exercise's simulated trial of ``fn``, or None (no simulation, or it could not run)."""
+    if exercise.simulation is None:
+        return None
+    try:
+        return exercise.simulation(fn)
+    except Exception as exc:  # the student's function broke the run: say so, never crash
+        return Trial(False, f"the run stopped with {type(exc).__name__}: {exc}")
 
 
 def _figure(figure, fn):
