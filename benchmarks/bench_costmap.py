@@ -20,14 +20,19 @@ from ppbook.costmap import (
     INSCRIBED,
     LETHAL,
     NO_INFORMATION,
+    SEED_COST_SCALING_FACTOR,
+    SEED_FOOTPRINT_HALF_SIDE,
+    SEED_FOOTPRINT_PADDING,
+    SEED_INFLATION_RADIUS,
     cell_inflation_radius,
     inflation_cost,
     square_footprint,
     static_layer_cost,
 )
 
-SEED = dict(inflation_radius=3.0, cost_scaling_factor=1.2)
-FOOTPRINT = dict(footprint=square_footprint(0.5), footprint_padding=0.05)
+SEED = dict(inflation_radius=SEED_INFLATION_RADIUS, cost_scaling_factor=SEED_COST_SCALING_FACTOR)
+FOOTPRINT = dict(footprint=square_footprint(SEED_FOOTPRINT_HALF_SIDE),
+                 footprint_padding=SEED_FOOTPRINT_PADDING)
 
 
 def inflate_by_stamping(gridmap, inflation_radius, cost_scaling_factor, inscribed_radius):

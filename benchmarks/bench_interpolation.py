@@ -59,7 +59,7 @@ def per_piece_loop(w, points_per_m):
 
 
 
-def main(n=2000, points_per_m=60.0):
+def main(n=2000, points_per_m=pp.interpolation.InterpolationParams.points_per_m):
     w = zigzag_path(n)
     pp.interpolate(w[:10], points_per_m)  # warm up imports
     t_loop, loop = best_of(lambda: per_piece_loop(w, points_per_m))

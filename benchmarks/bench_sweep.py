@@ -28,7 +28,7 @@ GRID = {
 }
 
 
-def sixty_second_scenario(seconds=60.0, speed=0.22):
+def sixty_second_scenario(seconds=60.0, speed=pp.robot.RobotParams.max_speed):
     """A serpentine of 0.5 m amplitude and 4 m wavelength, as 33 global waypoints, whose
     polyline takes ``seconds`` at ``speed``."""
     x = np.linspace(0.0, 1.0, 33)

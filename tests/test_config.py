@@ -163,3 +163,106 @@ def test_a_parameter_the_controller_ignores_draws_one_warning_naming_it():
         warnings.simplefilter("error")
         pp.simulate(path, lookahead=0.3)                 # used: no warning
         pp.simulate(path, controller="pid")              # nothing given: no warning
+
+
+# ------------------------------------------------------------------ one source for each default
+
+
+def _owning_defaults():
+    """Parameter name -> the one default it must not restate (a literal), from its owner."""
+    from ppbook import costmap
+    from ppbook.controllers import GoToGoalParams, PurePursuitParams
+    from ppbook.interpolation import InterpolationParams
+    from ppbook.robot import RobotParams
+
+    return {
+        "inflation_radius": costmap.SEED_INFLATION_RADIUS,
+        "cost_scaling_factor": costmap.SEED_COST_SCALING_FACTOR,
+        "half_side": costmap.SEED_FOOTPRINT_HALF_SIDE,
+        "footprint_padding": costmap.SEED_FOOTPRINT_PADDING,
+        "lethal_threshold": costmap.LETHAL_THRESHOLD, "occupied": costmap.LETHAL_THRESHOLD,
+        "kp": GoToGoalParams.kp, "ka": GoToGoalParams.ka, "kb": GoToGoalParams.kb,
+        "points_per_m": InterpolationParams.points_per_m,
+        "speed": PurePursuitParams.speed_normal, "speed_normal": PurePursuitParams.speed_normal,
+        "v": RobotParams.max_speed, "max_speed": RobotParams.max_speed,
+        "w_max": RobotParams.max_yaw_rate,
+    }
+
+
+def _literal(node):
+    import ast
+
+    if isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.USub):
+        inner = _literal(node.operand)
+        return None if inner is None else -inner
+    if isinstance(node, ast.Constant) and type(node.value) in (int, float):
+        return node.value
+    return None
+
+
+def _restatements(tree, owned):
+    """(line, what) of each literal copy of an owned default: a keyword default or argument of
+    an owned name, ``inflate(map, <radius>, <scaling>)`` and ``square_footprint(<half side>)``."""
+    import ast
+
+    found = []
+    for node in ast.walk(tree):
+        pairs = []
+        if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+            a = node.args
+            positional = a.posonlyargs + a.args
+            pairs += list(zip(positional[len(positional) - len(a.defaults):], a.defaults))
+            pairs += [(arg, d) for arg, d in zip(a.kwonlyargs, a.kw_defaults) if d is not None]
+            pairs = [(arg.arg, d) for arg, d in pairs]
+        elif isinstance(node, ast.Call):
+            pairs = [(k.arg, k.value) for k in node.keywords if k.arg]
+            name = getattr(node.func, "id", getattr(node.func, "attr", ""))
+            if name == "inflate" and len(node.args) >= 3:
+                pairs += [("inflation_radius", node.args[1]), ("cost_scaling_factor", node.args[2])]
+            if name == "square_footprint" and node.args:
+                pairs.append(("half_side", node.args[0]))
+        for name, value in pairs:
+            if name in owned and _literal(value) == owned[name]:
+                found.append((node.lineno, f"{name}={_literal(value)!r}"))
+    return found
+
+
+def test_no_default_is_restated_as_a_literal():
+    """Issue 15 §3: the seed costmap settings, the Burger's speed, kP/kA/kB, points_per_m and the
+    occupancy threshold are defined once (costmap.py, robot.py, controllers.py, interpolation.py)
+    and referred to everywhere else: a literal copy in the package or the benchmarks fails here."""
+    import ast
+    from pathlib import Path
+
+    root = Path(pp.__file__).parent
+    owned = _owning_defaults()
+    copies = []
+    for path in sorted([*root.rglob("*.py"), *(root.parents[1] / "benchmarks").glob("*.py")]):
+        tree = ast.parse(path.read_text(encoding="utf-8"))
+        copies += [f"{path.name}:{line}: {what}" for line, what in _restatements(tree, owned)]
+    assert not copies, "restated defaults (refer to the owning constant instead):\n" + "\n".join(copies)
+
+
+def test_the_restatement_check_finds_a_copy():
+    import ast
+
+    tree = ast.parse("def f(kb=-1.5, points_per_m=60.0, x=3.0):\n"
+                     "    return inflate(m, 3.0, 1.2, footprint=square_footprint(0.5))\n")
+    found = sorted(what for _, what in _restatements(tree, _owning_defaults()))
+    assert found == ["cost_scaling_factor=1.2", "half_side=0.5", "inflation_radius=3.0",
+                     "kb=-1.5", "points_per_m=60.0"]
+
+
+def test_params_defaults_are_the_owning_constants():
+    from ppbook import costmap
+    from ppbook.controllers import GoToGoalParams
+    from ppbook.robot import RobotParams
+
+    p = Params()
+    assert p.interpolation.points_per_m == 60
+    assert (p.robot.max_speed, p.robot.footprint_width) == (RobotParams.max_speed,
+                                                            RobotParams.footprint_width)
+    assert p.pure_pursuit.speed_normal == p.robot.max_speed     # the seed gives none: the Burger's
+    assert (p.go_to_goal.kp, p.go_to_goal.ka, p.go_to_goal.kb) == (
+        GoToGoalParams.kp, GoToGoalParams.ka, GoToGoalParams.kb)
+    assert costmap.ObstacleDistance.__init__.__kwdefaults__["occupied"] == costmap.LETHAL_THRESHOLD

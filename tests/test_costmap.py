@@ -11,6 +11,11 @@ import pytest
 
 import ppbook as pp
 from ppbook.costmap import (
+    LETHAL_THRESHOLD,
+    SEED_COST_SCALING_FACTOR,
+    SEED_FOOTPRINT_HALF_SIDE,
+    SEED_FOOTPRINT_PADDING,
+    SEED_INFLATION_RADIUS,
     footprint_from_radius,
     footprint_radii,
     occupancy_translation_table,
@@ -19,7 +24,7 @@ from ppbook.costmap import (
 )
 from ppbook.maps import GridMap
 
-SEED = dict(footprint=square_footprint(0.5), footprint_padding=0.05)
+SEED = dict(footprint=square_footprint(SEED_FOOTPRINT_HALF_SIDE), footprint_padding=SEED_FOOTPRINT_PADDING)
 
 
 def single_obstacle(n=41, res=0.05):
@@ -164,12 +169,22 @@ def test_cut_off_at_ceil_of_inflation_radius_in_cells():
 # ----------------------------------------------------------------------------- footprints
 
 def test_seed_footprint_radii_with_padding():
-    padded = pad_footprint(square_footprint(0.5), 0.05)
-    assert np.allclose(np.abs(padded), 0.55)
+    padded = pad_footprint(SEED["footprint"], SEED_FOOTPRINT_PADDING)
+    assert np.allclose(np.abs(padded), 0.55)        # the seed's ±0.5 m vertices, 0.05 m padding
     inscribed, circumscribed = footprint_radii(padded)
     assert inscribed == pytest.approx(0.55) and circumscribed == pytest.approx(0.55 * math.sqrt(2))
     cm = pp.inflate(single_obstacle(), 1.0, 1.0, **SEED)
     assert (cm.inscribed_radius, cm.circumscribed_radius) == (inscribed, circumscribed)
+
+
+def test_the_seed_s_costmap_settings_live_in_one_place():
+    """Section 3.1, Fig. 3.3: the numbers, and seed_costmap built from them."""
+    assert (SEED_INFLATION_RADIUS, SEED_COST_SCALING_FACTOR, SEED_FOOTPRINT_HALF_SIDE,
+            SEED_FOOTPRINT_PADDING, LETHAL_THRESHOLD) == (3.0, 1.2, 0.5, 0.05, 100)
+    cm = pp.seed_costmap(single_obstacle())
+    assert (cm.inflation_radius, cm.cost_scaling_factor) == (SEED_INFLATION_RADIUS,
+                                                             SEED_COST_SCALING_FACTOR)
+    assert np.allclose(np.abs(cm.footprint), SEED_FOOTPRINT_HALF_SIDE + SEED_FOOTPRINT_PADDING)
 
 
 def test_radius_footprint_is_a_16_gon():
@@ -279,7 +294,7 @@ def test_not_a_gridmap():
 
 def test_costmap_plot():
     m = pp.load_map("default")
-    cm = pp.inflate(m, 3.0, 1.2, **SEED)
+    cm = pp.seed_costmap(m)
     image = cm.plot()
     assert image.get_extent() == list(m.extent)
     assert np.array_equal(image.get_array(), cm.cost) and image.axes.get_ylabel() == "y [m]"

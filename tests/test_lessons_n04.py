@@ -14,6 +14,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 from ppbook import lessons  # noqa: E402
+from ppbook import robot as pp_robot  # noqa: E402
 from ppbook.errors import ParameterError  # noqa: E402
 from ppbook.lessons import n04_replanner_modes as n04  # noqa: E402
 
@@ -80,7 +81,7 @@ def test_findings_render_whole(fast_table):
 def test_random_families_are_fixed_and_inside_their_ranges():
     a, b = n04.random_boxes(), n04.random_boxes()
     assert [x.center for x in a] == [x.center for x in b] and len(a) == n04.FAMILY_SIZE
-    half = 0.5 * 0.178
+    half = 0.5 * pp_robot.RobotParams.footprint_width
     for box in n04.grazing_boxes():
         edge = abs(box.center[1]) - box.size[1] / 2
         assert 0.05 < edge < half                      # beyond the tolerance, inside the body

@@ -13,7 +13,6 @@ from PIL import Image
 from scipy import ndimage
 
 import ppbook as pp
-from ppbook.costmap import square_footprint
 from ppbook.maps import GridMap, load_movingai, maps_dir, save_movingai
 
 REPO = Path(__file__).resolve().parents[1]
@@ -303,7 +302,7 @@ def test_builtin_free_space_is_one_room_for_the_seed_robot(name):
     """With the seed's footprint (inscribed 0.55 m) every free area is reachable: no door or
     corridor is too narrow."""
     m = pp.load_map(name)
-    cm = pp.inflate(m, 3.0, 1.2, footprint=square_footprint(0.5), footprint_padding=0.05)
+    cm = pp.seed_costmap(m)
     drivable = cm.cost < 253
     labels, count = ndimage.label(drivable)
     assert count == 1
@@ -312,7 +311,7 @@ def test_builtin_free_space_is_one_room_for_the_seed_robot(name):
 
 def test_default_map_seed_query_bends():
     m = pp.load_map("default")
-    cm = pp.inflate(m, 3.0, 1.2, footprint=square_footprint(0.5), footprint_padding=0.05)
+    cm = pp.seed_costmap(m)
     start, goal = np.array([0.0, 0.0]), np.array([1.0, 3.0])
     for x, y in (start, goal):
         assert m.contains(x, y) and cm.cost[m.world_to_cell(x, y)] < 253

@@ -11,7 +11,6 @@ import pytest
 from PIL import Image
 
 import ppbook as pp
-from ppbook.costmap import square_footprint
 
 pytestmark = pytest.mark.realdata
 
@@ -144,7 +143,7 @@ def test_real_map_inflates_and_round_trips(realdata, tmp_path):
     m = pp.load_map(realdata / "ros_maps" / "turtlebot3_world" / "map.yaml")
     back = pp.load_map(pp.save_map(m, tmp_path / "tb3.yaml"))
     assert np.array_equal(back.occupancy, m.occupancy) and back.origin == m.origin
-    cm = pp.inflate(m, 3.0, 1.2, footprint=square_footprint(0.5), footprint_padding=0.05)
+    cm = pp.seed_costmap(m)
     assert (cm.cost == 254).sum() == (m.occupancy == 100).sum()
     assert cm.cost.dtype == np.uint8 and set(np.unique(cm.cost).tolist()) >= {253, 254, 255}
 

@@ -31,6 +31,7 @@ import numpy as np
 from .controllers import LAWS  # ("textbook", "seed"): w = v·2y/L² and the seed's w = 2y/L²
 from .controllers import law_gain, pursuit_curvature  # the one pure pursuit law
 from .errors import ParameterError, require
+from .robot import RobotParams as _BURGER  # the Burger's limits: the default speed and yaw rate
 
 SETTLING_BAND = 0.02
 """Settling band: |e| stays within 2 % of the initial offset [fraction]."""
@@ -190,7 +191,7 @@ def _build_model(v, lookahead, law, tau):
                        sys=sys, loop=loop)
 
 
-def pure_pursuit_linear_model(v=0.22, lookahead=0.2, law="textbook") -> LinearModel:
+def pure_pursuit_linear_model(v=_BURGER.max_speed, lookahead=0.2, law="textbook") -> LinearModel:
     """Linearise pure pursuit about a straight line (seed section 5.2, figure 5.3).
 
     Parameters
@@ -592,7 +593,7 @@ class PoleMap:
         return plot_pole_map(self, ax=ax)
 
 
-def pole_map(v=0.22, lookaheads=None, law=LAWS) -> PoleMap:
+def pole_map(v=_BURGER.max_speed, lookaheads=None, law=LAWS) -> PoleMap:
     """Closed-loop poles of both laws (or one) for each lookahead [m] at speed ``v`` [m/s].
 
     Textbook poles are ``(−1 ± j)·v/L`` (zeta constant); seed-law poles are
@@ -621,7 +622,8 @@ def pole_map(v=0.22, lookaheads=None, law=LAWS) -> PoleMap:
     return PoleMap(v=float(v), table=pd.DataFrame(rows))
 
 
-def minimum_lookahead_for_saturation(v=0.22, w_max=2.84, law="textbook") -> float:
+def minimum_lookahead_for_saturation(v=_BURGER.max_speed, w_max=_BURGER.max_yaw_rate,
+                                     law="textbook") -> float:
     """Smallest L [m] whose command never exceeds ``w_max`` [rad/s] (seed section 5.6).
 
     The target lies within L of the robot, so |y| ≤ L and |w| ≤ 2g/L with g = v (textbook)

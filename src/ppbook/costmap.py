@@ -23,6 +23,20 @@ NO_INFORMATION = 255
 #: Number of vertices costmap_2d's ``makeFootprintFromRadius`` uses for a round robot.
 RADIUS_FOOTPRINT_VERTICES = 16
 
+#: Occupancy at or above which a map cell is an obstacle (costmap_2d's ``lethal_cost_threshold``,
+#: the seed's 100).
+LETHAL_THRESHOLD = 100
+
+# The seed's planner costmap (section 3.1, Fig. 3.3), the one place these numbers live:
+#: ``inflation_radius`` [m]
+SEED_INFLATION_RADIUS = 3.0
+#: ``cost_scaling_factor`` [1/m]
+SEED_COST_SCALING_FACTOR = 1.2
+#: half side of the seed's square footprint [m] (its YAML vertices are ±0.5 m)
+SEED_FOOTPRINT_HALF_SIDE = 0.5
+#: ``footprint_padding`` [m]
+SEED_FOOTPRINT_PADDING = 0.05
+
 
 @dataclass(frozen=True, eq=False)
 class Costmap:
@@ -246,7 +260,7 @@ def inflation_cost(distance_cells, resolution, inscribed_radius, cost_scaling_fa
     return np.where(d == 0, LETHAL, cost).astype(np.uint8)
 
 
-def static_layer_cost(gridmap: GridMap, *, lethal_threshold: int = 100,
+def static_layer_cost(gridmap: GridMap, *, lethal_threshold: int = LETHAL_THRESHOLD,
                       track_unknown: bool = True) -> np.ndarray:
     """Costs of costmap_2d's static layer (trinary): 254 where occupancy >= lethal_threshold,
     255 where unknown (-1, if ``track_unknown``), else 0 (``StaticLayer::interpretValue``).
@@ -275,7 +289,7 @@ def static_layer_cost(gridmap: GridMap, *, lethal_threshold: int = 100,
 
 def inflate(gridmap: GridMap, inflation_radius: float, cost_scaling_factor: float, *,
             robot_radius: float | None = None, footprint=None, footprint_padding: float = 0.0,
-            inflate_unknown: bool = False, lethal_threshold: int = 100,
+            inflate_unknown: bool = False, lethal_threshold: int = LETHAL_THRESHOLD,
             track_unknown: bool = True) -> Costmap:
     """Inflate a map as costmap_2d's static layer + inflation layer do (seed section 3.1).
 
@@ -383,8 +397,9 @@ def seed_costmap(gridmap: GridMap) -> Costmap:
     >>> round(seed_costmap(GridMap(np.zeros((40, 40), np.int8), 0.05)).inscribed_radius, 3)
     0.55
     """
-    return inflate(gridmap, 3.0, 1.2, footprint=square_footprint(0.5), footprint_padding=0.05,
-                   lethal_threshold=100)
+    return inflate(gridmap, SEED_INFLATION_RADIUS, SEED_COST_SCALING_FACTOR,
+                   footprint=square_footprint(SEED_FOOTPRINT_HALF_SIDE),
+                   footprint_padding=SEED_FOOTPRINT_PADDING, lethal_threshold=LETHAL_THRESHOLD)
 
 
 class ObstacleDistance:
@@ -402,7 +417,7 @@ class ObstacleDistance:
     [3.5, 0.0]
     """
 
-    def __init__(self, grid, *, occupied: int = 100):
+    def __init__(self, grid, *, occupied: int = LETHAL_THRESHOLD):
         from scipy.spatial import cKDTree
 
         if isinstance(grid, Costmap):

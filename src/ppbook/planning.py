@@ -28,6 +28,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .costmap import (LETHAL_THRESHOLD, SEED_COST_SCALING_FACTOR, SEED_FOOTPRINT_HALF_SIDE,
+                      SEED_FOOTPRINT_PADDING, SEED_INFLATION_RADIUS)
 from .departures import departure
 from .errors import NoPathError, ParameterError, PlanningError, require
 from .geometry import polyline_length
@@ -538,7 +540,7 @@ def blocked_cells(costmap_or_gridmap, *, blocked_cost=253, unknown_is_blocked=Tr
     require(isinstance(costmap_or_gridmap, GridMap),
             f"plan needs a GridMap or a Costmap, got {type(costmap_or_gridmap).__name__}", PlanningError)
     occ = np.asarray(costmap_or_gridmap.occupancy).astype(np.int64)
-    blocked = (occ >= 100) | ((occ < 0) & bool(unknown_is_blocked))
+    blocked = (occ >= LETHAL_THRESHOLD) | ((occ < 0) & bool(unknown_is_blocked))
     return blocked, np.clip(occ, 0, 100) / 100.0
 
 
@@ -786,8 +788,9 @@ def path_clearance(result, costmap):
     return ObstacleDistance(costmap)(samples)
 
 
-def plan_inflated(gridmap, start_xy, goal_xy, *, inflation_radius=3.0, cost_scaling_factor=1.2,
-                  cost_weight=5.0, robot_radius=None, footprint=None, footprint_padding=0.05,
+def plan_inflated(gridmap, start_xy, goal_xy, *, inflation_radius=SEED_INFLATION_RADIUS,
+                  cost_scaling_factor=SEED_COST_SCALING_FACTOR, cost_weight=5.0, robot_radius=None,
+                  footprint=None, footprint_padding=SEED_FOOTPRINT_PADDING,
                   algorithm="lazy_theta_star") -> Plan:
     """Inflate ``gridmap`` with the given settings and plan on it (one call for an explorer).
 
@@ -815,7 +818,7 @@ def plan_inflated(gridmap, start_xy, goal_xy, *, inflation_radius=3.0, cost_scal
     from .costmap import inflate, square_footprint
 
     if robot_radius is None and footprint is None:
-        footprint = square_footprint(0.5)
+        footprint = square_footprint(SEED_FOOTPRINT_HALF_SIDE)
     costmap = inflate(gridmap, inflation_radius, cost_scaling_factor, robot_radius=robot_radius,
                       footprint=footprint, footprint_padding=footprint_padding)
     return plan(costmap, start_xy, goal_xy, algorithm, cost_weight=cost_weight)

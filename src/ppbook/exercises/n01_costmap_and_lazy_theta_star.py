@@ -74,13 +74,17 @@ def _figure(fn):
     import matplotlib.pyplot as plt
     import numpy as np
 
+    from ..costmap import SEED_COST_SCALING_FACTOR as k
+    from ..costmap import SEED_FOOTPRINT_HALF_SIDE, SEED_FOOTPRINT_PADDING
+
+    inscribed = SEED_FOOTPRINT_HALF_SIDE + SEED_FOOTPRINT_PADDING     # the seed's 0.55 m
     d = np.linspace(0, 3, 121)
     fig, ax = plt.subplots(figsize=(6, 2.6), layout="constrained")
-    ax.step(d, [inflation_cost(x, 0.55, 1.2) for x in d], where="post", label="reference", lw=3,
+    ax.step(d, [inflation_cost(x, inscribed, k) for x in d], where="post", label="reference", lw=3,
             alpha=0.5)
-    ax.step(d, [fn(x, 0.55, 1.2) for x in d], where="post", label="yours", lw=1.2)
+    ax.step(d, [fn(x, inscribed, k) for x in d], where="post", label="yours", lw=1.2)
     ax.set(xlabel="distance to the nearest lethal cell [m]", ylabel="cost",
-           title="inscribed radius 0.55 m, cost_scaling_factor 1.2 1/m")
+           title=f"inscribed radius {inscribed:g} m, cost_scaling_factor {k:g} 1/m")
     ax.legend(loc="upper right")
     return fig
 

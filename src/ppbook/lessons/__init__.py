@@ -33,6 +33,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ParameterError, require
+from ..interpolation import InterpolationParams
 
 #: the verdicts a finding can have
 HOLDS, PARTLY, NOT_HOLD, NOT_TESTABLE = VERDICTS = ("holds", "partly", "does not hold",
@@ -448,7 +449,7 @@ L_PATH_WAYPOINTS = ((0.0, 0.0), (2.0, 0.0), (2.0, 2.0))
 SEED_QUERY = ((0.0, 0.0), (1.0, 3.0))
 
 
-def straight_path(length: float = 8.0, points_per_m: float = 60.0) -> np.ndarray:
+def straight_path(length: float = 8.0, points_per_m: float = InterpolationParams.points_per_m) -> np.ndarray:
     """Local waypoints (M, 2) [m] of a straight line from the origin along +x.
 
     Parameters
@@ -466,7 +467,7 @@ def straight_path(length: float = 8.0, points_per_m: float = 60.0) -> np.ndarray
     return np.column_stack([np.linspace(0.0, length, n), np.zeros(n)])
 
 
-def l_path(points_per_m: float = 60.0) -> np.ndarray:
+def l_path(points_per_m: float = InterpolationParams.points_per_m) -> np.ndarray:
     """Local waypoints (M, 2) [m] of the L-shaped path (:data:`L_PATH_WAYPOINTS`), linearly interpolated.
 
     Parameters

@@ -13,6 +13,7 @@ from functools import lru_cache
 
 import numpy as np
 
+from ..controllers import PurePursuitParams
 from . import Claim, Proportion, at_least, findings_table, is_true
 
 #: the mission of notebook 00: across the default map, seed costmap [m]
@@ -312,7 +313,8 @@ def _along_and_error(run):
     return s[idx], cross_track(xy, path)
 
 
-def lookahead_view(plan, gridmap, lookahead=0.5, *, speed=0.22, reference=0.2, cache=None):
+def lookahead_view(plan, gridmap, lookahead=0.5, *, speed=PurePursuitParams.speed_normal,
+                   reference=0.2, cache=None):
     """The explorer's view: the mission at L = ``lookahead`` beside the seed's L = ``reference``.
 
     Parameters

@@ -19,19 +19,21 @@ from functools import lru_cache
 
 import numpy as np
 
+from ..costmap import SEED_COST_SCALING_FACTOR, SEED_FOOTPRINT_PADDING, SEED_INFLATION_RADIUS
 from ..errors import NoPathError, PlanningError, require
+from ..robot import RobotParams
 from . import SEED_QUERY, Claim, Proportion, at_least, at_most, findings_table, is_true
 
 #: the query of the planner comparison (across the default map) [m]
 QUERY = ((-5.5, -4.5), (6.5, 7.0))
 #: the Burger's body (ROBOTIS): 0.138 m long x 0.178 m wide [m]
-BURGER_SIZE = (0.138, 0.178)
+BURGER_SIZE = (RobotParams.footprint_length, RobotParams.footprint_width)
 #: the cost weight of the cost-aware planner in the studies
 COST_AWARE_WEIGHT = 5.0
 #: the random-grid family behind the verdicts (the same in fast and full mode)
 GRID_FAMILY = dict(shapes=((20, 20), (30, 30)), fractions=(0.05, 0.1, 0.2, 0.3), n_trials=5, seed=0)
 #: the smallest and the seed's inflation radius compared [m]
-INFLATION_RADII = (0.6, 1.0, 2.0, 3.0)
+INFLATION_RADII = (0.6, 1.0, 2.0, SEED_INFLATION_RADIUS)
 
 # ------------------------------------------------------------------------------ claims
 
@@ -134,7 +136,7 @@ def footprint_study(gridmap, queries=(QUERY, SEED_QUERY)):
 
     burger = RobotParams().circumscribed_radius
     costmaps = {"seed ±0.5 m square + 0.05 m": seed_costmap(gridmap),
-                f"Burger circle r {burger:.4f} m": inflate(gridmap, 3.0, 1.2, robot_radius=burger)}
+                f"Burger circle r {burger:.4f} m": inflate(gridmap, SEED_INFLATION_RADIUS, SEED_COST_SCALING_FACTOR, robot_radius=burger)}
     rows = []
     for name, cm in costmaps.items():
         for start, goal in queries:
@@ -185,8 +187,8 @@ def cost_weight_study(costmap, start_xy, goal_xy, weights=(0.0, 1.0, 2.0, 5.0, 1
 
 
 def inflation_study(gridmap, start_xy, goal_xy, *, inflation_radii=INFLATION_RADII,
-                    cost_scaling_factors=(1.2, 5.0), cost_weights=(0.0, COST_AWARE_WEIGHT),
-                    robot_radius=None, footprint=None, footprint_padding=0.05,
+                    cost_scaling_factors=(SEED_COST_SCALING_FACTOR, 5.0), cost_weights=(0.0, COST_AWARE_WEIGHT),
+                    robot_radius=None, footprint=None, footprint_padding=SEED_FOOTPRINT_PADDING,
                     algorithm="lazy_theta_star"):
     """What the inflation settings do to a plan (the seed's section 3.1): one query planned on
     costmaps built with each ``inflation_radius`` x ``cost_scaling_factor``, with each
@@ -331,7 +333,8 @@ def grid_family():
     return path_length_study(**GRID_FAMILY)
 
 
-def inflation_gain(inflation, *, weight=COST_AWARE_WEIGHT, low=None, high=3.0, scaling=1.2):
+def inflation_gain(inflation, *, weight=COST_AWARE_WEIGHT, low=None, high=SEED_INFLATION_RADIUS,
+                   scaling=SEED_COST_SCALING_FACTOR):
     """How much closer to safe the seed's inflation radius makes the cost-aware plan, and the
     clearances of every planner behind it.
 

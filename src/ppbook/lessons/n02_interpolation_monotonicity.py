@@ -21,6 +21,7 @@ from functools import lru_cache
 
 import numpy as np
 
+from ..costmap import SEED_COST_SCALING_FACTOR, SEED_INFLATION_RADIUS
 from ..errors import NoPathError, require
 from ..geometry import polyline_lengths
 from ..interpolation import InterpolationParams, interpolate_pieces, monotonicity_case
@@ -396,7 +397,7 @@ def study_costmaps(gridmap):
     from ..costmap import inflate, seed_costmap
 
     return {"footprint ±0.5 m": seed_costmap(gridmap),
-            "robot_radius 0.2 m": inflate(gridmap, 3.0, 1.2, robot_radius=0.2)}
+            "robot_radius 0.2 m": inflate(gridmap, SEED_INFLATION_RADIUS, SEED_COST_SCALING_FACTOR, robot_radius=0.2)}
 
 
 def six_plans(costmaps: dict, start=SEED_QUERY[0], goals=GOALS):

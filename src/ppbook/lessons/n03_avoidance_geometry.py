@@ -38,6 +38,7 @@ from functools import lru_cache
 import numpy as np
 
 from ..errors import require
+from ..interpolation import InterpolationParams
 from . import Claim, Proportion, at_least, findings_table, is_true, straight_path
 
 #: the seed's bounding box around the Burger [m] (section 4.2.6): a 0.5 m x 0.5 m square
@@ -499,7 +500,7 @@ def case_obstacle(b, *, offset=0.0, depth=None, face_x=FACE_X):
     return Box((face_x + 0.5 * depth, float(offset)), (depth, 2.0 * half))
 
 
-def case_path(obstacle, *, run_out=RUN_OUT, points_per_m=60.0):
+def case_path(obstacle, *, run_out=RUN_OUT, points_per_m=InterpolationParams.points_per_m):
     """A straight path [m] from the origin along +x to ``run_out`` past ``obstacle``'s back
     (:func:`ppbook.lessons.straight_path`).
 

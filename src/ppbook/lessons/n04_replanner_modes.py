@@ -19,6 +19,7 @@ import numpy as np
 
 from . import (Claim, Proportion, at_least, at_most, findings_table, is_true, straight_path)
 from ..errors import require
+from ..interpolation import InterpolationParams
 
 #: the seed's literal replanner rules (for claims about the seed's modes); the Follow-the-Gap
 #: bubble and the mode-2 cap stay ppbook's (the segment study lifts the cap: :data:`UNCAPPED`)
@@ -542,7 +543,8 @@ def detection_study() -> "pandas.DataFrame":
 
 
 @lru_cache(maxsize=None)
-def pole_study(tolerance: float = 0.05, points_per_m: float = 60.0) -> "pandas.DataFrame":
+def pole_study(tolerance: float = 0.05,
+               points_per_m: float = InterpolationParams.points_per_m) -> "pandas.DataFrame":
     """The seed's rule on each of :func:`thin_poles`: where each is first seen. One row per pole.
 
     Parameters

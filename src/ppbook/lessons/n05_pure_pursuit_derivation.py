@@ -18,10 +18,11 @@ import numpy as np
 
 from .. import analysis as an
 from ..errors import require
+from ..robot import RobotParams
 from . import Claim, at_least, at_most, findings_table, is_true, l_path, straight_path
 
 #: the Burger's top speed, ppbook's ``speed_normal`` [m/s] (the seed gives no number)
-BURGER_SPEED = 0.22
+BURGER_SPEED = RobotParams.max_speed
 #: the lagged robot of every "which is better" comparison: first-order actuator lag [s]
 LAG_TAU = 0.1
 #: a run oscillates when its ω changes sign more often than this per metre driven [1/m]

@@ -28,6 +28,7 @@ import numpy as np
 from . import Claim, at_least, at_most, findings_table, is_true, l_path, not_testable
 from .n05_pure_pursuit_derivation import end_of_path_table  # the seed's 5.9, written once
 from ..errors import require
+from ..robot import RobotParams
 
 # ------------------------------------------------------------------------------ set-up (data)
 
@@ -539,7 +540,7 @@ def _figure_scores(table):
 # ------------------------------------------------------------------------------ small-L oscillation
 
 
-def sampled_stability_limit(v=0.22, law="seed", dt=0.05, *, lo=0.005, hi=1.0) -> float:
+def sampled_stability_limit(v=RobotParams.max_speed, law="seed", dt=0.05, *, lo=0.005, hi=1.0) -> float:
     """Smallest L [m] whose sampled (20 Hz) linear loop is stable, by bisection (seed 5.5).
 
     :func:`ppbook.analysis.discretise` of :func:`ppbook.analysis.pure_pursuit_linear_model`;
@@ -576,7 +577,7 @@ def sampled_stability_limit(v=0.22, law="seed", dt=0.05, *, lo=0.005, hi=1.0) ->
     return hi
 
 
-def oscillation_table(studies: Studies, *, speed=0.22):
+def oscillation_table(studies: Studies, *, speed=RobotParams.max_speed):
     """Small L against the linear model (seed 5.5, figure 5.14; notebook 05's model), from the
     ``oscillation`` sweep: per law, supply and L the sampled model's stability (its limit:
     :func:`sampled_stability_limit`) and the simulated ω reversals per metre on the simple path

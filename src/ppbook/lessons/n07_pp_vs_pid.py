@@ -17,7 +17,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..controllers import GoToGoalParams as _GAINS
 from ..errors import ParameterError, require
+from ..interpolation import InterpolationParams
 from . import (Claim, L_PATH_WAYPOINTS, SEED_QUERY, at_least, at_most, findings_table, l_path)
 
 PID_TUNABLES = ("kp", "ka", "kb", "pid_max_speed", "pid_max_yaw_rate", "pid_linear_tolerance")
@@ -216,10 +218,11 @@ def _behaviour(run, given, reference, waypoints, speed_cap):
 def _linear(waypoints):
     from ..interpolation import interpolate
 
-    return np.asarray(interpolate(np.asarray(waypoints, float), points_per_m=60.0, method="linear"))
+    return np.asarray(interpolate(np.asarray(waypoints, float), points_per_m=InterpolationParams.points_per_m,
+                                  method="linear"))
 
 
-def compare_controllers(waypoints=L_PATH_WAYPOINTS, *, lookahead=0.2, kp=3.0, ka=8.0, kb=-1.5,
+def compare_controllers(waypoints=L_PATH_WAYPOINTS, *, lookahead=0.2, kp=_GAINS.kp, ka=_GAINS.ka, kb=_GAINS.kb,
                         local=None, gridmap=None, actuator_tau=0.0, pid_max_speed=None,
                         heading="next"):
     """The seed's section 5.11 on one path: pure pursuit against the "pseudo PID".
@@ -416,7 +419,7 @@ def paths() -> Paths:
                  gridmap={"L path": None, "map path": world})
 
 
-def compare_on_paths(where=None, *, lookahead=0.2, kb=-1.5, actuator_tau=0.0, pid_max_speed=None,
+def compare_on_paths(where=None, *, lookahead=0.2, kb=_GAINS.kb, actuator_tau=0.0, pid_max_speed=None,
                      heading="next"):
     """:func:`compare_controllers` on each of notebook 07's paths.
 

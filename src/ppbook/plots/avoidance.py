@@ -52,7 +52,7 @@ def plot_geometry(g, ax=None):
     robot = RobotParams()
     ax.add_patch(Rectangle((-0.5 * robot.footprint_length, -0.5 * robot.footprint_width),
                            robot.footprint_length, robot.footprint_width, facecolor=ROBOT_COLOR,
-                           edgecolor="k", lw=0.8, zorder=5, label="Burger (0.138 x 0.178 m)"))
+                           edgecolor="k", lw=0.8, zorder=5, label=f"Burger ({robot.footprint_length:g} x {robot.footprint_width:g} m)"))
     ax.add_patch(Rectangle((-0.5 * box, -0.5 * box), box, box, fill=False, ls=":", edgecolor="k",
                            label=f"bounding box {box:.2f} m"))
     fits = g.feasible

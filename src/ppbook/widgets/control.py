@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import math
 
+from ..controllers import GoToGoalParams, PurePursuitParams
+from ..robot import RobotParams
 from ._common import dropdown as _dropdown
 from ._common import explorer, float_slider
 
@@ -36,7 +38,8 @@ def geometry_explorer(bearing_deg=35.0, lookahead=0.2, *, height=None):
         g.plot()
         print(f"target (x, y) = ({g.target[0]:.3f}, {g.target[1]:.3f}) m   "
               f"κ = 2y/L² = {g.curvature:.3f} 1/m   r = {g.radius:.3f} m   "
-              f"w = v·κ = {0.22 * g.curvature:.3f} rad/s at 0.22 m/s")
+              f"w = v·κ = {RobotParams.max_speed * g.curvature:.3f} rad/s at "
+              f"{RobotParams.max_speed:g} m/s")
 
     controls = {
         "bearing_deg": float_slider(bearing_deg, -170.0, 170.0, 5.0, "target bearing [deg]",
@@ -46,8 +49,8 @@ def geometry_explorer(bearing_deg=35.0, lookahead=0.2, *, height=None):
     return explorer(draw, controls, height=height)
 
 
-def law_explorer(path, *, gridmap=None, lookahead=0.2, speed=0.22, law="seed", target="seed",
-                 start_pose=None, height=None):
+def law_explorer(path, *, gridmap=None, lookahead=0.2, speed=PurePursuitParams.speed_normal,
+                 law="seed", target="seed", start_pose=None, height=None):
     """Simulate pure pursuit on ``path`` with sliders for L [m], speed [m/s], law and supply.
 
     Each redraw is ``simulate(path, gridmap=gridmap, lookahead=L, speed_normal=speed, law=law,
@@ -97,8 +100,8 @@ def law_explorer(path, *, gridmap=None, lookahead=0.2, speed=0.22, law="seed", t
     return explorer(draw, controls, height=height)
 
 
-def gains_explorer(waypoints, *, lookahead=0.2, kp=3.0, ka=8.0, kb=-1.5, local=None,
-                   height=None):
+def gains_explorer(waypoints, *, lookahead=0.2, kp=GoToGoalParams.kp, ka=GoToGoalParams.ka,
+                   kb=GoToGoalParams.kb, local=None, height=None):
     """Pure pursuit's L against the go-to-goal PID's kP, kA, kB on the same path (seed 5.11).
 
     The PID's gains are rates: v = kP·ρ [m/s] for a distance ρ [m], w = kA·α + kB·β [rad/s]

@@ -4,13 +4,15 @@ from __future__ import annotations
 
 import functools
 
-from ..costmap import inflate, square_footprint
+from ..costmap import (SEED_COST_SCALING_FACTOR, SEED_FOOTPRINT_HALF_SIDE, SEED_FOOTPRINT_PADDING,
+                       SEED_INFLATION_RADIUS, inflate, square_footprint)
 from ..plots.maps import plot_costmap_and_profile, update_costmap_and_profile
 from ._common import explorer, float_slider, kept_figure
 
 
-def costmap_explorer(gridmap=None, *, inflation_radius=3.0, cost_scaling_factor=1.2,
-                     half_side=0.5, footprint_padding=0.05, height=None):
+def costmap_explorer(gridmap=None, *, inflation_radius=SEED_INFLATION_RADIUS,
+                     cost_scaling_factor=SEED_COST_SCALING_FACTOR, half_side=SEED_FOOTPRINT_HALF_SIDE,
+                     footprint_padding=SEED_FOOTPRINT_PADDING, height=None):
     """Sliders for inflation_radius [m], cost_scaling_factor [1/m], the square footprint's
     half side [m] and footprint_padding [m]; redraws :func:`ppbook.inflate` of ``gridmap``.
 

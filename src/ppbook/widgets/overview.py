@@ -7,10 +7,12 @@ distance along the path, where a change of L shows however small it looks on the
 
 from __future__ import annotations
 
+from ..controllers import PurePursuitParams
 from ._common import explorer, float_slider
 
 
-def lookahead_explorer(plan, gridmap, *, lookahead=0.5, speed=0.22, cache=None, height=None):
+def lookahead_explorer(plan, gridmap, *, lookahead=0.5, speed=PurePursuitParams.speed_normal,
+                       cache=None, height=None):
     """Sliders for L [m] and speed [m/s]: the mission at that L beside the seed's L = 0.2 m.
 
     Parameters

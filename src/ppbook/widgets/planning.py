@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import functools
 
+from ..costmap import SEED_COST_SCALING_FACTOR, SEED_INFLATION_RADIUS
 from ..errors import PPBookError
 from ..planning import ALGORITHMS, compare_planners, plan, plan_grid, plan_inflated
 from ..plots.paths import plot_expansion_trace, plot_plan, update_plan
@@ -121,8 +122,9 @@ def trace_explorer(blocked, start, goal, *, algorithm="lazy_theta_star", height=
     return explorer(draw, controls, height=height)
 
 
-def inflation_planner_explorer(gridmap, start, goal, *, inflation_radius=3.0, cost_scaling_factor=1.2,
-                               cost_weight=5.0, height=None):
+def inflation_planner_explorer(gridmap, start, goal, *, inflation_radius=SEED_INFLATION_RADIUS,
+                               cost_scaling_factor=SEED_COST_SCALING_FACTOR, cost_weight=5.0,
+                               height=None):
     """Sliders for inflation_radius [m], cost_scaling_factor [1/m] and the cost weight; each
     redraw is :func:`ppbook.planning.plan_inflated` (the seed's ±0.5 m footprint) and its
     ``.plot()``, with the path's length and clearance in the title.
