@@ -4,7 +4,10 @@ For each explorer (built as its notebook builds it), one slider is moved back an
 the callback is timed (median of ``REPEAT`` moves; ``continuous_update=False``, so one move is
 one callback). The baseline, timed in the same process and the same callbacks, is the bare
 matplotlib render of the same figure (``savefig`` to PNG, what any figure costs to show); the
-ratio says how much the explorer adds on top (compute + plot + widget update).
+ratio says how much the explorer adds on top (compute + plot + widget update). Moving back and
+forth finds each setting computed already (explorers keep them); the "new setting" column moves
+the slider to values never seen (one step further each time, as a key press in the browser
+does), so it includes the computation.
 
 The browser adds the PNG's trip over the websocket and its decode (a few ms for 50-100 kB);
 tests/test_browser.py measures key press -> new image in Chromium.
@@ -25,9 +28,10 @@ import ppbook as pp  # noqa: E402
 from ppbook import lessons  # noqa: E402
 from ppbook.widgets import _common  # noqa: E402
 from ppbook.widgets import (avoidance, control, experiments, interpolation, maps,  # noqa: E402
-                            overview, planning, replanner)
+                            overview, planning, replanner, studies)
 
 REPEAT = 7
+NEW_MOVES = 3
 TARGET_MS = 150.0
 
 
@@ -52,8 +56,14 @@ def explorers():
     yield "04", "replanner_explorer", replanner.replanner_explorer(), "x"
     yield "05", "geometry_explorer", control.geometry_explorer(), "bearing_deg"
     yield "05", "law_explorer (L path)", control.law_explorer(lessons.l_path()), "lookahead"
+    import pandas as pd
+
+    cells = pd.DataFrame([dict(scenario="l_path", law=law, target="seed", lookahead=L,
+                               waypoint_tolerance=0.05)
+                          for law in ("seed", "textbook") for L in (0.2, 0.3, 0.4, 0.5)])
+    yield "06", "cell_explorer (sweep cell)", studies.cell_explorer(cells), "lookahead"
     yield "07", "gains_explorer", control.gains_explorer(lessons.L_PATH_WAYPOINTS), "kp"
-    yield "07", "law_explorer (map path)", control.law_explorer(local07), "lookahead"
+    yield "07", "law_explorer (map path)", control.law_explorer(local07, gridmap=gridmap), "lookahead"
     yield "08", "experiment_explorer", experiments.experiment_explorer(), "s"
 
 
@@ -69,7 +79,8 @@ def _two_values(widget):
 
 
 def measure(box, key):
-    """(median callback [ms], median render [ms], PNG kB, CSS size) over REPEAT moves."""
+    """(median callback [ms], median render [ms], PNG kB, CSS size, median CPU [ms]) over REPEAT
+    moves back and forth, and the median callback [ms] of NEW_MOVES moves to new settings."""
     renders = []
     original = _common.figure_png
 
@@ -97,25 +108,50 @@ def measure(box, key):
         _common.figure_png = original
     image = box.figures.children[0]
     size = f"{image.layout.width} x {image.layout.height}"
+    fresh = []
+    for value in _new_values(widget, NEW_MOVES, {a, b}):
+        t0 = time.perf_counter()
+        widget.value = value
+        fresh.append(time.perf_counter() - t0)
+        if box.last_error is not None:
+            raise box.last_error
     return (1e3 * statistics.median(totals), 1e3 * statistics.median(per_call),
-            len(image.value) / 1e3, size, 1e3 * statistics.median(cpu))
+            len(image.value) / 1e3, size, 1e3 * statistics.median(cpu),
+            1e3 * statistics.median(fresh) if fresh else float("nan"))
+
+
+def _new_values(widget, n, seen):
+    """Up to ``n`` slider values not in ``seen``: step by step up from the current one (then down)."""
+    step = getattr(widget, "step", None)
+    if step is None:
+        options = [o[1] if isinstance(o, tuple) else o for o in widget.options]
+        return [o for o in options if o not in seen][:n]
+    out = []
+    for direction in (1, -1):
+        value = widget.value
+        while len(out) < n and widget.min <= value + direction * step <= widget.max:
+            value = round(value + direction * step, 9)
+            if value not in seen:
+                out.append(value)
+    return out
 
 
 def main() -> int:
     rows = []
     for notebook, name, box, key in explorers():
-        total, render, kb, size, cpu = measure(box, key)
-        rows.append((notebook, name, key, total, render, total / render, kb, size, cpu))
+        total, render, kb, size, cpu, fresh = measure(box, key)
+        rows.append((notebook, name, key, total, render, total / render, kb, size, cpu, fresh))
     print(f"explorer latency: slider move -> new PNG (median of {REPEAT}); baseline = bare "
           f"matplotlib render of the same figure, same process; pixel ratio {_common.PIXEL_RATIO}")
     print("CPU ms: the callback's CPU time in this process (on a busy, shared machine the wall "
           "time includes waiting for a core; the CPU time is what an idle core needs)")
     print(f"{'nb':<3} {'explorer':<30} {'slider':<17} {'callback ms':>11} {'CPU ms':>7} "
-          f"{'render ms':>10} {'ratio':>6} {'PNG kB':>7}  {'CSS size':<16} {'<150 ms':<7}")
-    for notebook, name, key, total, render, ratio, kb, size, cpu in rows:
+          f"{'render ms':>10} {'ratio':>6} {'new setting ms':>14} {'PNG kB':>7}  {'CSS size':<16} "
+          f"{'<150 ms':<7}")
+    for notebook, name, key, total, render, ratio, kb, size, cpu, fresh in rows:
         ok = "yes" if total < TARGET_MS else "NO"
         print(f"{notebook:<3} {name:<30} {key:<17} {total:>11.0f} {cpu:>7.0f} {render:>10.0f} "
-              f"{ratio:>6.2f} {kb:>7.0f}  {size:<16} {ok:<7}")
+              f"{ratio:>6.2f} {fresh:>14.0f} {kb:>7.0f}  {size:<16} {ok:<7}")
     slow = [r for r in rows if r[3] >= TARGET_MS]
     print(f"{len(rows) - len(slow)} of {len(rows)} explorers answer under {TARGET_MS:.0f} ms")
     return 0
