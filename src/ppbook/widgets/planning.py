@@ -95,8 +95,9 @@ def _plan_view():
 def trace_explorer(blocked, start, goal, *, algorithm="lazy_theta_star", height=None):
     """Replay a search step by step: a slider over the expansion count, a dropdown for the algorithm.
 
-    Each redraw is ``plan_grid(blocked, start, goal, algorithm, trace=True)`` and
-    :func:`ppbook.plots.paths.plot_expansion_trace` of its first ``step`` expansions.
+    Each redraw is :func:`ppbook.plots.paths.plot_expansion_trace` of the first ``step``
+    expansions of ``plan_grid(blocked, start, goal, algorithm, trace=True)`` (searched once per
+    algorithm: moving the step slider only re-plots).
 
     Parameters
     ----------
@@ -115,9 +116,13 @@ def trace_explorer(blocked, start, goal, *, algorithm="lazy_theta_star", height=
         "step": int_slider(max(1, total // 3), 1, total, 1, "expansions [count]"),
     }
 
+    @functools.lru_cache(maxsize=len(ALGORITHMS))
+    def traced(algorithm):
+        """The whole search of one algorithm, run once (a step is a snapshot of it)."""
+        return plan_grid(blocked, start, goal, algorithm, trace=True)
+
     def draw(algorithm, step):
-        result = plan_grid(blocked, start, goal, algorithm, trace=True)
-        plot_expansion_trace(result, blocked, upto=step)
+        plot_expansion_trace(traced(algorithm), blocked, upto=step)
 
     return explorer(draw, controls, height=height)
 
