@@ -1,4 +1,5 @@
-"""The map and planner explorers compute each setting once: a slider moved back only re-plots."""
+"""The map, planner and trace explorers compute each setting once: a slider moved back only
+re-plots."""
 
 from __future__ import annotations
 
@@ -50,3 +51,14 @@ def test_planner_explorers_plan_each_setting_once(monkeypatch):
     first = len(inflated)
     _moves(box, "cost_weight", 5.0, 0.0)
     assert len(inflated) == first + 1
+
+
+def test_trace_explorer_searches_once_per_algorithm(monkeypatch):
+    calls = _count(monkeypatch, planning, "plan_grid")
+    small = pp.planning.random_grid((16, 24), 0.2, seed=3, kind="rectangles")
+    box = planning.trace_explorer(small, (0, 0), (24, 16))
+    first = len(calls)                              # the step range's search + the first trace
+    step = box.controls["step"]
+    images = _moves(box, "step", step.value, step.value + 5)
+    assert len(calls) == first                      # a step is a snapshot of the kept search
+    assert images[0] != images[1] and images[0] == images[2]

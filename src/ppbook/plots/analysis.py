@@ -377,8 +377,6 @@ def plot_controller_errors(comparison, axes=None):
     """
     import matplotlib.pyplot as plt
 
-    from ..metrics import cross_track
-
     if axes is None:
         fig, axes = plt.subplots(1, 2, figsize=(9.6, 4.6), layout="constrained",
                                  gridspec_kw={"width_ratios": (1.0, 1.25)})
@@ -388,14 +386,9 @@ def plot_controller_errors(comparison, axes=None):
     wp = comparison.waypoints
     ax_map.plot(wp[:, 0], wp[:, 1], "o", color="red", ms=5)
     styles = ["-", "--", "-."]
-    for k, (label, run) in enumerate(comparison.runs.items()):
-        log = run.log[~run.log["stop"]]
-        line, = ax_map.plot(log["x"], log["y"], styles[k % 3], lw=1.8)
-        given = comparison.given.get(label, ref)
-        err = 1000 * cross_track(log[["x", "y"]].to_numpy(), given)
-        row = comparison.table.loc[label]
-        ax_err.plot(_distance_driven(log), err, styles[k % 3], color=line.get_color(),
-                    label=f"{label}: {row['time to goal [s]']:.1f} s, RMS {row['RMS [mm]']:.0f} mm")
+    for k, (xy, (distance, err), label) in enumerate(_controller_curves(comparison)):
+        line, = ax_map.plot(xy[:, 0], xy[:, 1], styles[k % 3], lw=1.8)
+        ax_err.plot(distance, err, styles[k % 3], color=line.get_color(), label=label)
     ax_map.set_aspect("equal")
     ax_map.set(xlabel="x [m]", ylabel="y [m]", title="trajectories (red: the PID's goals)")
     ax_err.set(xlabel="distance driven [m]", ylabel="error against its own path [mm]",
@@ -403,6 +396,51 @@ def plot_controller_errors(comparison, axes=None):
     ax_err.set_ylim(bottom=0.0)
     ax_err.grid(alpha=0.3)
     legend_outside(ax_err, where="below", ncol=1, fontsize="small")
+    return axes
+
+
+def _controller_curves(comparison):
+    """Per run of a ControllerComparison: (trajectory (n, 2) [m], (distance driven [m], error
+    [mm]), legend label)."""
+    from ..metrics import cross_track
+
+    out = []
+    for label, run in comparison.runs.items():
+        log = run.log[~run.log["stop"]]
+        xy = log[["x", "y"]].to_numpy()
+        err = 1000 * cross_track(xy, comparison.given.get(label, comparison.reference))
+        row = comparison.table.loc[label]
+        out.append((xy, (_distance_driven(log), err),
+                    f"{label}: {row['time to goal [s]']:.1f} s, RMS {row['RMS [mm]']:.0f} mm"))
+    return out
+
+
+def update_controller_errors(axes, comparison):
+    """Show another comparison of the same controllers on axes drawn by
+    :func:`plot_controller_errors`, changing only the curves, the legend and the limits.
+
+    Parameters
+    ----------
+    axes : pair of matplotlib Axes
+        From :func:`plot_controller_errors`.
+    comparison : ControllerComparison
+        Same path, same controllers.
+    """
+    ax_map, ax_err = axes
+    ref, wp = comparison.reference, comparison.waypoints
+    ax_map.lines[0].set_data(ref[:, 0], ref[:, 1])
+    ax_map.lines[1].set_data(wp[:, 0], wp[:, 1])
+    texts = ax_err.get_legend().get_texts()
+    for k, (xy, (distance, err), label) in enumerate(_controller_curves(comparison)):
+        ax_map.lines[2 + k].set_data(xy[:, 0], xy[:, 1])
+        ax_err.lines[k].set_data(distance, err)
+        ax_err.lines[k].set_label(label)
+        texts[k].set_text(label)
+    for ax in axes:
+        ax.relim()
+        ax.set_autoscale_on(True)
+        ax.autoscale_view()
+    ax_err.set_ylim(bottom=0.0)
     return axes
 
 

@@ -106,8 +106,9 @@ def gains_explorer(waypoints, *, lookahead=0.2, kp=GoToGoalParams.kp, ka=GoToGoa
 
     The PID's gains are rates: v = kP·ρ [m/s] for a distance ρ [m], w = kA·α + kB·β [rad/s]
     for angles α, β [rad], so kP, kA and kB are in 1/s. Each redraw is
-    ``compare_controllers(...).plot_errors()``: the trajectories beside each controller's error
-    against the distance driven.
+    ``compare_controllers(...)`` shown as its ``plot_errors()`` (drawn once, then updated in
+    place, :func:`ppbook.plots.analysis.update_controller_errors`): the trajectories beside each
+    controller's error against the distance driven.
 
     Parameters
     ----------
@@ -124,9 +125,21 @@ def gains_explorer(waypoints, *, lookahead=0.2, kp=GoToGoalParams.kp, ka=GoToGoa
     """
     from ..lessons.n07_pp_vs_pid import compare_controllers
 
+    from ..plots.analysis import update_controller_errors
+    from ._common import kept_figure
+
+    view = {}
+
     def draw(lookahead, kp, ka, kb):
-        compare_controllers(waypoints, lookahead=lookahead, kp=kp, ka=ka, kb=kb,
-                            local=local).plot_errors()
+        comparison = compare_controllers(waypoints, lookahead=lookahead, kp=kp, ka=ka, kb=kb,
+                                         local=local)
+        if "axes" not in view:      # drawn once, then its curves and limits are updated
+            view["axes"] = kept_figure(figsize=(9.6, 4.6), layout="constrained").subplots(
+                1, 2, gridspec_kw={"width_ratios": (1.0, 1.25)})
+            comparison.plot_errors(view["axes"])
+        else:
+            update_controller_errors(view["axes"], comparison)
+        return view["axes"][0].figure
 
     controls = {
         "lookahead": float_slider(lookahead, 0.05, 1.5, 0.01, "L [m]"),
