@@ -165,3 +165,23 @@ def test_a_kept_figure_moved_shows_what_a_new_explorer_shows(which):
     assert np.mean(np.any(moved != fresh, axis=-1)) < 1e-3      # a few antialiased edge pixels
     assert bytes(box.figures.children[0].value) != first
     assert not plt.get_fignums()                                 # kept figures live outside pyplot
+
+
+def test_the_trace_explorer_s_kept_figure_shows_what_a_new_figure_shows():
+    from ppbook.plots.paths import plot_expansion_trace
+    from ppbook.widgets import planning
+    from ppbook.widgets._common import figure_png
+
+    small = pp.planning.random_grid((16, 24), 0.2, seed=3, kind="rectangles")
+    box = planning.trace_explorer(small, (0, 0), (24, 16))
+    step = box.controls["step"]
+    upto = step.value + 7
+    step.value = upto
+    moved = _pixels(bytes(box.figures.children[0].value))
+    plot_expansion_trace(pp.plan_grid(small, (0, 0), (24, 16), "lazy_theta_star", trace=True),
+                         small, upto=upto)
+    fresh = _pixels(figure_png(plt.gcf())[0])
+    plt.close("all")
+    assert moved.shape == fresh.shape and np.mean(np.any(moved != fresh, axis=-1)) < 1e-3
+    step.value = step.max                        # the search's end: the path on a new figure
+    assert box.last_error is None and not plt.get_fignums()

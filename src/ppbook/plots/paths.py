@@ -155,9 +155,37 @@ def plot_expansion_trace(grid_plan, blocked=None, ax=None, *, upto=None, parents
     ax.figure.colorbar(scatter, ax=ax, label="expansion order", shrink=0.8)
     if n == len(order):
         artists += plot_grid_plan(grid_plan, ax, markers=False)
-    ax.set_title(f"{PLANNER_STYLE.get(grid_plan.algorithm, {}).get('label', grid_plan.algorithm)}: "
-                 f"{n} of {len(order)} expansions")
+    ax.set_title(_trace_title(grid_plan, n))
     return artists
+
+
+def _trace_title(grid_plan, n):
+    name = PLANNER_STYLE.get(grid_plan.algorithm, {}).get("label", grid_plan.algorithm)
+    return f"{name}: {n} of {len(grid_plan.expansion_order)} expansions"
+
+
+def update_expansion_trace(artists, grid_plan, upto):
+    """Show the first ``upto`` expansions on the (parent links, vertices) that
+    :func:`plot_expansion_trace` returned for the same plan before the search's end
+    (``upto`` below the expansion count: no path drawn); returns the changed artists.
+
+    Parameters
+    ----------
+    artists : list
+        The first two artists :func:`plot_expansion_trace` returned (``parents=True``).
+    grid_plan : GridPlan
+        The plan they show.
+    upto : int
+        How many expansions to show, below ``len(grid_plan.expansion_order)``.
+    """
+    links, scatter = artists[:2]
+    order, par = grid_plan.expansion_order, grid_plan.expansion_parents
+    n = max(1, min(int(upto), len(order) - 1))
+    links.set_segments(np.stack([par[:n], order[:n]], axis=1).astype(float))
+    scatter.set_offsets(order[:n])
+    scatter.set_array(np.arange(n))
+    scatter.axes.set_title(_trace_title(grid_plan, n))
+    return [links, scatter, scatter.axes.title]
 
 
 def plot_plan(world_plan, ax=None, *, show_map=True, label=None, color=None, legend=True, lw=1.8,

@@ -12,7 +12,7 @@ import functools
 from ..costmap import SEED_COST_SCALING_FACTOR, SEED_INFLATION_RADIUS
 from ..errors import PPBookError
 from ..planning import ALGORITHMS, compare_planners, plan, plan_grid, plan_inflated
-from ..plots.paths import plot_expansion_trace, plot_plan, update_plan
+from ..plots.paths import plot_expansion_trace, plot_plan, update_expansion_trace, update_plan
 from ._common import dropdown, explorer, float_slider, int_slider, kept_figure
 
 __all__ = ["planner_explorer", "compare_planners", "trace_explorer", "inflation_planner_explorer"]
@@ -121,8 +121,19 @@ def trace_explorer(blocked, start, goal, *, algorithm="lazy_theta_star", height=
         """The whole search of one algorithm, run once (a step is a snapshot of it)."""
         return plan_grid(blocked, start, goal, algorithm, trace=True)
 
+    kept = {}                          # algorithm -> (figure, its trace artists)
+
     def draw(algorithm, step):
-        plot_expansion_trace(traced(algorithm), blocked, upto=step)
+        result = traced(algorithm)
+        if step >= len(result.expansion_order):   # the end: the path too, on a new figure
+            plot_expansion_trace(result, blocked, upto=step)
+            return None
+        if algorithm not in kept:
+            ax = kept_figure(figsize=(6.0, 6.0)).add_subplot()
+            kept[algorithm] = (ax.figure, plot_expansion_trace(result, blocked, ax, upto=step))
+        fig, artists = kept[algorithm]
+        fig.moving = update_expansion_trace(artists, result, step)   # the rest is drawn once
+        return fig
 
     return explorer(draw, controls, height=height)
 
