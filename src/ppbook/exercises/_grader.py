@@ -44,6 +44,25 @@ class Mistake:
 
 
 @dataclass(frozen=True)
+class Trial:
+    """The student's function run inside :func:`ppbook.simulate`, scored against the reference's run.
+
+    Parameters
+    ----------
+    passed : bool
+        The student's run does what the reference's does (the exercise's criteria).
+    summary : str
+        One or two sentences: what each run did (reached goal, final error, path).
+    figure : matplotlib Figure or None
+        Both runs drawn together.
+    """
+
+    passed: bool
+    summary: str
+    figure: Any = None
+
+
+@dataclass(frozen=True)
 class Exercise:
     """One graded exercise.
 
@@ -70,9 +89,8 @@ class Exercise:
     stub : str
         The body a released student notebook starts from.
     simulation : callable, optional
-        ``simulation(fn) -> SimulationScore``: the student's function run inside
-        :func:`ppbook.simulate` on a real scenario and scored against the reference run (where it
-        plugs into the simulator); its verdict joins the checks and its figure is shown.
+        ``simulation(fn) -> Trial``: the function plugged into the simulator on a real scenario
+        and scored against the reference's run (its figure is the feedback's figure).
     """
 
     name: str
@@ -114,25 +132,6 @@ def close(expected, got, *, rtol: float = 1e-6, atol: float = 1e-9) -> bool:
         return False
     both_nan = np.isnan(e) & np.isnan(g)
     return bool(np.all(both_nan | np.isclose(e, g, rtol=rtol, atol=atol)))
-
-
-@dataclass
-class SimulationScore:
-    """The student's function inside :func:`ppbook.simulate` against the reference run.
-
-    Attributes
-    ----------
-    passed : bool
-        The run agrees with the reference's (the exercise's own rule).
-    text : str
-        One or two sentences: what was run and how it compares (goal, clearance, path).
-    figure : matplotlib Figure or None
-        Both runs.
-    """
-
-    passed: bool
-    text: str
-    figure: Any = None
 
 
 @dataclass
@@ -335,36 +334,33 @@ def grade(exercise: Exercise, fn, *, figure: Callable | None = None) -> CheckRes
         if small is not None:
             got, error, _ = _call(fn, small)
             failures.append(Failure(small, exercise.reference(*small), got, error))
-    score = _simulated(exercise, fn)
-    fig = score.figure if score is not None and score.figure is not None else _figure(figure, fn)
-    in_sim = "" if score is None else f"\n{score.text}"
+    trial = _trial(exercise, fn)
+    simulated = f"\nIn the simulator: {trial.summary}" if trial else ""
+    fig = trial.figure if trial else _figure(figure, fn)
     if failures:
         generated = _generated(exercise, DIAGNOSIS_INPUTS)
         hint = _diagnose(exercise, fn, [f.args for f in failures] + generated)
         first = failures[0]
         received = first.error or _short(first.got)
         text = (f"{hint}\nFirst failing input {_short(first.args)}: expected "
-                f"{_short(first.expected)}, received {received}.{in_sim}")
+                f"{_short(first.expected)}, received {received}.{simulated}")
         return CheckResult(name, False, "failed", text, failures, tried + len(generated), fig)
-    if score is not None and not score.passed:
-        return CheckResult(name, False, "failed", f"The seed's cases and {EXAMPLES} generated "
-                           f"inputs agree with the reference, but in simulation:{in_sim}",
-                           [], tried, fig)
-    return CheckResult(name, True, "passed",
-                       f"passed: the seed's {len(exercise.cases)} cases and {EXAMPLES} generated "
-                       f"inputs agree with the reference.{in_sim}", [], tried, fig)
+    agree = (f"the seed's {len(exercise.cases)} cases and {EXAMPLES} generated inputs agree with "
+             f"the reference")
+    if trial and not trial.passed:
+        return CheckResult(name, False, "failed", f"Your function is right on the inputs tried "
+                           f"({agree}), but not in the simulator: {trial.summary}", [], tried, fig)
+    return CheckResult(name, True, "passed", f"passed: {agree}.{simulated}", [], tried, fig)
 
 
-def _simulated(exercise: Exercise, fn) -> SimulationScore | None:
-    """The exercise's simulation score of ``fn`` (None without one); a function that raises
-    inside the simulator fails it, with the error."""
+def _trial(exercise: Exercise, fn) -> Trial | None:
+    """The exercise's simulated trial of ``fn``, or None (no simulation, or it could not run)."""
     if exercise.simulation is None:
         return None
     try:
         return exercise.simulation(fn)
-    except Exception as exc:  # the student's function may raise anything inside the loop
-        return SimulationScore(False, f"In simulation your function made the run fail: "
-                                      f"{type(exc).__name__}: {exc}")
+    except Exception as exc:  # the student's function broke the run: say so, never crash
+        return Trial(False, f"the run stopped with {type(exc).__name__}: {exc}")
 
 
 def _figure(figure, fn):

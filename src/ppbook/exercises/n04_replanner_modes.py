@@ -8,7 +8,7 @@ import math
 
 import numpy as np
 
-from ._grader import Exercise, Mistake, SimulationScore
+from ._grader import Exercise, Mistake, Trial
 
 #: the real scenario the opening finder drives (seed 6.2.1: one box in alternative map 2's room)
 OPENING_SCENARIO = "alt2_test1"
@@ -70,7 +70,7 @@ def _reference_run():
     return _finder_run(widest_opening)
 
 
-def opening_in_simulation(finder) -> SimulationScore:
+def opening_in_simulation(finder) -> Trial:
     """``finder`` as the replanner's opening finder (``simulate(..., opening_finder=finder)``)
     on :data:`OPENING_SCENARIO`, scored against the reference's run: it passes when it reaches
     the goal, its track stays within :data:`OPENING_PATH_TOLERANCE` of the reference's, and its
@@ -90,13 +90,13 @@ def opening_in_simulation(finder) -> SimulationScore:
     drop = float(mr["min_clearance"] - m["min_clearance"])
     passed = bool(m["reached_goal"]) and off <= OPENING_PATH_TOLERANCE and \
         drop <= OPENING_PATH_TOLERANCE
-    text = (f"In simulation ({OPENING_SCENARIO}, one box on the path): your finder "
+    summary = (f"on {OPENING_SCENARIO} (one box on the path) your finder "
             f"{'reached the goal' if m['reached_goal'] else 'stopped: ' + str(m['stop_reason'])}"
             f" in {m['duration']:.1f} s, least clearance {m['min_clearance']:.2f} m, track up to "
             f"{off:.2f} m from the reference run's (goal in {mr['duration']:.1f} s, clearance "
             f"{mr['min_clearance']:.2f} m): {'agrees' if passed else 'differs'} (tolerance "
             f"{OPENING_PATH_TOLERANCE} m).")
-    return SimulationScore(passed, text, _runs_figure(ref, run))
+    return Trial(passed, summary, _runs_figure(ref, run))
 
 
 def _runs_figure(ref, run):

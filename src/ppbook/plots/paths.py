@@ -155,9 +155,37 @@ def plot_expansion_trace(grid_plan, blocked=None, ax=None, *, upto=None, parents
     ax.figure.colorbar(scatter, ax=ax, label="expansion order", shrink=0.8)
     if n == len(order):
         artists += plot_grid_plan(grid_plan, ax, markers=False)
-    ax.set_title(f"{PLANNER_STYLE.get(grid_plan.algorithm, {}).get('label', grid_plan.algorithm)}: "
-                 f"{n} of {len(order)} expansions")
+    ax.set_title(_trace_title(grid_plan, n))
     return artists
+
+
+def _trace_title(grid_plan, n):
+    name = PLANNER_STYLE.get(grid_plan.algorithm, {}).get("label", grid_plan.algorithm)
+    return f"{name}: {n} of {len(grid_plan.expansion_order)} expansions"
+
+
+def update_expansion_trace(artists, grid_plan, upto):
+    """Show the first ``upto`` expansions on the (parent links, vertices) that
+    :func:`plot_expansion_trace` returned for the same plan before the search's end
+    (``upto`` below the expansion count: no path drawn); returns the changed artists.
+
+    Parameters
+    ----------
+    artists : list
+        The first two artists :func:`plot_expansion_trace` returned (``parents=True``).
+    grid_plan : GridPlan
+        The plan they show.
+    upto : int
+        How many expansions to show, below ``len(grid_plan.expansion_order)``.
+    """
+    links, scatter = artists[:2]
+    order, par = grid_plan.expansion_order, grid_plan.expansion_parents
+    n = max(1, min(int(upto), len(order) - 1))
+    links.set_segments(np.stack([par[:n], order[:n]], axis=1).astype(float))
+    scatter.set_offsets(order[:n])
+    scatter.set_array(np.arange(n))
+    scatter.axes.set_title(_trace_title(grid_plan, n))
+    return [links, scatter, scatter.axes.title]
 
 
 def plot_plan(world_plan, ax=None, *, show_map=True, label=None, color=None, legend=True, lw=1.8,
@@ -201,9 +229,8 @@ def plot_plan(world_plan, ax=None, *, show_map=True, label=None, color=None, leg
         else:
             plot_gridmap(source, ax)
     w = world_plan.waypoints
-    style = PLANNER_STYLE.get(world_plan.algorithm, {})
-    color = color or style.get("color", "tab:blue")
-    label = label or f"{style.get('label', world_plan.algorithm)}: {world_plan.length:.2f} m, {len(w)} waypoints"
+    default_color, default_label = _plan_style(world_plan)
+    color, label = color or default_color, label or default_label
     artists = ax.plot(w[:, 0], w[:, 1], linestyle=linestyle, color=color, lw=lw, label=label)
     artists += ax.plot(w[:, 0], w[:, 1], "o", color=color, ms=3.5, mec="k", mew=0.4)
     artists += ax.plot(*w[0], "o", color="limegreen", ms=9, mec="k", zorder=5, label="start")
@@ -211,6 +238,46 @@ def plot_plan(world_plan, ax=None, *, show_map=True, label=None, color=None, leg
     if legend:
         legend_outside(ax, where="below")
     return artists
+
+
+def _plan_style(world_plan):
+    """(colour, legend label) of a plan: its planner's colour, name, length and waypoint count."""
+    style = PLANNER_STYLE.get(world_plan.algorithm, {})
+    return (style.get("color", "tab:blue"), f"{style.get('label', world_plan.algorithm)}: "
+            f"{world_plan.length:.2f} m, {len(world_plan.waypoints)} waypoints")
+
+
+def update_plan(ax, world_plan):
+    """Show another plan on axes drawn by :func:`plot_plan` (its defaults, same map size),
+    changing only the lines, the legend and, when the plan's costmap differs, the image and
+    its title; returns the axes' figure.
+
+    Parameters
+    ----------
+    ax : matplotlib Axes
+        Axes :func:`plot_plan` drew on.
+    world_plan : Plan
+        The plan to show.
+    """
+    from .maps import _costmap_title
+
+    path, dots, start, goal = ax.lines[-4:]
+    w = world_plan.waypoints
+    color, label = _plan_style(world_plan)
+    for line, points in ((path, w), (dots, w), (start, w[:1]), (goal, w[-1:])):
+        line.set_data(points[:, 0], points[:, 1])
+    path.set_color(color)
+    dots.set_color(color)
+    dots.set_markeredgecolor("k")
+    path.set_label(label)
+    source = world_plan.source
+    if hasattr(source, "cost") and ax.images:          # a costmap: its settings may differ
+        ax.images[0].set_data(source.cost)
+        ax.set_title(_costmap_title(source))
+    if ax.get_legend() is not None:
+        ax.get_legend().remove()
+        legend_outside(ax, where="below")
+    return ax.figure
 
 
 def compare_plans(plans, ax=None, *, title=None):
