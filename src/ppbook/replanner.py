@@ -234,8 +234,8 @@ class ReplannerParams:
                "them blocked (the seed's 0.5 m box), and follow that path with the modes on "
                "(Follow-the-Gap's no_opening / no_return_point too)",
         why="in doorways and between two obstacles the fixed-length mode-1/2 segments end where "
-            "no opening is left although a route for the 0.5 m box exists (issue 14's benchmark: "
-            "17 of 60 pairs)",
+            "no opening is left although a route for the 0.5 m box exists (the robustness "
+            "benchmark: 17 of 60 pairs of boxes in a row)",
         seed_setting='recovery=False (or variant="seed")', notebooks=("08",))
     detect_margin: float = 0.1
     ignore_map_walls: bool = True
