@@ -28,6 +28,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .costmap import (LETHAL_THRESHOLD, SEED_COST_SCALING_FACTOR, SEED_FOOTPRINT_HALF_SIDE,
+                      SEED_FOOTPRINT_PADDING, SEED_INFLATION_RADIUS)
 from .departures import departure
 from .errors import NoPathError, ParameterError, PlanningError, require
 from .geometry import polyline_length
@@ -193,10 +195,13 @@ def plan_grid(blocked, start, goal, algorithm="lazy_theta_star", *, trace=False,
     """Plan on a boolean grid's corner lattice with A*, Theta* or Lazy Theta*.
 
     Replaces the seed's planner core (Heuristic_path_planners ``LazyThetaStar::findPath``).
-    All three algorithms are one kernel with a binary heap and lazy deletion; ties between
-    equal f go to the larger g. Lazy Theta* checks line of sight once per expanded vertex and
-    does SetVertex as Nash et al. (2010); a vertex whose key turns out optimistic is re-queued
-    with its true key instead of being expanded on a stale one.
+    All three algorithms are one kernel with an indexed 4-ary heap (decrease-key, each vertex
+    queued once); ties between equal f go to the larger g. Lazy Theta* checks line of sight
+    once per expanded vertex and does SetVertex as Nash et al. (2010); a vertex whose key turns
+    out optimistic is re-queued with its true key instead of being expanded on a stale one. The
+    line-of-sight walk visits every cell a segment crosses, except that it jumps across squares
+    known to be free (each corner's clearance, computed once per call), so a long check in open
+    space costs a few steps.
 
     Parameters
     ----------
@@ -234,9 +239,10 @@ def plan_grid(blocked, start, goal, algorithm="lazy_theta_star", *, trace=False,
     >>> blocked = np.zeros((3, 3), bool); blocked[1, 1] = True
     >>> p = plan_grid(blocked, (0, 0), (3, 3))
     >>> p.path.tolist(), round(p.length, 4)
-    ([[0.0, 0.0], [1.0, 2.0], [3.0, 3.0]], 4.4721)
+    ([[0.0, 0.0], [2.0, 1.0], [3.0, 3.0]], 4.4721)
     """
     from . import _search
+    from .kernels import note_if_compiling
 
     grid = _as_blocked(blocked)
     algorithm = _check_algorithm(algorithm)
@@ -254,8 +260,12 @@ def plan_grid(blocked, start, goal, algorithm="lazy_theta_star", *, trace=False,
     else:
         cost = np.zeros((1, 1))
     pinch = _pinch(grid, double_corners)
+    pad = _padded(grid, 1, np.uint8)
+    # the line-of-sight walk jumps across free squares (A* walks only to weigh cells, never jumps)
+    clear = _search.clearance(pad) if algorithm != "astar" else np.zeros((1, 1), np.uint8)
+    note_if_compiling(_search.search, _search.clearance)
     found, vertices, path_cost, expansions, los_checks, order, order_parent = _search.search(
-        _padded(grid, 1, np.uint8), pinch, cost, weight, sx, sy, gx, gy, _search.MODES[algorithm], bool(trace))
+        pad, pinch, clear, cost, weight, sx, sy, gx, gy, _search.MODES[algorithm], bool(trace))
     if not found:
         raise NoPathError(
             f"no path from start {(sx, sy)} to goal {(gx, gy)}: they lie in regions of free space "
@@ -407,6 +417,19 @@ def path_is_free(blocked, path, *, double_corners="pass") -> bool:
     return not pinch[v[:, 1], v[:, 0]].any()
 
 
+def _lattice_segments_free(grid, p, q, double_corners) -> np.ndarray:
+    """:func:`segments_are_free` for segments between lattice corners, by the compiled walk of
+    the search kernel (the tests check the two agree); p, q (N, 2) integer-valued."""
+    from . import _search
+    from .kernels import note_if_compiling
+
+    note_if_compiling(_search.segments_visible, _search.clearance)
+    pad = _padded(grid, 1, np.uint8)
+    p, q = np.asarray(p, np.int64), np.asarray(q, np.int64)
+    return _search.segments_visible(pad, _pinch(grid, double_corners), _search.clearance(pad),
+                                    p[:, 0], p[:, 1], q[:, 0], q[:, 1])
+
+
 # --------------------------------------------------------------------------------------------
 # exact optimum on small grids
 
@@ -417,8 +440,9 @@ def visibility_graph_path(blocked, start, goal, *, double_corners="pass") -> Gri
     Vertices: start, goal and the obstacle corners a shortest path can bend at (lattice points
     with exactly one blocked cell among their four, or, with ``double_corners="pass"``, two
     blocked cells touching diagonally);
-    edges: the pairs joined by a valid segment (:func:`segments_are_free`), weighted by length;
-    Dijkstra with ``scipy.sparse.csgraph``. The cost is O(n^2) segment checks for n corners.
+    edges: the pairs joined by a valid segment (the compiled line-of-sight walk, which the tests
+    hold to :func:`segments_are_free`), weighted by length; Dijkstra with ``scipy.sparse.csgraph``.
+    The cost is O(n^2) segment checks for n corners.
 
     Returns a :class:`GridPlan` with ``algorithm="visibility_graph"``, ``expansions`` = graph
     vertices and ``los_checks`` = segments checked.
@@ -436,7 +460,6 @@ def visibility_graph_path(blocked, start, goal, *, double_corners="pass") -> Gri
     from scipy.sparse.csgraph import dijkstra
 
     grid = _as_blocked(blocked)
-    rows, cols = grid.shape
     s = _check_vertex(start, grid, "start")
     g = _check_vertex(goal, grid, "goal")
     pad = _padded(grid, True, bool)
@@ -450,11 +473,7 @@ def visibility_graph_path(blocked, start, goal, *, double_corners="pass") -> Gri
     i_goal = int(np.flatnonzero((nodes == g).all(axis=1))[0])
     n = len(nodes)
     a, b = np.triu_indices(n, k=1)
-    free = np.zeros(len(a), bool)
-    chunk = max(1, 2_000_000 // (rows + cols + 3))
-    for lo in range(0, len(a), chunk):
-        free[lo:lo + chunk] = segments_are_free(grid, nodes[a[lo:lo + chunk]], nodes[b[lo:lo + chunk]],
-                                                double_corners=double_corners)
+    free = _lattice_segments_free(grid, nodes[a], nodes[b], double_corners)
     a, b = a[free], b[free]
     w = np.hypot(*(nodes[a] - nodes[b]).T)
     graph = coo_matrix((w, (a, b)), shape=(n, n)).tocsr()
@@ -538,7 +557,7 @@ def blocked_cells(costmap_or_gridmap, *, blocked_cost=253, unknown_is_blocked=Tr
     require(isinstance(costmap_or_gridmap, GridMap),
             f"plan needs a GridMap or a Costmap, got {type(costmap_or_gridmap).__name__}", PlanningError)
     occ = np.asarray(costmap_or_gridmap.occupancy).astype(np.int64)
-    blocked = (occ >= 100) | ((occ < 0) & bool(unknown_is_blocked))
+    blocked = (occ >= LETHAL_THRESHOLD) | ((occ < 0) & bool(unknown_is_blocked))
     return blocked, np.clip(occ, 0, 100) / 100.0
 
 
@@ -786,8 +805,9 @@ def path_clearance(result, costmap):
     return ObstacleDistance(costmap)(samples)
 
 
-def plan_inflated(gridmap, start_xy, goal_xy, *, inflation_radius=3.0, cost_scaling_factor=1.2,
-                  cost_weight=5.0, robot_radius=None, footprint=None, footprint_padding=0.05,
+def plan_inflated(gridmap, start_xy, goal_xy, *, inflation_radius=SEED_INFLATION_RADIUS,
+                  cost_scaling_factor=SEED_COST_SCALING_FACTOR, cost_weight=5.0, robot_radius=None,
+                  footprint=None, footprint_padding=SEED_FOOTPRINT_PADDING,
                   algorithm="lazy_theta_star") -> Plan:
     """Inflate ``gridmap`` with the given settings and plan on it (one call for an explorer).
 
@@ -815,7 +835,7 @@ def plan_inflated(gridmap, start_xy, goal_xy, *, inflation_radius=3.0, cost_scal
     from .costmap import inflate, square_footprint
 
     if robot_radius is None and footprint is None:
-        footprint = square_footprint(0.5)
+        footprint = square_footprint(SEED_FOOTPRINT_HALF_SIDE)
     costmap = inflate(gridmap, inflation_radius, cost_scaling_factor, robot_radius=robot_radius,
                       footprint=footprint, footprint_padding=footprint_padding)
     return plan(costmap, start_xy, goal_xy, algorithm, cost_weight=cost_weight)

@@ -27,7 +27,9 @@ exact footprint-polygon test of the logged poses (:func:`footprint_collisions`),
 the simulator's own. :func:`robustness_study` runs every strategy on every placement and
 :meth:`RobustnessStudy.summary` gives, per strategy and family, reached / feasible with its
 Wilson 95 % interval, collisions, stop reasons and the time overhead against the same mission
-without obstacles.
+without obstacles; :func:`explain_miss` gives each feasible miss its reason (a rule at work, a
+route narrower than the strategy's design width, or not explained) and
+:meth:`RobustnessStudy.table` the table a reader reads.
 """
 
 from __future__ import annotations
@@ -362,19 +364,97 @@ def _mission_pool(maps, per_map, seed):
     return _POOLS[key]
 
 
-def _feasible(mission, obstacles):
-    from .robot import RobotParams
-
-    start = mission.path[0]
+def _route_start(mission, obstacles):
+    """Where a route must start: the mission's start, or for an obstacle that appears, where the
+    robot is (in the mission without it) when it appears."""
     appear = [ob.appear_at for ob in obstacles if ob.appear_at is not None]
-    if appear:                                  # from where the robot is when it appears
-        log = mission.plain.log
-        row = log[log["t"] <= min(appear)].iloc[-1]
-        start = np.array([row["x"], row["y"]])
-    radius = RobotParams().circumscribed_radius
+    if not appear:
+        return mission.path[0]
+    log = mission.plain.log
+    row = log[log["t"] <= min(appear)].iloc[-1]
+    return np.array([row["x"], row["y"]])
+
+
+def route_exists(mission, obstacles, radius) -> bool:
+    """Whether a disc of ``radius`` [m] has a route on the true world (map + ``obstacles``) from
+    the route's start (:func:`_route_start`) to the goal (:func:`disc_route_exists`).
+
+    Parameters
+    ----------
+    mission : Mission
+    obstacles : sequence of Box / Cylinder
+    radius : float
+        [m]
+    """
+    start = _route_start(mission, obstacles)
     if any(ob.distance([start])[0] <= radius for ob in obstacles):
         return False
     return disc_route_exists(mission.gridmap, obstacles, start, mission.path[-1], radius)
+
+
+def _feasible(mission, obstacles):
+    from .robot import RobotParams
+
+    return route_exists(mission, obstacles, RobotParams().circumscribed_radius)
+
+
+def explain_miss(placement: Placement, row: dict, params) -> str:
+    """Why a feasible placement was not reached (one reason per stop), from checks of its own:
+
+    * the stop is one of the replanner's rules at work (the seed's stop for an obstacle first
+      seen inside ``detect_distance``; ppbook's where the seed's condition fails at that range);
+    * ``narrow``: every route passes a gap narrower than the replanner's own design width, a disc
+      of radius ``clearance`` (the seed's 0.5 m bounding box, which the openings' bubble and the
+      return points keep free), or for the costmap strategy its costmap's inscribed radius (the
+      seed's 1 m footprint + padding): :func:`route_exists` with that radius fails;
+    * otherwise ``not explained``, with the replanner's own stop detail.
+
+    Parameters
+    ----------
+    placement : Placement
+    row : dict
+        :func:`run_placement`'s row (``stop_reason``, ``detail``).
+    params : Params
+        The run's parameters.
+    """
+    reason, detail = row["stop_reason"], row["detail"]
+    r = params.replanner
+    if reason == "stopped_obstacle":
+        return f"rule: {detail.split(': ', 1)[-1]}"
+    if r.strategy == "costmap":
+        width = placement.mission.plan.source.inscribed_radius
+        what = "the mission costmap's inscribed radius"
+    else:
+        width, what = r.clearance, "clearance (the seed's 0.5 m bounding box)"
+    key = (id(placement), round(width, 6))
+    if key not in _WIDE:
+        _WIDE[key] = route_exists(placement.mission, placement.obstacles, width)
+    if not _WIDE[key]:
+        return f"narrow: no route for a disc of {what}, {width:.2f} m"
+    where = _stop_context(row.get("run")) if reason == "safety_stop" else ""
+    return f"not explained: a route for a {width:.2f} m disc exists ({detail or reason}{where})"
+
+
+def _stop_context(run) -> str:
+    """Where the collision monitor stopped ``run``: how far from a wall or the obstacle, and how
+    long after the replanner's last decision."""
+    if run is None:
+        return ""
+    from .world import static_map
+
+    last = run.log.iloc[-1]
+    xy = np.array([[last["x"], last["y"]]])
+    wall = float(static_map(run.gridmap).distances(xy)[0]) if run.gridmap is not None else math.inf
+    obs = min((float(ob.distance(xy)[0]) for ob in run.obstacles), default=math.inf)
+    near = f"{min(wall, obs):.2f} m from {'a wall' if wall < obs else 'the obstacle'}"
+    ev = run.events[run.events["event"] != "stop"] if run.events is not None else None
+    if ev is None or not len(ev):
+        return f"; centre {near}"
+    e = ev.iloc[-1]
+    return f"; centre {near}, {float(last['t']) - float(e['t']):.1f} s after '{e['event']}'"
+
+
+_WIDE: dict = {}
 
 
 # --------------------------------------------------------------------------- the exact check
@@ -506,12 +586,15 @@ def run_placement(placement: Placement, settings=None) -> dict:
     met = run.metrics
     ev = run.events
     stops = ev[ev["event"] == "stop"]["detail"] if ev is not None and len(ev) else []
-    return {"family": placement.family, "index": placement.index, "map": m.map_name,
-            "feasible": placement.feasible, "reached": bool(met["reached_goal"]),
-            "stop_reason": met["stop_reason"], "collided": bool(met["collided"]),
-            "exact_collisions": footprint_collisions(run),
-            "duration": float(met["duration"]), "plain_duration": float(m.plain.metrics["duration"]),
-            "detail": "; ".join(stops) if len(stops) else "", "run": run}
+    row = {"family": placement.family, "index": placement.index, "map": m.map_name,
+           "feasible": placement.feasible, "reached": bool(met["reached_goal"]),
+           "stop_reason": met["stop_reason"], "collided": bool(met["collided"]),
+           "exact_collisions": footprint_collisions(run),
+           "duration": float(met["duration"]), "plain_duration": float(m.plain.metrics["duration"]),
+           "detail": "; ".join(stops) if len(stops) else "", "run": run}
+    row["explanation"] = (explain_miss(placement, row, run.params)
+                          if placement.feasible and not row["reached"] else "")
+    return row
 
 
 @dataclass(frozen=True, eq=False)
@@ -528,8 +611,9 @@ class RobustnessStudy:
 
     def summary(self):
         """Per strategy and family: feasible placements, reached, the Wilson 95 % interval,
-        collisions (exact check), stop reasons of the feasible misses, and the median time
-        overhead (duration / plain duration) of the reached runs."""
+        collisions (exact check), stop reasons of the feasible misses and their explanations
+        (:func:`explain_miss`: ``rule``, ``narrow`` or ``not explained``, counted), and the median
+        time overhead (duration / plain duration) of the reached runs."""
         import pandas as pd
 
         rows = []
@@ -540,22 +624,43 @@ class RobustnessStudy:
             reached = f[f["reached"]]
             ratio = (reached["duration"] / reached["plain_duration"])
             misses = f.loc[~f["reached"], "stop_reason"].value_counts()
+            why = f.loc[~f["reached"], "explanation"].str.split(":").str[0].value_counts()
             rows.append({"strategy": strategy, "family": family, "placements": len(g),
                          "feasible": n, "reached": k, "reached %": 100.0 * k / n if n else math.nan,
                          "95% low %": 100 * lo, "95% high %": 100 * hi,
                          "collisions": int((g["exact_collisions"] > 0).sum()),
                          "sim collisions": int(g["collided"].sum()),
                          "misses": ", ".join(f"{r} {c}" for r, c in misses.items()),
+                         "why": ", ".join(f"{r} {c}" for r, c in why.items()),
+                         "unexplained": int(why.get("not explained", 0)),
                          "overhead median": float(ratio.median()) if len(ratio) else math.nan,
                          "overhead max": float(ratio.max()) if len(ratio) else math.nan})
         return pd.DataFrame(rows)
 
+    def table(self):
+        """The summary as a reader reads it: per strategy and family, reached / feasible, the
+        95 % interval [%], collisions, the stop reasons of the feasible misses with their
+        explanations, and the median overhead (× the plain mission's time)."""
+        import pandas as pd
+
+        s = self.summary()
+        return pd.DataFrame({
+            "strategy": s["strategy"], "family": s["family"],
+            "reached / feasible": [f"{k} / {n}" for k, n in zip(s["reached"], s["feasible"])],
+            "95 % interval": [f"{lo:.0f}-{hi:.0f} %" if n else "-"
+                              for lo, hi, n in zip(s["95% low %"], s["95% high %"], s["feasible"])],
+            "collisions": s["collisions"],
+            "stop reasons": s["misses"].replace("", "-"),
+            "why": s["why"].replace("", "-"),
+            "overhead": [f"{v:.2f}×" if v == v else "-" for v in s["overhead median"]],
+        }).set_index(["strategy", "family"])
+
     def misses(self):
-        """The feasible placements not reached: strategy, family, index, map, stop reason and
-        the replanner's own explanation (its stop event)."""
+        """The feasible placements not reached: strategy, family, index, map, stop reason, the
+        replanner's own account (its stop event) and the reason found (:func:`explain_miss`)."""
         r = self.runs
         return r.loc[r["feasible"] & ~r["reached"],
-                     ["strategy", "family", "index", "map", "stop_reason", "detail"]]
+                     ["strategy", "family", "index", "map", "stop_reason", "detail", "explanation"]]
 
     def plot(self, ax=None):
         """Reached / feasible per family and strategy with the 95 % intervals
@@ -600,5 +705,6 @@ def robustness_study(n: int = 10, *, families=FAMILIES, strategies=None, seed: i
 
 
 __all__ = ["FAMILIES", "MAPS", "STRATEGIES", "Mission", "Placement", "RobustnessStudy",
-           "disc_route_exists", "footprint_collisions", "placements", "random_obstacle",
-           "robustness_study", "run_placement", "wilson_interval"]
+           "disc_route_exists", "explain_miss", "footprint_collisions", "placements",
+           "random_obstacle", "robustness_study", "route_exists", "run_placement",
+           "wilson_interval"]

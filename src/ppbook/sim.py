@@ -6,8 +6,10 @@ per-tick pandas log whose columns are the seed's topics (``/cmd_vel`` -> ``v, w`
 ``/odom`` -> ``x, y, yaw``, ``/replan``, ``/wp_return_index``, ``/parada`` -> ``stop``),
 the metrics of :mod:`ppbook.metrics`, and plots.
 
-The loop is scalar ``math`` on Python floats with the log appended as tuples and turned into
-a DataFrame once at the end, so a 60 s mission costs a few milliseconds.
+The loop is scalar ``math`` on Python floats; it records the log as one flat list of values,
+the metrics read the columns they need as numpy arrays, and the DataFrame ``Run.log`` is built
+only when it is first read (a sweep never builds one), so a 60 s mission costs a few
+milliseconds.
 
 >>> import ppbook as pp
 >>> run = pp.simulate([[0, 0], [2, 0], [2, 2]], target="continuous", law="textbook")
@@ -67,14 +69,88 @@ class Sensing(NamedTuple):
 COLUMNS = Tick._fields
 _INT_COLUMNS = ("target_index", "mode", "return_index")
 _BOOL_COLUMNS = ("replan", "stop", "saturated")
-#: every stop reason: the loop's own and the replanner's (:data:`ppbook.replanner.REPLANNER_STOPS`)
-STOP_REASONS = ("goal", "time_limit", "collision", "left_map", "safety_stop", *REPLANNER_STOPS,
+#: stop reasons of a robot that halted in front of an obstacle: the collision monitor's and the
+#: replanner's (:data:`ppbook.replanner.REPLANNER_STOPS`)
+OBSTACLE_STOPS = ("safety_stop", *REPLANNER_STOPS)
+#: every stop reason of a run (``Run.metrics["stop_reason"]``), the one list: the loop's own
+#: (``stagnated``: see ``stagnation_stop`` of :class:`ppbook.config.SimParams`) and
+#: :data:`OBSTACLE_STOPS`
+STOP_REASONS = ("goal", "time_limit", "stagnated", "collision", "left_map", *OBSTACLE_STOPS,
                 "start_blocked")
 #: columns of Run.events (the replanner's decisions)
 EVENT_COLUMNS = ("t", "event", "mode", "angle_deg", "window_center_deg", "window_half_deg", "x",
                  "y", "return_index", "detail")
 #: stop reasons after which the drive still coasts to rest (and may still collide)
-_SOFT_STOPS = ("goal", "safety_stop", *REPLANNER_STOPS)
+_SOFT_STOPS = ("goal", *OBSTACLE_STOPS)
+
+
+class _Table:
+    """A table as the loop recorded it, until its DataFrame is needed: the log's flat values
+    (one row after another) or the replanner's event rows (dicts).
+
+    ``table[name]`` is one column as a numpy array, made on first use and kept (what the metrics
+    read: no pandas, and only the columns they need); :meth:`frame` builds the DataFrame
+    (:class:`Run` does, once, when it is first read).
+    """
+
+    __slots__ = ("names", "flat", "rows", "dtypes", "columns")
+
+    def __init__(self, names, *, flat=None, rows=None, dtypes=None):
+        self.names, self.flat, self.rows = tuple(names), flat, rows
+        self.dtypes, self.columns = dtypes or {}, {}
+
+    def __len__(self):
+        return len(self.rows) if self.flat is None else len(self.flat) // len(self.names)
+
+    def __getitem__(self, name):
+        column = self.columns.get(name)
+        if column is None:
+            if self.flat is None:
+                column = np.array([row.get(name) for row in self.rows])
+            else:
+                values = self.flat[self.names.index(name)::len(self.names)]
+                column = np.array(values, dtype=float)
+                if name in self.dtypes:
+                    column = column.astype(self.dtypes[name])
+            self.columns[name] = column
+        return column
+
+    def frame(self):
+        """The pandas DataFrame of the table."""
+        import pandas as pd
+
+        if self.flat is None:
+            return pd.DataFrame(self.rows, columns=list(self.names))
+        return pd.DataFrame({name: self[name] for name in self.names}, columns=list(self.names))
+
+
+class _Lazy:
+    """A :class:`Run` field that may hold a :class:`_Table`: reading it gives the table's
+    DataFrame, built on the first read and kept (in the instance's ``_<name>``)."""
+
+    def __init__(self, default=None, *, required=False):
+        self.default, self.required = default, required
+
+    def __set_name__(self, owner, name):
+        self.slot = "_" + name
+
+    def __get__(self, run, owner=None):
+        if run is None:
+            if self.required:                 # the dataclass then gives the field no default
+                raise AttributeError(self.slot[1:])
+            return self
+        value = run.__dict__[self.slot]
+        if isinstance(value, _Table):
+            value = run.__dict__[self.slot] = value.frame()
+        return value
+
+    def __set__(self, run, value):
+        # a dataclass passes the field's default, this descriptor, when the field is not given
+        run.__dict__[self.slot] = self.default if value is self else value
+
+
+#: dtypes of the log's columns that are not float
+_DTYPES = {**{c: np.int64 for c in _INT_COLUMNS}, **{c: bool for c in _BOOL_COLUMNS}}
 
 
 @dataclass(frozen=True, eq=False)
@@ -84,7 +160,8 @@ class Run:
     Attributes
     ----------
     log : pandas.DataFrame
-        One row per control tick: ``t`` [s]; true pose ``x, y`` [m], ``yaw`` [rad];
+        Built from the loop's record when first read (the metrics do not need it). One row per
+        control tick: ``t`` [s]; true pose ``x, y`` [m], ``yaw`` [rad];
         commanded ``v`` [m/s], ``w`` [rad/s] (after saturation, what ``/cmd_vel`` carries; 0 on
         stop rows); ``v_actual, w_actual`` applied over the tick (after delay and lag);
         ``target_index`` (local waypoint index of the target), ``target_x, target_y`` [m];
@@ -124,7 +201,7 @@ class Run:
         ``sighted``: the obstruction point), the return index, and a note.
     """
 
-    log: object
+    log: object = _Lazy(required=True)
     metrics: dict
     params: object
     path: np.ndarray
@@ -137,7 +214,7 @@ class Run:
     local_waypoints: np.ndarray | None = field(default=None, repr=False)
     segments: tuple = ()
     scans: np.ndarray | None = field(default=None, repr=False)
-    events: object = field(default=None, repr=False)
+    events: object = field(default=_Lazy(), repr=False)
     costmap: object = field(default=None, repr=False)
 
     @property
@@ -290,7 +367,7 @@ def _check_lookahead(p, controller, speed, dt):
 
 
 def simulate(path, *, start_pose=None, controller=None, gridmap=None, obstacles=(),
-             replan=None, time_limit=None, params=None, **overrides) -> Run:
+             replan=None, time_limit=None, params=None, opening_finder=None, **overrides) -> Run:
     """Simulate one mission of the Burger along ``path`` at 20 Hz; the seed's whole control side.
 
     Parameters
@@ -318,9 +395,16 @@ def simulate(path, *, start_pose=None, controller=None, gridmap=None, obstacles=
         The seed's ``modo_replanificar``: the lidar replanner (:mod:`ppbook.replanner`) and the
         collision monitor run every tick. Default: the parameters' ``replan``.
     time_limit : float, optional
-        Hard stop [s]; default :func:`default_time_limit`.
+        Hard stop [s]; default :func:`default_time_limit`. The parameter ``stagnation_stop``
+        [s] (:class:`ppbook.config.SimParams`, default 0: off) ends a run earlier, stop reason
+        ``"stagnated"``, once its progress along the path has stalled that long (the
+        ``stagnation_time`` metric's rule, checked every simulated second).
     params : Params, dict or YAML path, optional
         Base parameters (e.g. :func:`ppbook.load_params`); ``overrides`` change single fields.
+    opening_finder : callable, optional
+        Your own ``widest_opening(open_beams) -> index or None`` (the seed's ``encuentra_max``)
+        for the replanner's modes 1-2 (``strategy="modes"``, ``replan=True``); default
+        :func:`ppbook.replanner.widest_opening`. A module-level function pickles for sweeps.
     **overrides
         Any parameter by name (``ppbook.config.parameter_names()``), e.g. ``lookahead=0.35,
         law="textbook", target="continuous", waypoint_tolerance=0.05, dt=0.05, kp=3.0,
@@ -374,13 +458,16 @@ def simulate(path, *, start_pose=None, controller=None, gridmap=None, obstacles=
             f"start into free space")
 
     sensing = None
+    require(opening_finder is None or p.replan,
+            "opening_finder is used by the replanner: pass replan=True with it")
     if p.replan:
         from .lidar import Lidar
         from .replanner import CollisionMonitor, Replanner
 
         lidar = Lidar(world, p.lidar)
         common = dict(tolerance=p.pure_pursuit.waypoint_tolerance, interpolation=p.interpolation,
-                      robot=robot, lidar=p.lidar, lookahead=p.pure_pursuit.lookahead)
+                      robot=robot, lidar=p.lidar, lookahead=p.pure_pursuit.lookahead,
+                      opening_finder=opening_finder)
         if p.replanner.strategy == "costmap":
             from .reroute import CostmapReplanner
 
@@ -389,33 +476,27 @@ def simulate(path, *, start_pose=None, controller=None, gridmap=None, obstacles=
         elif p.replanner.strategy == "follow_the_gap":
             from .follow_gap import FollowGap
 
-            planner = FollowGap(local, p.replanner, **common)
+            planner = FollowGap(local, p.replanner, gridmap=gridmap, **common)
         else:
-            planner = Replanner(local, p.replanner, **common)
+            planner = Replanner(local, p.replanner, gridmap=gridmap, **common)
         monitor = CollisionMonitor(p.replanner, robot, p.lidar) if p.replanner.collision_monitor else None
         sensing = Sensing(lidar, planner, monitor)
     speeds = (speed, min(speed, p.pure_pursuit.speed_replan))
-    rows, reason, scans, chunks = _loop(ctrl, start, robot, dt, time_limit, world, sensing, speeds,
-                                        p.pure_pursuit.release_passed_target)
-    import pandas as pd
-
+    stall = _StallWatch(local, p.sim.stagnation_stop, dt) if p.sim.stagnation_stop > 0 else None
+    flat, reason, scans, chunks = _loop(ctrl, start, robot, dt, time_limit, world, sensing, speeds,
+                                        p.pure_pursuit.release_passed_target, stall)
     from .metrics import run_metrics
 
-    df = pd.DataFrame(np.array(rows, dtype=float), columns=COLUMNS)   # one float block, then cast
-    for c in _INT_COLUMNS:
-        df[c] = df[c].astype(np.int64)
-    for c in _BOOL_COLUMNS:
-        df[c] = df[c].astype(bool)
+    log = _Table(COLUMNS, flat=flat, dtypes=_DTYPES)
     vector = np.vstack([local, *chunks]) if chunks else local
     spans, first = [], len(local)
     for c in chunks:
         spans.append((first, first + len(c) - 1))
         first += len(c)
-    events = pd.DataFrame(sensing.planner.events if sensing is not None else [],
-                          columns=EVENT_COLUMNS)
-    metrics = run_metrics(df, local, reason, dt=dt, world=world,
+    events = _Table(EVENT_COLUMNS, rows=list(sensing.planner.events) if sensing is not None else [])
+    metrics = run_metrics(log, local, reason, dt=dt, world=world,
                           segments=[local, *chunks], events=events)
-    return Run(log=df, metrics=metrics, params=p, path=local, waypoints=waypoints,
+    return Run(log=log, metrics=metrics, params=p, path=local, waypoints=waypoints,
                controller=controller if user_fn is None else getattr(user_fn, "__name__", "custom"),
                start_pose=start, time_limit=time_limit, gridmap=gridmap,
                obstacles=obstacles, local_waypoints=vector, segments=tuple(spans),
@@ -431,11 +512,58 @@ def _plan_costmap(path):
     return source if isinstance(source, Costmap) else None
 
 
-def _loop(ctrl, start, robot, dt, time_limit, world, sensing, speeds, release_rule):
-    """The per-tick loop; returns (rows, stop_reason, scans or None, appended chunks).
+class _StallWatch:
+    """``stagnation_stop`` online: the stall of :func:`ppbook.motion_metrics.longest_stall`
+    (best progress along the path grown by less than :data:`~ppbook.motion_metrics.PROGRESS_EPS`)
+    kept up to date from the log, checked every simulated second.
+
+    Parameters
+    ----------
+    path : array (N, 2)
+        The original local waypoints [m] (progress is measured along them, as the metric does).
+    limit : float
+        The stall [s] that ends the run.
+    dt : float
+        Control period [s].
+    """
+
+    def __init__(self, path, limit, dt):
+        from .metrics import PathProjector
+
+        self.progress = PathProjector(path).progress
+        self.limit, self.every = limit, max(1, int(round(1.0 / dt)))
+        self.seen = 0                       # ticks of the log already counted
+        self.best = self.anchor_best = self.anchor_t = None
+
+    def stalled(self, flat) -> bool:
+        """Count the log's new ticks (``flat``, :data:`COLUMNS` values a tick); whether the
+        current stall has lasted ``limit`` seconds."""
+        from .motion_metrics import PROGRESS_EPS
+
+        width = len(COLUMNS)
+        start = self.seen * width
+        ts = flat[start::width]
+        s = self.progress(np.column_stack([flat[start + 1::width], flat[start + 2::width]]))
+        self.seen += len(ts)
+        best, anchor_best, anchor_t = self.best, self.anchor_best, self.anchor_t
+        for t, p in zip(ts, s.tolist()):
+            if best is None:
+                best, anchor_best, anchor_t = p, p, t
+            elif p > best:
+                best = p
+                if best - anchor_best >= PROGRESS_EPS:
+                    anchor_best, anchor_t = best, t
+        self.best, self.anchor_best, self.anchor_t = best, anchor_best, anchor_t
+        return ts[-1] - anchor_t >= self.limit
+
+
+def _loop(ctrl, start, robot, dt, time_limit, world, sensing, speeds, release_rule, stall=None):
+    """The per-tick loop; returns (flat values, stop_reason, scans or None, appended chunks).
 
     ``ctrl`` is any :class:`ppbook.controllers.Controller`; ``sensing`` a :class:`Sensing`
-    record (None without the replanner); ``speeds`` the cruise speeds (normal, replanning).
+    record (None without the replanner); ``speeds`` the cruise speeds (normal, replanning);
+    ``stall`` a :class:`_StallWatch` (None: no early stop). The log is recorded as one flat
+    list, :data:`COLUMNS` values a tick (:class:`_Table`).
 
     Per tick: collision and map checks, then (with the replanner) a scan, the replanner's
     update applied to the controller, the controller's command, the collision monitor, the
@@ -453,20 +581,22 @@ def _loop(ctrl, start, robot, dt, time_limit, world, sensing, speeds, release_ru
     if noisy:
         noise = np.random.default_rng(robot.seed).standard_normal((n_max, 2)).tolist()
     checks = world.static is not None or bool(world.obstacles)
+    checked = frozenset((*_SOFT_STOPS, "time_limit"))    # reasons under which checks go on
     lidar, planner, monitor = sensing if sensing is not None else Sensing(None, None)
     scans = [] if lidar else None
     observe = getattr(ctrl, "observe", None)     # a user's controller sees each scan
     chunks = []
     ctrl.configure(speed=speeds[0], release_passed=release_rule == "always")
+    step = ctrl.step
     mode, replanning, return_index = 0, False, -1
     va = wa = 0.0
-    rows = []
-    append = rows.append
+    flat = []
+    record = flat.extend
     reason = "time_limit"
     stopped = False
     for k in range(n_max):
         t = k * dt
-        if checks and reason in _SOFT_STOPS + ("time_limit",):
+        if checks and reason in checked:
             if not world.inside(x, y):
                 reason, stopped = "left_map", True
             elif world.collides(x, y, yaw, t):
@@ -491,7 +621,7 @@ def _loop(ctrl, start, robot, dt, time_limit, world, sensing, speeds, release_ru
             if upd.stop is not None:
                 reason, stopped = upd.stop, True
         if not stopped:
-            v, w = ctrl.step(ox, oy, oyaw)
+            v, w = step(ox, oy, oyaw)
             if ctrl.goal_reached:
                 reason, stopped = "goal", True
             elif monitor is not None and monitor.triggered(ranges, v):
@@ -510,11 +640,14 @@ def _loop(ctrl, start, robot, dt, time_limit, world, sensing, speeds, release_ru
             va_cmd, wa_cmd = v, w
         va += alpha * (va_cmd - va)
         wa += alpha * (wa_cmd - wa)
-        append(Tick(t, x, y, yaw, v, w, va, wa, ctrl.target_index, ctrl.target_x, ctrl.target_y,
-                    ctrl.dy, ctrl.lookahead, mode, replanning, return_index, stopped, sat,
-                    ox, oy, oyaw))
+        record((t, x, y, yaw, v, w, va, wa, ctrl.target_index, ctrl.target_x, ctrl.target_y,
+                ctrl.dy, ctrl.lookahead, mode, replanning, return_index, stopped, sat,
+                ox, oy, oyaw))
         if stopped and (reason not in _SOFT_STOPS or (abs(va) < 1e-3 and abs(wa) < 1e-3
                                                       and not any(c != (0.0, 0.0) for c in queue))):
+            break
+        if stall is not None and not stopped and (k + 1) % stall.every == 0 and stall.stalled(flat):
+            reason = "stagnated"
             break
         nx, ny, nyaw = arc_step(x, y, yaw, va, wa, dt)
         if noisy:
@@ -526,4 +659,4 @@ def _loop(ctrl, start, robot, dt, time_limit, world, sensing, speeds, release_ru
         else:
             ox, oy, oyaw = nx, ny, nyaw
         x, y, yaw = nx, ny, nyaw
-    return rows, reason, scans, chunks
+    return flat, reason, scans, chunks

@@ -37,6 +37,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import require
+from ..interpolation import InterpolationParams
+from ..sim import OBSTACLE_STOPS
 from . import Claim, Proportion, at_least, findings_table, is_true, straight_path
 
 #: the seed's bounding box around the Burger [m] (section 4.2.6): a 0.5 m x 0.5 m square
@@ -56,8 +58,7 @@ OUTCOMES = ("avoided", "stopped", "collided", "other")
 #: the replanner's rules a study runs with: the seed's (``replanner_variant``), or ppbook's default
 VARIANTS = ("seed", "ppbook")
 #: replanner stop reasons that count as "stopped" (the robot halted before the obstacle)
-_STOPPED = ("stopped_obstacle", "safety_stop", "no_opening", "no_return_point", "goal_blocked",
-            "no_path")
+_STOPPED = OBSTACLE_STOPS
 
 # The data behind the verdicts, fixed (equal in fast and full mode). No grid point lies on the
 # seed's boundary, and the grids are symmetric about it: e − 0.5 m takes the values ±0.1, ±0.3,
@@ -498,7 +499,7 @@ def case_obstacle(b, *, offset=0.0, depth=None, face_x=FACE_X):
     return Box((face_x + 0.5 * depth, float(offset)), (depth, 2.0 * half))
 
 
-def case_path(obstacle, *, run_out=RUN_OUT, points_per_m=60.0):
+def case_path(obstacle, *, run_out=RUN_OUT, points_per_m=InterpolationParams.points_per_m):
     """A straight path [m] from the origin along +x to ``run_out`` past ``obstacle``'s back
     (:func:`ppbook.lessons.straight_path`).
 

@@ -561,7 +561,7 @@ def family_summary(fam):
 @cached_study
 def robustness_study(n: int = 1, *, seed: int = 0):
     """:func:`ppbook.robustness.robustness_study` with ``n`` placements per family, computed once
-    (the notebook's figure: 1 in fast mode, 3 in full; no verdict rests on it).
+    (the notebook's figure: 1 in fast mode, 5 in full; no verdict rests on it).
 
     Parameters
     ----------

@@ -9,10 +9,11 @@ from __future__ import annotations
 
 import functools
 
+from ..costmap import SEED_COST_SCALING_FACTOR, SEED_INFLATION_RADIUS
 from ..errors import PPBookError
 from ..planning import ALGORITHMS, compare_planners, plan, plan_grid, plan_inflated
-from ..plots.paths import plot_expansion_trace
-from ._common import dropdown, explorer, float_slider, int_slider
+from ..plots.paths import plot_expansion_trace, plot_plan, update_expansion_trace, update_plan
+from ._common import dropdown, explorer, float_slider, int_slider, kept_figure
 
 __all__ = ["planner_explorer", "compare_planners", "trace_explorer", "inflation_planner_explorer"]
 
@@ -61,21 +62,42 @@ def planner_explorer(costmap_or_gridmap, start, goal, *, algorithm="lazy_theta_s
         except PPBookError as error:
             return error
 
+    show = _plan_view()
+
     def draw(algorithm, cost_weight, start_x, start_y, goal_x, goal_y):
         result = planned(algorithm, cost_weight, start_x, start_y, goal_x, goal_y)
         if isinstance(result, PPBookError):
             print(f"{type(result).__name__}: {result}")
-            return
-        result.plot()
+            return None
+        return show(result)
 
     return explorer(draw, controls, height=height)
+
+
+def _plan_view():
+    """``show(plan) -> Figure``: the plan drawn once on a kept figure, then updated in place."""
+    view = {}
+
+    def show(world_plan):
+        if "ax" not in view:
+            view["ax"] = kept_figure(figsize=(7.0, 7.0), layout="constrained").add_subplot()
+            plot_plan(world_plan, view["ax"])
+        else:
+            update_plan(view["ax"], world_plan)
+        ax = view["ax"]               # what a move can change; the rest is drawn once
+        ax.figure.moving = [*ax.images, ax.title, *ax.spines.values(), *ax.lines[-4:],
+                            ax.get_legend()]
+        return ax.figure
+
+    return show
 
 
 def trace_explorer(blocked, start, goal, *, algorithm="lazy_theta_star", height=None):
     """Replay a search step by step: a slider over the expansion count, a dropdown for the algorithm.
 
-    Each redraw is ``plan_grid(blocked, start, goal, algorithm, trace=True)`` and
-    :func:`ppbook.plots.paths.plot_expansion_trace` of its first ``step`` expansions.
+    Each redraw is :func:`ppbook.plots.paths.plot_expansion_trace` of the first ``step``
+    expansions of ``plan_grid(blocked, start, goal, algorithm, trace=True)`` (searched once per
+    algorithm: moving the step slider only re-plots).
 
     Parameters
     ----------
@@ -94,15 +116,31 @@ def trace_explorer(blocked, start, goal, *, algorithm="lazy_theta_star", height=
         "step": int_slider(max(1, total // 3), 1, total, 1, "expansions [count]"),
     }
 
+    @functools.lru_cache(maxsize=len(ALGORITHMS))
+    def traced(algorithm):
+        """The whole search of one algorithm, run once (a step is a snapshot of it)."""
+        return plan_grid(blocked, start, goal, algorithm, trace=True)
+
+    kept = {}                          # algorithm -> (figure, its trace artists)
+
     def draw(algorithm, step):
-        result = plan_grid(blocked, start, goal, algorithm, trace=True)
-        plot_expansion_trace(result, blocked, upto=step)
+        result = traced(algorithm)
+        if step >= len(result.expansion_order):   # the end: the path too, on a new figure
+            plot_expansion_trace(result, blocked, upto=step)
+            return None
+        if algorithm not in kept:
+            ax = kept_figure(figsize=(6.0, 6.0)).add_subplot()
+            kept[algorithm] = (ax.figure, plot_expansion_trace(result, blocked, ax, upto=step))
+        fig, artists = kept[algorithm]
+        fig.moving = update_expansion_trace(artists, result, step)   # the rest is drawn once
+        return fig
 
     return explorer(draw, controls, height=height)
 
 
-def inflation_planner_explorer(gridmap, start, goal, *, inflation_radius=3.0, cost_scaling_factor=1.2,
-                               cost_weight=5.0, height=None):
+def inflation_planner_explorer(gridmap, start, goal, *, inflation_radius=SEED_INFLATION_RADIUS,
+                               cost_scaling_factor=SEED_COST_SCALING_FACTOR, cost_weight=5.0,
+                               height=None):
     """Sliders for inflation_radius [m], cost_scaling_factor [1/m] and the cost weight; each
     redraw is :func:`ppbook.planning.plan_inflated` (the seed's ±0.5 m footprint) and its
     ``.plot()``, with the path's length and clearance in the title.
@@ -138,7 +176,9 @@ def inflation_planner_explorer(gridmap, start, goal, *, inflation_radius=3.0, co
         return plan_inflated(gridmap, start, goal, inflation_radius=inflation_radius,
                              cost_scaling_factor=cost_scaling_factor, cost_weight=cost_weight)
 
+    show = _plan_view()
+
     def draw(inflation_radius, cost_scaling_factor, cost_weight):
-        planned(inflation_radius, cost_scaling_factor, cost_weight).plot()
+        return show(planned(inflation_radius, cost_scaling_factor, cost_weight))
 
     return explorer(draw, controls, height=height)
