@@ -341,3 +341,37 @@ def test_simulate_refuses_an_opening_finder_it_cannot_use():
     box = [pp.Box((1.8, 0.0), (0.3, 0.3))]
     with pytest.raises(ParameterError, match="returned 999"):
         pp.simulate(path, obstacles=box, replan=True, opening_finder=lambda beams: 999)
+
+
+# ------------------------------------------------------------------ the curvature law in the simulator
+
+
+def test_the_reference_curvature_drives_the_l_path_in_the_simulator():
+    result = ex.check("pure_pursuit_curvature", ex.get_exercise("pure_pursuit_curvature").reference)
+    assert result.passed and "In the simulator: on the L path" in result.feedback
+    assert "farthest 0 mm from the reference run" in result.feedback
+    labels = {t.get_text() for t in result.figure.axes[0].get_legend().get_texts()}
+    assert labels >= {"reference", "yours"}
+
+
+@pytest.mark.parametrize("mistake", ["no_two", "axes_swapped", "sign", "L_not_squared"])
+def test_each_curvature_mistake_also_fails_in_the_simulator(mistake):
+    from ppbook.exercises.n05_pure_pursuit_derivation import PATH_TOLERANCE, simulated_trial
+
+    model = next(m for m in ex.get_exercise("pure_pursuit_curvature").mistakes if m.name == mistake)
+    trial = simulated_trial(model.model)
+    stray_mm = float(trial.summary.split("farthest ")[1].split(" mm")[0])
+    assert not trial.passed and stray_mm > 1e3 * PATH_TOLERANCE
+
+
+def test_a_curvature_right_on_the_inputs_but_not_in_the_simulator_fails():
+    from ppbook.exercises.n05_pure_pursuit_derivation import pure_pursuit_curvature
+
+    calls = []
+
+    def drifts(x, y):            # right on the checked inputs, then a bias: a hidden state
+        calls.append(1)
+        return pure_pursuit_curvature(x, y) + (1.5 if len(calls) > 400 else 0.0)
+
+    result = ex.check("pure_pursuit_curvature", drifts)
+    assert not result.passed and "but not in the simulator" in result.feedback

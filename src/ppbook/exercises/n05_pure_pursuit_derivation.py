@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 
-from ._grader import Exercise, Mistake
+from ._grader import Exercise, Mistake, Trial
 
 
 def pure_pursuit_curvature(x, y):
@@ -24,29 +24,6 @@ def _strategy():
 
     coord = st.floats(-1.5, 1.5).filter(lambda v: abs(v) > 1e-3)
     return st.tuples(coord, coord)
-
-
-EXERCISES = (Exercise(
-    name="pure_pursuit_curvature", notebook="05",
-    title="pure pursuit's curvature κ = 2y/L²",
-    task="Write `pure_pursuit_curvature(x, y)`: the curvature [1/m] of the circle through the "
-         "robot, tangent to its heading, through the target (x, y) given in the robot frame "
-         "(x ahead, y to the left, metres). ω = v·κ then steers the robot.",
-    reference=pure_pursuit_curvature,
-    cases=((0.2, 0.0), (0.0, 0.2), (0.1, 0.1), (0.3, -0.1), (-0.1, 0.2)),
-    strategy=_strategy,
-    mistakes=(
-        Mistake("no_two", "The circle through the robot and the target has radius L²/(2y): the "
-                          "curvature has a factor 2.", lambda x, y: y / (x * x + y * y)),
-        Mistake("axes_swapped", "y is the target's offset to the LEFT of the heading (x is "
-                                "ahead): κ uses y in the numerator.",
-                lambda x, y: 2.0 * x / (x * x + y * y)),
-        Mistake("sign", "A target to the left (y > 0) needs a left turn: κ > 0 there.",
-                lambda x, y: -2.0 * y / (x * x + y * y)),
-        Mistake("L_not_squared", "κ = 2y / L², with L² = x² + y² (not L).",
-                lambda x, y: 2.0 * y / math.hypot(x, y)),
-    ),
-),)
 
 
 def pursuit_with(curvature):
@@ -75,22 +52,93 @@ def pursuit_with(curvature):
     return controller
 
 
-def _figure(fn):
-    """The robot driven by the student's curvature beside the reference (the L path, L = 0.3 m)."""
-    import matplotlib.pyplot as plt
+#: how far [m] the student's run may stray from the reference run's trajectory
+PATH_TOLERANCE = 0.02
+#: the lookahead [m] and time limit [s] of the simulated check
+LOOKAHEAD, TIME_LIMIT = 0.3, 40.0
 
-    from ..lessons import L_PATH_WAYPOINTS, l_path
+_REFERENCE_RUN = {}
+
+
+def _run(curvature):
+    """The L path (2 m, 90 degree turn, 2 m) driven with ``curvature`` (textbook law, L = 0.3 m)."""
+    from ..lessons import l_path
     from ..sim import simulate
 
-    path = l_path()
+    return simulate(l_path(), controller=pursuit_with(curvature), lookahead=LOOKAHEAD,
+                    time_limit=TIME_LIMIT)
+
+
+def simulated_trial(fn) -> Trial:
+    """``fn`` as pure pursuit's curvature on the L path, scored against the reference run.
+
+    Passes when the student's run reaches the goal without a collision and never strays more
+    than :data:`PATH_TOLERANCE` from the reference run's trajectory.
+
+    Parameters
+    ----------
+    fn : callable
+        The student's ``pure_pursuit_curvature``.
+    """
+    from scipy.spatial import cKDTree
+
+    if "run" not in _REFERENCE_RUN:
+        _REFERENCE_RUN["run"] = _run(pure_pursuit_curvature)
+    ref, run = _REFERENCE_RUN["run"], _run(fn)
+    xy_ref, xy = (r.log[["x", "y"]].to_numpy() for r in (ref, run))
+    stray = float(cKDTree(xy_ref).query(xy)[0].max())
+    m, r = run.metrics, ref.metrics
+    passed = bool(m["reached_goal"]) and not m["collided"] and stray <= PATH_TOLERANCE
+    summary = (f"on the L path (L = {LOOKAHEAD} m) your law {_outcome(m)}, farthest "
+               f"{1e3 * stray:.0f} mm from the reference run (allowed {1e3 * PATH_TOLERANCE:.0f} "
+               f"mm); the reference {_outcome(r)}.")
+    return Trial(passed, summary, _trial_figure(ref, run, passed))
+
+
+def _outcome(metrics) -> str:
+    """What a run did, in words: reached the goal or why it stopped, time and RMS error."""
+    where = "reached the goal" if metrics["reached_goal"] else f"stopped ({metrics['stop_reason']})"
+    return (f"{where} in {metrics['duration']:.1f} s, RMS cross-track "
+            f"{1e3 * metrics['rms_cross_track']:.1f} mm")
+
+
+def _trial_figure(ref, run, passed):
+    """Both runs on the L path."""
+    import matplotlib.pyplot as plt
+
+    from ..lessons import L_PATH_WAYPOINTS
+
     fig, ax = plt.subplots(figsize=(4.6, 4.0), layout="constrained")
     ax.plot(*zip(*L_PATH_WAYPOINTS), color="0.6", lw=6, alpha=0.4, label="path")
-    for law, label, style in ((pure_pursuit_curvature, "reference", "-"), (fn, "yours", "--")):
-        run = simulate(path, controller=pursuit_with(law), lookahead=0.3, time_limit=40.0)
-        ax.plot(run.log["x"], run.log["y"], style, label=label)
-    ax.set(aspect="equal", xlabel="x [m]", ylabel="y [m]", title="driven with each curvature law")
+    ax.plot(ref.log["x"], ref.log["y"], "-", label="reference")
+    ax.plot(run.log["x"], run.log["y"], "--", label="yours")
+    ax.set(aspect="equal", xlabel="x [m]", ylabel="y [m]",
+           title=f"your curvature in the simulator: {'passed' if passed else 'failed'}")
     ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0))
     return fig
 
 
-figure = {"pure_pursuit_curvature": _figure}
+EXERCISES = (Exercise(
+    name="pure_pursuit_curvature", notebook="05",
+    title="pure pursuit's curvature κ = 2y/L²",
+    task="Write `pure_pursuit_curvature(x, y)`: the curvature [1/m] of the circle through the "
+         "robot, tangent to its heading, through the target (x, y) given in the robot frame "
+         "(x ahead, y to the left, metres). ω = v·κ then steers the robot.",
+    reference=pure_pursuit_curvature,
+    simulation=lambda fn: simulated_trial(fn),
+    cases=((0.2, 0.0), (0.0, 0.2), (0.1, 0.1), (0.3, -0.1), (-0.1, 0.2)),
+    strategy=_strategy,
+    mistakes=(
+        Mistake("no_two", "The circle through the robot and the target has radius L²/(2y): the "
+                          "curvature has a factor 2.", lambda x, y: y / (x * x + y * y)),
+        Mistake("axes_swapped", "y is the target's offset to the LEFT of the heading (x is "
+                                "ahead): κ uses y in the numerator.",
+                lambda x, y: 2.0 * x / (x * x + y * y)),
+        Mistake("sign", "A target to the left (y > 0) needs a left turn: κ > 0 there.",
+                lambda x, y: -2.0 * y / (x * x + y * y)),
+        Mistake("L_not_squared", "κ = 2y / L², with L² = x² + y² (not L).",
+                lambda x, y: 2.0 * y / math.hypot(x, y)),
+    ),
+),)
+
+
