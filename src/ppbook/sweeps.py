@@ -406,7 +406,9 @@ def compute(fn, tasks, *, cache_dir=None, executor=None, progress=False, desc="r
     todo = lookup(range(len(tasks)))
     if not todo:
         return results, counts
-    lock = (cache_lock(cache, hashlib.sha256("".join(tasks[i][1] for i in todo).encode())
+    # the lock is named after every task, not the missing ones: a process that finds some runs
+    # already written by another still waits for that other's lock
+    lock = (cache_lock(cache, hashlib.sha256("".join(task[1] for task in tasks).encode())
                        .hexdigest()[:24]) if cache is not None else contextlib.nullcontext())
     with lock:
         if cache is not None:             # another process may have computed them meanwhile
