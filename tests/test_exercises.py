@@ -375,3 +375,11 @@ def test_a_curvature_right_on_the_inputs_but_not_in_the_simulator_fails():
 
     result = ex.check("pure_pursuit_curvature", drifts)
     assert not result.passed and "but not in the simulator" in result.feedback
+
+
+def test_the_feedback_figure_is_shown_once_inside_the_result_not_left_open_in_pyplot():
+    import matplotlib.pyplot as plt
+
+    result = ex.check("pure_pursuit_curvature", ex.get_exercise("pure_pursuit_curvature").reference)
+    assert result.figure is not None and result.figure.number not in plt.get_fignums()
+    assert "<img src='data:image/png;base64," in result._repr_html_()

@@ -337,6 +337,10 @@ def grade(exercise: Exercise, fn, *, figure: Callable | None = None) -> CheckRes
     trial = _trial(exercise, fn)
     simulated = f"\nIn the simulator: {trial.summary}" if trial else ""
     fig = trial.figure if trial else _figure(figure, fn)
+    if fig is not None:               # shown inside the result's HTML, not a second time inline
+        import matplotlib.pyplot as plt
+
+        plt.close(fig)
     if failures:
         generated = _generated(exercise, DIAGNOSIS_INPUTS)
         hint = _diagnose(exercise, fn, [f.args for f in failures] + generated)
