@@ -125,7 +125,7 @@ EXERCISES = (Exercise(
          "robot, tangent to its heading, through the target (x, y) given in the robot frame "
          "(x ahead, y to the left, metres). ω = v·κ then steers the robot.",
     reference=pure_pursuit_curvature,
-    simulation=lambda fn: simulated_trial(fn),
+    simulation=simulated_trial,
     cases=((0.2, 0.0), (0.0, 0.2), (0.1, 0.1), (0.3, -0.1), (-0.1, 0.2)),
     strategy=_strategy,
     mistakes=(
