@@ -1,9 +1,11 @@
 """The numba kernel behind :func:`ppbook.planning.plan_grid`: one best-first search for A*, Theta*
 and Lazy Theta* on the corner lattice, with the Theta* paper's line-of-sight walk.
 
-Private module: import it only inside functions (it imports numba). Every function here is
-``@njit(cache=True, error_model="numpy")``; ``search.py_func`` runs the same search loop as plain Python (it still
-calls the compiled helpers), which the tests use to check the compiled and interpreted runs agree.
+Private module: import it only inside functions (it imports numba). Every kernel here is
+``@njit(cache=True, error_model="numpy")``, the helpers of the search loop with ``inline="always"``
+(inlined where they are called: no call, no reference counting of the arrays they take);
+``search.py_func`` runs the same search loop as plain Python (it still calls the compiled helpers),
+which the tests use to check the compiled and interpreted runs agree.
 
 Conventions (see :mod:`ppbook.planning`): vertex (x, y) is a cell corner, x = 0..cols, y = 0..rows,
 vertex index ``y * (cols + 1) + x``. ``pad`` is the blocked grid padded with one ring of blocked
@@ -59,7 +61,7 @@ def clearance(pad):
     return out
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def jump_ahead(clearance_here, a, b, f, da, db, sa, sb, a_end):
     """One jump of the line-of-sight walk along its major axis a (minor axis b, error term f,
     steps sa, sb, |deltas| da >= db > 0 or db = 0): from a corner of clearance m, m - 1 steps
@@ -72,7 +74,7 @@ def jump_ahead(clearance_here, a, b, f, da, db, sa, sb, a_end):
     return True, a + sa * jump, b + sb * (f // da), f % da
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def line_of_sight(pad, pinch, clear, cost, weighted, x0, y0, x1, y1):
     """Exact corner-to-corner visibility by the integer walk of Daniel et al. (JAIR 2010, Alg. 4).
 
@@ -182,7 +184,6 @@ def segments_visible(pad, pinch, clear, x0, y0, x1, y1):
     return out
 
 
-@njit(cache=True, error_model="numpy")
 def move_is_valid(pad, x, y, mx, my):
     """A lattice move (mx, my) in {-1, 0, 1}^2 from vertex (x, y): a diagonal move needs the cell
     it crosses free; an axis move needs one of the two cells beside the edge free."""
@@ -195,7 +196,25 @@ def move_is_valid(pad, x, y, mx, my):
     return not (pad[cy, x] and pad[cy, x + 1])
 
 
-@njit(cache=True, error_model="numpy")
+def _valid_moves_table():
+    """``VALID_MOVES[code]``: bit k is set when lattice move k is valid from a vertex whose four
+    cells are blocked as ``code`` (bits 0..3: the cells south-west, south-east, north-west and north-east of it),
+    by :func:`move_is_valid`."""
+    table = np.zeros(16, np.uint8)
+    for code in range(16):
+        pad = np.ones((4, 4), np.uint8)  # vertex (1, 1) of a 2 x 2 grid, padded
+        pad[1:3, 1:3] = [[code & 1, (code >> 1) & 1], [(code >> 2) & 1, (code >> 3) & 1]]
+        for k in range(8):
+            if move_is_valid(pad, 1, 1, MOVE_X[k], MOVE_Y[k]):
+                table[code] |= 1 << k
+    return table
+
+
+VALID_MOVES = _valid_moves_table()
+
+
+
+@njit(cache=True, error_model="numpy", inline="always")
 def edge_cost(pad, pinch, clear, cost, weight, x0, y0, x1, y1):
     """Cost of a visible segment: its length times (1 + weight * mean normalised cell cost)."""
     length = distance(x0, y0, x1, y1)
@@ -228,7 +247,7 @@ def heuristic(x, y, gx, gy, mode):
 # ``vertex[i]`` of heap slot i; ``slot[v]`` is vertex v's slot, -1 when v is not in the heap.
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def heap_update(keys, vertex, slot, size, f, g, v):
     """Insert v with key (f, g), or lower its key when it is queued (f never rises); returns size."""
     i = slot[v]
@@ -252,7 +271,7 @@ def heap_update(keys, vertex, slot, size, f, g, v):
     return size
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def heap_pop(keys, vertex, slot, size):
     """Remove the smallest entry; returns (its vertex, new size)."""
     v = vertex[0]
@@ -351,6 +370,8 @@ def search(pad, pinch, clear, cost, weight, start_x, start_y, goal_x, goal_y, mo
         s, size = heap_pop(keys, vertex, slot, size)
         x = s % width
         y = s // width
+        # the lattice moves out of s, from its four cells (see VALID_MOVES)
+        valid = VALID_MOVES[pad[y, x] | (pad[y, x + 1] << 1) | (pad[y + 1, x] << 2) | (pad[y + 1, x + 1] << 3)]
         if mode == LAZY_THETA_STAR and not verified[s]:
             # SetVertex (Nash et al. 2010): check the lazily assumed line of sight to the parent;
             # if it fails (or, with cell costs, the true edge is dearer than assumed), take the
@@ -367,10 +388,10 @@ def search(pad, pinch, clear, cost, weight, start_x, start_y, goal_x, goal_y, mo
                 best_parent = p
             if best > g[s]:
                 for k in range(8):
+                    if not (valid >> k) & 1:
+                        continue
                     mx = MOVE_X[k]
                     my = MOVE_Y[k]
-                    if not move_is_valid(pad, x, y, mx, my):
-                        continue
                     n = (y + my) * width + x + mx
                     if not closed[n]:
                         continue
@@ -399,10 +420,10 @@ def search(pad, pinch, clear, cost, weight, start_x, start_y, goal_x, goal_y, mo
         py = p // width
         gp = g[p]
         for k in range(8):
+            if not (valid >> k) & 1:
+                continue
             mx = MOVE_X[k]
             my = MOVE_Y[k]
-            if not move_is_valid(pad, x, y, mx, my):
-                continue
             nx = x + mx
             ny = y + my
             n = ny * width + nx
