@@ -536,3 +536,73 @@ def test_compile_note_once_and_only_for_a_cold_cache(monkeypatch, capsys):
     # the search kernels are cached (compiled in this process by now, or on disk)
     plan_grid(np.zeros((2, 2), bool), (0, 0), (2, 2))
     assert not kernels.cache_is_cold(_search.search)
+
+
+# --------------------------------------------------------------------------------------------
+# taut paths
+
+
+@SETTINGS
+@given(grid_queries(), st.sampled_from(["pass", "block"]))
+def test_taut_paths_valid_never_longer_and_bounded_by_the_optimum(query, double_corners):
+    grid, start, goal = query
+    mode = dict(double_corners=double_corners)
+    try:
+        optimum = visibility_graph_path(grid, start, goal, **mode).length
+    except NoPathError:
+        return
+    for algorithm in ALGORITHMS:
+        loose = plan_grid(grid, start, goal, algorithm, **mode)
+        tight = plan_grid(grid, start, goal, algorithm, taut=True, **mode)
+        assert tuple(tight.path[0]) == start and tuple(tight.path[-1]) == goal
+        assert path_is_free(grid, tight.path, **mode), (algorithm, grid.astype(int), tight.path)
+        assert optimum - 1e-9 <= tight.length <= loose.length + 1e-9, algorithm
+        assert tight.cost == tight.length
+        assert (tight.expansions, tight.los_checks) == (loose.expansions, loose.los_checks)
+
+
+def test_taut_wraps_the_corners_the_search_bent_beside():
+    """A wall with one gap (a single homotopy class): the searches bend at lattice points off the
+    gap's corners; pulled taut, every path is the visibility-graph optimum, bending only there."""
+    grid = np.zeros((10, 12), bool)
+    grid[:, 5:7] = True
+    grid[3:5, 5:7] = False  # the gap: cells y 3..4, corners (5, 3), (7, 3), (5, 5), (7, 5)
+    for start, goal in [((0, 9), (12, 0)), ((0, 0), (12, 10)), ((1, 4), (11, 4)), ((2, 9), (9, 9))]:
+        optimum = visibility_graph_path(grid, start, goal)
+        for algorithm in ALGORITHMS:
+            tight = plan_grid(grid, start, goal, algorithm, taut=True)
+            assert tight.length == pytest.approx(optimum.length, abs=1e-9), (algorithm, start, goal)
+            assert {tuple(v) for v in tight.path[1:-1]} <= {(5, 3), (7, 3), (5, 5), (7, 5)}
+
+
+def test_taut_reaches_the_optimum_on_random_grids():
+    ratios = []
+    for seed in range(40):
+        grid = random_grid((25, 25), 0.3, seed=seed)
+        grid[0, 0] = grid[-1, -1] = False
+        try:
+            optimum = visibility_graph_path(grid, (0, 0), (25, 25)).length
+        except NoPathError:
+            continue
+        ratios.append([plan_grid(grid, (0, 0), (25, 25), taut=taut).length / optimum for taut in (False, True)])
+    loose, tight = np.array(ratios).T
+    assert len(ratios) >= 20
+    assert (tight <= loose + 1e-12).all()
+    assert np.mean(tight) - 1 < 0.5 * (np.mean(loose) - 1)  # at least half the excess length gone
+    assert np.mean(tight - 1 < 1e-12) > 0.6 > np.mean(loose - 1 < 1e-12)  # most reach the optimum
+
+
+def test_taut_with_cost_weight_is_refused():
+    grid = np.zeros((4, 4), bool)
+    with pytest.raises(ParameterError, match="taut=True.*cost_weight"):
+        plan_grid(grid, (0, 0), (4, 4), cell_cost=np.zeros((4, 4)), cost_weight=1.0, taut=True)
+
+
+def test_taut_world_plan_is_never_longer_and_keeps_the_ends():
+    gm = _world()
+    start, goal = gm.grid_to_world(10, 20), gm.grid_to_world(50, 21)
+    loose, tight = plan(gm, start, goal), plan(gm, start, goal, taut=True)
+    assert tight.length <= loose.length + 1e-9
+    np.testing.assert_allclose(tight.waypoints[[0, -1]], loose.waypoints[[0, -1]])
+    lattice = pp.planning.centre_lattice(pp.planning.blocked_cells(gm)[0])
+    assert path_is_free(lattice, tight.grid_path.path)

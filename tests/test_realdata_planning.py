@@ -7,6 +7,7 @@ diagonally, so the planners run with ``double_corners="block"`` (random512-20-0 
 corners; the other maps 0 or 2). Rows where the benchmark's own Theta* comes out shorter than
 the listed optimum are not trusted either (the data README names row 55 of random512-20-0: there
 ppbook's Theta* reproduces that Theta* length to 1e-12 with a path the exact check accepts).
+Pulled taut (``taut=True``), Lazy Theta*'s paths come within 0.1% of the optimum on every map.
 To keep the test under a minute, a fixed subset is used: 25 trusted rows per map, evenly
 spaced over the file (so short and long queries are both in).
 """
@@ -42,10 +43,10 @@ def results(realdata):
         subset = rows.iloc[np.linspace(0, len(rows) - 1, ROWS_PER_MAP).round().astype(int)]
         for row in subset.itertuples():
             start, goal = (row.start_x, row.start_y), (row.goal_x, row.goal_y)
-            for algorithm in ("lazy_theta_star", "astar"):
-                result = plan_grid(blocked, start, goal, algorithm, double_corners="block")
-                records.append(dict(map=name, row=row.row, algorithm=algorithm, length=result.length,
-                                    optimal=row.polyanya_length,
+            for algorithm, taut in (("lazy_theta_star", False), ("astar", False), ("lazy_theta_star", True)):
+                result = plan_grid(blocked, start, goal, algorithm, double_corners="block", taut=taut)
+                records.append(dict(map=name, row=row.row, algorithm=algorithm + " taut" * taut,
+                                    length=result.length, optimal=row.polyanya_length,
                                     valid=path_is_free(blocked, result.path, double_corners="block")))
     return pd.DataFrame(records)
 
@@ -63,6 +64,14 @@ def test_lazy_theta_star_within_half_a_percent_and_astar_worse(results):
     for name in MAPS:
         assert ratio[name, "lazy_theta_star"] <= 1.005, (name, ratio[name])
         assert ratio[name, "astar"] > ratio[name, "lazy_theta_star"], (name, ratio[name])
+
+
+def test_taut_lazy_theta_star_within_a_thousandth_and_never_longer(results):
+    lengths = results.pivot_table(index=["map", "row"], columns="algorithm", values="length")
+    assert (lengths["lazy_theta_star taut"] <= lengths["lazy_theta_star"] + 1e-9).all()
+    taut = results[results["algorithm"] == "lazy_theta_star taut"]
+    ratio = (taut["length"] / taut["optimal"]).groupby(taut["map"]).mean()
+    assert (ratio <= 1.001).all(), ratio
 
 
 def test_double_corner_rule_only_matters_where_there_are_double_corners(realdata):

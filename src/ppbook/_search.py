@@ -469,3 +469,198 @@ def search(pad, pinch, clear, cost, weight, start_x, start_y, goal_x, goal_y, mo
         path[i] = v
         v = parent[v]
     return True, path, g[goal], expansions, los_checks, order[:expansions], order_parent[:expansions]
+
+
+# --------------------------------------------------------------------------------------------
+# Taut-path refinement: pull a lattice path tight around the obstacle corners it wraps.
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def cross(ux, uy, wx, wy):
+    """z of the cross product u x w (integers: exact)."""
+    return ux * wy - uy * wx
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def strictly_inside(dx, dy, ux, uy, wx, wy):
+    """Direction d strictly inside the cone spanned by u and w (not collinear, angle < 180°)."""
+    if cross(ux, uy, wx, wy) < 0:
+        ux, uy, wx, wy = wx, wy, ux, uy
+    return cross(ux, uy, dx, dy) > 0 and cross(dx, dy, wx, wy) > 0
+
+
+@njit(cache=True, error_model="numpy")
+def wraps_blocked_cell(pad, x, y, ax, ay, vx, vy, bx, by, sigma):
+    """Whether a blocked cell with corner (x, y) (a lattice point of the closed triangle a, v, b,
+    not a or b) reaches into the triangle's interior. ``sigma`` = +1 for a counter-clockwise
+    triangle, -1 otherwise. Local test at the point: the open quadrant of the cell against the
+    triangle's interior cone there (whole plane, half-plane on an edge, wedge at v)."""
+    e1 = sigma * cross(vx - ax, vy - ay, x - ax, y - ay)
+    e2 = sigma * cross(bx - vx, by - vy, x - vx, y - vy)
+    e3 = sigma * cross(ax - bx, ay - by, x - bx, y - by)
+    for q in range(4):
+        qx = 1 if q & 1 else -1  # quadrant q: cells south-west, south-east, north-west, north-east
+        qy = 1 if q & 2 else -1
+        if not pad[y + (qy + 1) // 2, x + (qx + 1) // 2]:
+            continue
+        if e1 > 0 and e2 > 0 and e3 > 0:
+            return True
+        if x == vx and y == vy:  # two open cones meet iff a boundary ray or axis of one is inside the other
+            ux, uy, wx, wy = ax - vx, ay - vy, bx - vx, by - vy
+            if (strictly_inside(qx, 0, ux, uy, wx, wy) or strictly_inside(0, qy, ux, uy, wx, wy)
+                    or strictly_inside(qx, qy, ux, uy, wx, wy) or strictly_inside(ux, uy, qx, 0, 0, qy)
+                    or strictly_inside(wx, wy, qx, 0, 0, qy) or strictly_inside(ux + wx, uy + wy, qx, 0, 0, qy)):
+                return True
+            continue
+        # on an edge: the open quadrant meets the open half-plane of the interior (inward normal n)
+        if e1 == 0:
+            dx, dy = vx - ax, vy - ay
+        elif e2 == 0:
+            dx, dy = bx - vx, by - vy
+        else:
+            dx, dy = ax - bx, ay - by
+        nx, ny = -sigma * dy, sigma * dx
+        if nx * qx > 0 or ny * qy > 0:
+            return True
+    return False
+
+
+@njit(cache=True, error_model="numpy")
+def taut_chain(pad, clear, ax, ay, vx, vy, bx, by):
+    """The shortest path from a to b homotopic to a -> v -> b inside the triangle (a, v, b):
+    the convex hull of a, b and the corners of the blocked cells reaching into the triangle,
+    on v's side. Returns its interior vertices (xs, ys); empty when a sees b.
+
+    Only the leftmost and the rightmost such corner of each lattice row can be a hull vertex;
+    a row is scanned from each end, jumping across free squares with the clearance map."""
+    turn = cross(vx - ax, vy - ay, bx - vx, by - vy)
+    if turn == 0:
+        return np.empty(0, np.int64), np.empty(0, np.int64)
+    sigma = 1 if turn > 0 else -1
+    y_lo = min(ay, vy, by)
+    y_hi = max(ay, vy, by)
+    px = np.empty(2 * (y_hi - y_lo + 1) + 2, np.int64)
+    py = np.empty_like(px)
+    m = 0
+    ex0 = (ax, vx, bx)
+    ey0 = (ay, vy, by)
+    ex1 = (vx, bx, ax)
+    ey1 = (vy, by, ay)
+    for y in range(y_lo, y_hi + 1):
+        lo = np.int64(1) << 40
+        hi = -lo
+        for e in range(3):
+            x0, y0, x1, y1 = ex0[e], ey0[e], ex1[e], ey1[e]
+            if y0 == y1:
+                if y0 == y:
+                    lo = min(lo, x0, x1)
+                    hi = max(hi, x0, x1)
+            elif min(y0, y1) <= y <= max(y0, y1):
+                num = x0 * (y1 - y0) + (y - y0) * (x1 - x0)  # x = num / den, den > 0
+                den = y1 - y0
+                if den < 0:
+                    num, den = -num, -den
+                lo = min(lo, -((-num) // den))
+                hi = max(hi, num // den)
+        found_left = hi + 1
+        x = lo
+        while x <= hi:
+            c = np.int64(clear[y, x])
+            if c > 0:
+                x += c
+            elif (x == ax and y == ay) or (x == bx and y == by) or \
+                    not wraps_blocked_cell(pad, x, y, ax, ay, vx, vy, bx, by, sigma):
+                x += 1
+            else:
+                px[m] = x
+                py[m] = y
+                m += 1
+                found_left = x
+                break
+        x = hi
+        while x > found_left:
+            c = np.int64(clear[y, x])
+            if c > 0:
+                x -= c
+            elif (x == ax and y == ay) or (x == bx and y == by) or \
+                    not wraps_blocked_cell(pad, x, y, ax, ay, vx, vy, bx, by, sigma):
+                x -= 1
+            else:
+                px[m] = x
+                py[m] = y
+                m += 1
+                break
+    px[m] = ax
+    py[m] = ay
+    px[m + 1] = bx
+    py[m + 1] = by
+    m += 2
+    # convex hull (Andrew's monotone chain, counter-clockwise, collinear points dropped)
+    order = np.argsort(px[:m] * (np.int64(1) << 32) + py[:m])
+    hull = np.empty(2 * m + 1, np.int64)
+    k = 0
+    for t in range(m):  # lower hull
+        i = order[t]
+        while k >= 2 and cross(px[hull[k - 1]] - px[hull[k - 2]], py[hull[k - 1]] - py[hull[k - 2]],
+                               px[i] - px[hull[k - 2]], py[i] - py[hull[k - 2]]) <= 0:
+            k -= 1
+        hull[k] = i
+        k += 1
+    lower_end = k + 1
+    for t in range(m - 2, -1, -1):  # upper hull
+        i = order[t]
+        while k >= lower_end and cross(px[hull[k - 1]] - px[hull[k - 2]], py[hull[k - 1]] - py[hull[k - 2]],
+                                       px[i] - px[hull[k - 2]], py[i] - py[hull[k - 2]]) <= 0:
+            k -= 1
+        hull[k] = i
+        k += 1
+    k -= 1  # the last point repeats the first
+    ia = -1
+    ib = -1
+    for t in range(k):
+        if hull[t] == m - 2:
+            ia = t
+        elif hull[t] == m - 1:
+            ib = t
+    # v left of a -> b: the chain is the counter-clockwise walk b -> a, reversed; else a -> b
+    left = cross(bx - ax, by - ay, vx - ax, vy - ay) > 0
+    first, last = (ib, ia) if left else (ia, ib)
+    n = (last - first) % k - 1
+    cx = np.empty(max(n, 0), np.int64)
+    cy = np.empty_like(cx)
+    for t in range(n):
+        j = hull[(first + 1 + t) % k]
+        s = n - 1 - t if left else t
+        cx[s] = px[j]
+        cy[s] = py[j]
+    return cx, cy
+
+
+@njit(cache=True, error_model="numpy")
+def taut_path(pad, clear, xs, ys):
+    """Pull a valid lattice path taut: replace each interior vertex v (between a and b) by
+    :func:`taut_chain` until no vertex changes. Every change keeps the path valid and makes it
+    strictly shorter; the result bends only at corners of blocked cells, each wrapped tightly
+    (locally shortest: the shortest path of its homotopy class). Returns (xs, ys)."""
+    px = [xs[i] for i in range(xs.shape[0])]
+    py = [ys[i] for i in range(ys.shape[0])]
+    i = 1
+    budget = 100 * xs.shape[0] + 10000  # a guard; each step shortens the path, so it ends anyway
+    while i < len(px) - 1 and budget > 0:
+        budget -= 1
+        cx, cy = taut_chain(pad, clear, px[i - 1], py[i - 1], px[i], py[i], px[i + 1], py[i + 1])
+        if cx.shape[0] == 1 and cx[0] == px[i] and cy[0] == py[i]:
+            i += 1
+            continue
+        px.pop(i)
+        py.pop(i)
+        for t in range(cx.shape[0]):
+            px.insert(i + t, cx[t])
+            py.insert(i + t, cy[t])
+        i = max(i - 1, 1)
+    out_x = np.empty(len(px), np.int64)
+    out_y = np.empty(len(py), np.int64)
+    for t in range(len(px)):
+        out_x[t] = px[t]
+        out_y[t] = py[t]
+    return out_x, out_y

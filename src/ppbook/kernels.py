@@ -60,7 +60,7 @@ def warmup(*, verbose: bool = False) -> dict:
     """Compile (or load from numba's cache) every numba kernel of ppbook, ahead of a class.
 
     Runs each compiled path once on tiny inputs through the public API: the three planners
-    (plain, cost-weighted, traced, both double-corner rules) on the default map, the exact
+    (plain, cost-weighted, traced and pulled taut, both double-corner rules) on the default map, the exact
     visibility-graph optimum, a lidar scan, and two seconds of a replanning mission with an
     obstacle (every kernel the simulation uses). A second call, or a call in a new process
     after the first, only loads the cache.
@@ -97,7 +97,8 @@ def warmup(*, verbose: bool = False) -> dict:
     def planner():
         for algorithm in ALGORITHMS:
             for double_corners in ("pass", "block"):
-                plan_grid(grid, (0, 0), (7, 6), algorithm, trace=True, double_corners=double_corners)
+                plan_grid(grid, (0, 0), (7, 6), algorithm, trace=True, double_corners=double_corners,
+                          taut=True)
                 plan_grid(grid, (0, 0), (7, 6), algorithm, cell_cost=np.full(grid.shape, 0.5),
                           cost_weight=1.0, double_corners=double_corners)
         return plan(gridmap, (0.0, 0.0), (1.0, 3.0))

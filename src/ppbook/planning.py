@@ -191,7 +191,7 @@ def _padded(array: np.ndarray, fill, dtype) -> np.ndarray:
 
 
 def plan_grid(blocked, start, goal, algorithm="lazy_theta_star", *, trace=False,
-              cell_cost=None, cost_weight=0.0, double_corners="pass") -> GridPlan:
+              cell_cost=None, cost_weight=0.0, double_corners="pass", taut=False) -> GridPlan:
     """Plan on a boolean grid's corner lattice with A*, Theta* or Lazy Theta*.
 
     Replaces the seed's planner core (Heuristic_path_planners ``LazyThetaStar::findPath``).
@@ -221,6 +221,14 @@ def plan_grid(blocked, start, goal, algorithm="lazy_theta_star", *, trace=False,
     double_corners : {"pass", "block"}
         Whether a path may pass through a corner where two blocked cells touch diagonally
         ("block" is the convention of Polyanya/Anya and the MovingAI any-angle lengths).
+    taut : bool
+        Pull the found path taut (``cost_weight == 0`` only): each interior vertex is replaced by
+        the shortest way around the blocked cells inside the triangle it forms with its
+        neighbours, until none changes. Exact, never longer, still valid; the path then bends
+        only where it wraps a blocked corner (the shortest path of its homotopy class). On the
+        MovingAI maps it brings Lazy Theta*'s mean length/optimum from 1.0004-1.0037 to at most
+        1.001 for about 0.2-10% of the search's time (``benchmarks/bench_planning.py``).
+        ``expansions``, ``los_checks`` and the trace stay those of the search.
 
     Returns
     -------
@@ -232,6 +240,8 @@ def plan_grid(blocked, start, goal, algorithm="lazy_theta_star", *, trace=False,
         When the goal is not reachable from the start.
     PlanningError
         For an unknown algorithm, or a start or goal off the lattice or enclosed by blocked cells.
+    ParameterError
+        For ``taut=True`` with ``cost_weight > 0`` (the searched cost is then not the length).
 
     Examples
     --------
@@ -259,11 +269,13 @@ def plan_grid(blocked, start, goal, algorithm="lazy_theta_star", *, trace=False,
         cost = _padded(np.clip(cc, 0.0, 1.0), 1.0, np.float64)
     else:
         cost = np.zeros((1, 1))
+    require(not (taut and weight > 0), "taut=True pulls the path to its shortest length; with cost_weight > 0 "
+            "the search minimises another cost, so use one or the other", ParameterError)
     pinch = _pinch(grid, double_corners)
     pad = _padded(grid, 1, np.uint8)
     # the line-of-sight walk jumps across free squares (A* walks only to weigh cells, never jumps)
-    clear = _search.clearance(pad) if algorithm != "astar" else np.zeros((1, 1), np.uint8)
-    note_if_compiling(_search.search, _search.clearance)
+    clear = _search.clearance(pad) if algorithm != "astar" or taut else np.zeros((1, 1), np.uint8)
+    note_if_compiling(_search.search, _search.clearance, *((_search.taut_path,) if taut else ()))
     found, vertices, path_cost, expansions, los_checks, order, order_parent = _search.search(
         pad, pinch, clear, cost, weight, sx, sy, gx, gy, _search.MODES[algorithm], bool(trace))
     if not found:
@@ -271,13 +283,17 @@ def plan_grid(blocked, start, goal, algorithm="lazy_theta_star", *, trace=False,
             f"no path from start {(sx, sy)} to goal {(gx, gy)}: they lie in regions of free space "
             f"that blocked cells separate ({algorithm} expanded {expansions} vertices)")
     width = grid.shape[1] + 1
-    path = np.column_stack([vertices % width, vertices // width]).astype(float)
+    xs, ys = vertices % width, vertices // width
+    if taut:
+        xs, ys = _search.taut_path(pad, clear, xs, ys)
+    path = np.column_stack([xs, ys]).astype(float)
+    length = polyline_length(path)
     traced = {}
     if trace:
         traced = dict(expansion_order=np.column_stack([order % width, order // width]),
                       expansion_parents=np.column_stack([order_parent % width, order_parent // width]))
-    return GridPlan(path=path, length=polyline_length(path), expansions=int(expansions),
-                    los_checks=int(los_checks), algorithm=algorithm, cost=float(path_cost), **traced)
+    return GridPlan(path=path, length=length, expansions=int(expansions), los_checks=int(los_checks),
+                    algorithm=algorithm, cost=length if taut else float(path_cost), **traced)
 
 
 # --------------------------------------------------------------------------------------------
@@ -649,7 +665,7 @@ departure(
 
 
 def plan(costmap_or_gridmap, start_xy, goal_xy, algorithm="lazy_theta_star", *, cost_weight=0.0,
-         blocked_cost=253, unknown_is_blocked=True, double_corners="pass") -> Plan:
+         blocked_cost=253, unknown_is_blocked=True, double_corners="pass", taut=False) -> Plan:
     """Plan between two world points on a Costmap or GridMap (the seed's section 3 planner).
 
     The seed's ``planner_ros_node`` with Lazy Theta*: the map's blocked cells (see
@@ -681,6 +697,8 @@ def plan(costmap_or_gridmap, start_xy, goal_xy, algorithm="lazy_theta_star", *, 
         Whether unknown cells (255 / -1) are blocked.
     double_corners : {"pass", "block"}
         See :func:`plan_grid`.
+    taut : bool
+        Pull the lattice path taut (``cost_weight == 0`` only); see :func:`plan_grid`.
 
     Returns
     -------
@@ -706,7 +724,8 @@ def plan(costmap_or_gridmap, start_xy, goal_xy, algorithm="lazy_theta_star", *, 
     square_cost = 0.25 * (cell_cost[:-1, :-1] + cell_cost[:-1, 1:] + cell_cost[1:, :-1] + cell_cost[1:, 1:])
     try:
         grid_plan = plan_grid(lattice, s, g, algorithm, cost_weight=weight,
-                              cell_cost=square_cost if weight > 0 else None, double_corners=double_corners)
+                              cell_cost=square_cost if weight > 0 else None, double_corners=double_corners,
+                              taut=taut)
     except PlanningError as exc:
         if isinstance(exc, NoPathError):
             raise
@@ -751,8 +770,8 @@ def compare_planners(costmap_or_gridmap, start_xy, goal_xy, *, algorithms=ALGORI
     repeats : int
         Timed runs per planner (the best counts).
     **plan_options
-        ``blocked_cost``, ``unknown_is_blocked``, ``double_corners`` of :func:`plan`; any other
-        name raises :class:`~ppbook.errors.ParameterError`.
+        ``blocked_cost``, ``unknown_is_blocked``, ``double_corners``, ``taut`` of :func:`plan`; any
+        other name raises :class:`~ppbook.errors.ParameterError`.
 
     Returns
     -------
@@ -765,7 +784,7 @@ def compare_planners(costmap_or_gridmap, start_xy, goal_xy, *, algorithms=ALGORI
 
     from .errors import check_keywords
 
-    check_keywords(plan_options, ("blocked_cost", "unknown_is_blocked", "double_corners", "algorithms",
+    check_keywords(plan_options, ("blocked_cost", "unknown_is_blocked", "double_corners", "taut", "algorithms",
                                   "cost_weight", "repeats"), "compare_planners")
     rows = []
     for algorithm in algorithms:
