@@ -1,16 +1,18 @@
 """Speed and path quality of ppbook's planners against peers run in the same process.
 
 1. Scale: Lazy Theta* on 100² to 1600² cells (20% random rectangles, ppbook.planning.random_grid
-   seed 0, corner (0, 0) to the opposite corner), this tree against the search kernel of commit
-   BEFORE (loaded from git into a temporary module, timed in this run), with the growth exponents
-   of time and of expansions from 400² to 1600² (time ∝ side^k; the expansions' k is 2).
+   seed 0, corner (0, 0) to the opposite corner), this tree against the search kernels of commits
+   BEFORE (main before issue 17) and PREVIOUS (the previous round of that work), each loaded from
+   git into a temporary module and timed in this run, with the growth exponents of time and of
+   expansions from 400² to 1600² (time ∝ side^k; the expansions' k is 2).
 2. The C++ original: on an idle machine the BEFORE kernel took 25.9 ms on the 400² map and the
    C++ Lazy Theta* 25 ms (FACTS.md), so its time in this run is estimated as BEFORE's x 25 / 25.9.
 3. Peers on the 400² map (best of REPEATS): ppbook's Lazy Theta*, Theta* and A*; the
    `pathfinding` package's A* (cells, diagonal moves without corner cutting; its grid building is
    timed separately); and a plain heapq Lazy Theta* written the obvious way below.
 4. When $PPBOOK_SHARED/realdata (or ../shared/realdata) is present, the MovingAI any-angle
-   quality summary: mean length / optimum, this tree and BEFORE.
+   quality summary: mean length / optimum, this tree (plain and ``taut=True``, with the taut
+   pass's time against the search's) and BEFORE.
 
 Run:  python benchmarks/bench_planning.py
 """
@@ -31,12 +33,14 @@ from pathlib import Path
 
 import numpy as np
 
+from ppbook import _search
 from ppbook.planning import _padded, _pinch, plan_grid, random_grid
 
 REPEATS = 3
 SHAPE = (400, 400)
 SIDES = (100, 200, 400, 800, 1600)
 BEFORE = "0d619fb"  # main before issue 17's planner work
+PREVIOUS = "c2e59aa"  # main after the first round of it (corner-clearance jumps, 4-ary heap)
 CPP_MS, BEFORE_IDLE_MS = 25.0, 25.9  # 400² map, idle machine: C++ Lazy Theta*, BEFORE's kernel
 
 
@@ -44,15 +48,15 @@ CPP_MS, BEFORE_IDLE_MS = 25.0, 25.9  # 400² map, idle machine: C++ Lazy Theta*,
 # the kernel of commit BEFORE, and this tree's, on the same query
 
 
-def before_kernel():
-    """The ``_search`` module of commit BEFORE (from git), or None when git cannot give it."""
+def before_kernel(commit=BEFORE):
+    """The ``_search`` module of ``commit`` (from git), or None when git cannot give it."""
     repo = Path(__file__).resolve().parents[1]
     try:
-        source = subprocess.run(["git", "-C", str(repo), "show", f"{BEFORE}:src/ppbook/_search.py"],
+        source = subprocess.run(["git", "-C", str(repo), "show", f"{commit}:src/ppbook/_search.py"],
                                 capture_output=True, text=True, check=True).stdout
     except (OSError, subprocess.CalledProcessError):
         return None
-    path = Path(tempfile.gettempdir()) / f"ppbook_bench_search_{BEFORE}.py"
+    path = Path(tempfile.gettempdir()) / f"ppbook_bench_search_{commit}.py"
     if not path.is_file() or path.read_text() != source:  # rewrite only when it changed: numba's cache stays valid
         path.write_text(source)
     spec = importlib.util.spec_from_file_location(path.stem, path)
@@ -63,9 +67,12 @@ def before_kernel():
 
 
 def before_plan(kernel, blocked, start, goal, double_corners="pass"):
-    """Lazy Theta* of the BEFORE kernel, with plan_grid's input preparation; (length, expansions, los)."""
+    """Lazy Theta* of an earlier kernel, with that commit's plan_grid input preparation;
+    (length, expansions, los)."""
+    pad = _padded(blocked, 1, np.uint8)
+    clear = (kernel.clearance(pad),) if hasattr(kernel, "clearance") else ()  # PREVIOUS has the jumps
     found, vertices, _, expansions, los, _, _ = kernel.search(
-        _padded(blocked, 1, np.uint8), _pinch(blocked, double_corners), np.zeros((1, 1)), 0.0,
+        pad, _pinch(blocked, double_corners), *clear, np.zeros((1, 1)), 0.0,
         *start, *goal, kernel.LAZY_THETA_STAR, False)
     width = blocked.shape[1] + 1
     path = np.column_stack([vertices % width, vertices // width]).astype(float)
@@ -91,33 +98,37 @@ def corner_query(side):
     return blocked, (0, 0), (side, side)
 
 
-def scale_table(kernel):
-    """Lazy Theta* from 100² to 1600²: times (this tree and BEFORE), expansions, growth exponents."""
-    print(f"\nLazy Theta* at scale (20% random rectangles, corner to corner), this tree against "
-          f"commit {BEFORE}; CPU time, best of 7 interleaved (1600²: 3):")
-    print(f"{'cells':>6} {'before [ms]':>12} {'now [ms]':>9} {'speed-up':>9} {'expanded':>9} {'LOS':>8}")
+def scale_table(kernel, previous):
+    """Lazy Theta* from 100² to 1600²: times (this tree, BEFORE and PREVIOUS), expansions, growth exponents."""
+    print(f"\nLazy Theta* at scale (20% random rectangles, corner to corner), this tree against commits "
+          f"{BEFORE} (before) and {PREVIOUS} (previous); CPU time, best of 7 interleaved (1600²: 3):")
+    print(f"{'cells':>6} {'before [ms]':>12} {'previous':>9} {'now [ms]':>9} {'x before':>9} {'x previous':>10} "
+          f"{'expanded':>9} {'LOS':>8}")
     rows = {}
     for side in SIDES:
         blocked, start, goal = corner_query(side)
         runs = {"now": lambda b=blocked, s=start, g=goal: plan_grid(b, s, g)}
-        if kernel is not None:
-            runs["before"] = lambda b=blocked, s=start, g=goal: before_plan(kernel, b, s, g)
+        for name, old in (("before", kernel), ("previous", previous)):
+            if old is not None:
+                runs[name] = lambda b=blocked, s=start, g=goal, k=old: before_plan(k, b, s, g)
         times, results = interleaved_cpu_best(runs, 3 if side >= 1600 else 7)
-        now, result, before = times["now"], results["now"], times.get("before", math.nan)
-        if kernel is not None:
-            length, expansions, _ = results["before"]
-            if abs(length - result.length) > 1e-9 or expansions != result.expansions:
-                print(f"  ({side}²: BEFORE's path differs: length {length:.4f} vs {result.length:.4f}, "
-                      f"expanded {expansions} vs {result.expansions})")
-        rows[side] = (before, now, result.expansions)
-        print(f"{side:>5}² {1e3 * before:12.1f} {1e3 * now:9.1f} {before / now:8.2f}x "
-              f"{result.expansions:9d} {result.los_checks:8d}")
+        now, result = times["now"], results["now"]
+        before, prev = times.get("before", math.nan), times.get("previous", math.nan)
+        for name in ("before", "previous"):
+            if name in results:
+                length, expansions, _ = results[name]
+                if abs(length - result.length) > 1e-9 or expansions != result.expansions:
+                    print(f"  ({side}²: the {name} kernel's path differs: length {length:.4f} vs "
+                          f"{result.length:.4f}, expanded {expansions} vs {result.expansions})")
+        rows[side] = (before, prev, now, result.expansions)
+        print(f"{side:>5}² {1e3 * before:12.1f} {1e3 * prev:9.1f} {1e3 * now:9.1f} {before / now:8.2f}x "
+              f"{prev / now:9.2f}x {result.expansions:9d} {result.los_checks:8d}")
     k = {name: math.log(rows[1600][i] / rows[400][i]) / math.log(4)
-         for i, name in enumerate(("before", "now", "expanded"))}
-    print(f"growth exponent 400² -> 1600² (time ∝ side^k): now {k['now']:.2f}, before {k['before']:.2f}, "
-          f"expansions {k['expanded']:.2f}")
+         for i, name in enumerate(("before", "previous", "now", "expanded"))}
+    print(f"growth exponent 400² -> 1600² (time ∝ side^k): now {k['now']:.2f}, previous {k['previous']:.2f}, "
+          f"before {k['before']:.2f}, expansions {k['expanded']:.2f}")
     if kernel is not None:
-        before, now = rows[400][0], rows[400][1]
+        before, now = rows[400][0], rows[400][2]
         cpp = before * CPP_MS / BEFORE_IDLE_MS
         print(f"400²: the C++ original's time in this run ≈ BEFORE's {1e3 * before:.1f} ms x {CPP_MS:g} / "
               f"{BEFORE_IDLE_MS:g} = {1e3 * cpp:.1f} ms; ppbook {1e3 * now:.1f} ms = {cpp / now:.2f}x faster "
@@ -250,19 +261,29 @@ def movingai_summary(kernel, rows_per_map=40):
     table = pd.read_csv(bench / "anyangle_benchmark" / "expected_lengths.csv")
     print(f"\nMovingAI any-angle benchmark, mean length / optimal (Polyanya), {rows_per_map} trusted rows "
           "per map, double_corners='block' (goal: Lazy Theta* <= 1.001):")
-    print(f"{'map':<16} {'A*':>9} {'Lazy Theta*':>12} {'before':>9} {'ref Theta*':>11} {'paths changed':>14}")
+    print(f"{'map':<16} {'A*':>9} {'Lazy Theta*':>12} {'taut':>9} {'taut cost':>10} {'before':>9} "
+          f"{'ref Theta*':>11} {'paths changed':>14}")
     for name in ("AR0500SR", "maze512-2-5", "Milan_1_1024", "random512-20-0"):
         path = bench / "anyangle_benchmark" / "maps" / f"{name}.map"
         blocked = load_movingai(path if path.is_file() else bench / name / f"{name}.map")
         rows = table[(table["map"] == f"{name}.map") & (table["polyanya_anya_agree"] == 1)
                      & (table["theta_star_length"] >= table["polyanya_length"] - 1e-6)]
         rows = rows.iloc[np.linspace(0, len(rows) - 1, rows_per_map).round().astype(int)]
-        ratios = {"astar": [], "lazy_theta_star": [], "before": []}
+        ratios = {"astar": [], "lazy_theta_star": [], "taut": [], "before": []}
+        search_s = taut_s = 0.0
+        pad = _padded(blocked, 1, np.uint8)
+        clear = _search.clearance(pad)
         for r in rows.itertuples():
             start, goal = (r.start_x, r.start_y), (r.goal_x, r.goal_y)
             for algorithm in ("astar", "lazy_theta_star"):
-                length = plan_grid(blocked, start, goal, algorithm, double_corners="block").length
-                ratios[algorithm].append(length / r.polyanya_length)
+                t0 = time.thread_time()
+                result = plan_grid(blocked, start, goal, algorithm, double_corners="block")
+                search_s += (time.thread_time() - t0) * (algorithm == "lazy_theta_star")
+                ratios[algorithm].append(result.length / r.polyanya_length)
+            t0 = time.thread_time()  # the pass plan_grid(..., taut=True) makes on this path
+            xs, ys = _search.taut_path(pad, clear, *result.path.astype(np.int64).T)
+            taut_s += time.thread_time() - t0
+            ratios["taut"].append(float(np.hypot(np.diff(xs), np.diff(ys)).sum()) / r.polyanya_length)
             if kernel is not None:
                 length = before_plan(kernel, blocked, start, goal, "block")[0]
                 ratios["before"].append(length / r.polyanya_length)
@@ -270,8 +291,11 @@ def movingai_summary(kernel, rows_per_map=40):
         changed = (np.abs(np.subtract(ratios["lazy_theta_star"], ratios["before"])) > 1e-12).sum() \
             if kernel is not None else "?"
         print(f"{name:<16} {np.mean(ratios['astar']):9.4f} {np.mean(ratios['lazy_theta_star']):12.5f} "
+              f"{np.mean(ratios['taut']):9.5f} {100 * taut_s / search_s:9.1f}% "
               f"{np.mean(ratios['before']) if kernel is not None else math.nan:9.5f} {reference:11.5f} "
               f"{changed:>14}")
+    print("(taut: the pass plan_grid(..., taut=True) adds, on the same Lazy Theta* paths; its cost is its time "
+          "against plan_grid's)")
 
 
 def main():
@@ -285,14 +309,15 @@ def main():
     t0 = time.perf_counter()
     plan_grid(blocked, start, goal)
     print(f"first call (numba compile or cache load): {time.perf_counter() - t0:.2f} s")
-    kernel = before_kernel()
-    if kernel is None:
-        print(f"(commit {BEFORE} not available from git: no before figures)")
-    else:
-        t0 = time.perf_counter()
-        before_plan(kernel, blocked, start, goal)
-        print(f"first call of the {BEFORE} kernel: {time.perf_counter() - t0:.2f} s")
-    scale_table(kernel)
+    kernel, previous = before_kernel(BEFORE), before_kernel(PREVIOUS)
+    for commit, old in ((BEFORE, kernel), (PREVIOUS, previous)):
+        if old is None:
+            print(f"(commit {commit} not available from git: no figures for it)")
+        else:
+            t0 = time.perf_counter()
+            before_plan(old, blocked, start, goal)
+            print(f"first call of the {commit} kernel: {time.perf_counter() - t0:.2f} s")
+    scale_table(kernel, previous)
 
     results = {}
     for algorithm in ("lazy_theta_star", "theta_star", "astar"):

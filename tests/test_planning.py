@@ -84,6 +84,7 @@ def lattice_dijkstra(blocked, start, goal):
 @SETTINGS
 @given(grid_queries(), st.sampled_from(["pass", "block"]))
 def test_planners_valid_and_bounded_by_optimum_and_astar(query, double_corners):
+    """Every planner, plain and pulled taut, against the visibility-graph optimum and the exact check."""
     grid, start, goal = query
     mode = dict(double_corners=double_corners)
     try:
@@ -104,6 +105,12 @@ def test_planners_valid_and_bounded_by_optimum_and_astar(query, double_corners):
         assert result.cost == pytest.approx(result.length, abs=1e-9)  # g of the goal = its path length
         assert result.length >= optimum.length - 1e-9, algorithm
         lengths[algorithm] = result.length
+        tight = plan_grid(grid, start, goal, algorithm, taut=True, **mode)  # pulled taut: still valid, never longer
+        assert tuple(tight.path[0]) == start and tuple(tight.path[-1]) == goal
+        assert path_is_free(grid, tight.path, **mode), (algorithm, "taut")
+        assert optimum.length - 1e-9 <= tight.length <= result.length + 1e-9, algorithm
+        assert tight.cost == tight.length and (tight.expansions, tight.los_checks) == (result.expansions,
+                                                                                      result.los_checks)
     assert lengths["theta_star"] <= lengths["astar"] + 1e-9
     assert lengths["lazy_theta_star"] <= lengths["astar"] + 1e-9
     if double_corners == "pass":
@@ -483,17 +490,23 @@ def test_plots_and_widget():
     assert box.last_error is None and not box.figures.children  # a message instead of a figure
 
 
+def _corner_to_corner_optima(seeds=range(40)):
+    """(seed, grid, optimal length) of 25 x 25 random grids (30% cells) from corner (0, 0) to (25, 25)
+    that have a path."""
+    for seed in seeds:
+        grid = random_grid((25, 25), 0.3, seed=seed)
+        grid[0, 0] = grid[-1, -1] = False
+        try:
+            yield seed, grid, visibility_graph_path(grid, (0, 0), (25, 25)).length
+        except NoPathError:
+            continue
+
+
 def test_lazy_theta_star_near_optimal_on_random_grids():
     """Catches a SetVertex that does not keep the running best (the seed's planner's defect):
     with it, the mean ratio here rises from about 1.0035 to about 1.008 and A* wins on some grids."""
     ratios = []
-    for seed in range(40):
-        grid = random_grid((25, 25), 0.3, seed=seed)
-        grid[0, 0] = grid[-1, -1] = False
-        try:
-            optimum = visibility_graph_path(grid, (0, 0), (25, 25)).length
-        except NoPathError:
-            continue
+    for seed, grid, optimum in _corner_to_corner_optima():
         lazy = plan_grid(grid, (0, 0), (25, 25)).length
         assert lazy <= plan_grid(grid, (0, 0), (25, 25), "astar").length + 1e-9, seed
         ratios.append(lazy / optimum)
@@ -542,25 +555,6 @@ def test_compile_note_once_and_only_for_a_cold_cache(monkeypatch, capsys):
 # taut paths
 
 
-@SETTINGS
-@given(grid_queries(), st.sampled_from(["pass", "block"]))
-def test_taut_paths_valid_never_longer_and_bounded_by_the_optimum(query, double_corners):
-    grid, start, goal = query
-    mode = dict(double_corners=double_corners)
-    try:
-        optimum = visibility_graph_path(grid, start, goal, **mode).length
-    except NoPathError:
-        return
-    for algorithm in ALGORITHMS:
-        loose = plan_grid(grid, start, goal, algorithm, **mode)
-        tight = plan_grid(grid, start, goal, algorithm, taut=True, **mode)
-        assert tuple(tight.path[0]) == start and tuple(tight.path[-1]) == goal
-        assert path_is_free(grid, tight.path, **mode), (algorithm, grid.astype(int), tight.path)
-        assert optimum - 1e-9 <= tight.length <= loose.length + 1e-9, algorithm
-        assert tight.cost == tight.length
-        assert (tight.expansions, tight.los_checks) == (loose.expansions, loose.los_checks)
-
-
 def test_taut_wraps_the_corners_the_search_bent_beside():
     """A wall with one gap (a single homotopy class): the searches bend at lattice points off the
     gap's corners; pulled taut, every path is the visibility-graph optimum, bending only there."""
@@ -577,13 +571,7 @@ def test_taut_wraps_the_corners_the_search_bent_beside():
 
 def test_taut_reaches_the_optimum_on_random_grids():
     ratios = []
-    for seed in range(40):
-        grid = random_grid((25, 25), 0.3, seed=seed)
-        grid[0, 0] = grid[-1, -1] = False
-        try:
-            optimum = visibility_graph_path(grid, (0, 0), (25, 25)).length
-        except NoPathError:
-            continue
+    for _, grid, optimum in _corner_to_corner_optima():
         ratios.append([plan_grid(grid, (0, 0), (25, 25), taut=taut).length / optimum for taut in (False, True)])
     loose, tight = np.array(ratios).T
     assert len(ratios) >= 20
