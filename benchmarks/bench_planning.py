@@ -273,6 +273,7 @@ def movingai_summary(kernel, rows_per_map=40):
         search_s = taut_s = 0.0
         pad = _padded(blocked, 1, np.uint8)
         clear = _search.clearance(pad)
+        _search.taut_path(pad, clear, np.zeros(1, np.int64), np.zeros(1, np.int64))  # compiled before timing
         for r in rows.itertuples():
             start, goal = (r.start_x, r.start_y), (r.goal_x, r.goal_y)
             for algorithm in ("astar", "lazy_theta_star"):

@@ -339,7 +339,8 @@ def test_warmup_fills_a_cold_cache_and_the_note_shows_only_then(tmp_path):
     check = ("import numpy as np, ppbook as pp\n"
              "from ppbook import _search\n"
              "from ppbook.kernels import cache_is_cold\n"
-             "print(sum(cache_is_cold(d) for d in (_search.search, _search.clearance, _search.segments_visible)))\n"
+             "print(sum(cache_is_cold(d) for d in (_search.search, _search.clearance, _search.segments_visible,\n"
+             "                                     _search.taut_path)))\n"
              "pp.plan_grid(np.zeros((3, 3), bool), (0, 0), (3, 3))\n")
     again = subprocess.run([sys.executable, "-c", check], capture_output=True, text=True, timeout=300, env=env)
     assert again.returncode == 0, again.stderr
