@@ -214,7 +214,7 @@ VALID_MOVES = _valid_moves_table()
 
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def edge_cost(pad, pinch, clear, cost, weight, x0, y0, x1, y1):
     """Cost of a visible segment: its length times (1 + weight * mean normalised cell cost)."""
     length = distance(x0, y0, x1, y1)
