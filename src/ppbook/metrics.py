@@ -185,7 +185,8 @@ def sign_reversals(w, threshold: float = W_ZERO) -> int:
     return int(np.count_nonzero(s[1:] != s[:-1]))
 
 
-def run_metrics(log, path, stop_reason, *, dt, world=None, segments=None, events=None) -> dict:
+def run_metrics(log, path, stop_reason, *, dt, world=None, segments=None, events=None,
+                projection=None) -> dict:
     """The metrics dict of a run (keys below), all from the log's columns in one vectorised pass.
 
     Parameters
@@ -206,6 +207,9 @@ def run_metrics(log, path, stop_reason, *, dt, world=None, segments=None, events
         cross-track errors are measured to the nearest of them. Default: ``[path]``.
     events : pandas.DataFrame or mapping, optional
         The replanner's events, with an ``event`` column (counts of diversions and rejoins).
+    projection : PathProjection, optional
+        The log's (x, y) already projected onto ``path`` (:meth:`PathProjector.project`);
+        computed here when None.
 
     Keys: reached_goal (bool), collided (bool), stop_reason, time_to_goal [s] (nan unless the
     goal was reached), rms_cross_track and max_cross_track [m] (true pose against the commanded
@@ -218,7 +222,8 @@ def run_metrics(log, path, stop_reason, *, dt, world=None, segments=None, events
     once (:func:`project_onto_path`) for the cross-track errors and the motion metrics.
     """
     xy = np.column_stack([np.asarray(log["x"], dtype=float), np.asarray(log["y"], dtype=float)])
-    projection = project_onto_path(xy, path)
+    if projection is None:
+        projection = project_onto_path(xy, path)
     ct_original = projection.distance
     ct = ct_original
     for seg in (segments or [])[1:]:

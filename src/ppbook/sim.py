@@ -86,32 +86,37 @@ _SOFT_STOPS = ("goal", *OBSTACLE_STOPS)
 
 class _Table:
     """A table as the loop recorded it, until its DataFrame is needed: the log's flat values
-    (one row after another) or the replanner's event rows (dicts).
+    (one row after another), its rows as one float array (the compiled loop's), or the
+    replanner's event rows (dicts).
 
     ``table[name]`` is one column as a numpy array, made on first use and kept (what the metrics
     read: no pandas, and only the columns they need); :meth:`frame` builds the DataFrame
     (:class:`Run` does, once, when it is first read).
     """
 
-    __slots__ = ("names", "flat", "rows", "dtypes", "columns")
+    __slots__ = ("names", "flat", "rows", "block", "dtypes", "columns")
 
-    def __init__(self, names, *, flat=None, rows=None, dtypes=None):
-        self.names, self.flat, self.rows = tuple(names), flat, rows
+    def __init__(self, names, *, flat=None, rows=None, block=None, dtypes=None):
+        self.names, self.flat, self.rows, self.block = tuple(names), flat, rows, block
         self.dtypes, self.columns = dtypes or {}, {}
 
     def __len__(self):
+        if self.block is not None:
+            return len(self.block)
         return len(self.rows) if self.flat is None else len(self.flat) // len(self.names)
 
     def __getitem__(self, name):
         column = self.columns.get(name)
         if column is None:
-            if self.flat is None:
+            if self.block is not None:
+                column = np.ascontiguousarray(self.block[:, self.names.index(name)])
+            elif self.flat is None:
                 column = np.array([row.get(name) for row in self.rows])
             else:
                 values = self.flat[self.names.index(name)::len(self.names)]
                 column = np.array(values, dtype=float)
-                if name in self.dtypes:
-                    column = column.astype(self.dtypes[name])
+            if name in self.dtypes:
+                column = column.astype(self.dtypes[name])
             self.columns[name] = column
         return column
 
@@ -119,7 +124,7 @@ class _Table:
         """The pandas DataFrame of the table."""
         import pandas as pd
 
-        if self.flat is None:
+        if self.flat is None and self.block is None:
             return pd.DataFrame(self.rows, columns=list(self.names))
         return pd.DataFrame({name: self[name] for name in self.names}, columns=list(self.names))
 
@@ -483,11 +488,16 @@ def simulate(path, *, start_pose=None, controller=None, gridmap=None, obstacles=
         sensing = Sensing(lidar, planner, monitor)
     speeds = (speed, min(speed, p.pure_pursuit.speed_replan))
     stall = _StallWatch(local, p.sim.stagnation_stop, dt) if p.sim.stagnation_stop > 0 else None
-    flat, reason, scans, chunks = _loop(ctrl, start, robot, dt, time_limit, world, sensing, speeds,
-                                        p.pure_pursuit.release_passed_target, stall)
+    if sensing is None and _compiled_kinds(ctrl) is not None:
+        log, reason, projection = _tracked(ctrl, start, robot, dt, time_limit, world, speed,
+                                           p.pure_pursuit.release_passed_target, stall, local)
+        scans, chunks = None, []
+    else:
+        flat, reason, scans, chunks = _loop(ctrl, start, robot, dt, time_limit, world, sensing,
+                                            speeds, p.pure_pursuit.release_passed_target, stall)
+        log, projection = _Table(COLUMNS, flat=flat, dtypes=_DTYPES), None
     from .metrics import run_metrics
 
-    log = _Table(COLUMNS, flat=flat, dtypes=_DTYPES)
     vector = np.vstack([local, *chunks]) if chunks else local
     spans, first = [], len(local)
     for c in chunks:
@@ -495,7 +505,7 @@ def simulate(path, *, start_pose=None, controller=None, gridmap=None, obstacles=
         first += len(c)
     events = _Table(EVENT_COLUMNS, rows=list(sensing.planner.events) if sensing is not None else [])
     metrics = run_metrics(log, local, reason, dt=dt, world=world,
-                          segments=[local, *chunks], events=events)
+                          segments=[local, *chunks], events=events, projection=projection)
     return Run(log=log, metrics=metrics, params=p, path=local, waypoints=waypoints,
                controller=controller if user_fn is None else getattr(user_fn, "__name__", "custom"),
                start_pose=start, time_limit=time_limit, gridmap=gridmap,
@@ -530,7 +540,8 @@ class _StallWatch:
     def __init__(self, path, limit, dt):
         from .metrics import PathProjector
 
-        self.progress = PathProjector(path).progress
+        self.projector = PathProjector(path)
+        self.progress = self.projector.progress
         self.limit, self.every = limit, max(1, int(round(1.0 / dt)))
         self.seen = 0                       # ticks of the log already counted
         self.best = self.anchor_best = self.anchor_t = None
@@ -538,15 +549,20 @@ class _StallWatch:
     def stalled(self, flat) -> bool:
         """Count the log's new ticks (``flat``, :data:`COLUMNS` values a tick); whether the
         current stall has lasted ``limit`` seconds."""
-        from .motion_metrics import PROGRESS_EPS
-
         width = len(COLUMNS)
         start = self.seen * width
         ts = flat[start::width]
         s = self.progress(np.column_stack([flat[start + 1::width], flat[start + 2::width]]))
+        return self.advance(ts, s.tolist())
+
+    def advance(self, ts, progress) -> bool:
+        """Count the new ticks at times ``ts`` [s] with their ``progress`` [m] along the path;
+        whether the current stall has lasted ``limit`` seconds."""
+        from .motion_metrics import PROGRESS_EPS
+
         self.seen += len(ts)
         best, anchor_best, anchor_t = self.best, self.anchor_best, self.anchor_t
-        for t, p in zip(ts, s.tolist()):
+        for t, p in zip(ts, progress):
             if best is None:
                 best, anchor_best, anchor_t = p, p, t
             elif p > best:
@@ -555,6 +571,111 @@ class _StallWatch:
                     anchor_best, anchor_t = best, t
         self.best, self.anchor_best, self.anchor_t = best, anchor_best, anchor_t
         return ts[-1] - anchor_t >= self.limit
+
+    def first_stop(self, t, xy, stop):
+        """The row at which the loop, checking every ``every`` ticks, would end a run whose log
+        has times ``t`` (n,) [s], positions ``xy`` (n, 2) [m] and stop flags ``stop`` (n,); None
+        when it would not."""
+        t = np.asarray(t, dtype=float).tolist()
+        progress = self.progress(xy).tolist() if len(t) else []
+        for k in range(self.every - 1, len(t), self.every):
+            if stop[k]:               # after the stop signal every tick is a stop tick
+                return None
+            if self.advance(t[self.seen:k + 1], progress[self.seen:k + 1]):
+                return k
+        return None
+
+
+def _drive(robot, dt, time_limit):
+    """(ticks at most, delay in ticks, lag factor per tick) of the loop."""
+    n_max = int(math.floor(time_limit / dt + 1e-9)) + 1
+    delay = int(round(robot.command_delay / dt))
+    alpha = 1.0 - math.exp(-dt / robot.actuator_tau) if robot.actuator_tau > 0 else 1.0
+    return n_max, delay, alpha
+
+
+def _compiled_kinds(ctrl):
+    """(waypoint supply, controller) codes of :mod:`ppbook._tracking` for a controller the
+    compiled loop runs (pure pursuit, lateral PID, Regulated PP), else None."""
+    from .controllers import (ContinuousTarget, LateralPID, PurePursuit, RegulatedPurePursuit,
+                              SeedTarget, SequentialTarget)
+
+    controller = {PurePursuit: 0, LateralPID: 1, RegulatedPurePursuit: 2}.get(type(ctrl))
+    target = {SeedTarget: 0, SequentialTarget: 1, ContinuousTarget: 2}.get(
+        type(getattr(ctrl, "target", None)))
+    return None if controller is None or target is None else (target, controller)
+
+
+def _tracked(ctrl, start, robot, dt, time_limit, world, speed, release_rule, stall, local):
+    """A run without the lidar: the loop compiled (:func:`ppbook._tracking.track`), then the
+    world's checks and the early stop applied to the recorded poses (they only end such a run:
+    the row where the loop would have stopped is the last). Returns (log, stop reason,
+    projection of the trajectory onto ``local``)."""
+    from . import _tracking as tk
+    from .kernels import note_if_compiling
+    from .metrics import PathProjector
+
+    note_if_compiling(tk.track)
+    n_max, delay, alpha = _drive(robot, dt, time_limit)
+    kinds = np.zeros(8, dtype=np.int64)
+    kinds[tk.TARGET], kinds[tk.CONTROLLER] = _compiled_kinds(ctrl)
+    pp, tg = ctrl.pp, ctrl.target
+    kinds[tk.TEXTBOOK], kinds[tk.END_ADAPTIVE] = pp.law == "textbook", pp.adaptive_end_lookahead
+    kinds[tk.RELEASE], kinds[tk.TICKS], kinds[tk.DELAY] = release_rule == "always", n_max, delay
+    prm = np.zeros(24)
+    prm[[tk.LOOKAHEAD, tk.GOAL_TOL, tk.WAYPOINT_TOL, tk.SPEED, tk.DT, tk.ALPHA]] = (
+        pp.lookahead, pp.goal_tolerance, pp.waypoint_tolerance, speed, dt, alpha)
+    prm[[tk.MAX_V, tk.MAX_W, tk.NOISE_LIN, tk.NOISE_ANG]] = (
+        robot.max_speed, robot.max_yaw_rate, robot.odometry_noise_linear,
+        robot.odometry_noise_angular)
+    for name, index in (("kp", tk.KP), ("ki", tk.KI), ("kd", tk.KD)):
+        prm[index] = getattr(ctrl, name, 0.0)
+    rpp = getattr(ctrl, "rpp", None)
+    if rpp is not None:
+        kinds[tk.VELOCITY_SCALED] = rpp.use_velocity_scaled_lookahead
+        prm[tk.LOOK_TIME:tk.ROT_STEP + 1] = (
+            rpp.lookahead_time, rpp.min_lookahead, rpp.max_lookahead, rpp.regulated_min_radius,
+            rpp.regulated_min_speed, rpp.approach_distance, rpp.min_approach_speed,
+            rpp.rotate_to_heading_angle, rpp.rotate_to_heading_rate, ctrl.max_yaw_rate, ctrl.dw)
+    noisy = robot.odometry_noise_linear > 0 or robot.odometry_noise_angular > 0
+    noise = (np.random.default_rng(robot.seed).standard_normal((n_max, 2)) if noisy
+             else np.zeros((0, 2)))
+    out = np.empty((n_max, len(COLUMNS)))
+    cum = getattr(tg, "cum", None)
+    rows, goal = tk.track(np.array(tg.px), np.array(tg.py),
+                          np.array(cum) if cum is not None else np.zeros(len(tg.px)),
+                          np.array(ctrl.schedule if ctrl.schedule is not None else [], dtype=float),
+                          kinds, prm, noise, np.array(start, dtype=float), out)
+    block, reason = out[:rows], "goal" if goal else "time_limit"
+    hit = (world.first_hit(block[:, 1], block[:, 2], block[:, 3], block[:, 0])
+           if world.static is not None or world.obstacles else None)
+    end = rows if hit is None else hit[0] + 1
+    cut = stall.first_stop(block[:end - (hit is not None), 0], block[:end - (hit is not None), 1:3],
+                           block[:, 16]) if stall is not None else None
+    if cut is not None:
+        end, reason = cut + 1, "stagnated"
+    elif hit is not None:
+        k = hit[0]
+        reason = "start_blocked" if hit[1] == "collision" and k == 0 else hit[1]
+        if not block[k, 16]:
+            _stop_row(block, k, ctrl, delay, alpha)
+    block = np.array(block[:end])
+    projector = stall.projector if stall is not None else PathProjector(local)
+    return _Table(COLUMNS, block=block, dtypes=_DTYPES), reason, projector.project(block[:, 1:3])
+
+
+def _stop_row(block, k, ctrl, delay, alpha):
+    """Row ``k`` of the compiled loop's record made what the loop records when its checks stop
+    the run there: no command, the controller's fields of the tick before, the drive's lag fed
+    by what leaves the delay line."""
+    row = block[k]
+    row[4] = row[5] = row[17] = 0.0
+    row[16] = 1.0
+    row[8:13] = (block[k - 1, 8:13] if k else
+                 (ctrl.target_index, ctrl.target_x, ctrl.target_y, ctrl.dy, ctrl.lookahead))
+    va, wa = (block[k - 1, 6], block[k - 1, 7]) if k else (0.0, 0.0)
+    cv, cw = (block[k - delay, 4], block[k - delay, 5]) if delay and k >= delay else (0.0, 0.0)
+    row[6], row[7] = va + alpha * (cv - va), wa + alpha * (cw - wa)
 
 
 def _loop(ctrl, start, robot, dt, time_limit, world, sensing, speeds, release_rule, stall=None):
@@ -573,10 +694,8 @@ def _loop(ctrl, start, robot, dt, time_limit, world, sensing, speeds, release_ru
 
     x, y, yaw = start
     ox, oy, oyaw = start
-    n_max = int(math.floor(time_limit / dt + 1e-9)) + 1
-    delay = int(round(robot.command_delay / dt))
+    n_max, delay, alpha = _drive(robot, dt, time_limit)
     queue = [(0.0, 0.0)] * delay
-    alpha = 1.0 - math.exp(-dt / robot.actuator_tau) if robot.actuator_tau > 0 else 1.0
     noisy = robot.odometry_noise_linear > 0 or robot.odometry_noise_angular > 0
     if noisy:
         noise = np.random.default_rng(robot.seed).standard_normal((n_max, 2)).tolist()

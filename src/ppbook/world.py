@@ -250,6 +250,22 @@ class StaticMap:
             self._distance = ObstacleDistance(self.gridmap, occupied=OCCUPIED)
         return self._distance(points)
 
+    def suspects(self, x, y, footprint) -> np.ndarray:
+        """Bool (n,): the points (x, y) (n,) [m] where :meth:`inside` may be False or
+        :meth:`collides` may be True for ``footprint`` (off or near the map's edge, or nearer a
+        wall than the cell-distance shortcut of :meth:`collides` allows, less a cell's margin)."""
+        dx, dy = x - self.ox, y - self.oy
+        gx, gy = self.c * dx + self.s * dy, -self.s * dx + self.c * dy
+        m = 1e-9 + 2.0 * self.res
+        width, height = self.cols * self.res, self.rows * self.res
+        out = ~((gx >= m) & (gx < width - m) & (gy >= m) & (gy < height - m))
+        if self.any:
+            col = np.clip((gx // self.res).astype(int), 0, self.cols - 1)
+            row = np.clip((gy // self.res).astype(int), 0, self.rows - 1)
+            near = footprint.radius + self.res * math.sqrt(2.0) + 2.0 * self.res
+            out |= self.free_cells[row, col] * self.res <= near
+        return out
+
     def collides(self, x, y, yaw, footprint) -> bool:
         """Whether ``footprint`` at (x, y, yaw) overlaps an occupied cell (touching counts)."""
         if not self.any:
@@ -398,6 +414,29 @@ class World:
             return False
         return any(self.footprint.touches(ob, x, y, yaw) for ob in self._nearby(x, y)
                    if ob.present(t))
+
+    def first_hit(self, x, y, yaw, t):
+        """The first of the poses (x, y, yaw) (n,) [m, m, rad] at times ``t`` (n,) [s] at which
+        the loop's checks end a run, as (index, ``"left_map"`` or ``"collision"``), or None.
+
+        The answer of :meth:`inside` and :meth:`collides` called pose after pose: both are
+        called only at the poses a vectorised test cannot clear (near a wall cell, an obstacle
+        or the map's edge; the test keeps a margin, so it clears no pose they would stop).
+        """
+        x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+        suspect = np.zeros(len(x), dtype=bool)
+        if self.static is not None:
+            suspect |= self.static.suspects(x, y, self.footprint)
+        if self.obstacles:
+            d = np.hypot(x[:, None] - self._centres[:, 0], y[:, None] - self._centres[:, 1])
+            suspect |= np.any(d <= self._reach + 1e-9, axis=1)
+        for k in np.flatnonzero(suspect).tolist():
+            xk, yk = float(x[k]), float(y[k])
+            if not self.inside(xk, yk):
+                return k, "left_map"
+            if self.collides(xk, yk, float(yaw[k]), float(t[k])):
+                return k, "collision"
+        return None
 
     def _nearby(self, x, y) -> tuple:
         """The obstacles whose bounding circle may reach the footprint at (x, y), in their order.
