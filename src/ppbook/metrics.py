@@ -69,6 +69,27 @@ class PathProjector:
         self.samples, self.segment, self.arc, self.tangent = _samples(self.path, spacing)
         self.tree = cKDTree(self.samples)
 
+    @classmethod
+    def of(cls, path, spacing: float = 0.01) -> PathProjector:
+        """The projector of ``path`` (n, 2) [m], built once for the last 16 paths asked for
+        (by content: the runs of a sweep share their path's).
+
+        Parameters
+        ----------
+        path : array_like (n, 2)
+            The polyline [m].
+        spacing : float
+            Step [m] of the samples along the path.
+        """
+        q = np.asarray(path, dtype=float)
+        key = (q.tobytes(), q.shape, float(spacing))
+        projector = _PROJECTORS.get(key)
+        if projector is None:
+            while len(_PROJECTORS) >= 16:
+                del _PROJECTORS[next(iter(_PROJECTORS))]
+            projector = _PROJECTORS[key] = cls(q.copy(), spacing)
+        return projector
+
     def progress(self, points, neighbours: int = 4) -> np.ndarray:
         """Arc length (m,) [m] of each point's nearest sample: the ``progress`` of :meth:`project`
         (the same query, so a tie between two samples is broken the same way).
@@ -119,6 +140,9 @@ class PathProjector:
         return PathProjection(d.min(axis=1), self.arc[near], offset)
 
 
+_PROJECTORS: dict = {}
+
+
 def project_onto_path(points, path, *, spacing: float = 0.01, neighbours: int = 4) -> PathProjection:
     """Project points (m, 2) onto the polyline ``path`` (n, 2) with one k-d tree.
 
@@ -148,7 +172,7 @@ def project_onto_path(points, path, *, spacing: float = 0.01, neighbours: int = 
     >>> float(r.distance[0]), float(r.progress[0]), float(r.offset[0])
     (0.3, 0.5, 0.3)
     """
-    return PathProjector(path, spacing).project(points, neighbours)
+    return PathProjector.of(path, spacing).project(points, neighbours)
 
 
 def cross_track(points, path, *, spacing: float = 0.01) -> np.ndarray:

@@ -324,16 +324,27 @@ def _time_limit(time_limit, local, speed):
     return float(time_limit)
 
 
+#: the last interpolations of global waypoints: (waypoints, settings, costmap's id) -> (local
+#: waypoints, the costmap, kept so that its id is not reused while the entry lives)
+_LOCAL_PATHS: dict = {}
+
+
 def _local_path(path, p):
     """The original local waypoints and the global ones (a Plan is interpolated on its costmap,
-    so ``method="smooth"`` keeps its clearance guarantee)."""
+    so ``method="smooth"`` keeps its clearance guarantee; the last 16 interpolations are kept,
+    so the runs of a sweep interpolate their path once)."""
     local, waypoints = _as_path(path)
     if local is None:
         from .interpolation import interpolate
 
-        local = np.asarray(interpolate(waypoints, **asdict(p.interpolation),
-                                       costmap=_plan_costmap(path)),
-                           dtype=float)
+        costmap = _plan_costmap(path)
+        key = (waypoints.tobytes(), waypoints.shape, p.interpolation, id(costmap))
+        if key not in _LOCAL_PATHS:
+            while len(_LOCAL_PATHS) >= 16:
+                del _LOCAL_PATHS[next(iter(_LOCAL_PATHS))]
+            _LOCAL_PATHS[key] = (np.asarray(interpolate(waypoints, **asdict(p.interpolation),
+                                                        costmap=costmap), dtype=float), costmap)
+        local = _LOCAL_PATHS[key][0].copy()
     _check_path(local)
     return local, waypoints
 
@@ -540,7 +551,7 @@ class _StallWatch:
     def __init__(self, path, limit, dt):
         from .metrics import PathProjector
 
-        self.projector = PathProjector(path)
+        self.projector = PathProjector.of(path)
         self.progress = self.projector.progress
         self.limit, self.every = limit, max(1, int(round(1.0 / dt)))
         self.seen = 0                       # ticks of the log already counted
@@ -660,7 +671,7 @@ def _tracked(ctrl, start, robot, dt, time_limit, world, speed, release_rule, sta
         if not block[k, 16]:
             _stop_row(block, k, ctrl, delay, alpha)
     block = np.array(block[:end])
-    projector = stall.projector if stall is not None else PathProjector(local)
+    projector = stall.projector if stall is not None else PathProjector.of(local)
     return _Table(COLUMNS, block=block, dtypes=_DTYPES), reason, projector.project(block[:, 1:3])
 
 
