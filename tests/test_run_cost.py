@@ -199,6 +199,132 @@ def test_every_stop_reason_comes_from_the_one_list(missions):
         assert run.metrics["stop_reason"] in sim.STOP_REASONS
 
 
+# ------------------------------------------------------------------ the compiled loop
+
+
+L_PATH = [[0, 0], [2, 0], [2, 2]]
+SQUARE = [[0, 0], [2, 0], [2, 2], [0, 2]]
+BOX = pp.Box((2.0, 0.05), (0.3, 0.3))
+#: runs of every kind the compiled loop takes: each controller and waypoint supply, lag, delay,
+#: noise, the curvature-adaptive L, every way the world or the early stop ends a run
+COMPILED = {
+    "textbook continuous": lambda: pp.simulate(SERPENTINE, target="continuous", law="textbook"),
+    "seed": lambda: pp.simulate(L_PATH),
+    "seed, large L": lambda: pp.simulate(SQUARE, lookahead=1.0, law="textbook"),
+    "seed, passed target let go": lambda: pp.simulate(SQUARE, lookahead=0.6, law="textbook",
+                                                      release_passed_target="always"),
+    "seed, fixed L at the end": lambda: pp.simulate(L_PATH, adaptive_end_lookahead=False),
+    "sequential": lambda: pp.simulate(SERPENTINE, target="sequential"),
+    "lateral pid": lambda: pp.simulate(SERPENTINE, controller="lateral_pid", lateral_ki=0.1,
+                                       lateral_kd=0.05),
+    "rpp, lag and noise": lambda: pp.simulate(SERPENTINE, controller="regulated_pure_pursuit",
+                                              actuator_tau=0.1, odometry_noise_linear=0.05),
+    "rpp, rotating at corners": lambda: pp.simulate(SQUARE, controller="regulated_pure_pursuit",
+                                                    use_velocity_scaled_lookahead=False),
+    "delay and lag": lambda: pp.simulate(SERPENTINE, command_delay=0.15, actuator_tau=0.05,
+                                         target="continuous"),
+    "curvature-adaptive L": lambda: pp.simulate(SERPENTINE, curvature_gain=2.0, lookahead=0.5,
+                                                target="continuous", law="textbook"),
+    "odometry noise": lambda: pp.simulate(L_PATH, odometry_noise_angular=0.05,
+                                          odometry_noise_linear=0.02, seed=3),
+    "stalls to the time limit": lambda: pp.get_scenario("curvy").simulate(
+        waypoint_tolerance=0.002, law="textbook"),
+    "stagnated": lambda: pp.get_scenario("curvy").simulate(waypoint_tolerance=0.002,
+                                                           law="textbook", stagnation_stop=5.0),
+    "collision": lambda: pp.simulate([[0, 0], [4, 0]], obstacles=[BOX]),
+    "collision with delay and lag": lambda: pp.simulate([[0, 0], [4, 0]], obstacles=[BOX],
+                                                        command_delay=0.1, actuator_tau=0.1),
+    "obstacle appearing behind": lambda: pp.simulate(
+        [[0, 0], [4, 0]], obstacles=[pp.Box((2.0, 0.05), (0.3, 0.3), appear_at=20.0)]),
+    "start blocked": lambda: pp.simulate([[0, 0], [4, 0]], obstacles=[pp.Cylinder((0.05, 0), 0.2)]),
+    "a map's walls": lambda: pp.get_scenario("default_no_obstacle").simulate(),
+    "a wall hit": lambda: pp.get_scenario("default_no_obstacle").simulate(lookahead=1.2,
+                                                                          law="textbook"),
+    "left the map": lambda: pp.simulate(
+        [[0.5, 0.5], [3.0, 0.5]], gridmap=pp.GridMap(np.zeros((20, 40), np.int8), 0.05)),
+}
+
+
+def _python_loop(monkeypatch, build):
+    """The run ``build()`` makes, simulated by the Python loop (the oracle: the old code)."""
+    with monkeypatch.context() as m:
+        m.setattr(sim, "_compiled_kinds", lambda ctrl: None)
+        return build()
+
+
+@pytest.mark.parametrize("name", COMPILED)
+def test_the_compiled_loop_equals_the_python_loop_bit_for_bit(name, monkeypatch):
+    from ppbook import _tracking
+
+    calls = []
+    track = _tracking.track
+    monkeypatch.setattr(_tracking, "track", lambda *a: calls.append(1) or track(*a))
+    fast = COMPILED[name]()
+    assert calls, "the compiled loop did not run"
+    slow = _python_loop(monkeypatch, COMPILED[name])
+    assert isinstance(fast.__dict__["_log"], sim._Table) and fast.__dict__["_log"].block is not None
+    pd.testing.assert_frame_equal(fast.log, slow.log, check_exact=True)
+    assert fast.metrics.keys() == slow.metrics.keys()
+    for k, v in slow.metrics.items():
+        assert fast.metrics[k] == v or (v != v and fast.metrics[k] != fast.metrics[k]), (name, k)
+
+
+def test_the_compiled_loop_covers_every_stop_it_can_meet():
+    reasons = {name: build().metrics["stop_reason"] for name, build in COMPILED.items()}
+    assert {"goal", "time_limit", "stagnated", "collision", "start_blocked",
+            "left_map"} <= set(reasons.values())
+    assert reasons["a wall hit"] == "collision" and reasons["left the map"] == "left_map"
+
+
+def test_runs_the_compiled_loop_does_not_take_use_the_python_loop(monkeypatch):
+    from ppbook import _tracking
+
+    monkeypatch.setattr(_tracking, "track", lambda *a: pytest.fail("compiled loop used"))
+    assert pp.simulate(L_PATH, controller="pid").metrics["reached_goal"]
+    assert pp.simulate(L_PATH, controller=lambda obs: (0.1, 0.0), time_limit=1.0)
+    run = pp.simulate([[0, 0], [4, 0]], obstacles=[pp.Box((2.0, 0.6), (0.3, 0.3))], replan=True)
+    assert run.metrics["reached_goal"]
+
+
+def test_the_compiled_hypot_is_pythons():
+    from ppbook import _tracking
+
+    rng = np.random.default_rng(11)
+    a = rng.standard_normal(20000) * 10.0 ** rng.integers(-8, 6, 20000)
+    b = a * rng.choice([1.0, -0.5, 1e-3, 1e-9, 0.0], 20000) + rng.standard_normal(20000) * 1e-4
+    pairs = [*zip(a.tolist(), b.tolist()), (0.0, 0.0), (3.0, -4.0), (-0.0, 2.0), (math.inf, 1.0),
+             (1.0, -math.inf), (1e-310, 1e-310), (5e-324, 0.0)]
+    for x, y in pairs:
+        assert _tracking.hypot(x, y) == math.hypot(x, y), (x, y)
+    assert math.isnan(_tracking.hypot(math.nan, 1.0))
+
+
+def test_the_first_hit_is_the_loops_checks_pose_after_pose():
+    rng = np.random.default_rng(5)
+    gridmap = pp.load_map("default")
+    obstacles = [pp.Box(tuple(rng.uniform(-1, 3, 2)), (0.3, 0.3), appear_at=float(rng.choice(
+        [0.0, 3.0]))) for _ in range(6)] + [pp.Cylinder(tuple(rng.uniform(-1, 3, 2)), 0.2)]
+    x0, y0, x1, y1 = gridmap.extent
+    found = set()
+    for world in (World(gridmap, obstacles), World(gridmap), World(None, obstacles)):
+        for _ in range(40):
+            n = 60
+            start = rng.uniform([x0 - 0.3, y0 - 0.3], [x1 + 0.3, y1 + 0.3])
+            xy = start + np.cumsum(rng.normal(0, 0.05, (n, 2)), axis=0)
+            yaw, t = rng.uniform(-3, 3, n), np.arange(n) * 0.1
+            want = None
+            for k in range(n):
+                if not world.inside(xy[k, 0], xy[k, 1]):
+                    want = (k, "left_map")
+                elif world.collides(xy[k, 0], xy[k, 1], yaw[k], t[k]):
+                    want = (k, "collision")
+                if want:
+                    break
+            assert world.first_hit(xy[:, 0], xy[:, 1], yaw, t) == want
+            found.add(want and want[1])
+    assert found == {None, "left_map", "collision"}
+
+
 # ------------------------------------------------------------------ culled lidar and collisions
 
 
