@@ -1,6 +1,7 @@
 """ppbook's compiled (numba) kernels: a one-line note when they compile, and :func:`warmup`.
 
-The kernels (the planner's search, ``ppbook._search``, and the lidar's raycaster) are
+The kernels (the planner's search, ``ppbook._search``, the lidar's raycaster, and the
+simulation's loop for a run without the lidar, ``ppbook._tracking``) are
 ``@njit(cache=True)``: the first call after an install, or after their source changed, compiles
 them (several seconds each) and stores the machine code in numba's on-disk cache (the
 ``__pycache__`` folder beside the module, or ``NUMBA_CACHE_DIR``); every later process loads it
@@ -61,9 +62,10 @@ def warmup(*, verbose: bool = False) -> dict:
 
     Runs each compiled path once on tiny inputs through the public API: the three planners
     (plain, cost-weighted, traced, both double-corner rules) on the default map, the exact
-    visibility-graph optimum, a lidar scan, and two seconds of a replanning mission with an
-    obstacle (every kernel the simulation uses). A second call, or a call in a new process
-    after the first, only loads the cache.
+    visibility-graph optimum, a lidar scan, two seconds of a replanning mission with an
+    obstacle (every kernel the replanner's loop uses), and a mission without the lidar (the
+    compiled loop). A second call, or a call in a new process after the first, only loads the
+    cache.
 
     Parameters
     ----------
@@ -73,13 +75,14 @@ def warmup(*, verbose: bool = False) -> dict:
     Returns
     -------
     dict
-        Seconds spent per stage: ``planner``, ``visibility_graph``, ``lidar``, ``simulation``.
+        Seconds spent per stage: ``planner``, ``visibility_graph``, ``lidar``, ``simulation``,
+        ``tracking``.
 
     Examples
     --------
     >>> import ppbook as pp
     >>> sorted(pp.warmup())  # doctest: +SKIP
-    ['lidar', 'planner', 'simulation', 'visibility_graph']
+    ['lidar', 'planner', 'simulation', 'tracking', 'visibility_graph']
     """
     import numpy as np
 
@@ -109,6 +112,8 @@ def warmup(*, verbose: bool = False) -> dict:
         "simulation": lambda: simulate(planner(), gridmap=gridmap, replan=True, time_limit=2.0,
                                        obstacles=[Box((0.5, 1.5), (0.3, 0.3))]),
     }
+    # the compiled loop of a run without the lidar (ppbook._tracking): one signature for all
+    stages["tracking"] = lambda: simulate([[0.0, 0.0], [1.0, 0.0]], time_limit=1.0)
     seconds = {}
     for name, stage in stages.items():
         t0 = time.perf_counter()
