@@ -13,16 +13,20 @@ Run: ``python benchmarks/bench_sim.py``. Prints the best-of-N wall time of
 and the time to re-simulate and redraw the run figure (what a slider callback costs).
 
 The fixed cost of a run (issue 17): the 60 s mission with its log and metrics against the 6 ms
-target (10,000x real time), beside the loop alone and beside the same run whose log DataFrame is
-then read (``Run.log`` is built lazily; the metrics never need it); and the mission with the lidar
-and the replanner among 20 obstacles beside the path against the same with one (target <= 2x),
-with the lidar's own share (its scans over the same poses).
+target (10,000x real time) and beside the baseline measured in the same process, the code before
+the compiled loop (:func:`before`: the Python loop, nothing kept between runs); the same run on
+its path again (interpolation and projector kept, as in a sweep) and on a new path each time;
+beside the compiled loop alone, the Python loop alone, and the run whose log DataFrame is then
+read (``Run.log`` is built lazily; the metrics never need it); and the mission with the lidar and
+the replanner among 20 obstacles beside the path against the same with one (target <= 2x), with
+the lidar's own share (its scans over the same poses).
 """
 
 from __future__ import annotations
 
 from _timing import best_of
 
+import contextlib
 import math
 import time
 
@@ -109,8 +113,46 @@ def python_robotics(path):
     return np.array([ts, xs, ys, yaws]).T
 
 
+@contextlib.contextmanager
+def before():
+    """The code before the compiled loop, in this process (and in pools it forks): every run
+    through the Python loop, no interpolation or path projector kept between runs."""
+    from ppbook import metrics, sim
+
+    saved = sim._compiled_kinds, metrics.kept
+    sim._compiled_kinds = lambda ctrl: None
+    metrics.kept = lambda cache, key, make, size=16: make()
+    try:
+        yield
+    finally:
+        sim._compiled_kinds, metrics.kept = saved
+
+
+def fresh():
+    """Forget the kept interpolations and path projectors (the next run builds its own)."""
+    from ppbook import metrics, sim
+
+    sim._LOCAL_PATHS.clear()
+    metrics._PROJECTORS.clear()
+
+
+def compiled_loop(path, kw):
+    """A call of the compiled loop alone (:func:`ppbook._tracking.track`) with the arguments
+    ``pp.simulate(path, **kw)`` gives it: no setup, checks or metrics."""
+    from ppbook import _tracking
+
+    args, track = [], _tracking.track
+    _tracking.track = lambda *a: args.append(a) or track(*a)
+    try:
+        pp.simulate(path, **kw)
+    finally:
+        _tracking.track = track
+    return lambda: track(*args[0])
+
+
 def ppbook_loop(path, kw):
-    """ppbook's per-tick loop alone (what the peers below measure), its tick count: no metrics."""
+    """ppbook's Python per-tick loop alone (what the replanner's runs use; what the peers below
+    measure), its tick count: no metrics."""
     from ppbook import sim
     from ppbook.config import Params
     from ppbook.controllers import make_controller
@@ -130,6 +172,7 @@ def compare(points_per_m):
     pp.simulate(path, **kw)                               # warm-up (imports, caches)
     t_pp, run = best_of(lambda: pp.simulate(path, **kw), 7)
     t_loop, ticks = best_of(lambda: ppbook_loop(path, kw), 7)
+    t_compiled, _ = best_of(compiled_loop(path, kw), 7)
     t_a, log_a = best_of(lambda: numpy_per_tick(path), 3)
     t_b, log_b = best_of(lambda: python_robotics(path), 3)
     sim_s = run.log.t.iloc[-1]
@@ -137,7 +180,9 @@ def compare(points_per_m):
           f"{sim_s:.1f} s simulated, {len(run.log)} ticks, reached_goal={run.metrics['reached_goal']}")
     print(f"ppbook simulate (loop + log + metrics):       {1000 * t_pp:7.1f} ms  "
           f"({sim_s / t_pp:,.0f}x real time)")
-    print(f"ppbook's loop alone:                          {1000 * t_loop:7.1f} ms  ({ticks} ticks)")
+    print(f"ppbook's compiled loop alone:                 {1000 * t_compiled:7.2f} ms  "
+          f"({1e6 * t_compiled / ticks:.2f} us a tick)")
+    print(f"ppbook's Python loop alone (the replanner's): {1000 * t_loop:7.1f} ms  ({ticks} ticks)")
     print(f"(a) numpy on every tick (loop only):           {1000 * t_a:7.1f} ms  "
           f"-> ppbook's loop is {t_a / t_loop:.1f}x faster ({len(log_a)} ticks)")
     print(f"(b) PythonRobotics style (loop only):          {1000 * t_b:7.1f} ms  "
@@ -171,18 +216,35 @@ def interleaved(fns, repeat):
 
 
 def fixed_cost(path, kw):
-    """The mission's fixed cost against its target, and the lidar among many obstacles."""
+    """The mission's fixed cost against its target and its baseline, and the lidar among many
+    obstacles."""
     run = pp.simulate(path, **kw)
     sim_s = run.metrics["duration"]
-    t_metrics, t_log, t_loop = interleaved([lambda: pp.simulate(path, **kw).metrics,
-                                            lambda: pp.simulate(path, **kw).log,
-                                            lambda: ppbook_loop(path, kw)], 25)
+
+    def baseline():
+        with before():
+            return pp.simulate(path, **kw).metrics
+
+    def new_path():
+        fresh()
+        return pp.simulate(path, **kw).metrics
+
+    t_base, t_metrics, t_new, t_log, t_loop, t_compiled = interleaved(
+        [baseline, lambda: pp.simulate(path, **kw).metrics, new_path,
+         lambda: pp.simulate(path, **kw).log, lambda: ppbook_loop(path, kw),
+         compiled_loop(path, kw)], 25)
     print(f"\nthe fixed cost of a run ({sim_s:.1f} s mission, {run.metrics['ticks']} ticks; CPU time):")
-    print(f"simulate + metrics (log not read):   {1000 * t_metrics:6.2f} ms = {sim_s / t_metrics:8,.0f}x "
-          f"real time; target 6 ms (10,000x): {t_metrics / 0.006:.2f}x the target")
-    print(f"  beside the loop alone:             {1000 * t_loop:6.2f} ms -> the run costs "
-          f"{t_metrics / t_loop:.2f}x its loop")
-    print(f"  beside the same run, log read:     {1000 * t_log:6.2f} ms -> reading the DataFrame "
+    print(f"baseline, the code before (Python loop): {1000 * t_base:6.2f} ms = {sim_s / t_base:8,.0f}x "
+          f"real time")
+    print(f"simulate + metrics (log not read):       {1000 * t_metrics:6.2f} ms = {sim_s / t_metrics:8,.0f}x "
+          f"real time; target 6 ms (10,000x): {t_metrics / 0.006:.2f}x the target, "
+          f"{t_base / t_metrics:.1f}x faster than the baseline")
+    print(f"  the same on a new path each run:       {1000 * t_new:6.2f} ms = {sim_s / t_new:8,.0f}x "
+          f"real time; {t_new / 0.006:.2f}x the target, {t_base / t_new:.1f}x faster than the baseline")
+    print(f"  beside the compiled loop alone:        {1000 * t_compiled:6.2f} ms -> the run costs "
+          f"{t_metrics / t_compiled:.1f}x its loop")
+    print(f"  beside the Python loop alone:          {1000 * t_loop:6.2f} ms")
+    print(f"  beside the same run, log read:         {1000 * t_log:6.2f} ms -> reading the DataFrame "
           f"adds {t_log / t_metrics - 1:+.0%}")
     fields = {n: obstacle_field(path, n) for n in (1, 20)}
     runs = {n: pp.simulate(path, obstacles=fields[n], replan=True, **kw) for n in fields}

@@ -82,13 +82,8 @@ class PathProjector:
             Step [m] of the samples along the path.
         """
         q = np.asarray(path, dtype=float)
-        key = (q.tobytes(), q.shape, float(spacing))
-        projector = _PROJECTORS.get(key)
-        if projector is None:
-            while len(_PROJECTORS) >= 16:
-                del _PROJECTORS[next(iter(_PROJECTORS))]
-            projector = _PROJECTORS[key] = cls(q.copy(), spacing)
-        return projector
+        return kept(_PROJECTORS, (q.tobytes(), q.shape, float(spacing)),
+                    lambda: cls(q.copy(), spacing))
 
     def progress(self, points, neighbours: int = 4) -> np.ndarray:
         """Arc length (m,) [m] of each point's nearest sample: the ``progress`` of :meth:`project`
@@ -141,6 +136,29 @@ class PathProjector:
 
 
 _PROJECTORS: dict = {}
+
+
+def kept(cache: dict, key, make, size: int = 16):
+    """``cache[key]``, made by ``make()`` when missing; the cache keeps its last ``size`` entries
+    (what the runs of a sweep share: their path's interpolation and projector).
+
+    Parameters
+    ----------
+    cache : dict
+        The cache (insertion order is age).
+    key : hashable
+        What the value depends on, whole.
+    make : callable
+        ``make()`` builds the value.
+    size : int
+        Entries kept.
+    """
+    value = cache.get(key)
+    if value is None:
+        while len(cache) >= size:
+            del cache[next(iter(cache))]
+        value = cache[key] = make()
+    return value
 
 
 def project_onto_path(points, path, *, spacing: float = 0.01, neighbours: int = 4) -> PathProjection:

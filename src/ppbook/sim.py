@@ -336,15 +336,13 @@ def _local_path(path, p):
     local, waypoints = _as_path(path)
     if local is None:
         from .interpolation import interpolate
+        from .metrics import kept
 
         costmap = _plan_costmap(path)
-        key = (waypoints.tobytes(), waypoints.shape, p.interpolation, id(costmap))
-        if key not in _LOCAL_PATHS:
-            while len(_LOCAL_PATHS) >= 16:
-                del _LOCAL_PATHS[next(iter(_LOCAL_PATHS))]
-            _LOCAL_PATHS[key] = (np.asarray(interpolate(waypoints, **asdict(p.interpolation),
-                                                        costmap=costmap), dtype=float), costmap)
-        local = _LOCAL_PATHS[key][0].copy()
+        local = kept(_LOCAL_PATHS, (waypoints.tobytes(), waypoints.shape, p.interpolation,
+                                    id(costmap)),
+                     lambda: (np.asarray(interpolate(waypoints, **asdict(p.interpolation),
+                                                     costmap=costmap), dtype=float), costmap))[0].copy()
     _check_path(local)
     return local, waypoints
 
