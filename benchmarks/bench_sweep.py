@@ -6,12 +6,15 @@ Run: ``python benchmarks/bench_sweep.py``.
 1. The 1,000-run sweep (issue 17 §4, target <= 2 s on 2 workers): L (25 values, 0.2-0.5 m) x
    waypoint tolerance (10, 0.05-0.14 m) x law (2) x waypoint supply (2) on the L path, settings
    that reach the goal (a looping run lasts to its time limit), with a fresh cache folder each
-   time. ``old path`` is the engine before batching, rebuilt here as the baseline: a new pool of
-   2 processes per call, one submission and one reply per run, one cache file written per
-   reply. ``new, first call`` is :func:`ppbook.sweep` starting the shared pool
-   (:func:`ppbook.sweeps.shared_pool`); ``new, pool reused`` is a second call that finds the
-   pool running; ``cached rerun`` reads all 1,000 files back. Each is the best of 2; the
-   ratios are old / new.
+   time. First what each run costs, one after another in this process (CPU time): the code
+   before the compiled loop (``bench_sim.before``: the Python loop, nothing kept between runs)
+   against now. ``old path`` is the engine before batching, rebuilt here as the baseline and run
+   with that code before: a new pool of 2 processes per call (forked, so it inherits it), one
+   submission and one reply per run, one cache file written per reply. ``new, first call`` is
+   :func:`ppbook.sweep` starting the shared pool (:func:`ppbook.sweeps.shared_pool`); ``new, pool
+   reused`` is a second call that finds the pool running; ``cached rerun`` reads all 1,000 files
+   back. Each is the best of 2; the ratios are old / new. On a loaded machine the wall times
+   count the other processes too: the per-run CPU times are the load-free figures.
 2. The 200-run grid of 60 s missions (a serpentine, no map): wall time and runs per second for
    1 and 2 workers, and the scaling ratio.
 """
@@ -31,6 +34,7 @@ import ppbook as pp
 from ppbook import sweeps
 
 from _timing import best_of
+from bench_sim import before
 
 GRID_1000 = {       # settings that reach the goal (a looping run lasts to its time limit)
     "lookahead": [round(float(x), 3) for x in np.linspace(0.2, 0.5, 25)],
@@ -89,10 +93,33 @@ def timed(fn):
     return time.perf_counter() - t0, out
 
 
+def per_run_cost(grid, scenario, every=5):
+    """CPU time [s] of one run of ``grid`` on ``scenario`` (every ``every``-th combination, one
+    after another in this process): with the code before the compiled loop, and now."""
+    import itertools
+
+    combos = [dict(zip(grid, v)) for v in itertools.product(*grid.values())][::every]
+
+    def runs():
+        t0 = time.process_time()
+        for p in combos:
+            sweeps.run_one(scenario, p)
+        return (time.process_time() - t0) / len(combos)
+
+    runs()
+    with before():
+        old = min(runs() for _ in range(2))
+    return old, min(runs() for _ in range(2))
+
+
 def thousand_runs():
     scenario = pp.get_scenario("l_path")
     runs = math.prod(len(v) for v in GRID_1000.values())
     print(f"{runs}-run sweep on the L path, 2 workers ({os.cpu_count()} cores visible)")
+    old_run, new_run = per_run_cost(GRID_1000, scenario)
+    print(f"  one run, one after another (CPU): {1000 * old_run:5.2f} ms before, "
+          f"{1000 * new_run:5.2f} ms now ({old_run / new_run:.1f}x); 1,000 runs over 2 workers: "
+          f"{runs * new_run / 2:.2f} s of each worker's time (was {runs * old_run / 2:.2f} s)")
 
     def fresh(fn):
         def call():
@@ -100,7 +127,8 @@ def thousand_runs():
                 return fn(cache)
         return call
 
-    old, _ = best_of(fresh(lambda c: old_sweep(GRID_1000, scenario, c)), repeat=2)
+    with before():
+        old, _ = best_of(fresh(lambda c: old_sweep(GRID_1000, scenario, c)), repeat=2)
     sweeps._shutdown_pool()
     first, _ = timed(fresh(lambda c: pp.sweep(GRID_1000, scenario, executor=sweeps.shared_pool(2),
                                               cache_dir=c, progress=False)))

@@ -400,3 +400,22 @@ def test_culled_collision_checks_equal_testing_every_obstacle(model):
             assert world.collides(x, y, yaw, t) == want
             hits += want
     assert 100 < hits < 0.5 * 64 * len(xs)
+
+
+def test_notebook_06s_speed_sweep_stops_stalled_runs_and_no_row_passes_or_fails_otherwise():
+    from ppbook.lessons import n06_lookahead_and_tolerance_studies as n06
+
+    (grid, scenarios), = n06.grids()["speed"]
+    assert grid["stagnation_stop"] == [n06.SPEED_STALL_STOP]
+    kw = dict(executor=pp.sweeps.InlineExecutor(), progress=False)
+    early = pp.sweep(grid, list(scenarios), **kw)
+    full = pp.sweep({k: v for k, v in grid.items() if k != "stagnation_stop"}, list(scenarios), **kw)
+    assert (early["stop_reason"] == "stagnated").sum() >= 10
+    assert early["ticks"].sum() < 0.5 * full["ticks"].sum()
+    pd.testing.assert_series_equal(n06.failed(early), n06.failed(full))
+    by = ("law", "scenario", "speed_normal")
+    pd.testing.assert_series_equal(n06.min_loop_free_tolerance(early, by=by),
+                                   n06.min_loop_free_tolerance(full, by=by))
+    same = early["stop_reason"] != "stagnated"          # the runs it did not stop are unchanged
+    cols = [c for c in full.columns if c != "error"]
+    pd.testing.assert_frame_equal(early.loc[same, cols], full.loc[same, cols])

@@ -27,6 +27,7 @@ import numpy as np
 from . import Claim, at_least, at_most, findings_table, is_true, l_path, not_testable
 from .n05_pure_pursuit_derivation import end_of_path_table  # the seed's 5.9, written once
 from ..errors import require
+from ..motion_metrics import STAGNATION_S
 from ..robot import RobotParams
 from ..sweeps import cached_study
 
@@ -60,6 +61,10 @@ PPM_GRID = (1, 2, 5, 10, 20, 50, 100, 200)
 LP_L = 0.2
 SPEED_GRID = (0.05, 0.1, 0.22)
 SPEED_TOL_GRID = (0.002, 0.005, 0.01, 0.02, 0.05)
+#: the speed sweep ends a run once it has stalled this long [s] (stop reason "stagnated"): the
+#: stall that makes a run fail (``stagnated``), so no row changes from pass to fail or back,
+#: while the runs that would drive on to their time limit (most of its ticks) end early
+SPEED_STALL_STOP = STAGNATION_S
 #: the adaptive L's grid (l_max [m] × curvature gain [-]; l_min 0.1 m), tolerance from TOL_GRID
 ADAPTIVE_GRID = {"lookahead": (0.35, 0.5, 0.7), "curvature_gain": (2.0, 4.0)}
 #: worker processes of the study pool
@@ -225,7 +230,7 @@ def grids() -> dict:
     ``lt``: L × tolerance on the three paths, the seed law on the ideal and the lagged robot
     and the textbook law on the ideal one (all with the seed's supply); ``lp``: points per
     metre at the fixed L :data:`LP_L`, both laws and both supplies; ``speed``: speed ×
-    tolerance, both laws; ``method``: spline against polyline interpolation; ``adaptive``: the
+    tolerance, both laws, runs ended once stalled :data:`SPEED_STALL_STOP`; ``method``: spline against polyline interpolation; ``adaptive``: the
     curvature-adaptive L on the training paths; ``held_out``: the fixed and adaptive settings
     on the paths the tuner never sees (:func:`held_out_scenarios`).
 
@@ -245,7 +250,8 @@ def grids() -> dict:
         "lp": [({"lookahead": [LP_L], "points_per_m": list(PPM_GRID), "waypoint_tolerance": [0.05],
                  "law": both, "target": ["seed", "continuous"]}, PATHS)],
         "speed": [({"speed_normal": list(SPEED_GRID), "waypoint_tolerance": list(SPEED_TOL_GRID),
-                    "lookahead": [0.2], "law": both, "target": seed},
+                    "lookahead": [0.2], "law": both, "target": seed,
+                    "stagnation_stop": [SPEED_STALL_STOP]},
                    ("l_path", "simple", "curvy"))],
         "method": [({"method": ["seed", "linear"], "lookahead": [0.2, 0.35], "law": both,
                      "target": ["seed", "continuous"]}, ("seed_query", "demanding", "simple"))],
