@@ -462,6 +462,13 @@ def curvature_lookahead(path, l_max=0.5, l_min=0.1, gain=1.0):
 # --------------------------------------------------------------------------- waypoint supply
 
 
+def _xy_lists(points):
+    """The x and y coordinates [m] of points (k, 2) as two lists of Python floats (what the
+    per-tick code indexes)."""
+    p = np.asarray(points, dtype=float).reshape(-1, 2)
+    return p[:, 0].tolist(), p[:, 1].tolist()
+
+
 class _Target:
     """Common state of the waypoint-supply strategies: path as lists, active span, current target.
 
@@ -473,8 +480,7 @@ class _Target:
     __slots__ = ("px", "py", "first", "last", "index", "tx", "ty", "at_end")
 
     def __init__(self, path):
-        self.px = [float(p[0]) for p in path]
-        self.py = [float(p[1]) for p in path]
+        self.px, self.py = _xy_lists(path)
         self.first, self.last = 0, len(self.px) - 1
         self.index = 0
         self.tx, self.ty = self.px[0], self.py[0]
@@ -909,8 +915,7 @@ class GoToGoal:
     """
 
     def __init__(self, path, pid: GoToGoalParams, robot):
-        self.px = [float(p[0]) for p in path]
-        self.py = [float(p[1]) for p in path]
+        self.px, self.py = _xy_lists(path)
         self.goals = _pose_goals(self.px, self.py, 0, len(self.px) - 1, pid.goal_heading)
         require(self.goals, "the path has no goal distinct from its start; give at least two "
                             "different points")
