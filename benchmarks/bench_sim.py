@@ -2,9 +2,11 @@
 
 Run: ``python benchmarks/bench_sim.py``. Prints the best-of-N wall time of
 
-* ppbook: ``pp.simulate`` (scalar-math loop, incremental target search, the log recorded as plain
-  values and turned into a DataFrame only when read, vectorised metrics on arrays), textbook pure
-  pursuit with the continuous lookahead;
+* ppbook: ``pp.simulate`` (the loop compiled for a run without the lidar, incremental target
+  search, the log recorded as one array and turned into a DataFrame only when read, vectorised
+  metrics on arrays), textbook pure pursuit with the continuous lookahead; beside it the compiled
+  loop alone and the Python loop alone (the replanner's runs use it; the peers are compared with
+  it, the same kind of code);
 * (a) the same algorithm written as a plain per-tick loop that calls numpy on every tick
   (numpy distances over a window, ``geometry.world_to_robot``, ``np.clip``, preallocated arrays);
 * (b) PythonRobotics-style code (a ``State`` class, the nearest index searched over the whole

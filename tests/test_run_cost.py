@@ -127,6 +127,33 @@ def test_one_projection_matches_brute_force_distances_and_samples(missions):
             assert np.array_equal(pr.progress(xy), proj.progress), name
 
 
+def _numpy_distances(projector, xy, k=4):
+    """The exact candidate-segment distances as numpy computed them before the compiled kernel."""
+    q = projector.path
+    _, idx = projector.tree.query(xy, k=k)
+    a, b = q[:-1], q[1:]
+    ax, ay = a[:, 0], a[:, 1]
+    abx, aby = b[:, 0] - ax, b[:, 1] - ay
+    ab2 = abx * abx + aby * aby
+    cand = projector.segment[idx]
+    cand = np.concatenate([cand - 1, cand, cand + 1], axis=1).clip(0, len(a) - 1)
+    apx, apy = xy[:, :1] - ax[cand], xy[:, 1:] - ay[cand]
+    bx, by, l2 = abx[cand], aby[cand], ab2[cand]
+    t = np.clip((apx * bx + apy * by) / np.where(l2 > 0, l2, 1.0), 0.0, 1.0)
+    return np.hypot(apx - t * bx, apy - t * by).min(axis=1)
+
+
+def test_the_compiled_projection_equals_the_numpy_one_bit_for_bit(missions):
+    rng = np.random.default_rng(2)
+    for name, run in missions.items():
+        xy = run.log[["x", "y"]].to_numpy()
+        for path in (run.path, *run.appended):
+            pr = PathProjector(path)
+            assert np.array_equal(pr.project(xy).distance, _numpy_distances(pr, xy)), name
+            far = xy + rng.normal(0, 0.3, xy.shape)              # off the path as well
+            assert np.array_equal(pr.project(far).distance, _numpy_distances(pr, far)), name
+
+
 def test_metrics_equal_a_straightforward_reference(missions):
     for name, run in missions.items():
         m, log = run.metrics, run.log

@@ -1,6 +1,10 @@
 """The numba kernel behind :func:`ppbook.simulate` for a run without the lidar: the whole 20 Hz
 loop of a target-based controller (pure pursuit, lateral PID, Regulated Pure Pursuit) compiled.
 
+:func:`segment_distances` is the metrics' exact distance from each logged position to the
+path's candidate segments (:meth:`ppbook.metrics.PathProjector.project`), the numpy arithmetic
+of old, per point.
+
 Private module: import it only inside functions (it imports numba). :func:`track` does, per tick,
 what :func:`ppbook.sim._loop` does with :class:`ppbook.controllers.PurePursuit`,
 :class:`~ppbook.controllers.LateralPID` or :class:`~ppbook.controllers.RegulatedPurePursuit` and
@@ -319,3 +323,30 @@ def track(px, py, cum, schedule, kinds, prm, noise, start, out):
             ox, oy, oyaw = nx, ny, nyaw
         x, y, yaw = nx, ny, nyaw
     return rows, stopped
+
+
+@njit(cache=True)
+def segment_distances(p, q, segment, idx):
+    """Distance (m,) [m] from each point ``p`` (m, 2) to the polyline ``q`` (n >= 2, 2) over its
+    candidate segments: those of the samples ``idx`` (m, k) (``segment``: each sample's segment)
+    and their neighbours, clipped to the polyline; the arithmetic and its order of numpy's
+    ``PathProjector.project`` before (libm's hypot, as ``np.hypot``)."""
+    m, k = idx.shape
+    last = len(q) - 2
+    out = np.empty(m)
+    for i in range(m):
+        best = math.inf
+        for j in range(k):
+            for o in (-1, 0, 1):
+                s = min(max(segment[idx[i, j]] + o, 0), last)
+                ax, ay = q[s, 0], q[s, 1]
+                bx, by = q[s + 1, 0] - ax, q[s + 1, 1] - ay
+                l2 = bx * bx + by * by
+                apx, apy = p[i, 0] - ax, p[i, 1] - ay
+                t = (apx * bx + apy * by) / (l2 if l2 > 0 else 1.0)
+                t = min(max(t, 0.0), 1.0)
+                d = math.hypot(apx - t * bx, apy - t * by)
+                if d < best:
+                    best = d
+        out[i] = best
+    return out

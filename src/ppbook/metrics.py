@@ -102,7 +102,8 @@ class PathProjector:
         return self.arc[idx.reshape(len(p), k)[:, 0]]
 
     def project(self, points, neighbours: int = 4) -> PathProjection:
-        """``points`` (m, 2) projected: see :func:`project_onto_path`.
+        """``points`` (m, 2) projected: see :func:`project_onto_path` (the exact distances to
+        the candidate segments compiled: :func:`ppbook._tracking.segment_distances`).
 
         Parameters
         ----------
@@ -122,17 +123,14 @@ class PathProjector:
         offset = np.where(side == 0, 1.0, side) * dnear
         if len(q) == 1:
             return PathProjection(np.hypot(*(p - q[0]).T), self.arc[near], offset)
-        a, b = q[:-1], q[1:]
-        ax, ay = a[:, 0], a[:, 1]
-        abx, aby = b[:, 0] - ax, b[:, 1] - ay
-        ab2 = abx * abx + aby * aby
-        cand = self.segment[idx]
-        cand = np.concatenate([cand - 1, cand, cand + 1], axis=1).clip(0, len(a) - 1)  # (m, 3k)
-        apx, apy = p[:, :1] - ax[cand], p[:, 1:] - ay[cand]
-        bx, by, l2 = abx[cand], aby[cand], ab2[cand]
-        t = np.clip((apx * bx + apy * by) / np.where(l2 > 0, l2, 1.0), 0.0, 1.0)
-        d = np.hypot(apx - t * bx, apy - t * by)
-        return PathProjection(d.min(axis=1), self.arc[near], offset)
+        from . import _tracking
+        from .kernels import note_if_compiling
+
+        note_if_compiling(_tracking.segment_distances)
+        distance = _tracking.segment_distances(np.ascontiguousarray(p), np.ascontiguousarray(q),
+                                               self.segment.astype(np.int64),
+                                               np.ascontiguousarray(idx, dtype=np.int64))
+        return PathProjection(distance, self.arc[near], offset)
 
 
 _PROJECTORS: dict = {}

@@ -8,8 +8,10 @@ the metrics of :mod:`ppbook.metrics`, and plots.
 
 The loop is scalar ``math`` on Python floats; it records the log as one flat list of values,
 the metrics read the columns they need as numpy arrays, and the DataFrame ``Run.log`` is built
-only when it is first read (a sweep never builds one), so a 60 s mission costs a few
-milliseconds.
+only when it is first read (a sweep never builds one). A run without the lidar (no replanner)
+with a built-in tracker (pure pursuit, lateral PID, Regulated PP) runs the same loop compiled
+(:mod:`ppbook._tracking`, equal bit for bit), then the world's checks and the early stop on the
+recorded poses, so a 60 s mission costs a few milliseconds.
 
 >>> import ppbook as pp
 >>> run = pp.simulate([[0, 0], [2, 0], [2, 2]], target="continuous", law="textbook")
