@@ -13,6 +13,7 @@ ARCHITECTURE.md).
 from __future__ import annotations
 
 import difflib
+import functools
 import os
 from dataclasses import asdict, dataclass, field, fields, replace
 from pathlib import Path
@@ -90,8 +91,21 @@ SEED_NAMES = {
 
 
 
+@functools.lru_cache(maxsize=None)
+def _switches(cls) -> tuple:
+    """The names of a parameter group's bool fields (its switches), found once."""
+    return tuple(f.name for f in fields(cls) if isinstance(f.default, bool))
+
+
+@functools.lru_cache(maxsize=None)
+def _defaults(cls):
+    """The default parameters, built once (frozen, so every run may share them)."""
+    return cls()
+
+
+@functools.lru_cache(maxsize=1)
 def _field_index() -> dict[str, str]:
-    """ppbook field name -> its group (each name is unique across groups)."""
+    """ppbook field name -> its group (each name is unique across groups), built once."""
     index = {}
     for group, cls in GROUPS.items():
         for f in fields(cls):
@@ -165,9 +179,8 @@ class Params:
             require(isinstance(value, cls), f"Params.{group} must be a {cls.__name__}, got "
                                             f"{type(value).__name__}; build Params with "
                                             f"Params.build(name=value, ...)")
-            for f in fields(cls):      # a switch is a bool in every group (text "no" is not False)
-                if isinstance(f.default, bool):
-                    require_bool(value, f.name)
+            for name in _switches(cls):   # a switch is a bool in every group (text "no" is not False)
+                require_bool(value, name)
         require(isinstance(self.controller, str) and self.controller in CONTROLLERS,
                 f"controller must be one of {CONTROLLERS}, got {self.controller!r}")
         require_bool(self, "replan")
@@ -180,7 +193,7 @@ class Params:
         :class:`~ppbook.errors.ParameterError` listing close matches.
         """
         if base is None:
-            params = cls()
+            params = _defaults(cls)
         elif isinstance(base, Params):
             params = base
         else:
