@@ -112,6 +112,24 @@ def per_run_cost(grid, scenario, every=5):
     return old, min(runs() for _ in range(2))
 
 
+def process_cpu(pid) -> float:
+    """CPU time [s] (user + system) a process has used so far (Linux ``/proc``; nan elsewhere)."""
+    try:
+        fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    except OSError:
+        return math.nan
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def cpu_split(fn, pool):
+    """Run ``fn()``; (CPU time [s] of this process, of each of ``pool``'s workers) it took."""
+    pids = list(pool._processes)
+    before_workers, before_self = [process_cpu(p) for p in pids], time.process_time()
+    fn()
+    return (time.process_time() - before_self,
+            [process_cpu(p) - b for p, b in zip(pids, before_workers)])
+
+
 def thousand_runs():
     scenario = pp.get_scenario("l_path")
     runs = math.prod(len(v) for v in GRID_1000.values())
@@ -135,6 +153,9 @@ def thousand_runs():
     reused, df = best_of(fresh(lambda c: pp.sweep(GRID_1000, scenario,
                                                   executor=sweeps.shared_pool(2), cache_dir=c,
                                                   progress=False)), repeat=2)
+    parent, workers = cpu_split(fresh(lambda c: pp.sweep(
+        GRID_1000, scenario, executor=sweeps.shared_pool(2), cache_dir=c, progress=False)),
+        sweeps.shared_pool(2))
     with tempfile.TemporaryDirectory() as cache:
         pp.sweep(GRID_1000, scenario, executor=sweeps.shared_pool(2), cache_dir=cache,
                  progress=False)
@@ -149,6 +170,10 @@ def thousand_runs():
           f"{old / again:4.0f}x faster")
     print(f"  target <= 2 s on 2 workers (pool reused): {reused <= 2.0} "
           f"(wall time on this machine's load)")
+    idle = max(max(workers), (parent + sum(workers)) / 2)
+    print(f"  its CPU time: this process {parent:.2f} s (tasks, cache files, table), workers "
+          + ", ".join(f"{w:.2f} s" for w in workers)
+          + f" -> at least {idle:.2f} s of wall time on 2 idle cores (target 2 s)")
 
 
 def sixty_second_missions():
