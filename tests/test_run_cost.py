@@ -311,6 +311,8 @@ def test_runs_the_compiled_loop_does_not_take_use_the_python_loop(monkeypatch):
     assert pp.simulate(L_PATH, controller=lambda obs: (0.1, 0.0), time_limit=1.0)
     run = pp.simulate([[0, 0], [4, 0]], obstacles=[pp.Box((2.0, 0.6), (0.3, 0.3))], replan=True)
     assert run.metrics["reached_goal"]
+    monkeypatch.setattr(sim, "COMPILED_TICKS", 100)        # a time limit too long to allocate
+    assert pp.simulate(L_PATH).metrics["reached_goal"]
 
 
 def test_the_compiled_hypot_is_pythons():

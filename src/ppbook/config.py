@@ -97,12 +97,6 @@ def _switches(cls) -> tuple:
     return tuple(f.name for f in fields(cls) if isinstance(f.default, bool))
 
 
-@functools.lru_cache(maxsize=None)
-def _defaults(cls):
-    """The default parameters, built once (frozen, so every run may share them)."""
-    return cls()
-
-
 @functools.lru_cache(maxsize=1)
 def _field_index() -> dict[str, str]:
     """ppbook field name -> its group (each name is unique across groups), built once."""
@@ -193,7 +187,7 @@ class Params:
         :class:`~ppbook.errors.ParameterError` listing close matches.
         """
         if base is None:
-            params = _defaults(cls)
+            params = cls()
         elif isinstance(base, Params):
             params = base
         else:

@@ -499,7 +499,8 @@ def simulate(path, *, start_pose=None, controller=None, gridmap=None, obstacles=
         sensing = Sensing(lidar, planner, monitor)
     speeds = (speed, min(speed, p.pure_pursuit.speed_replan))
     stall = _StallWatch(local, p.sim.stagnation_stop, dt) if p.sim.stagnation_stop > 0 else None
-    if sensing is None and _compiled_kinds(ctrl) is not None:
+    if (sensing is None and _compiled_kinds(ctrl) is not None
+            and _drive(robot, dt, time_limit)[0] <= COMPILED_TICKS):
         log, reason, projection = _tracked(ctrl, start, robot, dt, time_limit, world, speed,
                                            p.pure_pursuit.release_passed_target, stall, local)
         scans, chunks = None, []
@@ -595,6 +596,11 @@ class _StallWatch:
             if self.advance(t[self.seen:k + 1], progress[self.seen:k + 1]):
                 return k
         return None
+
+
+#: the most ticks the compiled loop records (its log is allocated whole: 42 MB); a longer time
+#: limit runs the Python loop
+COMPILED_TICKS = 250_000
 
 
 def _drive(robot, dt, time_limit):
