@@ -69,6 +69,22 @@ class PathProjector:
         self.samples, self.segment, self.arc, self.tangent = _samples(self.path, spacing)
         self.tree = cKDTree(self.samples)
 
+    @classmethod
+    def of(cls, path, spacing: float = 0.01) -> PathProjector:
+        """The projector of ``path`` (n, 2) [m], built once for the last 16 paths asked for
+        (by content: the runs of a sweep share their path's).
+
+        Parameters
+        ----------
+        path : array_like (n, 2)
+            The polyline [m].
+        spacing : float
+            Step [m] of the samples along the path.
+        """
+        q = np.asarray(path, dtype=float)
+        return kept(_PROJECTORS, (q.tobytes(), q.shape, float(spacing)),
+                    lambda: cls(q.copy(), spacing))
+
     def progress(self, points, neighbours: int = 4) -> np.ndarray:
         """Arc length (m,) [m] of each point's nearest sample: the ``progress`` of :meth:`project`
         (the same query, so a tie between two samples is broken the same way).
@@ -86,7 +102,8 @@ class PathProjector:
         return self.arc[idx.reshape(len(p), k)[:, 0]]
 
     def project(self, points, neighbours: int = 4) -> PathProjection:
-        """``points`` (m, 2) projected: see :func:`project_onto_path`.
+        """``points`` (m, 2) projected: see :func:`project_onto_path` (the exact distances to
+        the candidate segments compiled: :func:`ppbook._tracking.segment_distances`).
 
         Parameters
         ----------
@@ -106,17 +123,40 @@ class PathProjector:
         offset = np.where(side == 0, 1.0, side) * dnear
         if len(q) == 1:
             return PathProjection(np.hypot(*(p - q[0]).T), self.arc[near], offset)
-        a, b = q[:-1], q[1:]
-        ax, ay = a[:, 0], a[:, 1]
-        abx, aby = b[:, 0] - ax, b[:, 1] - ay
-        ab2 = abx * abx + aby * aby
-        cand = self.segment[idx]
-        cand = np.concatenate([cand - 1, cand, cand + 1], axis=1).clip(0, len(a) - 1)  # (m, 3k)
-        apx, apy = p[:, :1] - ax[cand], p[:, 1:] - ay[cand]
-        bx, by, l2 = abx[cand], aby[cand], ab2[cand]
-        t = np.clip((apx * bx + apy * by) / np.where(l2 > 0, l2, 1.0), 0.0, 1.0)
-        d = np.hypot(apx - t * bx, apy - t * by)
-        return PathProjection(d.min(axis=1), self.arc[near], offset)
+        from . import _tracking
+        from .kernels import note_if_compiling
+
+        note_if_compiling(_tracking.segment_distances)
+        distance = _tracking.segment_distances(np.ascontiguousarray(p), np.ascontiguousarray(q),
+                                               self.segment.astype(np.int64),
+                                               np.ascontiguousarray(idx, dtype=np.int64))
+        return PathProjection(distance, self.arc[near], offset)
+
+
+_PROJECTORS: dict = {}
+
+
+def kept(cache: dict, key, make, size: int = 16):
+    """``cache[key]``, made by ``make()`` when missing; the cache keeps its last ``size`` entries
+    (what the runs of a sweep share: their path's interpolation and projector).
+
+    Parameters
+    ----------
+    cache : dict
+        The cache (insertion order is age).
+    key : hashable
+        What the value depends on, whole.
+    make : callable
+        ``make()`` builds the value.
+    size : int
+        Entries kept.
+    """
+    value = cache.get(key)
+    if value is None:
+        while len(cache) >= size:
+            del cache[next(iter(cache))]
+        value = cache[key] = make()
+    return value
 
 
 def project_onto_path(points, path, *, spacing: float = 0.01, neighbours: int = 4) -> PathProjection:
@@ -148,7 +188,7 @@ def project_onto_path(points, path, *, spacing: float = 0.01, neighbours: int = 
     >>> float(r.distance[0]), float(r.progress[0]), float(r.offset[0])
     (0.3, 0.5, 0.3)
     """
-    return PathProjector(path, spacing).project(points, neighbours)
+    return PathProjector.of(path, spacing).project(points, neighbours)
 
 
 def cross_track(points, path, *, spacing: float = 0.01) -> np.ndarray:
@@ -185,7 +225,8 @@ def sign_reversals(w, threshold: float = W_ZERO) -> int:
     return int(np.count_nonzero(s[1:] != s[:-1]))
 
 
-def run_metrics(log, path, stop_reason, *, dt, world=None, segments=None, events=None) -> dict:
+def run_metrics(log, path, stop_reason, *, dt, world=None, segments=None, events=None,
+                projection=None) -> dict:
     """The metrics dict of a run (keys below), all from the log's columns in one vectorised pass.
 
     Parameters
@@ -206,6 +247,9 @@ def run_metrics(log, path, stop_reason, *, dt, world=None, segments=None, events
         cross-track errors are measured to the nearest of them. Default: ``[path]``.
     events : pandas.DataFrame or mapping, optional
         The replanner's events, with an ``event`` column (counts of diversions and rejoins).
+    projection : PathProjection, optional
+        The log's (x, y) already projected onto ``path`` (:meth:`PathProjector.project`);
+        computed here when None.
 
     Keys: reached_goal (bool), collided (bool), stop_reason, time_to_goal [s] (nan unless the
     goal was reached), rms_cross_track and max_cross_track [m] (true pose against the commanded
@@ -218,7 +262,8 @@ def run_metrics(log, path, stop_reason, *, dt, world=None, segments=None, events
     once (:func:`project_onto_path`) for the cross-track errors and the motion metrics.
     """
     xy = np.column_stack([np.asarray(log["x"], dtype=float), np.asarray(log["y"], dtype=float)])
-    projection = project_onto_path(xy, path)
+    if projection is None:
+        projection = project_onto_path(xy, path)
     ct_original = projection.distance
     ct = ct_original
     for seg in (segments or [])[1:]:
