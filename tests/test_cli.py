@@ -327,19 +327,19 @@ def test_to_rosbag_under_a_file_is_a_ppbook_error(tmp_path):
 
 def test_warmup_fills_a_cold_cache_and_the_note_shows_only_then(tmp_path):
     """``ppbook warmup`` on an empty numba cache: the compile note once, every stage timed; a new
-    process then finds the planner kernels cached (no note, nothing to compile)."""
+    process then finds the planner and tracking kernels cached (no note, nothing to compile)."""
     env = {**__import__("os").environ, "NUMBA_CACHE_DIR": str(tmp_path / "numba")}
     done = subprocess.run([sys.executable, "-m", "ppbook", "warmup"], capture_output=True, text=True,
                           timeout=900, env=env)
     assert done.returncode == 0, done.stderr
     assert done.stderr.count("numba is compiling") == 1, done.stderr
-    for stage in ("planner", "visibility_graph", "lidar", "simulation"):
+    for stage in ("planner", "visibility_graph", "lidar", "simulation", "tracking"):
         assert stage in done.stdout
     assert "compiled and cached" in done.stdout
     check = ("import numpy as np, ppbook as pp\n"
-             "from ppbook import _search\n"
+             "from ppbook import _search, _tracking\n"
              "from ppbook.kernels import cache_is_cold\n"
-             "print(sum(cache_is_cold(d) for d in (_search.search, _search.clearance, _search.segments_visible)))\n"
+             "print(sum(cache_is_cold(d) for d in (_search.search, _search.clearance, _search.segments_visible, _tracking.track)))\n"
              "pp.plan_grid(np.zeros((3, 3), bool), (0, 0), (3, 3))\n")
     again = subprocess.run([sys.executable, "-c", check], capture_output=True, text=True, timeout=300, env=env)
     assert again.returncode == 0, again.stderr

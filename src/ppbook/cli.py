@@ -36,7 +36,7 @@ commands:
   experiment   one of ppbook's named missions (ppbook experiment --list)
   sweep        a parameter grid over named missions, one CSV row per run
   exercises    the graded exercises; --release DIR writes the student notebooks
-  warmup       compile the numba kernels (planner, lidar) once, ahead of a class
+  warmup       compile the numba kernels (planner, lidar, loop) once, ahead of a class
 
 examples:
   ppbook run --map default --start 0,0 --goal 1,3 --out results/query
