@@ -8,10 +8,10 @@ False
 
 Each notebook 01-08 has at least one exercise (:func:`list_exercises` names them all); the
 exercises of notebook NN live in the module of the same stem as its lesson
-(``exercises.n03_avoidance_geometry``). :func:`check` runs the student's function on the seed's
-own cases and on generated inputs (hypothesis, a fixed seed), names the typical mistake when the
-answers differ (a sign error, degrees for radians, an off-by-one, ...) and shows the first failing
-input; a function that raises is reported, not a crash; one that still raises
+(``exercises.n03_avoidance_geometry``). :func:`check` runs the student's function on fixed
+cases (the seed's values where it gives any) and on generated inputs (hypothesis, a fixed seed),
+names the typical mistake when the answers differ (a sign error, degrees for radians, an
+off-by-one, ...) and shows the clearest failing input; a function that raises is reported, not a crash; one that still raises
 ``NotImplementedError`` is "not done yet". :func:`solution` gives the reference's source.
 The notebooks follow nbgrader's conventions (``### BEGIN SOLUTION`` / ``### END SOLUTION``).
 """
@@ -120,7 +120,7 @@ def notebook_cells(name: str) -> tuple[str, str, str]:
     markdown = (f"### Your turn: `{name}`\n\n{exercise.task}\n\n"
                 f"Write the body between the markers (a student copy, `ppbook exercises --release "
                 f"DIR`, has `raise NotImplementedError` there), run the cell, then the check below: "
-                f"it names the first input your function gets wrong and the likely mistake.")
+                f"it shows an input your function gets wrong and names the likely mistake.")
     return markdown, code, f"exercises.check({name!r}, {exercise.reference.__name__})"
 
 

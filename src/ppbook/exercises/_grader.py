@@ -1,11 +1,13 @@
 """The grading engine behind :func:`ppbook.exercises.check`.
 
-An :class:`Exercise` holds the reference function, the seed's own cases, a hypothesis strategy of
-further inputs (fixed seed: the same examples every run) and the typical :class:`Mistake` s, each
-a model of the wrong answer with its hint. :func:`grade` runs the student's function on the seed's
-cases, then on the generated ones (hypothesis shrinks a failure to a small input), and, when the
-answers differ, names the mistake whose model reproduces the student's answers, or a generic one
-(a constant, a sign error, a constant factor such as degrees for radians or a 10 % error).
+An :class:`Exercise` holds the reference function, fixed cases (the seed's values where it gives
+any), a hypothesis strategy of further inputs (fixed seed: the same examples every run) and the
+typical :class:`Mistake` s, each a model of the wrong answer with its hint. :func:`grade` runs the
+student's function on the fixed cases, then on the generated ones (hypothesis shrinks a failure to
+a small input), and, when the answers differ, names the mistake whose model reproduces the
+student's answers, or a generic one (a constant, a sign error, a constant factor such as degrees
+for radians or a 10 % error); a case barely off is shown after the clear ones, each input
+by its names.
 """
 
 from __future__ import annotations
@@ -18,10 +20,12 @@ from typing import Any, Callable
 
 import numpy as np
 
-#: how many generated examples a check tries (after the seed's own cases)
+#: how many generated examples a check tries (after the fixed cases)
 EXAMPLES = 150
 #: how many inputs the diagnosis compares a mistake's model on
 DIAGNOSIS_INPUTS = 60
+#: a failure whose answer is off by less than this (relative) is shown after the clearer ones
+CLEAR = 1e-3
 
 
 @dataclass(frozen=True)
@@ -79,7 +83,7 @@ class Exercise:
     reference : callable
         The reference solution.
     cases : tuple of tuple
-        The seed's own cases (argument tuples), checked first.
+        Fixed cases (argument tuples; the seed's values where it gives any), checked first.
     strategy : callable
         Returns a hypothesis strategy of argument tuples (called lazily).
     mistakes : tuple of Mistake
@@ -142,6 +146,30 @@ class Failure:
     expected: Any
     got: Any
     error: str = ""
+    names: tuple = ()
+
+    @property
+    def inputs(self) -> str:
+        """The input as the feedback shows it: ``name=value`` for each argument."""
+        if len(self.names) != len(self.args):
+            return _short(self.args)
+        return ", ".join(f"{n}={_short(a)}" for n, a in zip(self.names, self.args))
+
+    @property
+    def gap(self) -> float:
+        """How far the answer is from the expected one (largest relative difference; inf when
+        it raised, has another shape or is not a number): a failure barely off is shown last."""
+        if self.error:
+            return math.inf
+        try:
+            e, g = np.asarray(self.expected, dtype=float), np.asarray(self.got, dtype=float)
+        except (TypeError, ValueError):
+            return math.inf
+        if e.shape != g.shape:
+            return math.inf
+        with np.errstate(invalid="ignore"):
+            rel = np.abs(e - g) / np.maximum(np.abs(e), 1e-9)
+        return float(np.nanmax(rel, initial=0.0)) if rel.size else 0.0
 
 
 @dataclass
@@ -181,7 +209,7 @@ class CheckResult:
         rows = ""
         if self.failures:
             cells = "".join(
-                f"<tr><td>{html.escape(_short(f.args))}</td><td>{html.escape(_short(f.expected))}"
+                f"<tr><td>{html.escape(f.inputs)}</td><td>{html.escape(_short(f.expected))}"
                 f"</td><td>{html.escape(f.error or _short(f.got))}</td></tr>"
                 for f in self.failures[:3])
             rows = ("<table><thead><tr><th>input</th><th>expected</th><th>received</th></tr>"
@@ -201,10 +229,24 @@ class CheckResult:
         return f"{self.name}: {self.status}\n{self.feedback}"
 
 
-def _short(value, width: int = 90) -> str:
-    text = repr(tuple(value) if isinstance(value, tuple) else value)
+def _short(value, width: int = 120) -> str:
+    """``value`` as the feedback shows it: numbers to 6 significant digits, a long sequence of
+    numbers as its first and last five with its length (booleans in full: they are the input)."""
     if isinstance(value, np.ndarray):
-        text = np.array2string(value, precision=4, threshold=12)
+        value = value.tolist()
+    if isinstance(value, np.generic):
+        value = value.item()
+    if isinstance(value, float):
+        return f"{value:.6g}"
+    if isinstance(value, (list, tuple)):
+        items = [_short(v, width) for v in value]
+        if len(items) > 12 and not all(isinstance(v, (bool, np.bool_)) for v in value):
+            items = [*items[:5], "…", *items[-5:]]
+        open_, close_ = ("(", ")") if isinstance(value, tuple) else ("[", "]")
+        text = open_ + ", ".join(items) + ("," if isinstance(value, tuple) and len(value) == 1
+                                           else "") + close_
+        return text + (f" ({len(value)} values)" if len(value) > 12 else "")
+    text = repr(value)
     return text if len(text) <= width else text[:width - 3] + "..."
 
 
@@ -317,6 +359,7 @@ def grade(exercise: Exercise, fn, *, figure: Callable | None = None) -> CheckRes
         return CheckResult(name, False, "failed", f"check({name!r}, fn) needs your function "
                                                   f"itself, got {type(fn).__name__}.")
     failures, tried = [], 0
+    names = _parameter_names(exercise.reference)
     for args in exercise.cases:
         got, error, not_done = _call(fn, args)
         tried += 1
@@ -326,14 +369,14 @@ def grade(exercise: Exercise, fn, *, figure: Callable | None = None) -> CheckRes
                                f"with your code, run the cell, then this check again.")
         expected = exercise.reference(*args)
         if error or not exercise.same(expected, got):
-            failures.append(Failure(args, expected, got, error))
+            failures.append(Failure(args, expected, got, error, names))
     generated = []
     if not failures:
         small = _shrunk(exercise, fn)
         tried += EXAMPLES
         if small is not None:
             got, error, _ = _call(fn, small)
-            failures.append(Failure(small, exercise.reference(*small), got, error))
+            failures.append(Failure(small, exercise.reference(*small), got, error, names))
     trial = _trial(exercise, fn)
     simulated = f"\nIn the simulator: {trial.summary}" if trial else ""
     fig = trial.figure if trial else _figure(figure, fn)
@@ -342,19 +385,33 @@ def grade(exercise: Exercise, fn, *, figure: Callable | None = None) -> CheckRes
 
         plt.close(fig)
     if failures:
+        failures.sort(key=lambda f: f.gap < CLEAR)     # stable: a case barely off goes last
         generated = _generated(exercise, DIAGNOSIS_INPUTS)
         hint = _diagnose(exercise, fn, [f.args for f in failures] + generated)
         first = failures[0]
         received = first.error or _short(first.got)
-        text = (f"{hint}\nFirst failing input {_short(first.args)}: expected "
+        if trial and trial.passed:
+            simulated += (" The run keeps within the tolerance, but the input above shows the "
+                          "error: the check needs both.")
+        text = (f"{hint}\nFirst failing input {first.inputs}: expected "
                 f"{_short(first.expected)}, received {received}.{simulated}")
         return CheckResult(name, False, "failed", text, failures, tried + len(generated), fig)
-    agree = (f"the seed's {len(exercise.cases)} cases and {EXAMPLES} generated inputs agree with "
+    agree = (f"the {len(exercise.cases)} fixed cases and {EXAMPLES} generated inputs agree with "
              f"the reference")
     if trial and not trial.passed:
         return CheckResult(name, False, "failed", f"Your function is right on the inputs tried "
                            f"({agree}), but not in the simulator: {trial.summary}", [], tried, fig)
     return CheckResult(name, True, "passed", f"passed: {agree}.{simulated}", [], tried, fig)
+
+
+def _parameter_names(fn) -> tuple:
+    """The names of ``fn``'s parameters (empty when it has no signature)."""
+    import inspect
+
+    try:
+        return tuple(inspect.signature(fn).parameters)
+    except (TypeError, ValueError):
+        return ()
 
 
 def _trial(exercise: Exercise, fn) -> Trial | None:

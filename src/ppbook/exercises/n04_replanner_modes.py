@@ -171,9 +171,12 @@ EXERCISES = (
     Exercise(
         name="front_window", notebook="04",
         title="the seed's front window, reordered across 0° (ordenar_vector_scan_frontal)",
-        task="Write `front_window(half_width_deg, n=360)`: the beam indices within "
-             "±half_width_deg of straight ahead, in counter-clockwise order starting on the "
-             "right (for ±45° and 360 beams: 315, ..., 359, 0, ..., 45).",
+        task="Write `front_window(half_width_deg, n=360)`: the indices of the beams within "
+             "±half_width_deg of straight ahead, edges included, in counter-clockwise order "
+             "starting on the right (for ±45° and 360 beams: 315, ..., 359, 0, ..., 45). Beam k "
+             "points k·360/n degrees counter-clockwise from straight ahead (the LDS-01: 360 "
+             "beams, 1° apart); the seed's ang_ini = 45° and ang_fin = 315° are this window "
+             "(section 4.2.7), reordered across 0° by `ordenar_vector_scan_frontal` (4.2.9).",
         reference=front_window,
         cases=((45, 360), (2, 360), (90, 360), (45, 720)),
         strategy=_window_strategy,
@@ -187,25 +190,33 @@ EXERCISES = (
             Mistake("clockwise", "The scan runs counter-clockwise: start on the right (negative "
                                  "angles) and end on the left.",
                     lambda h, n=360: front_window(h, n)[::-1]),
-            Mistake("one_degree_beams", "A beam is 360/n degrees wide: with n ≠ 360 the window "
-                                        "holds half_width·n/360 beams each side.",
+            Mistake("one_degree_beams", "Beams are 360/n degrees apart: with n ≠ 360 one beam "
+                                        "is not one degree.",
                     lambda h, n=360: [(i + n) % n for i in range(-int(h), int(h) + 1)]),
+            Mistake("rounded", "A beam belongs to the window only when its angle is at most "
+                               "half_width_deg: when the edge falls between two beams, leave "
+                               "the outer one out (round down, not to the nearest).",
+                    lambda h, n=360: [(i + n) % n for i in range(-round(h * n / 360),
+                                                                 round(h * n / 360) + 1)]),
         ),
     ),
     Exercise(
         name="widest_opening", notebook="04",
         title="the middle of the widest opening (encuentra_max)",
-        task="Write `widest_opening(open_beams)`: the index of the middle of the longest run of "
-             "True (the first such run on a tie; the lower middle of an even run), or None when "
-             "no beam is open.",
+        task="Write `widest_opening(open_beams)`: the index (position in `open_beams`) of the "
+             "middle of the longest run of True, or None when no beam is open. On a tie the first "
+             "such run wins; an even run has two middles, take the lower one. This is the seed's "
+             "`encuentra_max` (section 4.2.9): the replanner's modes 1 and 2 steer toward that "
+             "beam. The check then runs your function as the replanner's opening finder on a "
+             "real scenario.",
         reference=widest_opening,
         cases=(([False, True, True, True, False, True],), ([True, True, False, True, True],),
                ([False, False],), ([True, True, True, True],)),
         strategy=_runs_strategy,
         equal=lambda a, b: (a is None) == (b is None) and (a is None or a == b),
         mistakes=(
-            Mistake("upper_middle", "For an even run take the lower middle: a run over beams "
-                                    "2..5 gives 3, i.e. start + (length − 1) // 2.",
+            Mistake("upper_middle", "An even run has two middles: a run over beams 2..5 has 3 "
+                                    "and 4; take the lower one, 3.",
                     _opening_model(_first_longest, lambda s, n: s + n // 2)),
             Mistake("last_on_tie", "On a tie the first run wins (the first counter-clockwise "
                                    "from the window's start).",
@@ -226,16 +237,31 @@ EXERCISES = (
 
 
 def _window_figure(fn):
+    """The reference's window beside ``fn``'s, for the first fixed case ``fn`` gets wrong
+    (±45°, 360 beams when it gets none wrong)."""
     import matplotlib.pyplot as plt
 
+    from ._grader import close
+
+    cases = EXERCISES[0].cases
+    wrong = [c for c in cases if not close(front_window(*c), _answer(fn, c))]
+    half, n = wrong[0] if wrong else cases[0]
+    answer = _answer(fn, (half, n))
+    ref, got = front_window(half, n), [] if answer is None else list(answer)
     fig, ax = plt.subplots(figsize=(6, 2.2), layout="constrained")
-    ref = front_window(45)
-    got = list(fn(45, 360))
     ax.plot(ref, "o", ms=6, alpha=0.4, label="reference")
     ax.plot(got, ".", ms=3, label="yours")
-    ax.set(xlabel="position in the window", ylabel="beam index", title="±45°, 360 beams")
+    ax.set(xlabel="position in the window", ylabel="beam index", title=f"±{half}°, {n} beams")
     ax.legend(loc="center right")
     return fig
+
+
+def _answer(fn, args):
+    """``fn(*args)``, or None when it raises."""
+    try:
+        return fn(*args)
+    except Exception:  # the figure is a help: a function that raises has no window to draw
+        return None
 
 
 figure = {"front_window": _window_figure}

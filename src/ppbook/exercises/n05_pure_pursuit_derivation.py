@@ -8,8 +8,8 @@ from ._grader import Exercise, Mistake, Trial
 
 
 def pure_pursuit_curvature(x, y):
-    """Curvature κ [1/m] of the arc from the robot to the target (x, y) in the robot frame
-    (x ahead, y to the left): κ = 2y / (x² + y²), i.e. 2y/L² with L the target's distance.
+    """Curvature κ [1/m] of the arc that leaves the robot tangent to its heading and ends on the
+    target (x, y) in the robot frame (x ahead, y to the left); κ > 0 turns left (figure 5.3).
 
     Parameters
     ----------
@@ -123,20 +123,24 @@ EXERCISES = (Exercise(
     title="pure pursuit's curvature κ = 2y/L²",
     task="Write `pure_pursuit_curvature(x, y)`: the curvature [1/m] of the circle through the "
          "robot, tangent to its heading, through the target (x, y) given in the robot frame "
-         "(x ahead, y to the left, metres). ω = v·κ then steers the robot.",
+         "(x ahead, y to the left, metres; the target need not be ahead). Positive curvature "
+         "turns left, as a positive yaw rate does: ω = v·κ then steers the robot. Section 1 "
+         "derives the circle (seed figure 5.3); the check then drives the L path with your "
+         "curvature.",
     reference=pure_pursuit_curvature,
     simulation=simulated_trial,
     cases=((0.2, 0.0), (0.0, 0.2), (0.1, 0.1), (0.3, -0.1), (-0.1, 0.2)),
     strategy=_strategy,
     mistakes=(
-        Mistake("no_two", "The circle through the robot and the target has radius L²/(2y): the "
-                          "curvature has a factor 2.", lambda x, y: y / (x * x + y * y)),
-        Mistake("axes_swapped", "y is the target's offset to the LEFT of the heading (x is "
-                                "ahead): κ uses y in the numerator.",
+        Mistake("no_two", "Your curvature is half the right one: solve x² + (r − y)² = r² for "
+                          "the radius r again, step by step.", lambda x, y: y / (x * x + y * y)),
+        Mistake("axes_swapped", "x is ahead and y to the LEFT: a target straight ahead (y = 0) "
+                                "needs no turn, so κ = 0 there.",
                 lambda x, y: 2.0 * x / (x * x + y * y)),
         Mistake("sign", "A target to the left (y > 0) needs a left turn: κ > 0 there.",
                 lambda x, y: -2.0 * y / (x * x + y * y)),
-        Mistake("L_not_squared", "κ = 2y / L², with L² = x² + y² (not L).",
+        Mistake("L_not_squared", "Check the units: a curvature is in 1/m, and y over a distance "
+                                 "has none. Which power of the target's distance L is in r?",
                 lambda x, y: 2.0 * y / math.hypot(x, y)),
     ),
 ),)

@@ -76,19 +76,27 @@ def _beta(th, gth, a):
 EXERCISES = (Exercise(
     name="go_to_goal", notebook="07",
     title="diff_drive's go-to-goal law (ρ, α, β)",
-    task="Write `go_to_goal(x, y, theta, gx, gy, gtheta, kp, ka, kb)` returning (v, ω): "
-         "ρ = distance to the goal, α = wrap(atan2(gy − y, gx − x) − θ), β = wrap(θg − θ − α), "
-         "v = kp·ρ, ω = ka·α + kb·β, with wrap to [−π, π).",
+    task="Write `go_to_goal(x, y, theta, gx, gy, gtheta, kp, ka, kb)` returning (v, ω) from "
+         "the pose (x, y, θ) to the goal pose (gx, gy, θg) [m, rad]: ρ = distance to the goal, "
+         "α = wrap(atan2(gy − y, gx − x) − θ), β = wrap(θg − θ − α), v = kp·ρ, ω = ka·α + kb·β, "
+         "with wrap to [−π, π). No speed limits: the simulator scales the command into the "
+         "robot's limits, as diff_drive does (seed section 5.11). The check passes "
+         "diff_drive's gains (3.0, 8.0, −1.5), then drives section 2's map path goal by goal "
+         "with your law.",
     reference=go_to_goal,
     cases=tuple((*pose_and_goal, *GAINS) for pose_and_goal in (
         (0, 0, 0, 1, 0, 0), (0, 0, 0, 1, 1, 1.5708), (0, 0, 3.0, 1, -0.5, 0), (1, 2, -2.5, -1, 0, 2.8))),
     strategy=_strategy,
     equal=lambda a, b: close(a, b, rtol=1e-6, atol=1e-7),
     mistakes=(
-        Mistake("no_wrap", "Wrap α and β to [−π, π): without it the robot turns the long way "
-                           "round.",
+        Mistake("no_wrap", "Wrap α and β to [−π, π): a difference of two angles can reach "
+                           "±2π, and unwrapped the robot turns the long way round (a goal "
+                           "behind it, a heading across ±180°).",
                 _model(lambda x, y, th, gx, gy: math.atan2(gy - y, gx - x) - th,
                        lambda th, gth, a: gth - th - a)),
+        Mistake("beta_unwrapped", "β needs the wrap too: θg − θ − α can leave [−π, π) even "
+                                  "when α is wrapped.",
+                _model(_alpha, lambda th, gth, a: gth - th - a)),
         Mistake("world_bearing", "α is the bearing to the goal seen from the robot: subtract "
                                  "its heading θ.",
                 _model(lambda x, y, th, gx, gy: _wrap(math.atan2(gy - y, gx - x)), _beta)),
