@@ -383,3 +383,71 @@ def test_the_feedback_figure_is_shown_once_inside_the_result_not_left_open_in_py
     result = ex.check("pure_pursuit_curvature", ex.get_exercise("pure_pursuit_curvature").reference)
     assert result.figure is not None and result.figure.number not in plt.get_fignums()
     assert "<img src='data:image/png;base64," in result._repr_html_()
+
+
+# ------------------------------------------------------------------ what the feedback shows
+
+
+def _mistake(name, mistake):
+    return next(m for m in ex.get_exercise(name).mistakes if m.name == mistake)
+
+
+def test_the_failing_input_is_shown_by_its_argument_names():
+    result = ex.check("go_to_goal", _mistake("go_to_goal", "gains_swapped").model)
+    shown = result.feedback.split("First failing input ")[1].split(":")[0]
+    assert shown.startswith("x=") and "gtheta=" in shown and "kb=" in shown
+    assert "<td>x=" in result._repr_html_()
+
+
+def test_a_case_barely_off_is_not_the_one_shown():
+    # ka and kb swapped: on the fixed case with alpha = beta the answer is off in the 6th digit only
+    from ppbook.exercises._grader import CLEAR
+
+    result = ex.check("go_to_goal", _mistake("go_to_goal", "gains_swapped").model)
+    gaps = [f.gap for f in result.failures]
+    assert min(gaps) < CLEAR <= gaps[0]                 # such a case exists, and is not shown first
+
+
+def test_a_long_answer_shows_its_ends_and_its_length():
+    result = ex.check("front_window", _mistake("front_window", "off_by_one").model)
+    assert "(91 values)" in result.feedback and "(90 values)" in result.feedback
+    assert "44, 45]" in result.feedback                # the end where the two differ is shown
+
+
+def test_the_window_figure_draws_the_case_the_function_gets_wrong():
+    result = ex.check("front_window", _mistake("front_window", "one_degree_beams").model)
+    assert result.figure.axes[0].get_title() == "±45°, 720 beams"
+    passed = ex.check("front_window", ex.get_exercise("front_window").reference)
+    assert passed.figure.axes[0].get_title() == "±45°, 360 beams"
+
+
+def test_a_run_that_hides_the_error_says_the_check_needs_both():
+    # no wrap: the map path never needs it, the generated inputs do
+    result = ex.check("go_to_goal", _mistake("go_to_goal", "no_wrap").model)
+    assert not result.passed and "the check needs both" in result.feedback
+
+
+@pytest.mark.parametrize("name, answer", [
+    ("pure_pursuit_curvature", ["2y/L", "2y / L", "2·y", "2 * y"]),
+    ("widest_opening", ["(length − 1) // 2", "(length - 1) // 2"]),
+])
+def test_no_hint_and_no_stub_states_the_answer(name, answer):
+    from ppbook.exercises.release import strip_solutions
+
+    exercise = ex.get_exercise(name)
+    stub = strip_solutions(ex.notebook_cells(name)[1])
+    for text in [m.hint for m in exercise.mistakes] + [stub, exercise.task, exercise.title]:
+        assert not any(a in text for a in answer), text
+
+
+def test_the_notebooks_hold_each_exercise_s_cells():
+    import json
+    from pathlib import Path
+
+    folder = Path(__file__).resolve().parents[1] / "notebooks"
+    for name in NAMES:
+        (path,) = folder.glob(f"{ex.get_exercise(name).notebook}_*.ipynb")
+        cells = ["".join(c["source"]) for c in json.loads(path.read_text())["cells"]]
+        expected = list(ex.notebook_cells(name))
+        at = [k for k, c in enumerate(cells) if c == expected[0]]
+        assert at and cells[at[0]:at[0] + 3] == expected, f"{path.name}: {name}'s cells"

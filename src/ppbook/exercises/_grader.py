@@ -165,11 +165,11 @@ class Failure:
             e, g = np.asarray(self.expected, dtype=float), np.asarray(self.got, dtype=float)
         except (TypeError, ValueError):
             return math.inf
-        if e.shape != g.shape:
+        if e.shape != g.shape or np.any(np.isnan(e) != np.isnan(g)):
             return math.inf
-        with np.errstate(invalid="ignore"):
-            rel = np.abs(e - g) / np.maximum(np.abs(e), 1e-9)
-        return float(np.nanmax(rel, initial=0.0)) if rel.size else 0.0
+        both = ~np.isnan(e)
+        rel = np.abs(e[both] - g[both]) / np.maximum(np.abs(e[both]), 1e-9)
+        return float(rel.max(initial=0.0))
 
 
 @dataclass

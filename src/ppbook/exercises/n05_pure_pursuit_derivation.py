@@ -120,7 +120,7 @@ def _trial_figure(ref, run, passed):
 
 EXERCISES = (Exercise(
     name="pure_pursuit_curvature", notebook="05",
-    title="pure pursuit's curvature κ = 2y/L²",
+    title="pure pursuit's curvature toward the target point (figure 5.3)",
     task="Write `pure_pursuit_curvature(x, y)`: the curvature [1/m] of the circle through the "
          "robot, tangent to its heading, through the target (x, y) given in the robot frame "
          "(x ahead, y to the left, metres; the target need not be ahead). Positive curvature "
