@@ -95,7 +95,8 @@ def test_a_wrong_answer_found_only_by_generated_inputs_is_shrunk_to_a_small_case
 
 def test_go_to_goal_s_reference_drives_notebook_07_s_map_path_in_the_simulator():
     result = ex.check("go_to_goal", ex.get_exercise("go_to_goal").reference)
-    assert result.passed and "In the simulator: your law reached the goal" in result.feedback
+    assert result.passed and "In the simulator: on section 2's map path" in result.feedback
+    assert "your law reached the goal" in result.feedback
     assert "farthest 0 mm from the reference run" in result.feedback
     axes = result.figure.axes[0]
     assert {t.get_text() for t in axes.get_legend().get_texts()} >= {"reference", "yours"}
@@ -281,26 +282,31 @@ def test_the_reference_finder_in_simulate_is_the_replanner_s_own_run():
     import ppbook as pp
     from ppbook.exercises import n04_replanner_modes as n04
 
-    scenario = pp.get_scenario(n04.OPENING_SCENARIO)
-    own = scenario.simulate()
-    theirs = scenario.simulate(opening_finder=_opening_reference())
-    assert own.metrics["reached_goal"] and own.metrics["obstacles_avoided"] >= 1
-    assert np.array_equal(own.log[["x", "y", "yaw"]].to_numpy(),
-                          theirs.log[["x", "y", "yaw"]].to_numpy())
+    assert n04.OPENING_SCENARIO in n04.OPENING_SCENARIOS
+    for name in n04.OPENING_SCENARIOS:
+        scenario = pp.get_scenario(name)
+        own = scenario.simulate()
+        theirs = scenario.simulate(opening_finder=_opening_reference())
+        assert own.metrics["reached_goal"] and own.metrics["obstacles_avoided"] >= 1
+        assert np.array_equal(own.log[["x", "y", "yaw"]].to_numpy(),
+                              theirs.log[["x", "y", "yaw"]].to_numpy())
 
 
 def test_the_reference_finder_passes_in_simulation_and_shows_both_runs():
     from ppbook.exercises import n04_replanner_modes as n04
 
     score = n04.opening_in_simulation(_opening_reference())
-    assert score.passed and "reached the goal" in score.summary and "agrees" in score.summary
-    assert len(score.figure.axes[0].lines) >= 2
+    assert score.passed and "reached the goal" in score.summary and "differs" not in score.summary
+    assert all(f"on {name} (" in score.summary for name in n04.OPENING_SCENARIOS)
+    assert len(score.figure.axes) >= len(n04.OPENING_SCENARIOS)
+    assert all(len(ax.lines) >= 2 for ax in score.figure.axes[:len(n04.OPENING_SCENARIOS)])
     result = ex.check("widest_opening", _opening_reference())
     assert result.passed and "In the simulator" in result.feedback and result.figure is not None
 
 
-@pytest.mark.parametrize("mistake", ["run_start", "closed_runs"])
+@pytest.mark.parametrize("mistake", ["run_start", "closed_runs", "narrowest_run", "last_on_tie"])
 def test_a_wrong_finder_fails_in_simulation_with_its_hint(mistake):
+    # the narrowest gap leaves the track on one scenario, the other tie on the other
     model = next(m for m in ex.get_exercise("widest_opening").mistakes if m.name == mistake)
     result = ex.check("widest_opening", model.model)
     assert not result.passed and result.feedback.startswith(model.hint)
@@ -425,6 +431,8 @@ def test_a_run_that_hides_the_error_says_the_check_needs_both():
     # no wrap: the map path never needs it, the generated inputs do
     result = ex.check("go_to_goal", _mistake("go_to_goal", "no_wrap").model)
     assert not result.passed and "the check needs both" in result.feedback
+    hidden = ex.check("widest_opening", _mistake("widest_opening", "minus_one").model)
+    assert "differs" not in hidden.feedback and "the check needs both" in hidden.feedback
 
 
 @pytest.mark.parametrize("name, answer", [

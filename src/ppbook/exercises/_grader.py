@@ -391,8 +391,8 @@ def grade(exercise: Exercise, fn, *, figure: Callable | None = None) -> CheckRes
         first = failures[0]
         received = first.error or _short(first.got)
         if trial and trial.passed:
-            simulated += (" The run keeps within the tolerance, but the input above shows the "
-                          "error: the check needs both.")
+            simulated += (" The simulator agrees with the reference there, but the input above "
+                          "shows the error: the check needs both.")
         text = (f"{hint}\nFirst failing input {first.inputs}: expected "
                 f"{_short(first.expected)}, received {received}.{simulated}")
         return CheckResult(name, False, "failed", text, failures, tried + len(generated), fig)

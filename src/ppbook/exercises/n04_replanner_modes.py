@@ -12,6 +12,10 @@ from ._grader import Exercise, Mistake, Trial
 
 #: the real scenario the opening finder drives (seed 6.2.1: one box in alternative map 2's room)
 OPENING_SCENARIO = "alt2_test1"
+#: every scenario it drives: on the first a finder that breaks ties the other way goes round the
+#: box's other side; on the second (seed 7.2: the default map's box) the lateral scan has a wide
+#: and a narrow opening, so a finder that takes the narrow one leaves the reference's track
+OPENING_SCENARIOS = (OPENING_SCENARIO, "default_obstacle")
 #: the student's run passes when it reaches the goal and keeps within this distance [m] of the
 #: reference run's track, its least clearance within it of the reference's
 OPENING_PATH_TOLERANCE = 0.05
@@ -58,67 +62,76 @@ def _narrowest(runs):
     return min(runs, key=lambda r: (r[1], r[0]))
 
 
-def _finder_run(finder):
-    """The opening finder's run of :data:`OPENING_SCENARIO` (the modes replanner)."""
+def _finder_run(finder, scenario=OPENING_SCENARIO):
+    """The opening finder's run of ``scenario`` (the modes replanner)."""
     from ..scenario import get_scenario
 
-    return get_scenario(OPENING_SCENARIO).simulate(opening_finder=finder)
+    return get_scenario(scenario).simulate(opening_finder=finder)
 
 
-@functools.lru_cache(maxsize=1)
-def _reference_run():
-    return _finder_run(widest_opening)
+@functools.lru_cache(maxsize=None)
+def _reference_run(scenario=OPENING_SCENARIO):
+    return _finder_run(widest_opening, scenario)
 
 
 def opening_in_simulation(finder) -> Trial:
     """``finder`` as the replanner's opening finder (``simulate(..., opening_finder=finder)``)
-    on :data:`OPENING_SCENARIO`, scored against the reference's run: it passes when it reaches
-    the goal, its track stays within :data:`OPENING_PATH_TOLERANCE` of the reference's, and its
-    least clearance is no smaller than the reference's by more than that.
+    on each of :data:`OPENING_SCENARIOS`, scored against the reference's run: it passes when on
+    every one it reaches the goal, its track stays within :data:`OPENING_PATH_TOLERANCE` of the
+    reference's, and its least clearance is no smaller than the reference's by more than that.
 
     Parameters
     ----------
     finder : callable
         ``finder(open_beams) -> index or None``, the student's ``widest_opening``.
     """
+    pairs = [(_reference_run(name), _finder_run(finder, name)) for name in OPENING_SCENARIOS]
+    scores = [_score(name, ref, run) for name, (ref, run) in zip(OPENING_SCENARIOS, pairs)]
+    passed = all(ok for ok, _ in scores)
+    return Trial(passed, "; ".join(text for _, text in scores) + ".", _runs_figure(pairs))
+
+
+def _score(name, ref, run):
+    """(agrees, one sentence): ``run`` against the reference's ``ref`` on scenario ``name``."""
     from scipy.spatial import cKDTree
 
-    ref, run = _reference_run(), _finder_run(finder)
     xy_ref, xy = (r.log[["x", "y"]].to_numpy() for r in (ref, run))
     off = float(cKDTree(xy_ref).query(xy)[0].max())
     mr, m = ref.metrics, run.metrics
     drop = float(mr["min_clearance"] - m["min_clearance"])
     passed = bool(m["reached_goal"]) and off <= OPENING_PATH_TOLERANCE and \
         drop <= OPENING_PATH_TOLERANCE
-    summary = (f"on {OPENING_SCENARIO} (one box on the path) your finder "
-            f"{'reached the goal' if m['reached_goal'] else 'stopped: ' + str(m['stop_reason'])}"
-            f" in {m['duration']:.1f} s, least clearance {m['min_clearance']:.2f} m, track up to "
-            f"{off:.2f} m from the reference run's (goal in {mr['duration']:.1f} s, clearance "
-            f"{mr['min_clearance']:.2f} m): {'agrees' if passed else 'differs'} (tolerance "
-            f"{OPENING_PATH_TOLERANCE} m).")
-    return Trial(passed, summary, _runs_figure(ref, run))
+    return passed, (
+        f"on {name} ({ {1: 'one box'}.get(len(run.obstacles), f'{len(run.obstacles)} boxes')} "
+        f"on the path) your finder "
+        f"{'reached the goal' if m['reached_goal'] else 'stopped: ' + str(m['stop_reason'])}"
+        f" in {m['duration']:.1f} s, least clearance {m['min_clearance']:.2f} m, track up to "
+        f"{off:.2f} m from the reference run's (goal in {mr['duration']:.1f} s, clearance "
+        f"{mr['min_clearance']:.2f} m): {'agrees' if passed else 'differs'} (tolerance "
+        f"{OPENING_PATH_TOLERANCE} m)")
 
 
-def _runs_figure(ref, run):
-    """Both runs near the box: the reference's track and the student's."""
+def _runs_figure(pairs):
+    """Each scenario's runs near its box: the reference's track and the student's."""
     import matplotlib.pyplot as plt
 
     from ..plots.maps import plot_gridmap
     from ..plots.replanner import draw_obstacles
 
-    fig, ax = plt.subplots(figsize=(5.2, 4.2), layout="constrained")
-    plot_gridmap(ref.gridmap, ax=ax, title="")
-    draw_obstacles(ax, ref.obstacles, label="box")
-    ax.plot(ref.log["x"], ref.log["y"], "-", lw=3, alpha=0.5, label="reference finder")
-    ax.plot(run.log["x"], run.log["y"], "--", label="your finder")
-    xs = np.concatenate([ref.log["x"], run.log["x"]])
-    ys = np.concatenate([ref.log["y"], run.log["y"]])
-    box = np.array([ob.center for ob in ref.obstacles])
-    cx, cy = box.mean(axis=0)
-    ax.set(xlim=(max(xs.min(), cx - 2.5) - 0.3, min(xs.max(), cx + 2.5) + 0.3),
-           ylim=(max(ys.min(), cy - 2.5) - 0.3, min(ys.max(), cy + 2.5) + 0.3),
-           aspect="equal", xlabel="x [m]", ylabel="y [m]", title=f"{OPENING_SCENARIO}: the box avoided")
-    ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0))
+    fig, axes = plt.subplots(1, len(pairs), figsize=(4.3 * len(pairs) + 1.6, 4.2),
+                             layout="constrained", squeeze=False)
+    for ax, (name, (ref, run)) in zip(axes[0], zip(OPENING_SCENARIOS, pairs)):
+        plot_gridmap(ref.gridmap, ax=ax, title="")
+        draw_obstacles(ax, ref.obstacles, label="box")
+        ax.plot(ref.log["x"], ref.log["y"], "-", lw=3, alpha=0.5, label="reference finder")
+        ax.plot(run.log["x"], run.log["y"], "--", label="your finder")
+        xs = np.concatenate([ref.log["x"], run.log["x"]])
+        ys = np.concatenate([ref.log["y"], run.log["y"]])
+        cx, cy = np.array([ob.center for ob in ref.obstacles]).mean(axis=0)
+        ax.set(xlim=(max(xs.min(), cx - 2.5) - 0.3, min(xs.max(), cx + 2.5) + 0.3),
+               ylim=(max(ys.min(), cy - 2.5) - 0.3, min(ys.max(), cy + 2.5) + 0.3),
+               aspect="equal", xlabel="x [m]", ylabel="y [m]", title=f"{name}: the box avoided")
+    axes[0, -1].legend(loc="upper left", bbox_to_anchor=(1.02, 1.0))
     return fig
 
 
@@ -207,8 +220,8 @@ EXERCISES = (
              "middle of the longest run of True, or None when no beam is open. On a tie the first "
              "such run wins; an even run has two middles, take the lower one. This is the seed's "
              "`encuentra_max` (section 4.2.9): the replanner's modes 1 and 2 steer toward that "
-             "beam. The check then runs your function as the replanner's opening finder on a "
-             "real scenario.",
+             "beam. The check then runs your function as the replanner's opening finder on two "
+             "real scenarios.",
         reference=widest_opening,
         cases=(([False, True, True, True, False, True],), ([True, True, False, True, True],),
                ([False, False],), ([True, True, True, True],)),

@@ -189,7 +189,8 @@ def simulated_trial(fn) -> Trial:
     passed = (bool(m["reached_goal"]) and not m["collided"]
               and m["final_goal_distance"] <= r["final_goal_distance"] + FINAL_ERROR_MARGIN
               and stray <= PATH_TOLERANCE)
-    summary = (f"your law {_outcome(m)}, farthest {1e3 * stray:.0f} mm from the reference run "
+    summary = (f"on section 2's map path (the seed's query, figure 3.4) your law {_outcome(m)}, "
+               f"farthest {1e3 * stray:.0f} mm from the reference run "
                f"(allowed {1e3 * PATH_TOLERANCE:.0f} mm); the reference {_outcome(r)}.")
     return Trial(passed, summary, _trial_figure(ref, run, passed))
 
