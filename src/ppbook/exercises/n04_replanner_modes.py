@@ -12,6 +12,10 @@ from ._grader import Exercise, Mistake, Trial
 
 #: the real scenario the opening finder drives (seed 6.2.1: one box in alternative map 2's room)
 OPENING_SCENARIO = "alt2_test1"
+#: every scenario it drives: on the first a finder that breaks ties the other way goes round the
+#: box's other side; on the second (seed 7.2: the default map's box) the lateral scan has a wide
+#: and a narrow opening, so a finder that takes the narrow one leaves the reference's track
+OPENING_SCENARIOS = (OPENING_SCENARIO, "default_obstacle")
 #: the student's run passes when it reaches the goal and keeps within this distance [m] of the
 #: reference run's track, its least clearance within it of the reference's
 OPENING_PATH_TOLERANCE = 0.05
@@ -58,67 +62,76 @@ def _narrowest(runs):
     return min(runs, key=lambda r: (r[1], r[0]))
 
 
-def _finder_run(finder):
-    """The opening finder's run of :data:`OPENING_SCENARIO` (the modes replanner)."""
+def _finder_run(finder, scenario=OPENING_SCENARIO):
+    """The opening finder's run of ``scenario`` (the modes replanner)."""
     from ..scenario import get_scenario
 
-    return get_scenario(OPENING_SCENARIO).simulate(opening_finder=finder)
+    return get_scenario(scenario).simulate(opening_finder=finder)
 
 
-@functools.lru_cache(maxsize=1)
-def _reference_run():
-    return _finder_run(widest_opening)
+@functools.lru_cache(maxsize=None)
+def _reference_run(scenario=OPENING_SCENARIO):
+    return _finder_run(widest_opening, scenario)
 
 
 def opening_in_simulation(finder) -> Trial:
     """``finder`` as the replanner's opening finder (``simulate(..., opening_finder=finder)``)
-    on :data:`OPENING_SCENARIO`, scored against the reference's run: it passes when it reaches
-    the goal, its track stays within :data:`OPENING_PATH_TOLERANCE` of the reference's, and its
-    least clearance is no smaller than the reference's by more than that.
+    on each of :data:`OPENING_SCENARIOS`, scored against the reference's run: it passes when on
+    every one it reaches the goal, its track stays within :data:`OPENING_PATH_TOLERANCE` of the
+    reference's, and its least clearance is no smaller than the reference's by more than that.
 
     Parameters
     ----------
     finder : callable
         ``finder(open_beams) -> index or None``, the student's ``widest_opening``.
     """
+    pairs = [(_reference_run(name), _finder_run(finder, name)) for name in OPENING_SCENARIOS]
+    scores = [_score(name, ref, run) for name, (ref, run) in zip(OPENING_SCENARIOS, pairs)]
+    passed = all(ok for ok, _ in scores)
+    return Trial(passed, "; ".join(text for _, text in scores) + ".", _runs_figure(pairs))
+
+
+def _score(name, ref, run):
+    """(agrees, one sentence): ``run`` against the reference's ``ref`` on scenario ``name``."""
     from scipy.spatial import cKDTree
 
-    ref, run = _reference_run(), _finder_run(finder)
     xy_ref, xy = (r.log[["x", "y"]].to_numpy() for r in (ref, run))
     off = float(cKDTree(xy_ref).query(xy)[0].max())
     mr, m = ref.metrics, run.metrics
     drop = float(mr["min_clearance"] - m["min_clearance"])
     passed = bool(m["reached_goal"]) and off <= OPENING_PATH_TOLERANCE and \
         drop <= OPENING_PATH_TOLERANCE
-    summary = (f"on {OPENING_SCENARIO} (one box on the path) your finder "
-            f"{'reached the goal' if m['reached_goal'] else 'stopped: ' + str(m['stop_reason'])}"
-            f" in {m['duration']:.1f} s, least clearance {m['min_clearance']:.2f} m, track up to "
-            f"{off:.2f} m from the reference run's (goal in {mr['duration']:.1f} s, clearance "
-            f"{mr['min_clearance']:.2f} m): {'agrees' if passed else 'differs'} (tolerance "
-            f"{OPENING_PATH_TOLERANCE} m).")
-    return Trial(passed, summary, _runs_figure(ref, run))
+    return passed, (
+        f"on {name} ({ {1: 'one box'}.get(len(run.obstacles), f'{len(run.obstacles)} boxes')} "
+        f"on the path) your finder "
+        f"{'reached the goal' if m['reached_goal'] else 'stopped: ' + str(m['stop_reason'])}"
+        f" in {m['duration']:.1f} s, least clearance {m['min_clearance']:.2f} m, track up to "
+        f"{off:.2f} m from the reference run's (goal in {mr['duration']:.1f} s, clearance "
+        f"{mr['min_clearance']:.2f} m): {'agrees' if passed else 'differs'} (tolerance "
+        f"{OPENING_PATH_TOLERANCE} m)")
 
 
-def _runs_figure(ref, run):
-    """Both runs near the box: the reference's track and the student's."""
+def _runs_figure(pairs):
+    """Each scenario's runs near its box: the reference's track and the student's."""
     import matplotlib.pyplot as plt
 
     from ..plots.maps import plot_gridmap
     from ..plots.replanner import draw_obstacles
 
-    fig, ax = plt.subplots(figsize=(5.2, 4.2), layout="constrained")
-    plot_gridmap(ref.gridmap, ax=ax, title="")
-    draw_obstacles(ax, ref.obstacles, label="box")
-    ax.plot(ref.log["x"], ref.log["y"], "-", lw=3, alpha=0.5, label="reference finder")
-    ax.plot(run.log["x"], run.log["y"], "--", label="your finder")
-    xs = np.concatenate([ref.log["x"], run.log["x"]])
-    ys = np.concatenate([ref.log["y"], run.log["y"]])
-    box = np.array([ob.center for ob in ref.obstacles])
-    cx, cy = box.mean(axis=0)
-    ax.set(xlim=(max(xs.min(), cx - 2.5) - 0.3, min(xs.max(), cx + 2.5) + 0.3),
-           ylim=(max(ys.min(), cy - 2.5) - 0.3, min(ys.max(), cy + 2.5) + 0.3),
-           aspect="equal", xlabel="x [m]", ylabel="y [m]", title=f"{OPENING_SCENARIO}: the box avoided")
-    ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0))
+    fig, axes = plt.subplots(1, len(pairs), figsize=(4.3 * len(pairs) + 1.6, 4.2),
+                             layout="constrained", squeeze=False)
+    for ax, (name, (ref, run)) in zip(axes[0], zip(OPENING_SCENARIOS, pairs)):
+        plot_gridmap(ref.gridmap, ax=ax, title="")
+        draw_obstacles(ax, ref.obstacles, label="box")
+        ax.plot(ref.log["x"], ref.log["y"], "-", lw=3, alpha=0.5, label="reference finder")
+        ax.plot(run.log["x"], run.log["y"], "--", label="your finder")
+        xs = np.concatenate([ref.log["x"], run.log["x"]])
+        ys = np.concatenate([ref.log["y"], run.log["y"]])
+        cx, cy = np.array([ob.center for ob in ref.obstacles]).mean(axis=0)
+        ax.set(xlim=(max(xs.min(), cx - 2.5) - 0.3, min(xs.max(), cx + 2.5) + 0.3),
+               ylim=(max(ys.min(), cy - 2.5) - 0.3, min(ys.max(), cy + 2.5) + 0.3),
+               aspect="equal", xlabel="x [m]", ylabel="y [m]", title=f"{name}: the box avoided")
+    axes[0, -1].legend(loc="upper left", bbox_to_anchor=(1.02, 1.0))
     return fig
 
 
@@ -171,9 +184,12 @@ EXERCISES = (
     Exercise(
         name="front_window", notebook="04",
         title="the seed's front window, reordered across 0° (ordenar_vector_scan_frontal)",
-        task="Write `front_window(half_width_deg, n=360)`: the beam indices within "
-             "±half_width_deg of straight ahead, in counter-clockwise order starting on the "
-             "right (for ±45° and 360 beams: 315, ..., 359, 0, ..., 45).",
+        task="Write `front_window(half_width_deg, n=360)`: the indices of the beams within "
+             "±half_width_deg of straight ahead, edges included, in counter-clockwise order "
+             "starting on the right (for ±45° and 360 beams: 315, ..., 359, 0, ..., 45). Beam k "
+             "points k·360/n degrees counter-clockwise from straight ahead (the LDS-01: 360 "
+             "beams, 1° apart); the seed's ang_ini = 45° and ang_fin = 315° are this window "
+             "(section 4.2.7), reordered across 0° by `ordenar_vector_scan_frontal` (4.2.9).",
         reference=front_window,
         cases=((45, 360), (2, 360), (90, 360), (45, 720)),
         strategy=_window_strategy,
@@ -187,25 +203,33 @@ EXERCISES = (
             Mistake("clockwise", "The scan runs counter-clockwise: start on the right (negative "
                                  "angles) and end on the left.",
                     lambda h, n=360: front_window(h, n)[::-1]),
-            Mistake("one_degree_beams", "A beam is 360/n degrees wide: with n ≠ 360 the window "
-                                        "holds half_width·n/360 beams each side.",
+            Mistake("one_degree_beams", "Beams are 360/n degrees apart: with n ≠ 360 one beam "
+                                        "is not one degree.",
                     lambda h, n=360: [(i + n) % n for i in range(-int(h), int(h) + 1)]),
+            Mistake("rounded", "A beam belongs to the window only when its angle is at most "
+                               "half_width_deg: when the edge falls between two beams, leave "
+                               "the outer one out (round down, not to the nearest).",
+                    lambda h, n=360: [(i + n) % n for i in range(-round(h * n / 360),
+                                                                 round(h * n / 360) + 1)]),
         ),
     ),
     Exercise(
         name="widest_opening", notebook="04",
         title="the middle of the widest opening (encuentra_max)",
-        task="Write `widest_opening(open_beams)`: the index of the middle of the longest run of "
-             "True (the first such run on a tie; the lower middle of an even run), or None when "
-             "no beam is open.",
+        task="Write `widest_opening(open_beams)`: the index (position in `open_beams`) of the "
+             "middle of the longest run of True, or None when no beam is open. On a tie the first "
+             "such run wins; an even run has two middles, take the lower one. This is the seed's "
+             "`encuentra_max` (section 4.2.9): the replanner's modes 1 and 2 steer toward that "
+             "beam. The check then runs your function as the replanner's opening finder on two "
+             "real scenarios.",
         reference=widest_opening,
         cases=(([False, True, True, True, False, True],), ([True, True, False, True, True],),
                ([False, False],), ([True, True, True, True],)),
         strategy=_runs_strategy,
         equal=lambda a, b: (a is None) == (b is None) and (a is None or a == b),
         mistakes=(
-            Mistake("upper_middle", "For an even run take the lower middle: a run over beams "
-                                    "2..5 gives 3, i.e. start + (length − 1) // 2.",
+            Mistake("upper_middle", "An even run has two middles: a run over beams 2..5 has 3 "
+                                    "and 4; take the lower one, 3.",
                     _opening_model(_first_longest, lambda s, n: s + n // 2)),
             Mistake("last_on_tie", "On a tie the first run wins (the first counter-clockwise "
                                    "from the window's start).",
@@ -226,16 +250,31 @@ EXERCISES = (
 
 
 def _window_figure(fn):
+    """The reference's window beside ``fn``'s, for the first fixed case ``fn`` gets wrong
+    (±45°, 360 beams when it gets none wrong)."""
     import matplotlib.pyplot as plt
 
+    from ._grader import close
+
+    cases = EXERCISES[0].cases
+    wrong = [c for c in cases if not close(front_window(*c), _answer(fn, c))]
+    half, n = wrong[0] if wrong else cases[0]
+    answer = _answer(fn, (half, n))
+    ref, got = front_window(half, n), [] if answer is None else list(answer)
     fig, ax = plt.subplots(figsize=(6, 2.2), layout="constrained")
-    ref = front_window(45)
-    got = list(fn(45, 360))
     ax.plot(ref, "o", ms=6, alpha=0.4, label="reference")
     ax.plot(got, ".", ms=3, label="yours")
-    ax.set(xlabel="position in the window", ylabel="beam index", title="±45°, 360 beams")
+    ax.set(xlabel="position in the window", ylabel="beam index", title=f"±{half}°, {n} beams")
     ax.legend(loc="center right")
     return fig
+
+
+def _answer(fn, args):
+    """``fn(*args)``, or None when it raises."""
+    try:
+        return fn(*args)
+    except Exception:  # the figure is a help: a function that raises has no window to draw
+        return None
 
 
 figure = {"front_window": _window_figure}
