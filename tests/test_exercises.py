@@ -95,7 +95,8 @@ def test_a_wrong_answer_found_only_by_generated_inputs_is_shrunk_to_a_small_case
 
 def test_go_to_goal_s_reference_drives_notebook_07_s_map_path_in_the_simulator():
     result = ex.check("go_to_goal", ex.get_exercise("go_to_goal").reference)
-    assert result.passed and "In the simulator: your law reached the goal" in result.feedback
+    assert result.passed and "In the simulator: on section 2's map path" in result.feedback
+    assert "your law reached the goal" in result.feedback
     assert "farthest 0 mm from the reference run" in result.feedback
     axes = result.figure.axes[0]
     assert {t.get_text() for t in axes.get_legend().get_texts()} >= {"reference", "yours"}
@@ -281,26 +282,31 @@ def test_the_reference_finder_in_simulate_is_the_replanner_s_own_run():
     import ppbook as pp
     from ppbook.exercises import n04_replanner_modes as n04
 
-    scenario = pp.get_scenario(n04.OPENING_SCENARIO)
-    own = scenario.simulate()
-    theirs = scenario.simulate(opening_finder=_opening_reference())
-    assert own.metrics["reached_goal"] and own.metrics["obstacles_avoided"] >= 1
-    assert np.array_equal(own.log[["x", "y", "yaw"]].to_numpy(),
-                          theirs.log[["x", "y", "yaw"]].to_numpy())
+    assert n04.OPENING_SCENARIO in n04.OPENING_SCENARIOS
+    for name in n04.OPENING_SCENARIOS:
+        scenario = pp.get_scenario(name)
+        own = scenario.simulate()
+        theirs = scenario.simulate(opening_finder=_opening_reference())
+        assert own.metrics["reached_goal"] and own.metrics["obstacles_avoided"] >= 1
+        assert np.array_equal(own.log[["x", "y", "yaw"]].to_numpy(),
+                              theirs.log[["x", "y", "yaw"]].to_numpy())
 
 
 def test_the_reference_finder_passes_in_simulation_and_shows_both_runs():
     from ppbook.exercises import n04_replanner_modes as n04
 
     score = n04.opening_in_simulation(_opening_reference())
-    assert score.passed and "reached the goal" in score.summary and "agrees" in score.summary
-    assert len(score.figure.axes[0].lines) >= 2
+    assert score.passed and "reached the goal" in score.summary and "differs" not in score.summary
+    assert all(f"on {name} (" in score.summary for name in n04.OPENING_SCENARIOS)
+    assert len(score.figure.axes) >= len(n04.OPENING_SCENARIOS)
+    assert all(len(ax.lines) >= 2 for ax in score.figure.axes[:len(n04.OPENING_SCENARIOS)])
     result = ex.check("widest_opening", _opening_reference())
     assert result.passed and "In the simulator" in result.feedback and result.figure is not None
 
 
-@pytest.mark.parametrize("mistake", ["run_start", "closed_runs"])
+@pytest.mark.parametrize("mistake", ["run_start", "closed_runs", "narrowest_run", "last_on_tie"])
 def test_a_wrong_finder_fails_in_simulation_with_its_hint(mistake):
+    # the narrowest gap leaves the track on one scenario, the other tie on the other
     model = next(m for m in ex.get_exercise("widest_opening").mistakes if m.name == mistake)
     result = ex.check("widest_opening", model.model)
     assert not result.passed and result.feedback.startswith(model.hint)
@@ -383,3 +389,73 @@ def test_the_feedback_figure_is_shown_once_inside_the_result_not_left_open_in_py
     result = ex.check("pure_pursuit_curvature", ex.get_exercise("pure_pursuit_curvature").reference)
     assert result.figure is not None and result.figure.number not in plt.get_fignums()
     assert "<img src='data:image/png;base64," in result._repr_html_()
+
+
+# ------------------------------------------------------------------ what the feedback shows
+
+
+def _mistake(name, mistake):
+    return next(m for m in ex.get_exercise(name).mistakes if m.name == mistake)
+
+
+def test_the_failing_input_is_shown_by_its_argument_names():
+    result = ex.check("go_to_goal", _mistake("go_to_goal", "gains_swapped").model)
+    shown = result.feedback.split("First failing input ")[1].split(":")[0]
+    assert shown.startswith("x=") and "gtheta=" in shown and "kb=" in shown
+    assert "<td>x=" in result._repr_html_()
+
+
+def test_a_case_barely_off_is_not_the_one_shown():
+    # ka and kb swapped: on the fixed case with alpha = beta the answer is off in the 6th digit only
+    from ppbook.exercises._grader import CLEAR
+
+    result = ex.check("go_to_goal", _mistake("go_to_goal", "gains_swapped").model)
+    gaps = [f.gap for f in result.failures]
+    assert min(gaps) < CLEAR <= gaps[0]                 # such a case exists, and is not shown first
+
+
+def test_a_long_answer_shows_its_ends_and_its_length():
+    result = ex.check("front_window", _mistake("front_window", "off_by_one").model)
+    assert "(91 values)" in result.feedback and "(90 values)" in result.feedback
+    assert "44, 45]" in result.feedback                # the end where the two differ is shown
+
+
+def test_the_window_figure_draws_the_case_the_function_gets_wrong():
+    result = ex.check("front_window", _mistake("front_window", "one_degree_beams").model)
+    assert result.figure.axes[0].get_title() == "±45°, 720 beams"
+    passed = ex.check("front_window", ex.get_exercise("front_window").reference)
+    assert passed.figure.axes[0].get_title() == "±45°, 360 beams"
+
+
+def test_a_run_that_hides_the_error_says_the_check_needs_both():
+    # no wrap: the map path never needs it, the generated inputs do
+    result = ex.check("go_to_goal", _mistake("go_to_goal", "no_wrap").model)
+    assert not result.passed and "the check needs both" in result.feedback
+    hidden = ex.check("widest_opening", _mistake("widest_opening", "minus_one").model)
+    assert "differs" not in hidden.feedback and "the check needs both" in hidden.feedback
+
+
+@pytest.mark.parametrize("name, answer", [
+    ("pure_pursuit_curvature", ["2y/L", "2y / L", "2·y", "2 * y"]),
+    ("widest_opening", ["(length − 1) // 2", "(length - 1) // 2"]),
+])
+def test_no_hint_and_no_stub_states_the_answer(name, answer):
+    from ppbook.exercises.release import strip_solutions
+
+    exercise = ex.get_exercise(name)
+    stub = strip_solutions(ex.notebook_cells(name)[1])
+    for text in [m.hint for m in exercise.mistakes] + [stub, exercise.task, exercise.title]:
+        assert not any(a in text for a in answer), text
+
+
+def test_the_notebooks_hold_each_exercise_s_cells():
+    import json
+    from pathlib import Path
+
+    folder = Path(__file__).resolve().parents[1] / "notebooks"
+    for name in NAMES:
+        (path,) = folder.glob(f"{ex.get_exercise(name).notebook}_*.ipynb")
+        cells = ["".join(c["source"]) for c in json.loads(path.read_text())["cells"]]
+        expected = list(ex.notebook_cells(name))
+        at = [k for k, c in enumerate(cells) if c == expected[0]]
+        assert at and cells[at[0]:at[0] + 3] == expected, f"{path.name}: {name}'s cells"
