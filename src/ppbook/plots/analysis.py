@@ -351,10 +351,7 @@ def plot_run_error(run, axes=None, *, title=None):
     ax_map, ax_err = axes
     run.plot(ax=ax_map, legend=None, title="the path (blue) and the run (yellow)")
     log = run.log[~run.log["stop"]]
-    if run.gridmap is not None:   # zoom on the run, not the whole map
-        xy = np.vstack([log[["x", "y"]].to_numpy(), run.path])
-        lo, hi = xy.min(axis=0) - 0.3, xy.max(axis=0) + 0.3
-        ax_map.set(xlim=(lo[0], hi[0]), ylim=(lo[1], hi[1]))
+    _zoom_on_run(ax_map, run, log)
     err = 1000 * cross_track(log[["x", "y"]].to_numpy(), run.path)
     ax_err.plot(_distance_driven(log), err, color="tab:blue")
     ax_err.set(xlabel="distance driven [m]", ylabel="cross-track error [mm]",
@@ -362,6 +359,61 @@ def plot_run_error(run, axes=None, *, title=None):
     ax_err.set_ylim(bottom=0.0)
     ax_err.grid(alpha=0.3)
     return axes
+
+
+def _zoom_on_run(ax_map, run, log):
+    """On a map, the limits around the run and its path (0.3 m margin), not the whole map."""
+    if run.gridmap is not None:
+        xy = np.vstack([log[["x", "y"]].to_numpy(), run.path])
+        lo, hi = xy.min(axis=0) - 0.3, xy.max(axis=0) + 0.3
+        ax_map.set(xlim=(lo[0], hi[0]), ylim=(lo[1], hi[1]))
+
+
+def _autoscale(ax, **kwargs):
+    """Limits of ``ax`` fitted again to its artists' data, as a new plot would fit them."""
+    ax.relim()
+    ax.set_autoscale_on(True)
+    ax.autoscale_view(**kwargs)
+
+
+def update_run_error(axes, run, *, title=None):
+    """Show another run on axes drawn by :func:`plot_run_error` (same map, no obstacles),
+    changing only the path, the odometry, the error curve, the limits and the error's title.
+
+    Returns the artists that changed: the odometry and the path (left), the whole error axes
+    (its limits move with the error).
+
+    Parameters
+    ----------
+    axes : pair of matplotlib Axes
+        From :func:`plot_run_error`.
+    run : Run
+        A simulated run without obstacles (:func:`ppbook.simulate`).
+    title : str, optional
+        Title of the error panel.
+    """
+    from ..metrics import cross_track
+
+    ax_map, ax_err = axes
+    if getattr(run, "obstacles", ()):
+        raise ValueError("update_run_error draws runs without obstacles; plot this run afresh "
+                         "with plot_run_error")
+    path, *points, odometry = ax_map.lines     # plot_run's order: path, [global waypoints], odometry
+    run_path = np.asarray(run.path)
+    path.set_data(run_path[:, 0], run_path[:, 1])
+    if points and run.waypoints is not None:
+        points[0].set_data(run.waypoints[:, 0], run.waypoints[:, 1])
+    log = run.log
+    odometry.set_data(log["x"].to_numpy(), log["y"].to_numpy())
+    _autoscale(ax_map)
+    log = log[~log["stop"]]
+    _zoom_on_run(ax_map, run, log)
+    err = 1000 * cross_track(log[["x", "y"]].to_numpy(), run.path)
+    ax_err.lines[0].set_data(_distance_driven(log), err)
+    ax_err.set_title(title or f"RMS {1e3 * run.metrics['rms_cross_track']:.1f} mm")
+    _autoscale(ax_err)
+    ax_err.set_ylim(bottom=0.0)
+    return [path, *points, odometry, ax_err]
 
 
 def plot_controller_errors(comparison, axes=None):
@@ -437,9 +489,7 @@ def update_controller_errors(axes, comparison):
         ax_err.lines[k].set_label(label)
         texts[k].set_text(label)
     for ax in axes:
-        ax.relim()
-        ax.set_autoscale_on(True)
-        ax.autoscale_view()
+        _autoscale(ax)
     ax_err.set_ylim(bottom=0.0)
     return axes
 

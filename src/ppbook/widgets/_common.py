@@ -130,9 +130,10 @@ def kept_figure(**kwargs):
 
     It lives outside pyplot, so it never shows itself at the end of a cell and is never closed
     by :func:`explorer`; a redraw then changes only the artists that moved (no new figure, axes,
-    ticks or layout). Its attribute ``moving`` lists the artists a redraw may change: the rest
-    is rendered once and reused (blitting, :func:`figure_png`); empty, every render is full.
-    ``kwargs`` go to :class:`matplotlib.figure.Figure`.
+    ticks or layout). Its attribute ``moving`` lists the artists a redraw may change (an Axes
+    there is redrawn whole, with its ticks: for axes whose limits move): the rest is rendered
+    once and reused (blitting, :func:`figure_png`) while the limits of every other axes stay
+    the same; empty, every render is full. ``kwargs`` go to :class:`matplotlib.figure.Figure`.
     """
     from matplotlib.figure import Figure
 
@@ -141,9 +142,49 @@ def kept_figure(**kwargs):
     return fig
 
 
+def kept_view(plot, update, **figure_kwargs):
+    """``show(*args) -> Figure``: ``plot(fig, *args)`` on a :func:`kept_figure` the first time,
+    ``update(fig, *args)`` on the same figure later (written once for every explorer).
+
+    Both return the artists a later redraw may change (the figure's ``moving``, see
+    :func:`kept_figure`). ``figure_kwargs`` go to :func:`kept_figure`.
+    """
+    view = {}
+
+    def show(*args):
+        if "fig" not in view:
+            view["fig"] = fig = kept_figure(**figure_kwargs)
+            fig.moving = list(plot(fig, *args))
+        else:
+            fig = view["fig"]
+            fig.moving = list(update(fig, *args))
+        return fig
+
+    return show
+
+
+def _background_key(fig, moving):
+    """What a kept figure's background depends on: its pixel size and dpi, and the limits of
+    every axes not redrawn whole (so moved limits redraw the background)."""
+    from matplotlib.axes import Axes
+
+    whole = {id(a) for a in moving if isinstance(a, Axes)}
+    return (tuple(fig.bbox.size.round()) + (fig.dpi,),
+            tuple(ax.get_xlim() + ax.get_ylim() for ax in fig.axes if id(ax) not in whole))
+
+
+def _attached(artist, fig):
+    """Whether ``artist`` is still drawn with ``fig`` (not removed since)."""
+    from matplotlib.axes import Axes
+
+    parent = fig if isinstance(artist, Axes) or artist.axes is None else artist.axes
+    return artist in parent.get_children()
+
+
 def _render(fig):
     """Render ``fig`` with Agg; the canvas (RGBA buffer). A kept figure with ``moving``
-    artists draws the rest once (kept as a background) and then only those, in their order."""
+    artists draws the rest once (kept as a background, :func:`_background_key`) and then only
+    those, in their order."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
 
     moving = getattr(fig, "moving", None)
@@ -152,13 +193,17 @@ def _render(fig):
         canvas.draw()
         return canvas
     canvas = fig.canvas if isinstance(fig.canvas, FigureCanvasAgg) else FigureCanvasAgg(fig)
-    size = tuple(fig.bbox.size.round()) + (fig.dpi,)
+    key = _background_key(fig, moving)
     saved = getattr(fig, "_background", None)
+    dropped = [a for a in getattr(fig, "_ppbook_moved", ()) if a not in moving]
+    for artist in dropped:
+        artist.set_animated(False)             # moved last time, maybe part of it now
     for artist in moving:
         artist.set_animated(True)              # not part of the background
-    if saved is None or saved[0] != size:
+    fig._ppbook_moved = list(moving)
+    if saved is None or saved[0] != key or any(_attached(a, fig) for a in dropped):
         canvas.draw()
-        fig._background = (size, canvas.copy_from_bbox(fig.bbox))
+        fig._background = (key, canvas.copy_from_bbox(fig.bbox))
     else:
         canvas.restore_region(saved[1])
     renderer = canvas.get_renderer()

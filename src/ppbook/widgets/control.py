@@ -9,12 +9,13 @@ where a slider's effect shows even when the trajectories on the map barely move.
 
 from __future__ import annotations
 
+import functools
 import math
 
 from ..controllers import GoToGoalParams, PurePursuitParams
 from ..robot import RobotParams
 from ._common import dropdown as _dropdown
-from ._common import explorer, float_slider
+from ._common import explorer, float_slider, kept_view
 
 
 def geometry_explorer(bearing_deg=35.0, lookahead=0.2, *, height=None):
@@ -54,8 +55,9 @@ def law_explorer(path, *, gridmap=None, lookahead=0.2, speed=PurePursuitParams.s
     """Simulate pure pursuit on ``path`` with sliders for L [m], speed [m/s], law and supply.
 
     Each redraw is ``simulate(path, gridmap=gridmap, lookahead=L, speed_normal=speed, law=law,
-    target=target)`` followed by :func:`ppbook.plots.analysis.plot_run_error` (the run on the map
-    beside its cross-track error [mm] against the distance driven), titled with time and RMS.
+    target=target)`` (kept per setting) shown as :func:`ppbook.plots.analysis.plot_run_error`
+    (the run on the map beside its cross-track error [mm] against the distance driven), titled
+    with time and RMS, on a kept figure (:func:`run_error_view`).
     ``path`` is local waypoints (N, 2) or a Plan; ``gridmap`` is drawn under the run and used for
     collisions and clearance. The speed slider reaches 0.30 m/s, above the Burger's 0.22 m/s:
     there the command saturates (``Robot.max_speed``). Seed sections 5.4–5.6.
@@ -80,16 +82,22 @@ def law_explorer(path, *, gridmap=None, lookahead=0.2, speed=PurePursuitParams.s
         CSS height of the explorer's figure area (None: the figure's own size).
     """
     from ..controllers import LAWS, TARGETS
-    from ..plots.analysis import plot_run_error
     from ..sim import simulate
 
+    @functools.lru_cache(maxsize=64)
+    def simulated(lookahead, speed, law, target):
+        """The run of one setting, simulated once (a slider moved back only re-draws)."""
+        return simulate(path, start_pose=start_pose, gridmap=gridmap, lookahead=lookahead,
+                        speed_normal=speed, law=law, target=target)
+
+    show = run_error_view()
+
     def draw(lookahead, speed, law, target):
-        run = simulate(path, start_pose=start_pose, gridmap=gridmap, lookahead=lookahead,
-                       speed_normal=speed, law=law, target=target)
+        run = simulated(lookahead, speed, law, target)
         m = run.metrics
         time = f"{m['time_to_goal']:.1f} s" if m["reached_goal"] else f"not finished ({m['stop_reason']})"
-        plot_run_error(run, title=f"L = {lookahead:.2f} m, {law} law, {target} supply: {time}, "
-                                  f"RMS {1e3 * m['rms_cross_track']:.1f} mm")
+        return show(run, f"L = {lookahead:.2f} m, {law} law, {target} supply: {time}, "
+                         f"RMS {1e3 * m['rms_cross_track']:.1f} mm")
 
     controls = {
         "lookahead": float_slider(lookahead, 0.05, 1.5, 0.01, "L [m]"),
@@ -106,9 +114,9 @@ def gains_explorer(waypoints, *, lookahead=0.2, kp=GoToGoalParams.kp, ka=GoToGoa
 
     The PID's gains are rates: v = kP·ρ [m/s] for a distance ρ [m], w = kA·α + kB·β [rad/s]
     for angles α, β [rad], so kP, kA and kB are in 1/s. Each redraw is
-    ``compare_controllers(...)`` shown as its ``plot_errors()`` (drawn once, then updated in
-    place, :func:`ppbook.plots.analysis.update_controller_errors`): the trajectories beside each
-    controller's error against the distance driven.
+    ``compare_controllers(...)`` (kept per setting) shown as its ``plot_errors()`` (drawn once,
+    then updated in place, :func:`ppbook.plots.analysis.update_controller_errors`): the
+    trajectories beside each controller's error against the distance driven.
 
     Parameters
     ----------
@@ -124,22 +132,31 @@ def gains_explorer(waypoints, *, lookahead=0.2, kp=GoToGoalParams.kp, ka=GoToGoa
         CSS height of the explorer's figure area (None: the figure's own size).
     """
     from ..lessons.n07_pp_vs_pid import compare_controllers
-
     from ..plots.analysis import update_controller_errors
-    from ._common import kept_figure
 
-    view = {}
+    @functools.lru_cache(maxsize=64)
+    def compared(lookahead, kp, ka, kb):
+        """Both controllers' runs of one setting, simulated once."""
+        return compare_controllers(waypoints, lookahead=lookahead, kp=kp, ka=ka, kb=kb,
+                                   local=local)
+
+    def moving(fig):                 # the curves on the map, the whole error panel (its limits)
+        ax_map, ax_err = fig.axes[:2]
+        return [*ax_map.lines[2:], ax_err]
+
+    def plot(fig, comparison):
+        axes = fig.subplots(1, 2, gridspec_kw={"width_ratios": (1.0, 1.25)})
+        comparison.plot_errors(axes)
+        return moving(fig)
+
+    def update(fig, comparison):
+        update_controller_errors(fig.axes[:2], comparison)
+        return moving(fig)
+
+    show = kept_view(plot, update, figsize=(9.6, 4.6), layout="constrained")
 
     def draw(lookahead, kp, ka, kb):
-        comparison = compare_controllers(waypoints, lookahead=lookahead, kp=kp, ka=ka, kb=kb,
-                                         local=local)
-        if "axes" not in view:      # drawn once, then its curves and limits are updated
-            view["axes"] = kept_figure(figsize=(9.6, 4.6), layout="constrained").subplots(
-                1, 2, gridspec_kw={"width_ratios": (1.0, 1.25)})
-            comparison.plot_errors(view["axes"])
-        else:
-            update_controller_errors(view["axes"], comparison)
-        return view["axes"][0].figure
+        return show(compared(lookahead, kp, ka, kb))
 
     controls = {
         "lookahead": float_slider(lookahead, 0.05, 1.5, 0.01, "L [m]"),
@@ -150,4 +167,36 @@ def gains_explorer(waypoints, *, lookahead=0.2, kp=GoToGoalParams.kp, ka=GoToGoa
     return explorer(draw, controls, height=height)
 
 
-__all__ = ["gains_explorer", "geometry_explorer", "law_explorer"]
+def run_error_view(figsize=(9.6, 4.0), width_ratios=(1.0, 1.3)):
+    """``show(run, title=None, suptitle=None) -> Figure``: a run on its path beside its error
+    (:func:`ppbook.plots.analysis.plot_run_error`) on a kept figure, updated in place on later
+    calls (:func:`~ppbook.plots.analysis.update_run_error`): the map is drawn once, only the
+    odometry, the error panel and the titles are drawn again.
+
+    Parameters
+    ----------
+    figsize : (float, float)
+        Figure size [in].
+    width_ratios : (float, float)
+        Widths of the map and the error panel.
+    """
+    from ..plots.analysis import plot_run_error, update_run_error
+
+    def titled(fig, moving, suptitle):
+        if suptitle is None:
+            return moving
+        fig.suptitle(suptitle, fontsize=10)
+        return [*moving, fig._suptitle]
+
+    def plot(fig, run, title=None, suptitle=None):
+        axes = fig.subplots(1, 2, gridspec_kw={"width_ratios": width_ratios})
+        plot_run_error(run, axes, title=title)
+        return titled(fig, [*axes[0].lines, axes[1]], suptitle)
+
+    def update(fig, run, title=None, suptitle=None):
+        return titled(fig, update_run_error(fig.axes[:2], run, title=title), suptitle)
+
+    return kept_view(plot, update, figsize=figsize, layout="constrained")
+
+
+__all__ = ["gains_explorer", "geometry_explorer", "law_explorer", "run_error_view"]

@@ -7,7 +7,7 @@ import functools
 from ..costmap import (SEED_COST_SCALING_FACTOR, SEED_FOOTPRINT_HALF_SIDE, SEED_FOOTPRINT_PADDING,
                        SEED_INFLATION_RADIUS, inflate, square_footprint)
 from ..plots.maps import plot_costmap_and_profile, update_costmap_and_profile
-from ._common import explorer, float_slider, kept_figure
+from ._common import explorer, float_slider, kept_view
 
 
 def costmap_explorer(gridmap=None, *, inflation_radius=SEED_INFLATION_RADIUS,
@@ -19,7 +19,7 @@ def costmap_explorer(gridmap=None, *, inflation_radius=SEED_INFLATION_RADIUS,
     Each redraw is ``inflate(gridmap, r, k, footprint=square_footprint(h), footprint_padding=p)``
     (kept per setting, so a setting seen before is only re-plotted) shown in one
     :func:`ppbook.plots.maps.plot_costmap_and_profile` figure, kept and updated in place
-    (:func:`~ppbook.plots.maps.update_costmap_and_profile`). Defaults are the seed's
+    (:func:`~ppbook.plots.maps.update_costmap_and_profile`, :func:`~ppbook.widgets._common.kept_view`). Defaults are the seed's
     settings; ``gridmap`` defaults to the built-in "default" map.
 
     Parameters
@@ -53,18 +53,18 @@ def costmap_explorer(gridmap=None, *, inflation_radius=SEED_INFLATION_RADIUS,
         return inflate(gridmap, inflation_radius, cost_scaling_factor,
                        footprint=square_footprint(half_side), footprint_padding=footprint_padding)
 
-    view = {}
+    def plot(fig, shown):
+        left, right = plot_costmap_and_profile(shown, fig=fig).axes[:2]
+        return [*left.images, left.title, *left.spines.values(), right]   # what a move changes
+
+    def update(fig, shown):
+        update_costmap_and_profile(fig, shown)
+        return fig.moving
+
+    show = kept_view(plot, update, figsize=(11.0, 4.8), layout="constrained")
 
     def draw(inflation_radius, cost_scaling_factor, half_side, footprint_padding):
-        shown = costmap(inflation_radius, cost_scaling_factor, half_side, footprint_padding)
-        if "fig" not in view:      # built once; later moves redraw only what moves
-            fig = plot_costmap_and_profile(
-                shown, fig=kept_figure(figsize=(11.0, 4.8), layout="constrained"))
-            left, right = fig.axes[:2]
-            fig.moving = [*left.images, left.title, *left.spines.values(), right]
-            view["fig"] = fig
-            return fig
-        return update_costmap_and_profile(view["fig"], shown)
+        return show(costmap(inflation_radius, cost_scaling_factor, half_side, footprint_padding))
 
     controls = {
         "inflation_radius": float_slider(inflation_radius, 0.0, 4.0, 0.05, "inflation_radius [m]"),

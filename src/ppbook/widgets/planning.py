@@ -13,7 +13,7 @@ from ..costmap import SEED_COST_SCALING_FACTOR, SEED_INFLATION_RADIUS
 from ..errors import PPBookError
 from ..planning import ALGORITHMS, compare_planners, plan, plan_grid, plan_inflated
 from ..plots.paths import plot_expansion_trace, plot_plan, update_expansion_trace, update_plan
-from ._common import dropdown, explorer, float_slider, int_slider, kept_figure
+from ._common import dropdown, explorer, float_slider, int_slider, kept_figure, kept_view
 
 __all__ = ["planner_explorer", "compare_planners", "trace_explorer", "inflation_planner_explorer"]
 
@@ -76,20 +76,20 @@ def planner_explorer(costmap_or_gridmap, start, goal, *, algorithm="lazy_theta_s
 
 def _plan_view():
     """``show(plan) -> Figure``: the plan drawn once on a kept figure, then updated in place."""
-    view = {}
 
-    def show(world_plan):
-        if "ax" not in view:
-            view["ax"] = kept_figure(figsize=(7.0, 7.0), layout="constrained").add_subplot()
-            plot_plan(world_plan, view["ax"])
-        else:
-            update_plan(view["ax"], world_plan)
-        ax = view["ax"]               # what a move can change; the rest is drawn once
-        ax.figure.moving = [*ax.images, ax.title, *ax.spines.values(), *ax.lines[-4:],
-                            ax.get_legend()]
-        return ax.figure
+    def moving(ax):               # what a move can change; the rest is drawn once
+        return [*ax.images, ax.title, *ax.spines.values(), *ax.lines[-4:], ax.get_legend()]
 
-    return show
+    def plot(fig, world_plan):
+        ax = fig.add_subplot()
+        plot_plan(world_plan, ax)
+        return moving(ax)
+
+    def update(fig, world_plan):
+        update_plan(fig.axes[0], world_plan)
+        return moving(fig.axes[0])
+
+    return kept_view(plot, update, figsize=(7.0, 7.0), layout="constrained")
 
 
 def trace_explorer(blocked, start, goal, *, algorithm="lazy_theta_star", height=None):

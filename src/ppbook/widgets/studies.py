@@ -8,6 +8,8 @@ every ppbook explorer (:mod:`ppbook.widgets._common`: one label width, one contr
 
 from __future__ import annotations
 
+import functools
+
 import ipywidgets as W
 
 from ._common import _style, dropdown, explorer
@@ -28,9 +30,11 @@ _LABELS = {"waypoint_tolerance": "waypoint tolerance [m]", "points_per_m": "poin
 
 def cell_explorer(df, *, kind_parameter="waypoint_tolerance", height=None):
     """Dropdowns over a sweep table's path, law and robot (actuator lag), sliders over its L and
-    ``kind_parameter``; each choice re-simulates that cell and draws its run on the path beside
-    its cross-track error along the run (:func:`ppbook.plots.analysis.plot_run_error`, so a
-    change too small to see on the map shows), with the cell's metrics printed below.
+    ``kind_parameter``; each choice simulates that cell (once: a cell seen before is only
+    re-drawn) and draws its run on the path beside its cross-track error along the run
+    (:func:`ppbook.plots.analysis.plot_run_error` on a kept figure,
+    :func:`ppbook.widgets.control.run_error_view`, so a change too small to see on the map
+    shows), with the cell's metrics printed below.
 
     Parameters
     ----------
@@ -49,27 +53,29 @@ def cell_explorer(df, *, kind_parameter="waypoint_tolerance", height=None):
         The controls above the figure of the chosen cell (``.refresh()`` redraws).
     """
     from ..lessons.n06_lookahead_and_tolerance_studies import cell_run
-    import matplotlib.pyplot as plt
-
-    from ..plots.analysis import plot_run_error
+    from .control import run_error_view
 
     def values(name):
         return sorted(df[name].unique().tolist()) if name in df.columns else [0.0]
 
+    @functools.lru_cache(maxsize=64)
+    def simulated(scenario, law, target, actuator_tau, lookahead, second):
+        """The run of one cell, simulated once (a control moved back only re-draws)."""
+        return cell_run(scenario, law=law, target=target, actuator_tau=actuator_tau,
+                        lookahead=lookahead, **{kind_parameter: second})
+
+    show = run_error_view(figsize=(9.4, 3.4), width_ratios=(1.2, 1.0))
+
     def draw(scenario, law, target, actuator_tau, lookahead, second):
-        run = cell_run(scenario, law=law, target=target, actuator_tau=actuator_tau,
-                       lookahead=lookahead, **{kind_parameter: second})
+        run = simulated(scenario, law, target, actuator_tau, lookahead, second)
         m = run.metrics
-        fig, axes = plt.subplots(1, 2, figsize=(9.4, 3.4), layout="constrained",
-                                 gridspec_kw={"width_ratios": (1.2, 1.0)})
-        plot_run_error(run, axes)         # the error beside the map: small changes show there
-        fig.suptitle(f"{scenario}: {law} law, lag {actuator_tau:g} s, L = "
-                                f"{lookahead:g} m, {_LABELS.get(kind_parameter, kind_parameter)}"
-                                f" = {second:g}", fontsize=10)
         print(f"{m['stop_reason']}: RMS {1e3 * m['rms_cross_track']:.1f} mm, loops {m['loops']}, "
               f"time to goal {m['time_to_goal']:.2f} s, max error {1e3 * m['max_cross_track']:.1f}"
               f" mm, w reversals {m['w_reversals_per_m']:.2f} /m, saturated "
               f"{100 * m['saturated_fraction']:.1f} %, longest stall {m['stagnation_time']:.1f} s")
+        # the error beside the map: small changes show there
+        return show(run, None, f"{scenario}: {law} law, lag {actuator_tau:g} s, L = {lookahead:g} m, "
+                               f"{_LABELS.get(kind_parameter, kind_parameter)} = {second:g}")
 
     Ls, seconds, taus = values("lookahead"), values(kind_parameter), values("actuator_tau")
     controls = {
