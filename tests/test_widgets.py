@@ -167,6 +167,94 @@ def test_a_kept_figure_moved_shows_what_a_new_explorer_shows(which):
     assert not plt.get_fignums()                                 # kept figures live outside pyplot
 
 
+def _updates():
+    """name -> (plot(fig, x), update(fig, x), first x, second x): a figure drawn for one value
+    and updated to another, against the same figure drawn for the other afresh."""
+    from ppbook import lessons
+    from ppbook.lessons import n00_overview, n07_pp_vs_pid
+    from ppbook.plots import analysis, tracking
+
+    gridmap = pp.load_map("default")
+    plan = pp.plan(pp.seed_costmap(gridmap), (0.0, 0.0), (1.0, 3.0))
+    on_map = [pp.simulate(plan, gridmap=gridmap, lookahead=L) for L in (0.2, 0.6)]
+    plain = [pp.simulate(lessons.l_path(), lookahead=L, law="textbook") for L in (0.15, 0.6)]
+    two = lambda fig: fig.subplots(1, 2, gridspec_kw={"width_ratios": (1.0, 1.3)})
+    views = [n00_overview.lookahead_view(plan, gridmap, L) for L in (0.5, 0.2, 0.9)]
+    comparisons = [n07_pp_vs_pid.compare_controllers(lessons.L_PATH_WAYPOINTS, kp=kp)
+                   for kp in (3.0, 1.0)]
+    run_error = (lambda fig, run: analysis.plot_run_error(run, two(fig), title=f"{run.metrics['rms_cross_track']}"),
+                 lambda fig, run: analysis.update_run_error(fig.axes, run, title=f"{run.metrics['rms_cross_track']}"))
+    view = (lambda fig, v: tracking.plot_lookahead_view(v, tracking.lookahead_view_axes(v, fig)),
+            lambda fig, v: tracking.update_lookahead_view(fig.axes, v))
+    return {
+        "run error on a map": (*run_error, *on_map),
+        "run error without a map": (*run_error, *plain),
+        "lookahead view": (*view, views[0], views[2]),
+        "lookahead view at the reference L": (*view, views[0], views[1]),
+        "controller errors": (lambda fig, c: c.plot_errors(two(fig)),
+                              lambda fig, c: analysis.update_controller_errors(fig.axes, c),
+                              *comparisons),
+    }
+
+
+@pytest.mark.parametrize("which", ["run error on a map", "run error without a map", "lookahead view",
+                                   "lookahead view at the reference L", "controller errors"])
+def test_a_figure_updated_in_place_draws_what_it_draws_afresh(which):
+    """The update functions the explorers' kept figures use: a figure drawn for one value and
+    updated to another renders as the same figure drawn for the other (same axes positions,
+    as an explorer's redraw keeps its first layout)."""
+    from matplotlib.figure import Figure
+
+    from ppbook.widgets._common import figure_png
+
+    plot, update, a, b = _updates()[which]
+    kept, fresh = Figure(figsize=(9.6, 4.2)), Figure(figsize=(9.6, 4.2))
+    plot(kept, a)
+    first = figure_png(kept)[0]
+    update(kept, b)
+    plot(fresh, b)
+    moved, drawn = _pixels(figure_png(kept)[0]), _pixels(figure_png(fresh)[0])
+    assert moved.shape == drawn.shape and not np.any(moved != drawn)
+    assert not np.array_equal(_pixels(first), moved)
+
+
+def test_every_kept_explorer_blits_what_a_full_render_draws(monkeypatch):
+    """After a move, the background kept from an earlier render plus the artists that moved
+    (blitting) is the picture a full render of the figure draws."""
+    import pandas as pd
+
+    from ppbook import lessons
+    from ppbook.widgets import _common, control, maps, overview, planning, studies
+
+    gridmap = pp.load_map("default")
+    costmap = pp.seed_costmap(gridmap)
+    plan = pp.plan(costmap, (0.0, 0.0), (1.0, 3.0))
+    cells = pd.DataFrame([dict(scenario="l_path", law="seed", target="seed", lookahead=L,
+                               waypoint_tolerance=0.05) for L in (0.2, 0.3, 0.4)])
+    rendered = []
+    real = _common.figure_png
+    monkeypatch.setattr(_common, "figure_png", lambda fig, **kw: rendered.append(fig) or real(fig, **kw))
+    cases = [(lambda: planning.planner_explorer(costmap, (0.0, 0.0), (1.0, 3.0)), "cost_weight", 4.0),
+             (lambda: maps.costmap_explorer(gridmap), "inflation_radius", 1.5),
+             (lambda: overview.lookahead_explorer(plan, gridmap), "lookahead", 0.8),
+             (lambda: control.law_explorer(plan, gridmap=gridmap), "lookahead", 0.45),
+             (lambda: control.law_explorer(lessons.l_path()), "lookahead", 0.45),
+             (lambda: control.gains_explorer(lessons.L_PATH_WAYPOINTS), "kp", 1.2),
+             (lambda: studies.cell_explorer(cells), "lookahead", 0.4)]
+    for build, key, value in cases:
+        box = build()
+        box.controls[key].value = value
+        fig = rendered[-1]
+        assert box.last_error is None and fig.moving, key
+        blitted = _pixels(bytes(box.figures.children[0].value))
+        for artist in fig.moving:
+            artist.set_animated(False)
+        fig.moving = []
+        full = _pixels(real(fig)[0])
+        assert blitted.shape == full.shape
+        assert np.mean(np.any(blitted != full, axis=-1)) < 2e-3, (key, build)
+
+
 def test_the_trace_explorer_s_kept_figure_shows_what_a_new_figure_shows():
     from ppbook.plots.paths import plot_expansion_trace
     from ppbook.widgets import planning

@@ -300,17 +300,15 @@ class LookaheadView:
 
 
 def _along_and_error(run):
+    from scipy.spatial import cKDTree
+
     from ..geometry import polyline_lengths
+    from ..metrics import cross_track
 
     path = np.asarray(run.path, float)
     s = polyline_lengths(path)
     xy = run.log[["x", "y"]].to_numpy()
-    # nearest local waypoint per tick (the path is dense: 60 points/m), in blocks
-    idx = np.empty(len(xy), dtype=int)
-    for a in range(0, len(xy), 512):
-        d = np.hypot(xy[a:a + 512, None, 0] - path[None, :, 0], xy[a:a + 512, None, 1] - path[None, :, 1])
-        idx[a:a + 512] = np.argmin(d, axis=1)
-    from ..metrics import cross_track
+    idx = cKDTree(path).query(xy)[1]   # nearest local waypoint per tick (the path is dense: 60 points/m)
 
     return s[idx], cross_track(xy, path)
 
