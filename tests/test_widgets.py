@@ -218,6 +218,27 @@ def test_a_figure_updated_in_place_draws_what_it_draws_afresh(which):
     assert not np.array_equal(_pixels(first), moved)
 
 
+def test_a_replotted_axes_draws_what_a_new_axes_draws():
+    """Explorers whose plots vary in structure (figure 4.12) draw again on one kept axes: after
+    another run, the picture is the one a new figure of that run shows."""
+    from ppbook.lessons import n04_replanner_modes as n04
+    from ppbook.plots.replanner import plot_avoidance
+    from ppbook.widgets._common import figure_png, replotted_view
+
+    runs = [n04.avoid([n04.one_box(size, x, 0.0)], rules="ppbook") for size, x in ((0.6, 4.0), (1.2, 3.0))]
+    assert len(runs[0].events) != len(runs[1].events)            # a different set of artists
+    def draw(ax, run):
+        plot_avoidance(run, ax=ax)
+        ax.figure.set_layout_engine("none")        # the explorer's redraws keep the first layout
+
+    kept = replotted_view(draw, figsize=(9.0, 3.9))
+    first = figure_png(kept(runs[0]))[0]
+    moved = _pixels(figure_png(kept(runs[1]))[0])
+    fresh = _pixels(figure_png(replotted_view(draw, figsize=(9.0, 3.9))(runs[1]))[0])
+    assert moved.shape == fresh.shape and not np.any(moved != fresh)
+    assert not np.array_equal(_pixels(first), moved)
+
+
 def test_every_kept_explorer_blits_what_a_full_render_draws(monkeypatch):
     """After a move, the background kept from an earlier render plus the artists that moved
     (blitting) is the picture a full render of the figure draws."""

@@ -180,6 +180,10 @@ def plot_margins(margins, ax=None):
     return ax
 
 
+#: size [in] of :func:`plot_pursuit_geometry`'s own figure, and its axes' position there
+GEOMETRY_FIGSIZE, GEOMETRY_POSITION = (8.5, 5.5), (0.09, 0.09, 0.46, 0.83)
+
+
 def plot_pursuit_geometry(geometry, ax=None):
     """Figure 5.3: robot, target at lookahead L, chord, arc, centre of curvature and radius.
 
@@ -194,9 +198,9 @@ def plot_pursuit_geometry(geometry, ax=None):
         Axes to draw on; a new figure when None.
     """
     own_figure = ax is None
-    ax = axes_for(ax, figsize=(8.5, 5.5), equal=True)
+    ax = axes_for(ax, figsize=GEOMETRY_FIGSIZE, equal=True)
     if own_figure:  # room on the right for the legend (no tight bbox: one render per redraw)
-        ax.set_position((0.09, 0.09, 0.46, 0.83))
+        ax.set_position(GEOMETRY_POSITION)
     g = geometry
     L, (tx, ty) = g.lookahead, g.target
     arc = g.arc()

@@ -20,6 +20,10 @@ OUTCOME_STYLE = {
 }
 
 
+#: size of :func:`plot_geometry`'s figure [in]
+GEOMETRY_FIGSIZE = (7.5, 6.0)
+
+
 def plot_geometry(g, ax=None):
     """Figure 4.6: the robot (Burger footprint and the seed's bounding box), the front window's
     edges at ±alpha, the obstacle's front face at distance d reaching b across the path, and the
@@ -38,7 +42,7 @@ def plot_geometry(g, ax=None):
 
     from ..robot import RobotParams
 
-    ax = axes_for(ax, figsize=(7.5, 6.0))
+    ax = axes_for(ax, figsize=GEOMETRY_FIGSIZE)
     d, b, a, box = g.d, g.b, g.alpha, g.bbox
     edge = d * math.tan(a)
     depth = max(2.0 * b, 0.2)
@@ -210,6 +214,10 @@ def plot_alpha_sweep(studies, ax=None):
     return ax
 
 
+#: size of :func:`plot_case`'s figure [in]
+FIGSIZE = (9.4, 3.6)
+
+
 def plot_case(run, ax=None, *, title=None):
     """One case of notebook 03 (figure 4.12 of one box), sized for the output area.
 
@@ -226,7 +234,7 @@ def plot_case(run, ax=None, *, title=None):
     """
     from .replanner import plot_avoidance
 
-    ax = axes_for(ax, figsize=(9.4, 3.6))
+    ax = axes_for(ax, figsize=FIGSIZE)
     return plot_avoidance(run, ax=ax, title=title)
 
 

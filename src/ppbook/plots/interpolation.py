@@ -92,6 +92,10 @@ def plot_profile(results: dict, quantity="curvature", ax=None, *, log=False, flo
     return ax
 
 
+#: size of :func:`plot_triple`'s and :func:`plot_density`'s figures [in]
+TRIPLE_FIGSIZE, DENSITY_FIGSIZE = (5.0, 5.0), (6.0, 5.0)
+
+
 def plot_triple(comparison, ax=None, *, name=None):
     """Three points P1..P3, the seed's interpolation by case and ``"smooth"`` dashed.
 
@@ -107,7 +111,7 @@ def plot_triple(comparison, ax=None, *, name=None):
     name : str, optional
         The example's name, added to the title when it differs from the case.
     """
-    ax = axes_for(ax, figsize=(5.0, 5.0))
+    ax = axes_for(ax, figsize=TRIPLE_FIGSIZE)
     plot_interpolation(comparison.seed, ax=ax)
     plot_interpolation(comparison.smooth, ax=ax, by_case=False, label="smooth (arc-rounded)",
                        linestyle="--", show_waypoints=False)
@@ -189,7 +193,7 @@ def plot_density(check, ax=None):
     """
     import matplotlib.patches as mpatches
 
-    ax = axes_for(ax, figsize=(6.0, 5.0))
+    ax = axes_for(ax, figsize=DENSITY_FIGSIZE)
     interp = check.interpolation
     p = interp.points
     plot_interpolation(interp, ax=ax, by_case=False, label="local waypoints", show_points=True)

@@ -163,6 +163,44 @@ def kept_view(plot, update, **figure_kwargs):
     return show
 
 
+def replotted_view(plot, **figure_kwargs):
+    """``show(*args) -> Figure``: ``plot(ax, *args)`` on one kept axes, for plots whose artists
+    vary from call to call (so no update in place).
+
+    Between calls the axes lose what the last call drew (its lines, patches, images, texts,
+    legend; the data limits and the colour cycle restart), but keep their figure, ticks,
+    spines and layout: no new figure or axes, and text measured once. ``figure_kwargs`` go to
+    :func:`kept_figure`.
+    """
+    view = {}
+
+    def show(*args):
+        if "ax" not in view:
+            view["ax"] = kept_figure(**figure_kwargs).add_subplot()
+        else:
+            _clear_data(view["ax"])
+        plot(view["ax"], *args)
+        return view["ax"].figure
+
+    return show
+
+
+def _clear_data(ax):
+    """Remove what was drawn on ``ax``, as a new axes would be (limits fitted afresh)."""
+    import matplotlib as mpl
+
+    drawn = [*ax.lines, *ax.patches, *ax.collections, *ax.images, *ax.texts, *ax.tables,
+             *ax.artists]
+    for artist in drawn + ([ax.get_legend()] if ax.get_legend() is not None else []):
+        artist.remove()
+    ax.containers.clear()
+    ax.ignore_existing_data_limits = True
+    ax.set_autoscale_on(True)
+    ax.set_prop_cycle(None)
+    ax.margins(*(mpl.rcParams[f"axes.{k}margin"] for k in "xy"))
+    ax.set(title="", xlabel="", ylabel="")
+
+
 def _background_key(fig, moving):
     """What a kept figure's background depends on: its pixel size and dpi, and the limits of
     every axes not redrawn whole (so moved limits redraw the background)."""

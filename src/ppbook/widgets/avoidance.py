@@ -8,7 +8,9 @@ in plain notebook cells and in pytest.
 
 from __future__ import annotations
 
-from ._common import dropdown, explorer, float_slider
+import functools
+
+from ._common import dropdown, explorer, float_slider, replotted_view
 
 
 def geometry_explorer(d=1.3, b=0.5, alpha_deg=45.0, bbox=0.5, *, height=None):
@@ -28,13 +30,17 @@ def geometry_explorer(d=1.3, b=0.5, alpha_deg=45.0, bbox=0.5, *, height=None):
     """
     from ..lessons.n03_avoidance_geometry import avoidance_geometry
 
+    from ..plots.avoidance import GEOMETRY_FIGSIZE
+
+    show = replotted_view(lambda ax, g: g.plot(ax), figsize=GEOMETRY_FIGSIZE)
+
     def draw(d, b, alpha_deg, bbox):
         g = avoidance_geometry(d, b, alpha_deg, bbox)
-        g.plot()
         print(f"e = {g.e:.3f} m, bounding box {g.bbox:.2f} m, "
               f"d_min = {g.min_detect_distance:.3f} m, "
               f"largest b at this d {g.max_edge_distance:.3f} m; ppbook's window condition "
               f"{'holds' if g.window_feasible else 'fails'}")
+        return show(g)
 
     controls = {
         "d": float_slider(d, 0.3, 3.0, 0.05, "d [m]"),
@@ -74,7 +80,8 @@ def case_summary(run, b, d, alpha_deg=45.0) -> str:
 def case_explorer(b=0.5, d=1.3, offset=0.0, alpha_deg=45.0, variant="seed", *, height=None):
     """One case simulated: a cube reaching b [m] across the path (centred ``offset`` [m] to the
     left), detection distance d [m], window half-width alpha [deg], the replanner's rules
-    -> the avoidance (figure 4.12) and its outcome.
+    -> the avoidance (figure 4.12) and its outcome. Each setting is simulated once and drawn on
+    one kept axes (:func:`ppbook.widgets._common.replotted_view`).
 
     Parameters
     ----------
@@ -88,13 +95,20 @@ def case_explorer(b=0.5, d=1.3, offset=0.0, alpha_deg=45.0, variant="seed", *, h
         CSS minimum height of the figure area; default the first figure's height.
     """
     from ..lessons.n03_avoidance_geometry import VARIANTS, outcome, simulate_case
-    from ..plots.avoidance import plot_case
+    from ..plots.avoidance import FIGSIZE, plot_case
+
+    simulated = functools.lru_cache(maxsize=64)(simulate_case)   # each setting simulated once
+
+    def plot(ax, b, d, offset, alpha_deg, variant):
+        run = simulated(b, d, offset=offset, alpha_deg=alpha_deg, variant=variant)
+        plot_case(run, ax, title=f"b = {b:.2f} m, d = {d:.2f} m, α = {alpha_deg:.0f}°, rules "
+                                 f"'{variant}': {outcome(run)}")
+        print(case_summary(run, b, d, alpha_deg))
+
+    show = replotted_view(plot, figsize=FIGSIZE, layout="constrained")
 
     def draw(b, d, offset, alpha_deg, variant):
-        run = simulate_case(b, d, offset=offset, alpha_deg=alpha_deg, variant=variant)
-        plot_case(run, title=f"b = {b:.2f} m, d = {d:.2f} m, α = {alpha_deg:.0f}°, rules "
-                             f"'{variant}': {outcome(run)}")
-        print(case_summary(run, b, d, alpha_deg))
+        return show(b, d, offset, alpha_deg, variant)
 
     controls = {
         "b": float_slider(b, 0.05, 1.4, 0.05, "b [m]"),

@@ -15,7 +15,7 @@ import math
 from ..controllers import GoToGoalParams, PurePursuitParams
 from ..robot import RobotParams
 from ._common import dropdown as _dropdown
-from ._common import explorer, float_slider, kept_view
+from ._common import explorer, float_slider, kept_view, replotted_view
 
 
 def geometry_explorer(bearing_deg=35.0, lookahead=0.2, *, height=None):
@@ -33,14 +33,21 @@ def geometry_explorer(bearing_deg=35.0, lookahead=0.2, *, height=None):
         CSS minimum height of the explorer's figure area.
     """
     from ..analysis import pursuit_geometry
+    from ..plots.analysis import GEOMETRY_FIGSIZE, GEOMETRY_POSITION
+
+    def plot(ax, g):
+        ax.set_position(GEOMETRY_POSITION)     # as g.plot() places it in a figure of its own
+        g.plot(ax)
+
+    show = replotted_view(plot, figsize=GEOMETRY_FIGSIZE)
 
     def draw(bearing_deg, lookahead):
         g = pursuit_geometry(math.radians(bearing_deg), lookahead)
-        g.plot()
         print(f"target (x, y) = ({g.target[0]:.3f}, {g.target[1]:.3f}) m   "
               f"κ = 2y/L² = {g.curvature:.3f} 1/m   r = {g.radius:.3f} m   "
               f"w = v·κ = {RobotParams.max_speed * g.curvature:.3f} rad/s at "
               f"{RobotParams.max_speed:g} m/s")
+        return show(g)
 
     controls = {
         "bearing_deg": float_slider(bearing_deg, -170.0, 170.0, 5.0, "target bearing [deg]",

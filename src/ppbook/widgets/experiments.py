@@ -3,12 +3,17 @@
 The callback is :func:`explore_experiment`: one ppbook compute call
 (:func:`ppbook.lessons.n08_map_experiments.moved` then ``run``) plus one plot call
 (:func:`ppbook.plots.replanner.plot_avoidance`); the same function runs in a plain notebook cell
-and in pytest.
+and in pytest. The explorer draws it on one kept axes
+(:func:`ppbook.widgets._common.replotted_view`); each run is simulated once per process
+(:func:`ppbook.lessons.n08_map_experiments.run` keeps them).
 """
 
 from __future__ import annotations
 
-from ._common import dropdown, explorer, float_slider
+from ._common import dropdown, explorer, float_slider, replotted_view
+
+#: size of :func:`explore_experiment`'s figure [in] (:func:`ppbook.plots.replanner.plot_avoidance`'s)
+FIGSIZE = (8.5, 5.5)
 
 
 def explore_experiment(name="default_obstacle", s=None, size=None, lateral=0.0,
@@ -30,6 +35,7 @@ def explore_experiment(name="default_obstacle", s=None, size=None, lateral=0.0,
     segment_length : float
         ``mode2_segment_length`` [m] (used by the modes).
     ax : matplotlib Axes, optional
+        Where to draw; default a new 8.5 x 5.5 in figure.
     """
     from ..lessons import n08_map_experiments as n08
     from ..plots.replanner import plot_avoidance
@@ -62,8 +68,11 @@ def experiment_explorer(name="default_obstacle", *, s=7.0, size=0.5, lateral=0.0
     """
     from ..lessons.n08_map_experiments import STRATEGIES
 
+    show = replotted_view(lambda ax, *values: explore_experiment(name, *values, ax=ax),
+                          figsize=FIGSIZE, layout="constrained")
+
     def draw(s, size, lateral, strategy, segment_length):
-        explore_experiment(name, s, size, lateral, strategy, segment_length)
+        return show(s, size, lateral, strategy, segment_length)
 
     controls = {
         "s": float_slider(s, 2.0, 11.0, 0.1, "box at s [m]"),

@@ -1,7 +1,7 @@
 """Explorers of the interpolator: the seed's three-point cases, and density against lookahead L.
 
 Each callback is one compute call (:func:`ppbook.lessons.n02_interpolation_monotonicity.compare_triple`,
-:func:`ppbook.lessons.n02_interpolation_monotonicity.lookahead_density`) plus its ``.plot()``.
+:func:`ppbook.lessons.n02_interpolation_monotonicity.lookahead_density`) plus its ``.plot()``, drawn on one kept axes (:func:`ppbook.widgets._common.replotted_view`).
 """
 
 from __future__ import annotations
@@ -11,7 +11,8 @@ import ipywidgets as W
 from ..interpolation import InterpolationParams
 from ..lessons.n02_interpolation_monotonicity import (compare_triple, lookahead_density, preset_of,
                                                       triple_presets)
-from ._common import CONTROL_WIDTH, dropdown, explorer, float_slider
+from ..plots.interpolation import DENSITY_FIGSIZE, TRIPLE_FIGSIZE
+from ._common import CONTROL_WIDTH, dropdown, explorer, float_slider, replotted_view
 
 
 #: the dropdown's entry while the points match no example
@@ -58,9 +59,10 @@ def triple_explorer(preset="increasing x", *, height=None):
         points = ((x0, y0), (x1, y1), (x2, y2))
         follow(points)
         c = compare_triple(*points)
-        c.plot(name=None if choice.value == CUSTOM else choice.value)
         print(f"seed case: {c.case}")
+        return show(c, None if choice.value == CUSTOM else choice.value)
 
+    show = replotted_view(lambda ax, c, name: c.plot(ax, name=name), figsize=TRIPLE_FIGSIZE)
     box = explorer(draw, controls, height=height)
 
     def apply(change):
@@ -100,7 +102,9 @@ def density_explorer(waypoints, *, method="seed", height=None):
         "at": float_slider(0.5, 0.0, 1.0, 0.01, "place on path [fraction]"),
     }
 
+    show = replotted_view(lambda ax, check: check.plot(ax), figsize=DENSITY_FIGSIZE)
+
     def draw(points_per_m, lookahead, at):
-        lookahead_density(waypoints, points_per_m, lookahead, method=method, at=at).plot()
+        return show(lookahead_density(waypoints, points_per_m, lookahead, method=method, at=at))
 
     return explorer(draw, controls, height=height)

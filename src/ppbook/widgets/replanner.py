@@ -3,21 +3,24 @@ window, the mode-2 segment length, the adaptive L, the law and the replanner's r
 ppbook's), and see the avoidance (figure 4.12).
 
 The callback is :func:`draw_replanner`: one :func:`ppbook.lessons.n04_replanner_modes.avoid`
-call plus one :func:`ppbook.plots.replanner.plot_avoidance` call; the notebook calls it in a
+call (kept per setting) plus one :func:`ppbook.plots.replanner.plot_avoidance` call, on one kept
+axes in the explorer (:func:`ppbook.widgets._common.replotted_view`); the notebook calls it in a
 plain cell and pytest calls it and :func:`replanner_explorer`'s ``refresh``.
 """
 
 from __future__ import annotations
 
+import functools
+
 import ipywidgets as W
 
-from ._common import explorer, float_slider
+from ._common import explorer, float_slider, replotted_view
 
 
 def draw_replanner(x=4.0, offset=0.0, size=0.6, front_window_deg=45.0, mode2_segment_length=1.0,
-                   adaptive=True, law="seed", rules="ppbook"):
+                   adaptive=True, law="seed", rules="ppbook", *, ax=None):
     """One run on the 8 m straight path with one square box, drawn as figure 4.12, and a line
-    naming its outcome and modes. Returns the Run.
+    naming its outcome and modes. Returns the Run (each setting simulated once).
 
     Parameters
     ----------
@@ -37,21 +40,36 @@ def draw_replanner(x=4.0, offset=0.0, size=0.6, front_window_deg=45.0, mode2_seg
         Control law.
     rules : {"ppbook", "seed"}
         The replanner's rules (:data:`ppbook.lessons.n04_replanner_modes.RULES`).
+    ax : matplotlib Axes, optional
+        Where to draw; default a new 9.0 x 3.9 in figure.
     """
     import matplotlib.pyplot as plt
 
-    from ..lessons.n04_replanner_modes import avoid, one_box
     from ..plots.replanner import plot_avoidance
 
-    run = avoid([one_box(size, x, offset)], rules=rules, front_window_deg=front_window_deg,
-                mode2_segment_length=mode2_segment_length, adaptive_lookahead=adaptive, law=law)
-    fig, ax = plt.subplots(figsize=(9.0, 3.9), layout="constrained")
+    run = _avoided(float(x), float(offset), float(size), float(front_window_deg),
+                   float(mode2_segment_length), bool(adaptive), law, rules)
+    if ax is None:
+        _, ax = plt.subplots(figsize=FIGSIZE, layout="constrained")
     plot_avoidance(run, ax=ax)
     m = run.metrics
     modes = " → ".join(e for e in run.events["event"] if e != "sighted") or "no replanning"
     time = f"{m['time_to_goal']:.1f} s" if m["reached_goal"] else "not reached"
     print(f"{m['stop_reason']} ({time}); {modes}; min clearance {m['min_clearance']:.2f} m")
     return run
+
+
+#: size of :func:`draw_replanner`'s figure [in]
+FIGSIZE = (9.0, 3.9)
+
+
+@functools.lru_cache(maxsize=64)
+def _avoided(x, offset, size, front_window_deg, mode2_segment_length, adaptive, law, rules):
+    """The run of one setting of :func:`draw_replanner`, simulated once."""
+    from ..lessons.n04_replanner_modes import avoid, one_box
+
+    return avoid([one_box(size, x, offset)], rules=rules, front_window_deg=front_window_deg,
+                 mode2_segment_length=mode2_segment_length, adaptive_lookahead=adaptive, law=law)
 
 
 def replanner_explorer(*, x=4.0, offset=0.0, size=0.6, front_window_deg=45.0,
@@ -96,7 +114,10 @@ def replanner_explorer(*, x=4.0, offset=0.0, size=0.6, front_window_deg=45.0,
         "rules": W.Dropdown(options=["ppbook", "seed"], value=rules, description="rules"),
     }
 
+    show = replotted_view(lambda ax, values: draw_replanner(**values, ax=ax), figsize=FIGSIZE,
+                          layout="constrained")
+
     def draw(**values):
-        draw_replanner(**values)
+        return show(values)
 
     return explorer(draw, controls, height=height)
