@@ -6,10 +6,12 @@ notebook, runs all cells, and then
 - every explorer's figure is crisp (image natural width >= its displayed width) and fits the
   window with its controls;
 - every animation's image has a non-zero size on screen, and ppbook's player plays;
-- in every explorer, one slider is moved with the keyboard and the figure must change; the time
-  from the key press to the new image is measured (printed, and kept under a generous bound);
-- screenshots go to the pytest tmp folder (``PPBOOK_UPDATE_SCREENSHOT=1`` also refreshes
-  ``docs/workbook_jupyterlab.png``, the README's screenshot).
+- in every explorer, one slider is moved with the keyboard (:data:`PRESSES`) and the figure must
+  change each time; the time from each key press to the new image is printed, and its median
+  must stay under :data:`BROWSER_LATENCY_TARGET_S`;
+- screenshots (each explorer after its presses, and the page) go to the pytest tmp folder
+  (``PPBOOK_UPDATE_SCREENSHOT=1`` also refreshes ``docs/workbook_jupyterlab.png``, the README's
+  screenshot).
 
 One JupyterLab server and one browser serve all notebooks (``PPBOOK_FAST=1``). Needs Debian's
 ``chromium`` (never ``playwright install``). Outside CI the test is skipped when Chromium is
@@ -22,6 +24,7 @@ import json
 import os
 import shutil
 import socket
+import statistics
 import subprocess
 import sys
 import time
@@ -37,9 +40,11 @@ VIEWPORT = {"width": 1400, "height": 1000}
 SLIDER_LATENCY_LIMIT_S = 5.0  # a broken callback never answers; a slow machine still does
 README_SHOT = REPO / "docs" / "workbook_jupyterlab.png"
 
-#: key press -> new image in Chromium, the best of PRESSES presses of each explorer's slider
+#: key press -> new image in Chromium: the median of each explorer's PRESSES must stay under it
 BROWSER_LATENCY_TARGET_S = 0.25
-PRESSES = 3
+#: the keys pressed on each explorer's first slider: two steps to values not seen yet (the
+#: explorer computes them), then back over values it has shown (it draws them again)
+PRESSES = ("ArrowRight", "ArrowRight", "ArrowLeft", "ArrowLeft", "ArrowRight")
 # one worker runs every browser test (one JupyterLab server, one notebook at a time)
 pytestmark = [pytest.mark.browser, pytest.mark.xdist_group("browser")]
 
@@ -268,30 +273,34 @@ def test_notebook_in_jupyterlab(path, lab, browser, shots):
 
         latencies = []
         for explorer in explorers:
-            latencies.append([_move_slider(page, explorer["index"], key)
-                              for key in ("ArrowRight", "ArrowLeft", "ArrowRight")[:PRESSES]])
+            latencies.append([_move_slider(page, explorer["index"], key) for key in PRESSES])
+            page.wait_for_timeout(300)
+            page.locator(f"[data-ppbook-explorer='{explorer['index']}']").screenshot(
+                path=str(shots / f"{path.stem}_explorer{explorer['index']}.png"))
             if explorer["index"] == 0:
-                page.wait_for_timeout(300)
                 page.screenshot(path=str(shots / f"{path.stem}_explorer.png"))
                 if path.stem.startswith("00") and os.environ.get("PPBOOK_UPDATE_SCREENSHOT"):
                     page.screenshot(path=str(README_SHOT))
         assert not page.evaluate(_ERRORS), f"{path.name}: error output after moving sliders"
         page.screenshot(path=str(shots / f"{path.stem}_end.png"))
-        print(f"\n{path.name}: Run All {ran:.1f} s; {len(explorers)} explorers, key press -> new "
-              f"image (best of {PRESSES}; all) "
-              + ", ".join(f"{1000 * min(t):.0f} ms ({'/'.join(f'{1000 * x:.0f}' for x in t)})"
-                          for t in latencies)
-              + f"; screenshots in {shots}")
-        slow = [(k, min(t)) for k, t in enumerate(latencies) if min(t) >= BROWSER_LATENCY_TARGET_S]
-        if slow:  # a measurement beside the target, not a timed test: the machine's load moves it
-            print(f"{path.name}: over the {1000 * BROWSER_LATENCY_TARGET_S:.0f} ms target: "
-                  + ", ".join(f"#{k}: {1000 * t:.0f} ms" for k, t in slow))
+        print(f"\n{path.name}: Run All {ran:.1f} s; {len(explorers)} explorers; key press -> new "
+              f"image [ms], keys {'/'.join(k.removeprefix('Arrow') for k in PRESSES)} (the first two "
+              f"reach values not seen yet); screenshots in {shots}")
+        for k, t in enumerate(latencies):
+            print(f"  explorer #{k}: median {1000 * statistics.median(t):4.0f} ms  (presses "
+                  + " / ".join(f"{1000 * x:.0f}" for x in t) + ")")
         shrunk = [im for im in page.evaluate(_STATIC_IMAGES)
                   if im["natural"] > 0 and im["shown"] > 0 and im["shown"] < 0.8 * im["natural"]]
         assert not shrunk, (f"{path.name}: figures wider than the output area are shrunk below "
                             f"80 % (their text is then too small to read): {shrunk[:3]}")
         if explorers or "widgets" in path.read_text():
             assert explorers, f"{path.name}: uses ppbook.widgets but no explorer was found on the page"
+        slow = {k: statistics.median(t) for k, t in enumerate(latencies)
+                if statistics.median(t) >= BROWSER_LATENCY_TARGET_S}
+        assert not slow, (f"{path.name}: key press -> new image over "
+                          f"{1000 * BROWSER_LATENCY_TARGET_S:.0f} ms (median of {len(PRESSES)} "
+                          "presses): " + ", ".join(f"explorer #{k}: {1000 * t:.0f} ms"
+                                                   for k, t in slow.items()))
     finally:
         page.close()
         _shut_down_kernels(lab)
