@@ -80,7 +80,8 @@ def _two_values(widget):
 
 def measure(box, key):
     """(median callback [ms], median render [ms], PNG kB, CSS size, median CPU [ms]) over REPEAT
-    moves back and forth, and the median callback [ms] of NEW_MOVES moves to new settings."""
+    moves back and forth, and the median callback and CPU [ms] of NEW_MOVES moves to new
+    settings."""
     renders = []
     original = _common.figure_png
 
@@ -108,16 +109,18 @@ def measure(box, key):
         _common.figure_png = original
     image = box.figures.children[0]
     size = f"{image.layout.width} x {image.layout.height}"
-    fresh = []
+    fresh, fresh_cpu = [], []
     for value in _new_values(widget, NEW_MOVES, {a, b}):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         widget.value = value
         fresh.append(time.perf_counter() - t0)
+        fresh_cpu.append(time.process_time() - c0)
         if box.last_error is not None:
             raise box.last_error
     return (1e3 * statistics.median(totals), 1e3 * statistics.median(per_call),
             len(image.value) / 1e3, size, 1e3 * statistics.median(cpu),
-            1e3 * statistics.median(fresh) if fresh else float("nan"))
+            1e3 * statistics.median(fresh) if fresh else float("nan"),
+            1e3 * statistics.median(fresh_cpu) if fresh_cpu else float("nan"))
 
 
 def _new_values(widget, n, seen):
@@ -139,19 +142,20 @@ def _new_values(widget, n, seen):
 def main() -> int:
     rows = []
     for notebook, name, box, key in explorers():
-        total, render, kb, size, cpu, fresh = measure(box, key)
-        rows.append((notebook, name, key, total, render, total / render, kb, size, cpu, fresh))
+        total, render, kb, size, cpu, fresh, fresh_cpu = measure(box, key)
+        rows.append((notebook, name, key, total, render, total / render, kb, size, cpu, fresh,
+                     fresh_cpu))
     print(f"explorer latency: slider move -> new PNG (median of {REPEAT}); baseline = bare "
           f"matplotlib render of the same figure, same process; pixel ratio {_common.PIXEL_RATIO}")
     print("CPU ms: the callback's CPU time in this process (on a busy, shared machine the wall "
           "time includes waiting for a core; the CPU time is what an idle core needs)")
-    print(f"{'nb':<3} {'explorer':<30} {'slider':<17} {'callback ms':>11} {'CPU ms':>7} "
-          f"{'render ms':>10} {'ratio':>6} {'new setting ms':>14} {'PNG kB':>7}  {'CSS size':<16} "
-          f"{'<150 ms':<7}")
-    for notebook, name, key, total, render, ratio, kb, size, cpu, fresh in rows:
+    print(f"{'nb':<3} {'explorer':<34} {'slider':<17} {'callback ms':>11} {'CPU ms':>7} "
+          f"{'render ms':>10} {'ratio':>6} {'new setting ms':>14} {'its CPU':>7} {'PNG kB':>7}  "
+          f"{'CSS size':<16} {'<150 ms':<7}")
+    for notebook, name, key, total, render, ratio, kb, size, cpu, fresh, fresh_cpu in rows:
         ok = "yes" if total < TARGET_MS else "NO"
-        print(f"{notebook:<3} {name:<30} {key:<17} {total:>11.0f} {cpu:>7.0f} {render:>10.0f} "
-              f"{ratio:>6.2f} {fresh:>14.0f} {kb:>7.0f}  {size:<16} {ok:<7}")
+        print(f"{notebook:<3} {name:<34} {key:<17} {total:>11.0f} {cpu:>7.0f} {render:>10.0f} "
+              f"{ratio:>6.2f} {fresh:>14.0f} {fresh_cpu:>7.0f} {kb:>7.0f}  {size:<16} {ok:<7}")
     slow = [r for r in rows if r[3] >= TARGET_MS]
     print(f"{len(rows) - len(slow)} of {len(rows)} explorers answer under {TARGET_MS:.0f} ms")
     return 0

@@ -225,12 +225,11 @@ def _render(fig):
     those, in their order."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
 
+    canvas = fig.canvas if isinstance(fig.canvas, FigureCanvasAgg) else FigureCanvasAgg(fig)
     moving = getattr(fig, "moving", None)
-    if not moving:
-        canvas = FigureCanvasAgg(fig)
+    if not moving:           # a kept figure keeps its canvas: text measured once is reused
         canvas.draw()
         return canvas
-    canvas = fig.canvas if isinstance(fig.canvas, FigureCanvasAgg) else FigureCanvasAgg(fig)
     key = _background_key(fig, moving)
     saved = getattr(fig, "_background", None)
     dropped = [a for a in getattr(fig, "_ppbook_moved", ()) if a not in moving]
