@@ -37,6 +37,7 @@ from typing import Protocol, runtime_checkable
 from .departures import departs, departure
 from .errors import (ParameterError, PPBookError, is_finite_number, require, require_bool,
                      require_non_negative, require_positive)
+from .robot import RobotParams
 
 LAWS = ("textbook", "seed")
 TARGETS = ("seed", "sequential", "continuous")
@@ -239,8 +240,8 @@ class PurePursuitParams:
         robot can finish; False keeps L (with large L the robot may then miss the goal).
     speed_normal, speed_replan : float
         Constant linear speed [m/s] outside / inside replanning (seed ``velocidad_normal``,
-        ``velocidad_replan``; the seed gives no numbers: 0.22, the Burger's maximum, and
-        0.1 are ppbook's choice).
+        ``velocidad_replan``; the seed gives no numbers: the Burger's maximum
+        (``RobotParams.max_speed``) and 0.1 are ppbook's choice).
     curvature_gain : float
         Curvature-adaptive L (:func:`curvature_lookahead`): 0 keeps L fixed; > 0 shortens it
         ahead of bends, L = clip(L / (1 + gain·L·κ), curvature_min_lookahead, L) [-].
@@ -260,7 +261,7 @@ class PurePursuitParams:
     goal_tolerance: float = 0.05
     adaptive_end_lookahead: bool = True
     speed_normal: float = departs(
-        0.22, key="speeds", what="linear speeds outside / inside replanning",
+        RobotParams.max_speed, key="speeds", what="linear speeds outside / inside replanning",
         seed="velocidad_normal and velocidad_replan, with no values given (5.4)",
         ppbook="0.22 m/s (the Burger's maximum) and 0.1 m/s", why="the seed gives no numbers",
         notebooks=("05", "06", "07", "08"))
