@@ -1,5 +1,6 @@
-"""Shared pytest set-up: a headless matplotlib backend, one study cache for the whole run and
-the optional ../shared/realdata."""
+"""Shared pytest set-up: a headless matplotlib backend, one study cache for the whole run, the
+xdist schedule (longest first, a module's shared fixture built once) and the optional
+../shared/realdata."""
 
 from __future__ import annotations
 
@@ -21,6 +22,51 @@ def pytest_configure(config):
     cache = getattr(config, "cache", None)
     if cache is not None and not os.environ.get("PPBOOK_CACHE"):
         os.environ["PPBOOK_CACHE"] = str(cache.mkdir("ppbook-studies"))
+
+
+#: the longest units of the core tests, longest first (numba compiling every kernel in a fresh
+#: process; the module fixtures that plan on the MovingAI maps or compute a notebook's studies):
+#: started first, so they run beside the short tests instead of at the end
+LONG_FIRST = ("tests/test_cli.py::test_warmup_fills_a_cold_cache_and_the_note_shows_only_then",
+              "tests/test_realdata_planning.py", "tests/test_lessons_n08.py",
+              "tests/test_lessons_n06.py", "tests/test_lessons_n03.py", "tests/test_lessons_n04.py")
+
+
+def _has_module_fixture(item) -> bool:
+    """True when ``item`` uses a module-scoped fixture of its own module (a study, many plans)."""
+    info = getattr(item, "_fixtureinfo", None)
+    if info is None or getattr(item, "module", None) is None:
+        return False
+    return any(d.scope == "module" and d.baseid and item.nodeid.startswith(d.baseid + "::")
+               for defs in info.name2fixturedefs.values() for d in defs)
+
+
+def _rank(item) -> tuple:
+    """Scheduling rank (smaller first): the browser group, the notebooks, :data:`LONG_FIRST`
+    (a module's fixture users before its other tests), the other modules' fixture users, then
+    the rest (in collection order within a rank)."""
+    if item.get_closest_marker("browser"):
+        return (0,)
+    if item.get_closest_marker("notebook"):
+        return (1,)
+    long = [i for i, prefix in enumerate(LONG_FIRST)
+            if item.nodeid == prefix or item.nodeid.startswith(prefix + "::")]
+    shared = 0 if _has_module_fixture(item) else 1
+    if long:
+        return (2, long[0], shared)
+    return (3 + shared,)
+
+
+@pytest.hookimpl(tryfirst=True)
+def pytest_collection_modifyitems(config, items):
+    """Schedule for pytest-xdist (``--dist loadgroup --no-loadscope-reorder``): a test that uses
+    a module-scoped fixture of its module joins that module's group, so one worker builds the
+    fixture once instead of every worker building it; the work is then ordered longest first
+    (:func:`_rank`), so no long unit is left to the end of the run. Every test still runs."""
+    for item in items:
+        if _has_module_fixture(item) and not item.get_closest_marker("xdist_group"):
+            item.add_marker(pytest.mark.xdist_group(Path(item.nodeid.split("::")[0]).stem))
+    items.sort(key=_rank)          # stable: the collection order within a rank
 
 
 def _realdata_dir() -> Path | None:
