@@ -36,6 +36,9 @@ CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
 VIEWPORT = {"width": 1400, "height": 1000}
 SLIDER_LATENCY_LIMIT_S = 5.0  # a broken callback never answers; a slow machine still does
 README_SHOT = REPO / "docs" / "workbook_jupyterlab.png"
+#: JupyterLab's start (its imports alone took 70 s on the 2 loaded cores); it stops waiting
+#: at once when the server process ends
+LAB_START_LIMIT_S = 300.0
 
 #: key press -> new image in Chromium, the best of PRESSES presses of each explorer's slider
 BROWSER_LATENCY_TARGET_S = 0.25
@@ -82,14 +85,15 @@ def lab(tmp_path_factory):
     proc = subprocess.Popen(cmd, env=env, stdout=log, stderr=subprocess.STDOUT)
     base = f"http://127.0.0.1:{port}"
     try:
-        for _ in range(120):
+        deadline = time.monotonic() + LAB_START_LIMIT_S
+        while True:
             try:
                 urllib.request.urlopen(f"{base}/api/status?token={token}", timeout=1)
                 break
             except OSError:
+                if proc.poll() is not None or time.monotonic() > deadline:
+                    pytest.fail(f"JupyterLab did not start: {(tmp / 'lab.log').read_text()[-2000:]}")
                 time.sleep(0.5)
-        else:
-            pytest.fail(f"JupyterLab did not start: {(tmp / 'lab.log').read_text()[-2000:]}")
         yield {"base": base, "token": token}
     finally:
         proc.terminate()
