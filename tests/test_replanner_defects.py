@@ -12,6 +12,7 @@ import pytest
 import ppbook as pp
 from ppbook.lessons import n03_avoidance_geometry as n03
 from ppbook.departures import all_departures
+from ppbook.replanner import TURN_SETTLE_TICKS as TURN_SETTLE
 
 PATH = pp.interpolate([[0.0, 0.0], [8.0, 0.0]], 60)
 LONG = pp.interpolate([[0.0, 0.0], [10.0, 0.0]], 60)
@@ -194,3 +195,79 @@ def test_an_obstacle_appearing_too_close_is_replanned_round_on_a_map():
     run = pp.simulate(PATH, gridmap=gm, obstacles=wide, replan=True)
     assert run.metrics["reached_goal"] and footprint_collisions(run) == 0
     assert "recovery 1 (stopped_obstacle" in run.events[run.events.event == "replanned"]["detail"].iloc[0]
+
+
+# ---------------------------------------------------------------- a new path behind the robot
+def _ring():
+    """A 6 x 3 m room round a central block: a ring corridor 0.6 m wide; the path runs 3 m along
+    its bottom leg, y = 0.35 m."""
+    occ = np.zeros((60, 120), np.int8)
+    occ[0, :] = occ[-1, :] = occ[:, 0] = occ[:, -1] = 100
+    occ[13:47, 13:107] = 100
+    return pp.GridMap(occ, 0.05, (0.0, 0.0, 0.0)), pp.interpolate([[1.5, 0.35], [4.5, 0.35]], 60)
+
+
+# a box closing the bottom leg 0.5 m ahead of the robot: the recovery re-plans back round the ring
+RING_BOX = pp.Box((2.6, 0.35), (0.3, 0.6), appear_at=2.0)
+
+
+def test_a_recovery_path_behind_the_robot_starts_with_a_turn_in_place():
+    """issue 14's 13 unexplained monitor stops: the re-plan's first leg points back; driving
+    into it at cruise speed (the seed's law turns at its full rate, radius 0.08 m) brings a wall
+    into the monitor's zone. Turning in place first, the robot goes round the ring."""
+    from ppbook.robustness import footprint_collisions
+
+    gm, path = _ring()
+    old = pp.simulate(path, gridmap=gm, obstacles=[RING_BOX], replan=True, time_limit=200,
+                      turn_in_place_deg=180.0)
+    assert old.metrics["stop_reason"] == "safety_stop" and not old.metrics["collided"]
+    run = pp.simulate(path, gridmap=gm, obstacles=[RING_BOX], replan=True, time_limit=200)
+    assert run.metrics["reached_goal"] and footprint_collisions(run) == 0
+    ev = run.events
+    turn = ev[ev.event == "turn"]
+    assert list(ev.event[:3]) == ["sighted", "replanned", "turn"] and len(turn) == 1
+    assert abs(float(turn["angle_deg"].iloc[0])) > 150
+    # the turn: no forward speed until the heading is within the aligned bearing of the new path
+    t0 = float(turn["t"].iloc[0])
+    log = run.log[run.log.t >= t0]
+    moving = int(np.flatnonzero(log["v"].to_numpy() > 0)[0])
+    assert moving >= 5 and (log["w"].iloc[:moving].abs() > 0.5).all()
+    assert float(log["yaw"].iloc[moving]) == pytest.approx(math.pi, abs=math.radians(30))
+
+
+def test_no_turn_in_place_with_something_inside_the_turning_circle_or_under_the_seed_rules():
+    from ppbook.replanner import PathWatch, ReplannerParams, Update
+
+    assert ReplannerParams(variant="seed").rules().turn_in_place_deg == 180.0
+    rec = {d.key: d for d in all_departures()}["turn_in_place"]
+    assert rec.parameter.startswith("turn_in_place_deg=") and "variant" in rec.seed_setting
+    with pytest.raises(pp.ParameterError, match="turn_in_place_deg"):
+        ReplannerParams(turn_in_place_deg=200.0)
+    p = pp.config.Params.build()
+    watch = PathWatch(PATH, p.replanner, tolerance=0.05, interpolation=p.interpolation,
+                      robot=p.robot, lidar=p.lidar, lookahead=0.2)
+    behind = np.array([[0.0, 0.0], [-1.0, 0.0]])
+    free, near = np.full(360, np.inf), np.full(360, np.inf)
+    near[120] = 0.13                                   # inside the circumscribed radius + margin
+    for ranges, turns in ((free, True), (near, False)):
+        watch.turn = None
+        upd = Update(append=behind)
+        watch._start_turn(0.0, (0.0, 0.0, 0.0), ranges, upd)
+        assert (watch.turn is not None) == turns and (upd.speed_scale == 0.0) == turns
+    ahead = Update(append=-behind)
+    watch.turn = None
+    watch._start_turn(0.0, (0.0, 0.0, 0.0), free, ahead)
+    assert watch.turn is None and ahead.speed_scale is None
+
+
+def test_a_law_with_no_yaw_rate_at_standstill_ends_the_turn_and_drives_on():
+    """The textbook law (w = v·κ) cannot turn at speed 0: the turn ends after the settling ticks
+    instead of holding the robot for ever."""
+    gm, path = _ring()
+    run = pp.simulate(path, gridmap=gm, obstacles=[RING_BOX], replan=True, time_limit=60,
+                      law="textbook")
+    t0 = float(run.events.loc[run.events.event == "turn", "t"].iloc[0])
+    log = run.log[run.log.t > t0]
+    assert (log["v"] > 0).any()
+    assert float(log.loc[log["v"] > 0, "t"].iloc[0]) - t0 <= 0.05 * (TURN_SETTLE + 2)
+    assert run.metrics["stop_reason"] != "time_limit"

@@ -54,8 +54,8 @@ class FollowGap(Replanner):
         upd.speed_scale = self.speed_scale if self.mode == 1 else None
         return upd
 
-    def step(self, t: float, pose, ranges, labels=None):
-        """One tick (as :meth:`ppbook.replanner.Replanner.step`)."""
+    def _decide(self, t, pose, ranges, labels):
+        """Detect, step through the gap, rejoin, for one tick (module docstring)."""
         x, y, _ = pose
         self._tick = (pose, ranges, labels)
         if self.mode == 0:

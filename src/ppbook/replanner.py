@@ -74,6 +74,14 @@ MAX_RECOVERIES = 3
 RECOVERABLE = ("no_opening", "no_return_point", "stopped_obstacle")
 #: ``Replanner.sighted`` after a rejoin: an obstacle in view then was seen before, not suddenly
 KNOWN = "known"
+#: a turn in place (``ReplannerParams.turn_in_place_deg``) ends within this bearing [deg] of its
+#: aim, or when the yaw moves less than :data:`TURN_STALL` [rad] in a tick (a law that gives
+#: no yaw rate at standstill, e.g. the textbook one), or after :data:`TURN_MAX_TICKS` ticks
+TURN_ALIGNED_DEG = 15.0
+TURN_STALL = 1e-3
+TURN_MAX_TICKS = 100
+#: ticks at the start of a turn in place before a stalled yaw ends it (a command delay, a lag)
+TURN_SETTLE_TICKS = 5
 
 
 class ReplannerWarning(UserWarning):
@@ -90,7 +98,7 @@ class ReplannerParams:
         ppbook's rules where the seed's fail avoidably, or the seed's literal rules (for the
         lessons): ``"seed"`` acts as ``sighting_grace=0, goal_return=False,
         rejoin_lookout=False, sudden_divert=False, clear_corner=False, recovery=False,
-        detection="seed"`` whatever those fields say
+        turn_in_place_deg=180, detection="seed"`` whatever those fields say
         (:meth:`rules`). The other departures (the opening bubble, the mode-2 cap, the collision
         monitor) keep their own settings. :mod:`ppbook.departures` lists each difference.
     strategy : {"modes", "costmap", "follow_the_gap"}
@@ -131,6 +139,12 @@ class ReplannerParams:
         a map, re-plan from the pose to the goal on it with the scan's hits marked (cells within
         ``clearance`` blocked) and follow that path, the modes watching it (at most
         :data:`MAX_RECOVERIES` times).
+    turn_in_place_deg : float
+        Where a new path (a recovery re-plan, a return segment, a costmap re-plan: any appended
+        path) starts more than this bearing [deg] off the robot's heading, the robot first turns
+        in place towards it (speed 0, the law's yaw rate) until within
+        :data:`TURN_ALIGNED_DEG`, when nothing lies within its circumscribed radius +
+        ``monitor_margin`` (event ``turn``); 180: never (the seed drives forward into the turn).
     detect_margin : float
         The footprint rule's margin [m] beyond the robot's half-width.
     ignore_map_walls : bool
@@ -169,7 +183,7 @@ class ReplannerParams:
              "miss, a return point only where the probe meets the path, a rejoin wherever that is, "
              "the mode-1 waypoint at detect_distance",
         ppbook="the rules sighting_grace, goal_return, rejoin_lookout, sudden_divert, clear_corner, "
-               "recovery and detection='footprint' (each its own departure)",
+               "recovery, turn_in_place_deg and detection='footprint' (each its own departure)",
         why="the seed's rules stop for obstacles seen at 2.7 m, circle near the goal, rejoin in "
             "front of the next obstacle and stop in front of wide boxes",
         seed_setting='variant="seed"', notebooks=("03", "04", "08"))
@@ -237,6 +251,17 @@ class ReplannerParams:
             "no opening is left although a route for the 0.5 m box exists (the robustness "
             "benchmark: 17 of 60 pairs of boxes in a row)",
         seed_setting='recovery=False (or variant="seed")', notebooks=("08",))
+    turn_in_place_deg: float = departs(
+        90.0, key="turn_in_place", what="a new path that starts behind the robot",
+        seed="the robot drives on at constant speed, turning as the law says (5.4: pure pursuit "
+             "has no turn in place)",
+        ppbook="where an appended path starts more than 90° off the heading, the robot turns in "
+               "place towards it first (speed 0) when nothing lies within its circumscribed "
+               "radius + monitor_margin",
+        why="after a recovery re-plan pointing back, the robot circled at full speed and the "
+            "collision monitor stopped it 0.2 m from a wall (13 of 360 placements of the "
+            "robustness benchmark)",
+        seed_setting='turn_in_place_deg=180 (or variant="seed")', notebooks=("08",))
     detect_margin: float = 0.1
     ignore_map_walls: bool = True
     lateral_window_deg: float = 90.0
@@ -278,7 +303,8 @@ class ReplannerParams:
         from dataclasses import replace
 
         return replace(self, sighting_grace=0.0, goal_return=False, rejoin_lookout=False,
-                       sudden_divert=False, clear_corner=False, recovery=False, detection="seed")
+                       sudden_divert=False, clear_corner=False, recovery=False, detection="seed",
+                       turn_in_place_deg=180.0)
 
     def __post_init__(self):
         require_positive(self, "front_window_deg", "mode2_segment_length", "detect_distance",
@@ -291,6 +317,11 @@ class ReplannerParams:
                     f"{name} must be a finite number >= 0 [m], got {value!r}")
         require(self.front_window_deg <= 180,
                 f"front_window_deg must be at most 180, got {self.front_window_deg!r}")
+        require(isinstance(self.turn_in_place_deg, (int, float))
+                and not isinstance(self.turn_in_place_deg, bool)
+                and 0 <= self.turn_in_place_deg <= 180,
+                f"turn_in_place_deg must be a bearing 0..180 [deg] (180: never turn in place), "
+                f"got {self.turn_in_place_deg!r}")
         require(self.lateral_window_deg <= 180,
                 f"lateral_window_deg must be at most 180, got {self.lateral_window_deg!r}")
         require(self.strategy in STRATEGIES,
@@ -325,7 +356,8 @@ class Update:
     stop : str or None
         A stop reason (``/parada``), one of :data:`REPLANNER_STOPS`.
     speed_scale : float or None
-        A factor on the replanning speed (Follow-the-Gap's speed by gap depth); None: 1.
+        A factor on the cruise speed (Follow-the-Gap's speed by gap depth; 0 while turning in
+        place); None: 1.
     """
 
     append: np.ndarray | None = None
@@ -452,9 +484,74 @@ class PathWatch:
         else:
             self.radius = self.half_width + params.detect_margin
         self.wall_reach = min(self.radius, self.half_width + params.monitor_margin)
+        self.turn_radius = (math.hypot(0.5 * robot.footprint_length, 0.5 * robot.footprint_width)
+                            + params.monitor_margin)
+        self.turn = None                   # the turn in place under way: aim, last yaw, ticks
         self.n_local = len(self.path)
         self.mode, self.return_index = 0, -1
         self.events: list[dict] = []
+
+    def step(self, t: float, pose, ranges, labels=None) -> Update:
+        """One tick: ``pose`` (x, y, yaw) the robot believes it has, ``ranges`` the scan and, if
+        known, ``labels`` (what each beam hit: :attr:`ppbook.lidar.Lidar.labels`). The strategy
+        decides (:meth:`_decide`) except while the robot turns in place towards a new path
+        (``ReplannerParams.turn_in_place_deg``)."""
+        if self.turn is not None:
+            upd = self._turning(pose, ranges)
+            if upd is not None:
+                return upd
+        upd = self._decide(t, pose, ranges, labels)
+        if upd.append is not None and upd.stop is None:
+            self._start_turn(t, pose, ranges, upd)
+        return upd
+
+    def _decide(self, t, pose, ranges, labels) -> Update:
+        """The strategy's decision for one tick; the path watch alone changes nothing."""
+        return self._update()
+
+    # ------------------------------------------------------------------ turning in place
+    def _start_turn(self, t, pose, ranges, upd):
+        """Turn in place first where the path ``upd`` appends starts more than
+        ``turn_in_place_deg`` off the heading (its point one L away) and nothing lies within
+        the circumscribed radius + ``monitor_margin``: ``upd`` gets speed 0."""
+        if self.p.turn_in_place_deg >= 180:
+            return
+        pts = upd.append
+        x, y, yaw = pose
+        far = np.flatnonzero(np.hypot(pts[:, 0] - x, pts[:, 1] - y)
+                             >= (upd.lookahead or self.lookahead))
+        aim = pts[far[0]] if len(far) else pts[-1]
+        off = _bearing(pose, aim)
+        if abs(off) <= math.radians(self.p.turn_in_place_deg) or not self._free_to_turn(ranges):
+            return
+        self.turn = {"aim": aim, "yaw": yaw, "ticks": 0}
+        self.record(t, "turn", angle_deg=math.degrees(off), x=aim[0], y=aim[1],
+                    detail=f"the new path starts {abs(math.degrees(off)):.0f}° off the heading: "
+                           f"turning in place")
+        upd.speed_scale = 0.0
+
+    def _turning(self, pose, ranges):
+        """The update of a tick of the turn in place (speed 0), or None once it ends (aligned
+        within :data:`TURN_ALIGNED_DEG`, the yaw stalled, too long, or something came within
+        the turning radius)."""
+        turn = self.turn
+        moved = abs(math.remainder(pose[2] - turn["yaw"], 2 * math.pi))
+        turn["yaw"] = pose[2]
+        turn["ticks"] += 1
+        if (abs(_bearing(pose, turn["aim"])) <= math.radians(TURN_ALIGNED_DEG)
+                or (turn["ticks"] > TURN_SETTLE_TICKS and moved < TURN_STALL)
+                or turn["ticks"] > TURN_MAX_TICKS or not self._free_to_turn(ranges)):
+            self.turn = None
+            return None
+        upd = self._update()
+        upd.speed_scale = 0.0
+        return upd
+
+    def _free_to_turn(self, ranges) -> bool:
+        """Whether no reading lies within the circumscribed radius + ``monitor_margin`` (NaN, a
+        return closer than the lidar's minimum range, counts as near)."""
+        r = np.asarray(ranges, dtype=float)
+        return not bool(np.any(np.isnan(r) | (r < self.turn_radius)))
 
     def _watch(self, path):
         """Watch ``path`` from its start."""
@@ -636,9 +733,8 @@ class Replanner(PathWatch):
         passed = math.cos(yaw) * ex + math.sin(yaw) * ey < 0.0 and d < lookahead
         return d <= self.tolerance or passed
 
-    def step(self, t: float, pose, ranges, labels=None) -> Update:
-        """One tick: ``pose`` (x, y, yaw) the robot believes it has, ``ranges`` the scan and, if
-        known, ``labels`` (what each beam hit: :attr:`ppbook.lidar.Lidar.labels`)."""
+    def _decide(self, t, pose, ranges, labels) -> Update:
+        """Modes 0-3 for one tick (module docstring)."""
         self._tick = (pose, ranges, labels)
         if self.mode == 0:
             return self._detect(t, pose, ranges, labels)
@@ -908,6 +1004,12 @@ class Replanner(PathWatch):
             if _segment_clearance(start, cand[k], points) >= self.p.clearance:
                 return past + int(k)
         return None
+
+
+def _bearing(pose, point) -> float:
+    """Bearing [rad] of ``point`` (x, y) from a robot at ``pose`` (x, y, yaw), in [-pi, pi]."""
+    return math.remainder(math.atan2(point[1] - pose[1], point[0] - pose[0]) - pose[2],
+                          2 * math.pi)
 
 
 def _segment_clearance(a, b, points) -> float:

@@ -162,8 +162,8 @@ class CostmapReplanner(PathWatch):
         self.map.mark(points)
         return self.map.route(start, self.goal)
 
-    def step(self, t: float, pose, ranges, labels=None):
-        """One tick (as :meth:`ppbook.replanner.Replanner.step`)."""
+    def _decide(self, t, pose, ranges, labels):
+        """Detect, and re-plan on an obstruction within ``detect_distance``, for one tick."""
         x, y, _ = pose
         self._advance_progress(x, y)
         if self.mode == 1 and self.progress >= self.release:

@@ -614,7 +614,7 @@ def _loop(ctrl, start, robot, dt, time_limit, world, sensing, speeds, release_ru
             if upd.follow is not None:
                 ctrl.follow(*upd.follow)
             mode, replanning, return_index = upd.mode, upd.replan, upd.return_index
-            cruise = (speeds[1] if replanning else speeds[0]) * (upd.speed_scale or 1.0)
+            cruise = (speeds[1] if replanning else speeds[0]) * (1.0 if upd.speed_scale is None else upd.speed_scale)
             ctrl.configure(speed=cruise, lookahead=upd.lookahead,
                            release_passed=release_rule == "always"
                            or (release_rule == "replan" and replanning))
