@@ -271,3 +271,32 @@ def test_a_law_with_no_yaw_rate_at_standstill_ends_the_turn_and_drives_on():
     assert (log["v"] > 0).any()
     assert float(log.loc[log["v"] > 0, "t"].iloc[0]) - t0 <= 0.05 * (TURN_SETTLE + 2)
     assert run.metrics["stop_reason"] != "time_limit"
+
+
+# issue 14's benchmark, sudden family, placement 10 (rounded): a box appears in a door of
+# alternative map 2; the recovery re-plans through the door beside it
+SUDDEN_START, SUDDEN_GOAL = (-2.675, 5.025), (1.425, -3.025)
+SUDDEN_BOX = pp.Box((-2.33, 0.87), (0.4, 0.56), yaw=1.155, appear_at=8.1)
+
+
+def test_an_obstruction_on_the_recovery_path_is_replanned_not_diverted_from(monkeypatch):
+    """Coming round to the door on the recovery path, the robot sees a face of the box the
+    re-plan had not seen, within the detection band: mode 1 diverted away from the door, three
+    recoveries re-planned back and the mission stopped no_opening. Re-planned with that face
+    marked, the robot goes through the door."""
+    from ppbook import replanner
+    from ppbook.robustness import footprint_collisions
+
+    gm = pp.load_map("alt2")
+    route = pp.plan(pp.seed_costmap(gm), SUDDEN_START, SUDDEN_GOAL)
+    monkeypatch.setattr(replanner, "MAX_REFRESHES", 0)
+    old = pp.simulate(route, gridmap=gm, obstacles=[SUDDEN_BOX], replan=True)
+    assert old.metrics["stop_reason"] == "no_opening" and footprint_collisions(old) == 0
+    assert (old.events.event == "replanned").sum() == replanner.MAX_RECOVERIES
+    monkeypatch.undo()
+    run = pp.simulate(route, gridmap=gm, obstacles=[SUDDEN_BOX], replan=True)
+    assert run.metrics["reached_goal"] and footprint_collisions(run) == 0
+    details = run.events.loc[run.events.event == "replanned", "detail"].tolist()
+    assert details[0].startswith("recovery 1") and len(details) >= 2
+    assert all(d.startswith("on the recovery path") for d in details[1:])
+    assert run.metrics["duration"] < old.metrics["duration"]

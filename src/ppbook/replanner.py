@@ -31,7 +31,11 @@ Recovery (ppbook's, ``recovery``; not under ``variant="seed"``): where the modes
 (``no_opening``, ``no_return_point``, or the stop for an obstacle first seen too close) and the
 mission has a map, the scan's hits are marked into it and Lazy Theta* re-plans from the pose to
 the goal, cells within ``clearance`` of a hit blocked; the new path replaces the one watched
-and the modes go on along it (event ``replanned``). Without a map the modes stop as the seed's.
+and the modes go on along it (event ``replanned``). An obstruction met on that path within
+``detect_distance`` is a part of an obstacle the re-plan had not seen: it is marked and the
+path re-planned again before the modes divert (at most :data:`MAX_REFRESHES` times). Without a
+map the modes stop as the seed's. A new path that starts behind the robot begins with a turn in
+place (``turn_in_place_deg``).
 
 An opening is a run of beams that see farther than the distance to travel plus ``clearance``,
 narrowed on both sides by the angle ``clearance`` subtends at each blocking reading (the
@@ -70,6 +74,8 @@ REPLANNER_STOPS = ("stopped_obstacle", "goal_blocked", "no_opening", "no_return_
 MODE_NAMES = {0: "detection", 1: "divert", 2: "go round", 3: "return"}
 #: re-plans a mission may make where the modes find no way on (``ReplannerParams.recovery``)
 MAX_RECOVERIES = 3
+#: re-plans a mission may make for obstructions met on a recovery path
+MAX_REFRESHES = 6
 #: stop reasons the recovery re-plans for (the stop for an obstacle first seen too close too)
 RECOVERABLE = ("no_opening", "no_return_point", "stopped_obstacle")
 #: ``Replanner.sighted`` after a rejoin: an obstacle in view then was seen before, not suddenly
@@ -138,7 +144,8 @@ class ReplannerParams:
         Where the modes would stop with ``no_opening`` or ``no_return_point`` and the mission has
         a map, re-plan from the pose to the goal on it with the scan's hits marked (cells within
         ``clearance`` blocked) and follow that path, the modes watching it (at most
-        :data:`MAX_RECOVERIES` times).
+        :data:`MAX_RECOVERIES` times); an obstruction within ``detect_distance`` on that path
+        re-plans again with it marked (at most :data:`MAX_REFRESHES` times) before mode 1.
     turn_in_place_deg : float
         Where a new path (a recovery re-plan, a return segment, a costmap re-plan: any appended
         path) starts more than this bearing [deg] off the robot's heading, the robot first turns
@@ -246,10 +253,13 @@ class ReplannerParams:
         ppbook="with a map, re-plan once per stop (up to 3 times) with Lazy Theta* from the pose "
                "to the goal on the map with the scan's hits marked, cells within clearance of "
                "them blocked (the seed's 0.5 m box), and follow that path with the modes on "
-               "(Follow-the-Gap's no_opening / no_return_point too)",
+               "(Follow-the-Gap's no_opening / no_return_point too); an obstruction met on that "
+               "path re-plans again with it marked (up to 6 times) before mode 1 diverts",
         why="in doorways and between two obstacles the fixed-length mode-1/2 segments end where "
             "no opening is left although a route for the 0.5 m box exists (the robustness "
-            "benchmark: 17 of 60 pairs of boxes in a row)",
+            "benchmark: 17 of 60 pairs of boxes in a row); on the recovery path the modes "
+            "diverted from a box in a door the re-plan passed, away from the door, and re-planned "
+            "back, until the recoveries ran out",
         seed_setting='recovery=False (or variant="seed")', notebooks=("08",))
     turn_in_place_deg: float = departs(
         90.0, key="turn_in_place", what="a new path that starts behind the robot",
@@ -673,6 +683,7 @@ class Replanner(PathWatch):
             self.recovery = MarkedMap(gridmap, c + gridmap.resolution, 1.0,
                                       footprint_from_radius(c), self.interp)
         self.recoveries = 0
+        self.refreshes = 0                 # re-plans for obstructions on a recovery path
         self.offset = 0                    # local index of self.path[0] (a recovery moves it)
         self._tick = None                  # (pose, ranges, labels) of the tick being decided
         self.return_radius = max(self.tolerance, 0.5 * self.spacing + 1e-9)
@@ -765,14 +776,24 @@ class Replanner(PathWatch):
         if (self.recovery is None or reason not in RECOVERABLE or self._tick is None
                 or self.recoveries >= MAX_RECOVERIES):
             return super()._stop(t, reason, detail)
+        self.recoveries += 1
+        upd, how = self._replan(t, f"recovery {self.recoveries} ({reason}: {detail})")
+        if upd is None:
+            self.recoveries -= 1
+            return super()._stop(t, reason, f"{detail}; recovery re-plan: {how}")
+        return upd
+
+    def _replan(self, t, why):
+        """(Update, how): the recovery's re-plan from the pose to the goal with this tick's hits
+        marked (not the map's own walls), the new path watched from its start and the modes
+        reset; (None, why not) where no route is found."""
         pose, ranges, labels = self._tick
         known = None if labels is None else np.asarray(labels) != 1
-        hits, _, _ = self._points(ranges, pose, known)   # not the map's own walls
+        hits, _, _ = self._points(ranges, pose, known)
         self.recovery.mark(hits)
         pts, how = self.recovery.route((pose[0], pose[1]), self.goal)
         if pts is None:
-            return super()._stop(t, reason, f"{detail}; recovery re-plan: {how}")
-        self.recoveries += 1
+            return None, how
         first = self.n_local
         self.n_local += len(pts)
         self._watch(pts)
@@ -780,9 +801,8 @@ class Replanner(PathWatch):
         self.mode, self.return_index, self.segments = 0, -1, 0
         self.sighted = KNOWN               # what is in view now was seen before
         self.last_seen = (pose[0], pose[1])
-        self.record(t, "replanned", x=pose[0], y=pose[1],
-                    detail=f"recovery {self.recoveries} ({reason}: {detail}): {how}")
-        return self._update(append=pts, follow=(first, self.n_local - 1))
+        self.record(t, "replanned", x=pose[0], y=pose[1], detail=f"{why}: {how}")
+        return self._update(append=pts, follow=(first, self.n_local - 1)), how
 
     def _ahead_of_rejoin(self, pose, ranges, labels):
         """(range, point, waypoint) of an obstruction on the path past the return point that a
@@ -849,6 +869,14 @@ class Replanner(PathWatch):
                                          f", and e = {margin:.2f} m is within 2·clearance"))
         if rng > self.p.detect_distance:
             return self._update()
+        if self.recoveries and self.refreshes < MAX_REFRESHES:
+            # on a recovery path the obstruction is a part of an obstacle the re-plan had not
+            # seen (it kept clearance from every hit): re-plan with it marked
+            self.refreshes += 1
+            upd, _ = self._replan(t, f"on the recovery path, an obstruction {rng:.2f} m ahead "
+                                     f"(re-plan {self.refreshes})")
+            if upd is not None:
+                return upd
         # mode 1: divert toward the middle of the widest front opening
         self.cut = j
         all_points, _, _ = self._points(ranges, pose)
