@@ -591,9 +591,9 @@ class PathWatch:
         """World points (k, 2), their ranges and beam indices, of valid finite readings."""
         r = np.asarray(ranges, dtype=float)
         ok = np.isfinite(r) if mask is None else np.isfinite(r) & mask
-        if not ok.any():
-            return np.empty((0, 2)), np.empty(0), np.empty(0, dtype=int)
         idx = np.flatnonzero(ok)
+        if not len(idx):
+            return _NO_POINTS
         x, y, yaw = pose
         c, s = math.cos(yaw), math.sin(yaw)
         ri = r[idx]
@@ -1034,6 +1034,12 @@ class Replanner(PathWatch):
         return None
 
 
+#: what :meth:`PathWatch._points` returns for a scan with no valid reading (read-only)
+_NO_POINTS = (np.empty((0, 2)), np.empty(0), np.empty(0, dtype=int))
+for _a in _NO_POINTS:
+    _a.flags.writeable = False
+
+
 def _bearing(pose, point) -> float:
     """Bearing [rad] of ``point`` (x, y) from a robot at ``pose`` (x, y, yaw), in [-pi, pi]."""
     return math.remainder(math.atan2(point[1] - pose[1], point[0] - pose[0]) - pose[2],
@@ -1073,7 +1079,7 @@ class CollisionMonitor:
         """Whether the zone for forward speed ``v`` [m/s] holds enough scan points."""
         r = np.asarray(ranges, dtype=float)
         reach = self.hx + max(v, 0.0) * self.time + self.hy
-        near = (r <= reach) | np.isnan(r)
+        near = ~(r > reach)                # within reach, or NaN
         if np.count_nonzero(near) < self.min_points:
             return False
         rn = np.where(np.isnan(r[near]), self.range_min, r[near])
