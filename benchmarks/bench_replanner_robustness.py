@@ -9,8 +9,10 @@ the simulator's own), the stop reasons of the feasible misses and why each happe
 width, or not explained), the time overhead (duration over the same mission without obstacles:
 median and max); then every feasible miss with the replanner's own account and the reason found,
 and the speed of a mission avoiding two obstacles against the plain one (the bench_replanner.py
-pattern; the bar is 8x). ``--n`` placements per family (default 60, the size at which a family's
-Wilson interval can reach 95 %: 1,440 runs, about 30 min on one loaded core); ``--quick`` is 2.
+pattern; the bar is 8x). ``--n`` placements per family (default 75: a family's Wilson interval
+clears 95 % only with no miss, n / (n + 1.96²) >= 0.95, from n = 73 on; 1,800 runs, about
+15-40 min of one core); ``--quick`` is 2. ``--strategies`` picks some of
+:data:`ppbook.robustness.STRATEGIES` (comma-separated names).
 """
 
 from __future__ import annotations
@@ -52,7 +54,8 @@ def two_obstacle_speed(repeat=5):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--n", type=int, default=60, help="placements per family")
+    ap.add_argument("--n", type=int, default=75, help="placements per family")
+    ap.add_argument("--strategies", help="comma-separated strategy names (default: all)")
     ap.add_argument("--quick", action="store_true", help="2 placements per family")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--figure", help="save the summary figure to this PNG")
@@ -64,13 +67,17 @@ def main(argv=None):
     pd.set_option("display.max_columns", 20)
     pd.set_option("display.max_colwidth", 160)
     t0 = time.perf_counter()
-    study = rb.robustness_study(n, seed=args.seed)
+    names = args.strategies.split(",") if args.strategies else list(rb.STRATEGIES)
+    if not set(names) <= set(rb.STRATEGIES):
+        ap.error(f"--strategies: unknown {sorted(set(names) - set(rb.STRATEGIES))}; pick from "
+                 f"{list(rb.STRATEGIES)}")
+    study = rb.robustness_study(n, seed=args.seed, strategies={k: rb.STRATEGIES[k] for k in names})
     wall = time.perf_counter() - t0
     s = study.summary()
     cols = ["strategy", "family", "feasible", "reached", "reached %", "95% low %", "95% high %",
             "collisions", "sim collisions", "overhead median", "overhead max"]
     print(f"{len(study.runs)} runs ({n} placements per family x {len(rb.FAMILIES)} families x "
-          f"{len(rb.STRATEGIES)} strategies) in {wall:.0f} s\n")
+          f"{len(names)} strategies) in {wall:.0f} s\n")
     print(s[cols].to_string(index=False, float_format=lambda v: f"{v:.1f}"))
     print("\nstop reasons of the feasible misses, and why (rule / narrow / not explained):")
     print(s.loc[s["misses"] != "", ["strategy", "family", "misses", "why"]].to_string(index=False))
