@@ -196,7 +196,7 @@ class Run:
         ``/global_costmap/costmap``).
     events : pandas.DataFrame
         The replanner's decisions (:data:`EVENT_COLUMNS`): time, event (``sighted, mode1, mode2,
-        mode3, rejoined, replanned, stop``), mode, the chosen opening's angle and the scan window
+        mode3, rejoined, replanned, turn, stop``), mode, the chosen opening's angle and the scan window
         it was searched in [deg, robot frame], the new global waypoint ``x, y`` [m] (for
         ``sighted``: the obstruction point), the return index, and a note.
     """
