@@ -300,3 +300,19 @@ def test_an_obstruction_on_the_recovery_path_is_replanned_not_diverted_from(monk
     assert details[0].startswith("recovery 1") and len(details) >= 2
     assert all(d.startswith("on the recovery path") for d in details[1:])
     assert run.metrics["duration"] < old.metrics["duration"]
+
+
+def test_a_rejoin_with_the_goal_behind_turns_in_place_instead_of_orbiting_the_goal():
+    """issue 14's benchmark, near_goal family, placement 75 (rounded): the return point lies
+    0.12 m from the goal, 94° off the heading on arrival. Driving on, the seed's law circles
+    the goal at its turning radius (0.22 m/s / 2.84 rad/s = 0.077 m, over the 0.05 m goal
+    tolerance) until the time limit; turning in place first, the robot reaches it."""
+    gm = pp.load_map("default")
+    route = pp.plan(pp.seed_costmap(gm), (0.575, 2.725), (2.025, -2.175))
+    cyl = pp.Cylinder((2.177, -1.673), 0.156)
+    run = pp.simulate(route, gridmap=gm, obstacles=[cyl], replan=True)
+    assert run.metrics["reached_goal"], run.metrics["stop_reason"]
+    ev = run.events
+    k = int(np.flatnonzero(ev.event.to_numpy() == "rejoined")[0])
+    assert ev.event.iloc[k + 1] == "turn" and ev.t.iloc[k + 1] == ev.t.iloc[k]
+    assert run.metrics["duration"] < 60

@@ -520,13 +520,14 @@ class PathWatch:
         return self._update()
 
     # ------------------------------------------------------------------ turning in place
-    def _start_turn(self, t, pose, ranges, upd):
-        """Turn in place first where the path ``upd`` appends starts more than
-        ``turn_in_place_deg`` off the heading (its point one L away) and nothing lies within
-        the circumscribed radius + ``monitor_margin``: ``upd`` gets speed 0."""
+    def _start_turn(self, t, pose, ranges, upd, pts=None):
+        """Turn in place first where the path ``upd`` appends (or ``pts``, the path a rejoin
+        follows) starts more than ``turn_in_place_deg`` off the heading (its point one L away)
+        and nothing lies within the circumscribed radius + ``monitor_margin``: ``upd`` gets
+        speed 0."""
         if self.p.turn_in_place_deg >= 180:
             return
-        pts = upd.append
+        pts = upd.append if pts is None else pts
         x, y, yaw = pose
         far = np.flatnonzero(np.hypot(pts[:, 0] - x, pts[:, 1] - y)
                              >= (upd.lookahead or self.lookahead))
@@ -768,7 +769,9 @@ class Replanner(PathWatch):
             self.last_seen = (pose[0], pose[1])
             self.avoided += 1
             self.record(t, "rejoined", x=self.wp2[0], y=self.wp2[1])
-            return self._update(follow=(self.offset + self.return_index, self.offset + self.last))
+            upd = self._update(follow=(self.offset + self.return_index, self.offset + self.last))
+            self._start_turn(t, pose, ranges, upd, self.path[self.return_index:])
+            return upd
         return self._go_round(t, pose, ranges, labels)
 
     def _stop(self, t, reason, detail=""):
