@@ -12,6 +12,7 @@ import pytest
 import ppbook as pp
 from ppbook.lessons import n03_avoidance_geometry as n03
 from ppbook.departures import all_departures
+from ppbook.replanner import TURN_SETTLE_TICKS as TURN_SETTLE
 
 PATH = pp.interpolate([[0.0, 0.0], [8.0, 0.0]], 60)
 LONG = pp.interpolate([[0.0, 0.0], [10.0, 0.0]], 60)
@@ -194,3 +195,124 @@ def test_an_obstacle_appearing_too_close_is_replanned_round_on_a_map():
     run = pp.simulate(PATH, gridmap=gm, obstacles=wide, replan=True)
     assert run.metrics["reached_goal"] and footprint_collisions(run) == 0
     assert "recovery 1 (stopped_obstacle" in run.events[run.events.event == "replanned"]["detail"].iloc[0]
+
+
+# ---------------------------------------------------------------- a new path behind the robot
+def _ring():
+    """A 6 x 3 m room round a central block: a ring corridor 0.6 m wide; the path runs 3 m along
+    its bottom leg, y = 0.35 m."""
+    occ = np.zeros((60, 120), np.int8)
+    occ[0, :] = occ[-1, :] = occ[:, 0] = occ[:, -1] = 100
+    occ[13:47, 13:107] = 100
+    return pp.GridMap(occ, 0.05, (0.0, 0.0, 0.0)), pp.interpolate([[1.5, 0.35], [4.5, 0.35]], 60)
+
+
+# a box closing the bottom leg 0.5 m ahead of the robot: the recovery re-plans back round the ring
+RING_BOX = pp.Box((2.6, 0.35), (0.3, 0.6), appear_at=2.0)
+
+
+def test_a_recovery_path_behind_the_robot_starts_with_a_turn_in_place():
+    """issue 14's 13 unexplained monitor stops: the re-plan's first leg points back; driving
+    into it at cruise speed (the seed's law turns at its full rate, radius 0.08 m) brings a wall
+    into the monitor's zone. Turning in place first, the robot goes round the ring."""
+    from ppbook.robustness import footprint_collisions
+
+    gm, path = _ring()
+    old = pp.simulate(path, gridmap=gm, obstacles=[RING_BOX], replan=True, time_limit=200,
+                      turn_in_place_deg=180.0)
+    assert old.metrics["stop_reason"] == "safety_stop" and not old.metrics["collided"]
+    run = pp.simulate(path, gridmap=gm, obstacles=[RING_BOX], replan=True, time_limit=200)
+    assert run.metrics["reached_goal"] and footprint_collisions(run) == 0
+    ev = run.events
+    turn = ev[ev.event == "turn"]
+    assert list(ev.event[:3]) == ["sighted", "replanned", "turn"] and len(turn) == 1
+    assert abs(float(turn["angle_deg"].iloc[0])) > 150
+    # the turn: no forward speed until the heading is within the aligned bearing of the new path
+    t0 = float(turn["t"].iloc[0])
+    log = run.log[run.log.t >= t0]
+    moving = int(np.flatnonzero(log["v"].to_numpy() > 0)[0])
+    assert moving >= 5 and (log["w"].iloc[:moving].abs() > 0.5).all()
+    assert float(log["yaw"].iloc[moving]) == pytest.approx(math.pi, abs=math.radians(30))
+
+
+def test_no_turn_in_place_with_something_inside_the_turning_circle_or_under_the_seed_rules():
+    from ppbook.replanner import PathWatch, ReplannerParams, Update
+
+    assert ReplannerParams(variant="seed").rules().turn_in_place_deg == 180.0
+    rec = {d.key: d for d in all_departures()}["turn_in_place"]
+    assert rec.parameter.startswith("turn_in_place_deg=") and "variant" in rec.seed_setting
+    with pytest.raises(pp.ParameterError, match="turn_in_place_deg"):
+        ReplannerParams(turn_in_place_deg=200.0)
+    p = pp.config.Params.build()
+    watch = PathWatch(PATH, p.replanner, tolerance=0.05, interpolation=p.interpolation,
+                      robot=p.robot, lidar=p.lidar, lookahead=0.2)
+    behind = np.array([[0.0, 0.0], [-1.0, 0.0]])
+    free, near = np.full(360, np.inf), np.full(360, np.inf)
+    near[120] = 0.13                                   # inside the circumscribed radius + margin
+    for ranges, turns in ((free, True), (near, False)):
+        watch.turn = None
+        upd = Update(append=behind)
+        watch._start_turn(0.0, (0.0, 0.0, 0.0), ranges, upd)
+        assert (watch.turn is not None) == turns and (upd.speed_scale == 0.0) == turns
+    ahead = Update(append=-behind)
+    watch.turn = None
+    watch._start_turn(0.0, (0.0, 0.0, 0.0), free, ahead)
+    assert watch.turn is None and ahead.speed_scale is None
+
+
+def test_a_law_with_no_yaw_rate_at_standstill_ends_the_turn_and_drives_on():
+    """The textbook law (w = v·κ) cannot turn at speed 0: the turn ends after the settling ticks
+    instead of holding the robot for ever."""
+    gm, path = _ring()
+    run = pp.simulate(path, gridmap=gm, obstacles=[RING_BOX], replan=True, time_limit=60,
+                      law="textbook")
+    t0 = float(run.events.loc[run.events.event == "turn", "t"].iloc[0])
+    log = run.log[run.log.t > t0]
+    assert (log["v"] > 0).any()
+    assert float(log.loc[log["v"] > 0, "t"].iloc[0]) - t0 <= 0.05 * (TURN_SETTLE + 2)
+    assert run.metrics["stop_reason"] != "time_limit"
+
+
+# issue 14's benchmark, sudden family, placement 10 (rounded): a box appears in a door of
+# alternative map 2; the recovery re-plans through the door beside it
+SUDDEN_START, SUDDEN_GOAL = (-2.675, 5.025), (1.425, -3.025)
+SUDDEN_BOX = pp.Box((-2.33, 0.87), (0.4, 0.56), yaw=1.155, appear_at=8.1)
+
+
+def test_an_obstruction_on_the_recovery_path_is_replanned_not_diverted_from(monkeypatch):
+    """Coming round to the door on the recovery path, the robot sees a face of the box the
+    re-plan had not seen, within the detection band: mode 1 diverted away from the door, three
+    recoveries re-planned back and the mission stopped no_opening. Re-planned with that face
+    marked, the robot goes through the door."""
+    from ppbook import replanner
+    from ppbook.robustness import footprint_collisions
+
+    gm = pp.load_map("alt2")
+    route = pp.plan(pp.seed_costmap(gm), SUDDEN_START, SUDDEN_GOAL)
+    monkeypatch.setattr(replanner, "MAX_REFRESHES", 0)
+    old = pp.simulate(route, gridmap=gm, obstacles=[SUDDEN_BOX], replan=True)
+    assert old.metrics["stop_reason"] == "no_opening" and footprint_collisions(old) == 0
+    assert (old.events.event == "replanned").sum() == replanner.MAX_RECOVERIES
+    monkeypatch.undo()
+    run = pp.simulate(route, gridmap=gm, obstacles=[SUDDEN_BOX], replan=True)
+    assert run.metrics["reached_goal"] and footprint_collisions(run) == 0
+    details = run.events.loc[run.events.event == "replanned", "detail"].tolist()
+    assert details[0].startswith("recovery 1") and len(details) >= 2
+    assert all(d.startswith("on the recovery path") for d in details[1:])
+    assert run.metrics["duration"] < old.metrics["duration"]
+
+
+def test_a_rejoin_with_the_goal_behind_turns_in_place_instead_of_orbiting_the_goal():
+    """issue 14's benchmark, near_goal family, placement 75 (rounded): the return point lies
+    0.12 m from the goal, 94° off the heading on arrival. Driving on, the seed's law circles
+    the goal at its turning radius (0.22 m/s / 2.84 rad/s = 0.077 m, over the 0.05 m goal
+    tolerance) until the time limit; turning in place first, the robot reaches it."""
+    gm = pp.load_map("default")
+    route = pp.plan(pp.seed_costmap(gm), (0.575, 2.725), (2.025, -2.175))
+    cyl = pp.Cylinder((2.177, -1.673), 0.156)
+    run = pp.simulate(route, gridmap=gm, obstacles=[cyl], replan=True)
+    assert run.metrics["reached_goal"], run.metrics["stop_reason"]
+    ev = run.events
+    k = int(np.flatnonzero(ev.event.to_numpy() == "rejoined")[0])
+    assert ev.event.iloc[k + 1] == "turn" and ev.t.iloc[k + 1] == ev.t.iloc[k]
+    assert run.metrics["duration"] < 60

@@ -31,7 +31,11 @@ Recovery (ppbook's, ``recovery``; not under ``variant="seed"``): where the modes
 (``no_opening``, ``no_return_point``, or the stop for an obstacle first seen too close) and the
 mission has a map, the scan's hits are marked into it and Lazy Theta* re-plans from the pose to
 the goal, cells within ``clearance`` of a hit blocked; the new path replaces the one watched
-and the modes go on along it (event ``replanned``). Without a map the modes stop as the seed's.
+and the modes go on along it (event ``replanned``). An obstruction met on that path within
+``detect_distance`` is a part of an obstacle the re-plan had not seen: it is marked and the
+path re-planned again before the modes divert (at most :data:`MAX_REFRESHES` times). Without a
+map the modes stop as the seed's. A new path that starts behind the robot begins with a turn in
+place (``turn_in_place_deg``).
 
 An opening is a run of beams that see farther than the distance to travel plus ``clearance``,
 narrowed on both sides by the angle ``clearance`` subtends at each blocking reading (the
@@ -70,10 +74,20 @@ REPLANNER_STOPS = ("stopped_obstacle", "goal_blocked", "no_opening", "no_return_
 MODE_NAMES = {0: "detection", 1: "divert", 2: "go round", 3: "return"}
 #: re-plans a mission may make where the modes find no way on (``ReplannerParams.recovery``)
 MAX_RECOVERIES = 3
+#: re-plans a mission may make for obstructions met on a recovery path
+MAX_REFRESHES = 6
 #: stop reasons the recovery re-plans for (the stop for an obstacle first seen too close too)
 RECOVERABLE = ("no_opening", "no_return_point", "stopped_obstacle")
 #: ``Replanner.sighted`` after a rejoin: an obstacle in view then was seen before, not suddenly
 KNOWN = "known"
+#: a turn in place (``ReplannerParams.turn_in_place_deg``) ends within this bearing [deg] of its
+#: aim, or when the yaw moves less than :data:`TURN_STALL` [rad] in a tick (a law that gives
+#: no yaw rate at standstill, e.g. the textbook one), or after :data:`TURN_MAX_TICKS` ticks
+TURN_ALIGNED_DEG = 15.0
+TURN_STALL = 1e-3
+TURN_MAX_TICKS = 100
+#: ticks at the start of a turn in place before a stalled yaw ends it (a command delay, a lag)
+TURN_SETTLE_TICKS = 5
 
 
 class ReplannerWarning(UserWarning):
@@ -90,7 +104,7 @@ class ReplannerParams:
         ppbook's rules where the seed's fail avoidably, or the seed's literal rules (for the
         lessons): ``"seed"`` acts as ``sighting_grace=0, goal_return=False,
         rejoin_lookout=False, sudden_divert=False, clear_corner=False, recovery=False,
-        detection="seed"`` whatever those fields say
+        turn_in_place_deg=180, detection="seed"`` whatever those fields say
         (:meth:`rules`). The other departures (the opening bubble, the mode-2 cap, the collision
         monitor) keep their own settings. :mod:`ppbook.departures` lists each difference.
     strategy : {"modes", "costmap", "follow_the_gap"}
@@ -130,7 +144,14 @@ class ReplannerParams:
         Where the modes would stop with ``no_opening`` or ``no_return_point`` and the mission has
         a map, re-plan from the pose to the goal on it with the scan's hits marked (cells within
         ``clearance`` blocked) and follow that path, the modes watching it (at most
-        :data:`MAX_RECOVERIES` times).
+        :data:`MAX_RECOVERIES` times); an obstruction within ``detect_distance`` on that path
+        re-plans again with it marked (at most :data:`MAX_REFRESHES` times) before mode 1.
+    turn_in_place_deg : float
+        Where a new path (a recovery re-plan, a return segment, a costmap re-plan: any appended
+        path) starts more than this bearing [deg] off the robot's heading, the robot first turns
+        in place towards it (speed 0, the law's yaw rate) until within
+        :data:`TURN_ALIGNED_DEG`, when nothing lies within its circumscribed radius +
+        ``monitor_margin`` (event ``turn``); 180: never (the seed drives forward into the turn).
     detect_margin : float
         The footprint rule's margin [m] beyond the robot's half-width.
     ignore_map_walls : bool
@@ -169,7 +190,7 @@ class ReplannerParams:
              "miss, a return point only where the probe meets the path, a rejoin wherever that is, "
              "the mode-1 waypoint at detect_distance",
         ppbook="the rules sighting_grace, goal_return, rejoin_lookout, sudden_divert, clear_corner, "
-               "recovery and detection='footprint' (each its own departure)",
+               "recovery, turn_in_place_deg and detection='footprint' (each its own departure)",
         why="the seed's rules stop for obstacles seen at 2.7 m, circle near the goal, rejoin in "
             "front of the next obstacle and stop in front of wide boxes",
         seed_setting='variant="seed"', notebooks=("03", "04", "08"))
@@ -232,11 +253,25 @@ class ReplannerParams:
         ppbook="with a map, re-plan once per stop (up to 3 times) with Lazy Theta* from the pose "
                "to the goal on the map with the scan's hits marked, cells within clearance of "
                "them blocked (the seed's 0.5 m box), and follow that path with the modes on "
-               "(Follow-the-Gap's no_opening / no_return_point too)",
+               "(Follow-the-Gap's no_opening / no_return_point too); an obstruction met on that "
+               "path re-plans again with it marked (up to 6 times) before mode 1 diverts",
         why="in doorways and between two obstacles the fixed-length mode-1/2 segments end where "
             "no opening is left although a route for the 0.5 m box exists (the robustness "
-            "benchmark: 17 of 60 pairs of boxes in a row)",
+            "benchmark: 17 of 60 pairs of boxes in a row); on the recovery path the modes "
+            "diverted from a box in a door the re-plan passed, away from the door, and re-planned "
+            "back, until the recoveries ran out",
         seed_setting='recovery=False (or variant="seed")', notebooks=("08",))
+    turn_in_place_deg: float = departs(
+        90.0, key="turn_in_place", what="a new path that starts behind the robot",
+        seed="the robot drives on at constant speed, turning as the law says (5.4: pure pursuit "
+             "has no turn in place)",
+        ppbook="where an appended path starts more than 90° off the heading, the robot turns in "
+               "place towards it first (speed 0) when nothing lies within its circumscribed "
+               "radius + monitor_margin",
+        why="after a recovery re-plan pointing back, the robot circled at full speed and the "
+            "collision monitor stopped it 0.2 m from a wall (13 of 360 placements of the "
+            "robustness benchmark)",
+        seed_setting='turn_in_place_deg=180 (or variant="seed")', notebooks=("08",))
     detect_margin: float = 0.1
     ignore_map_walls: bool = True
     lateral_window_deg: float = 90.0
@@ -278,7 +313,8 @@ class ReplannerParams:
         from dataclasses import replace
 
         return replace(self, sighting_grace=0.0, goal_return=False, rejoin_lookout=False,
-                       sudden_divert=False, clear_corner=False, recovery=False, detection="seed")
+                       sudden_divert=False, clear_corner=False, recovery=False, detection="seed",
+                       turn_in_place_deg=180.0)
 
     def __post_init__(self):
         require_positive(self, "front_window_deg", "mode2_segment_length", "detect_distance",
@@ -291,6 +327,11 @@ class ReplannerParams:
                     f"{name} must be a finite number >= 0 [m], got {value!r}")
         require(self.front_window_deg <= 180,
                 f"front_window_deg must be at most 180, got {self.front_window_deg!r}")
+        require(isinstance(self.turn_in_place_deg, (int, float))
+                and not isinstance(self.turn_in_place_deg, bool)
+                and 0 <= self.turn_in_place_deg <= 180,
+                f"turn_in_place_deg must be a bearing 0..180 [deg] (180: never turn in place), "
+                f"got {self.turn_in_place_deg!r}")
         require(self.lateral_window_deg <= 180,
                 f"lateral_window_deg must be at most 180, got {self.lateral_window_deg!r}")
         require(self.strategy in STRATEGIES,
@@ -325,7 +366,8 @@ class Update:
     stop : str or None
         A stop reason (``/parada``), one of :data:`REPLANNER_STOPS`.
     speed_scale : float or None
-        A factor on the replanning speed (Follow-the-Gap's speed by gap depth); None: 1.
+        A factor on the cruise speed (Follow-the-Gap's speed by gap depth; 0 while turning in
+        place); None: 1.
     """
 
     append: np.ndarray | None = None
@@ -452,9 +494,75 @@ class PathWatch:
         else:
             self.radius = self.half_width + params.detect_margin
         self.wall_reach = min(self.radius, self.half_width + params.monitor_margin)
+        self.turn_radius = (math.hypot(0.5 * robot.footprint_length, 0.5 * robot.footprint_width)
+                            + params.monitor_margin)
+        self.turn = None                   # the turn in place under way: aim, last yaw, ticks
         self.n_local = len(self.path)
         self.mode, self.return_index = 0, -1
         self.events: list[dict] = []
+
+    def step(self, t: float, pose, ranges, labels=None) -> Update:
+        """One tick: ``pose`` (x, y, yaw) the robot believes it has, ``ranges`` the scan and, if
+        known, ``labels`` (what each beam hit: :attr:`ppbook.lidar.Lidar.labels`). The strategy
+        decides (:meth:`_decide`) except while the robot turns in place towards a new path
+        (``ReplannerParams.turn_in_place_deg``)."""
+        if self.turn is not None:
+            upd = self._turning(pose, ranges)
+            if upd is not None:
+                return upd
+        upd = self._decide(t, pose, ranges, labels)
+        if upd.append is not None and upd.stop is None:
+            self._start_turn(t, pose, ranges, upd)
+        return upd
+
+    def _decide(self, t, pose, ranges, labels) -> Update:
+        """The strategy's decision for one tick; the path watch alone changes nothing."""
+        return self._update()
+
+    # ------------------------------------------------------------------ turning in place
+    def _start_turn(self, t, pose, ranges, upd, pts=None):
+        """Turn in place first where the path ``upd`` appends (or ``pts``, the path a rejoin
+        follows) starts more than ``turn_in_place_deg`` off the heading (its point one L away)
+        and nothing lies within the circumscribed radius + ``monitor_margin``: ``upd`` gets
+        speed 0."""
+        if self.p.turn_in_place_deg >= 180:
+            return
+        pts = upd.append if pts is None else pts
+        x, y, yaw = pose
+        far = np.flatnonzero(np.hypot(pts[:, 0] - x, pts[:, 1] - y)
+                             >= (upd.lookahead or self.lookahead))
+        aim = pts[far[0]] if len(far) else pts[-1]
+        off = _bearing(pose, aim)
+        if abs(off) <= math.radians(self.p.turn_in_place_deg) or not self._free_to_turn(ranges):
+            return
+        self.turn = {"aim": aim, "yaw": yaw, "ticks": 0}
+        self.record(t, "turn", angle_deg=math.degrees(off), x=aim[0], y=aim[1],
+                    detail=f"the new path starts {abs(math.degrees(off)):.0f}° off the heading: "
+                           f"turning in place")
+        upd.speed_scale = 0.0
+
+    def _turning(self, pose, ranges):
+        """The update of a tick of the turn in place (speed 0), or None once it ends (aligned
+        within :data:`TURN_ALIGNED_DEG`, the yaw stalled, too long, or something came within
+        the turning radius)."""
+        turn = self.turn
+        moved = abs(math.remainder(pose[2] - turn["yaw"], 2 * math.pi))
+        turn["yaw"] = pose[2]
+        turn["ticks"] += 1
+        if (abs(_bearing(pose, turn["aim"])) <= math.radians(TURN_ALIGNED_DEG)
+                or (turn["ticks"] > TURN_SETTLE_TICKS and moved < TURN_STALL)
+                or turn["ticks"] > TURN_MAX_TICKS or not self._free_to_turn(ranges)):
+            self.turn = None
+            return None
+        upd = self._update()
+        upd.speed_scale = 0.0
+        return upd
+
+    def _free_to_turn(self, ranges) -> bool:
+        """Whether no reading lies within the circumscribed radius + ``monitor_margin`` (NaN, a
+        return closer than the lidar's minimum range, counts as near)."""
+        r = np.asarray(ranges, dtype=float)
+        return not bool(np.any(np.isnan(r) | (r < self.turn_radius)))
 
     def _watch(self, path):
         """Watch ``path`` from its start."""
@@ -484,9 +592,9 @@ class PathWatch:
         """World points (k, 2), their ranges and beam indices, of valid finite readings."""
         r = np.asarray(ranges, dtype=float)
         ok = np.isfinite(r) if mask is None else np.isfinite(r) & mask
-        if not ok.any():
-            return np.empty((0, 2)), np.empty(0), np.empty(0, dtype=int)
         idx = np.flatnonzero(ok)
+        if not len(idx):
+            return _NO_POINTS
         x, y, yaw = pose
         c, s = math.cos(yaw), math.sin(yaw)
         ri = r[idx]
@@ -576,6 +684,7 @@ class Replanner(PathWatch):
             self.recovery = MarkedMap(gridmap, c + gridmap.resolution, 1.0,
                                       footprint_from_radius(c), self.interp)
         self.recoveries = 0
+        self.refreshes = 0                 # re-plans for obstructions on a recovery path
         self.offset = 0                    # local index of self.path[0] (a recovery moves it)
         self._tick = None                  # (pose, ranges, labels) of the tick being decided
         self.return_radius = max(self.tolerance, 0.5 * self.spacing + 1e-9)
@@ -636,9 +745,8 @@ class Replanner(PathWatch):
         passed = math.cos(yaw) * ex + math.sin(yaw) * ey < 0.0 and d < lookahead
         return d <= self.tolerance or passed
 
-    def step(self, t: float, pose, ranges, labels=None) -> Update:
-        """One tick: ``pose`` (x, y, yaw) the robot believes it has, ``ranges`` the scan and, if
-        known, ``labels`` (what each beam hit: :attr:`ppbook.lidar.Lidar.labels`)."""
+    def _decide(self, t, pose, ranges, labels) -> Update:
+        """Modes 0-3 for one tick (module docstring)."""
         self._tick = (pose, ranges, labels)
         if self.mode == 0:
             return self._detect(t, pose, ranges, labels)
@@ -661,7 +769,9 @@ class Replanner(PathWatch):
             self.last_seen = (pose[0], pose[1])
             self.avoided += 1
             self.record(t, "rejoined", x=self.wp2[0], y=self.wp2[1])
-            return self._update(follow=(self.offset + self.return_index, self.offset + self.last))
+            upd = self._update(follow=(self.offset + self.return_index, self.offset + self.last))
+            self._start_turn(t, pose, ranges, upd, self.path[self.return_index:])
+            return upd
         return self._go_round(t, pose, ranges, labels)
 
     def _stop(self, t, reason, detail=""):
@@ -669,14 +779,24 @@ class Replanner(PathWatch):
         if (self.recovery is None or reason not in RECOVERABLE or self._tick is None
                 or self.recoveries >= MAX_RECOVERIES):
             return super()._stop(t, reason, detail)
+        self.recoveries += 1
+        upd, how = self._replan(t, f"recovery {self.recoveries} ({reason}: {detail})")
+        if upd is None:
+            self.recoveries -= 1
+            return super()._stop(t, reason, f"{detail}; recovery re-plan: {how}")
+        return upd
+
+    def _replan(self, t, why):
+        """(Update, how): the recovery's re-plan from the pose to the goal with this tick's hits
+        marked (not the map's own walls), the new path watched from its start and the modes
+        reset; (None, why not) where no route is found."""
         pose, ranges, labels = self._tick
         known = None if labels is None else np.asarray(labels) != 1
-        hits, _, _ = self._points(ranges, pose, known)   # not the map's own walls
+        hits, _, _ = self._points(ranges, pose, known)
         self.recovery.mark(hits)
         pts, how = self.recovery.route((pose[0], pose[1]), self.goal)
         if pts is None:
-            return super()._stop(t, reason, f"{detail}; recovery re-plan: {how}")
-        self.recoveries += 1
+            return None, how
         first = self.n_local
         self.n_local += len(pts)
         self._watch(pts)
@@ -684,9 +804,8 @@ class Replanner(PathWatch):
         self.mode, self.return_index, self.segments = 0, -1, 0
         self.sighted = KNOWN               # what is in view now was seen before
         self.last_seen = (pose[0], pose[1])
-        self.record(t, "replanned", x=pose[0], y=pose[1],
-                    detail=f"recovery {self.recoveries} ({reason}: {detail}): {how}")
-        return self._update(append=pts, follow=(first, self.n_local - 1))
+        self.record(t, "replanned", x=pose[0], y=pose[1], detail=f"{why}: {how}")
+        return self._update(append=pts, follow=(first, self.n_local - 1)), how
 
     def _ahead_of_rejoin(self, pose, ranges, labels):
         """(range, point, waypoint) of an obstruction on the path past the return point that a
@@ -753,6 +872,14 @@ class Replanner(PathWatch):
                                          f", and e = {margin:.2f} m is within 2·clearance"))
         if rng > self.p.detect_distance:
             return self._update()
+        if self.recoveries and self.refreshes < MAX_REFRESHES:
+            # on a recovery path the obstruction is a part of an obstacle the re-plan had not
+            # seen (it kept clearance from every hit): re-plan with it marked
+            self.refreshes += 1
+            upd, _ = self._replan(t, f"on the recovery path, an obstruction {rng:.2f} m ahead "
+                                     f"(re-plan {self.refreshes})")
+            if upd is not None:
+                return upd
         # mode 1: divert toward the middle of the widest front opening
         self.cut = j
         all_points, _, _ = self._points(ranges, pose)
@@ -910,6 +1037,18 @@ class Replanner(PathWatch):
         return None
 
 
+#: what :meth:`PathWatch._points` returns for a scan with no valid reading (read-only)
+_NO_POINTS = (np.empty((0, 2)), np.empty(0), np.empty(0, dtype=int))
+for _a in _NO_POINTS:
+    _a.flags.writeable = False
+
+
+def _bearing(pose, point) -> float:
+    """Bearing [rad] of ``point`` (x, y) from a robot at ``pose`` (x, y, yaw), in [-pi, pi]."""
+    return math.remainder(math.atan2(point[1] - pose[1], point[0] - pose[0]) - pose[2],
+                          2 * math.pi)
+
+
 def _segment_clearance(a, b, points) -> float:
     """Smallest distance [m] from ``points`` (k, 2) to the segment a-b (inf without points)."""
     if len(points) == 0:
@@ -943,7 +1082,7 @@ class CollisionMonitor:
         """Whether the zone for forward speed ``v`` [m/s] holds enough scan points."""
         r = np.asarray(ranges, dtype=float)
         reach = self.hx + max(v, 0.0) * self.time + self.hy
-        near = (r <= reach) | np.isnan(r)
+        near = ~(r > reach)                # within reach, or NaN
         if np.count_nonzero(near) < self.min_points:
             return False
         rn = np.where(np.isnan(r[near]), self.range_min, r[near])
