@@ -9,7 +9,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import HealthCheck, assume, example, given, settings
 from hypothesis import strategies as st
 
 import ppbook as pp
@@ -299,6 +299,7 @@ def test_any_grid_case_inside_the_condition_is_avoided(b_cells, d_cells):
 
 @settings(max_examples=10, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(alpha_deg=st.floats(30.0, 60.0), b=st.floats(0.05, 1.0), frac=st.floats(0.01, 1.0))
+@example(alpha_deg=54.0, b=1.0, frac=1.0)  # found by hypothesis: mode 2's window (mode2_widen_deg)
 def test_other_front_windows_inside_the_condition(alpha_deg, b, frac):
     """Any window half-width 30..60° and any d with d·tan(alpha) − b > 0.5 m (up to 3.3 m, inside
     the lidar's 3.5 m): avoided, rejoined, goal reached (ppbook's default rules)."""

@@ -79,13 +79,15 @@ WIDE_CELLS = sorted({(1.15, 1.7), (1.2, 1.75), (1.25, 1.8), (1.25, 1.85), (1.3, 
 @pytest.mark.parametrize("b, d", WIDE_CELLS)
 def test_wide_boxes_inside_the_condition_are_avoided(b, d):
     """The six wide-box cells inside the condition (tests/test_lessons_n03.py: KNOWN_SEED_FAILURES): the mode-1 waypoint now
-    clears the corner, and the box is avoided; the seed's waypoint still stops no_opening."""
+    clears the corner, and the box is avoided; the seed's waypoint (and mode 2's seed window)
+    still stops no_opening."""
     run = n03.simulate_case(b, d, variant="ppbook")
     m = run.metrics
     assert m["reached_goal"] and m["obstacles_avoided"] == 1 and not m["collided"]
     ret = run.events[run.events.event == "mode3"]
     assert float(ret["x"].iloc[-1]) > run.obstacles[0].center[0] + 0.5 * run.obstacles[0].size[0]
-    seed = n03.simulate_case(b, d, variant="ppbook", params={"clear_corner": False})
+    seed = n03.simulate_case(b, d, variant="ppbook",
+                             params={"clear_corner": False, "mode2_widen_deg": 0.0})
     assert seed.metrics["stop_reason"] == "no_opening" and not seed.metrics["collided"]
 
 
@@ -180,7 +182,9 @@ def test_the_seed_variant_has_no_recovery():
 
 def test_without_a_map_the_recovery_cannot_replan_and_the_modes_stop_as_before():
     wide = [pp.Box((4.0, 0.0), (0.6, 3.0))]       # wider than the front window: no opening
-    with_rec, without = _run(wide), _run(wide, recovery=False)
+    # (mode 2's widened window goes round it: test_mode2_widens_...; here the modes stop first)
+    with_rec = _run(wide, mode2_widen_deg=0.0)
+    without = _run(wide, recovery=False, mode2_widen_deg=0.0)
     assert with_rec.metrics["stop_reason"] == without.metrics["stop_reason"] == "no_opening"
     assert with_rec.log.equals(without.log)
 
@@ -316,3 +320,22 @@ def test_a_rejoin_with_the_goal_behind_turns_in_place_instead_of_orbiting_the_go
     k = int(np.flatnonzero(ev.event.to_numpy() == "rejoined")[0])
     assert ev.event.iloc[k + 1] == "turn" and ev.t.iloc[k + 1] == ev.t.iloc[k]
     assert run.metrics["duration"] < 60
+
+
+def test_mode2_widens_its_window_where_the_bubble_closes_the_only_opening():
+    """Found by hypothesis in notebook 03's claim (any window 30..60°, d·tan α − b > 0.5 m): at
+    α = 54°, b = 1 m, d = 3.3 m the second mode-2 segment heads into the box's far corner; the
+    only opening lies just right of straight ahead, outside the lateral window, and the bubble
+    closes the rest (``no_opening`` beside the box). Widened to the other side, the next segment
+    passes the corner and the robot rejoins."""
+    old = n03.simulate_case(1.0, 3.3, alpha_deg=54.0, variant="ppbook",
+                            params={"mode2_widen_deg": 0.0})
+    assert old.metrics["stop_reason"] == "no_opening" and not old.metrics["collided"]
+    run = n03.simulate_case(1.0, 3.3, alpha_deg=54.0, variant="ppbook")
+    assert run.metrics["reached_goal"] and not run.metrics["collided"]
+    assert "rejoined" in set(run.events.event)
+    from ppbook.replanner import ReplannerParams
+
+    assert ReplannerParams(variant="seed", mode2_widen_deg=45.0).rules().mode2_widen_deg == 0.0
+    with pytest.raises(pp.ParameterError, match="mode2_widen_deg"):
+        ReplannerParams(mode2_widen_deg=-1)

@@ -104,7 +104,7 @@ class ReplannerParams:
         ppbook's rules where the seed's fail avoidably, or the seed's literal rules (for the
         lessons): ``"seed"`` acts as ``sighting_grace=0, goal_return=False,
         rejoin_lookout=False, sudden_divert=False, clear_corner=False, recovery=False,
-        turn_in_place_deg=180, detection="seed"`` whatever those fields say
+        turn_in_place_deg=180, mode2_widen_deg=0, detection="seed"`` whatever those fields say
         (:meth:`rules`). The other departures (the opening bubble, the mode-2 cap, the collision
         monitor) keep their own settings. :mod:`ppbook.departures` lists each difference.
     strategy : {"modes", "costmap", "follow_the_gap"}
@@ -152,6 +152,13 @@ class ReplannerParams:
         in place towards it (speed 0, the law's yaw rate) until within
         :data:`TURN_ALIGNED_DEG`, when nothing lies within its circumscribed radius +
         ``monitor_margin`` (event ``turn``); 180: never (the seed drives forward into the turn).
+    mode2_widen_deg : float
+        Where, after a first mode-2 segment, the lateral window (``lateral_window_deg``, from
+        straight ahead towards the obstacle's side) holds no opening, the window is widened by
+        this angle [deg] to the other side before the robot stops (``no_opening``): the next
+        segment may then steer a little away from the obstacle, past a corner the bubble
+        closed; 0: never (the seed). Mode 1's outcome, which notebook 03's window condition
+        predicts, is unchanged.
     detect_margin : float
         The footprint rule's margin [m] beyond the robot's half-width.
     ignore_map_walls : bool
@@ -272,6 +279,16 @@ class ReplannerParams:
             "collision monitor stopped it 0.2 m from a wall (13 of 360 placements of the "
             "robustness benchmark)",
         seed_setting='turn_in_place_deg=180 (or variant="seed")', notebooks=("08",))
+    mode2_widen_deg: float = departs(
+        45.0, key="mode2_widen", what="mode 2 when its lateral window holds no opening",
+        seed="the lateral scan looks from straight ahead towards the obstacle's side; no "
+             "opening there ends the avoidance (4.2.10)",
+        ppbook="after a first mode-2 segment, the window is widened by 45° to the other side "
+               "before the robot stops",
+        why="heading into a box's far corner, the safety bubble closed the only opening, which "
+            "lay just right of straight ahead (a wide window, b = 1 m, d = 3.3 m: no_opening "
+            "beside the box)",
+        seed_setting='mode2_widen_deg=0 (or variant="seed")', notebooks=("03", "04"))
     detect_margin: float = 0.1
     ignore_map_walls: bool = True
     lateral_window_deg: float = 90.0
@@ -314,7 +331,7 @@ class ReplannerParams:
 
         return replace(self, sighting_grace=0.0, goal_return=False, rejoin_lookout=False,
                        sudden_divert=False, clear_corner=False, recovery=False, detection="seed",
-                       turn_in_place_deg=180.0)
+                       turn_in_place_deg=180.0, mode2_widen_deg=0.0)
 
     def __post_init__(self):
         require_positive(self, "front_window_deg", "mode2_segment_length", "detect_distance",
@@ -332,6 +349,11 @@ class ReplannerParams:
                 and 0 <= self.turn_in_place_deg <= 180,
                 f"turn_in_place_deg must be a bearing 0..180 [deg] (180: never turn in place), "
                 f"got {self.turn_in_place_deg!r}")
+        require(isinstance(self.mode2_widen_deg, (int, float))
+                and not isinstance(self.mode2_widen_deg, bool)
+                and 0 <= self.mode2_widen_deg <= 180,
+                f"mode2_widen_deg must be an angle 0..180 [deg] (0: never widen), "
+                f"got {self.mode2_widen_deg!r}")
         require(self.lateral_window_deg <= 180,
                 f"lateral_window_deg must be at most 180, got {self.lateral_window_deg!r}")
         require(self.strategy in STRATEGIES,
@@ -935,8 +957,11 @@ class Replanner(PathWatch):
             self.record(t, "lookout", x=obstruction[0], y=obstruction[1],
                         detail=f"obstruction {rng:.2f} m past the return point: going on round")
         seg = p.mode2_segment_length
-        half = 0.5 * p.lateral_window_deg
-        theta, beam = self._opening(ranges, self.side * half, half, seg + p.clearance)
+        center = half = 0.5 * p.lateral_window_deg
+        theta, beam = self._opening(ranges, self.side * center, half, seg + p.clearance)
+        if theta is None and p.mode2_widen_deg > 0 and self.segments > 0:
+            center, half = half - 0.5 * p.mode2_widen_deg, half + 0.5 * p.mode2_widen_deg
+            theta, beam = self._opening(ranges, self.side * center, half, seg + p.clearance)
         if theta is None and not p.goal_return:
             return self._stop(t, "no_opening", "no opening in the lateral scan")
         start = self.wp2
@@ -953,7 +978,7 @@ class Replanner(PathWatch):
             self.mode = 3
             self.record(t, "mode3", angle_deg=math.nan if theta is None else math.degrees(theta),
                         x=self.wp2[0], y=self.wp2[1], return_index=back,
-                        window_center_deg=self.side * half, window_half_deg=half)
+                        window_center_deg=self.side * center, window_half_deg=half)
             return self._new_span(start, self.wp2)
         if theta is None:
             return self._stop(t, "no_opening", "no opening in the lateral scan and no clear "
@@ -965,7 +990,7 @@ class Replanner(PathWatch):
         self.wp1, self.wp2 = start, start + seg * np.array([math.cos(heading), math.sin(heading)])
         self.mode = 2
         self.record(t, "mode2", angle_deg=math.degrees(theta), x=self.wp2[0], y=self.wp2[1],
-                    window_center_deg=self.side * half, window_half_deg=half,
+                    window_center_deg=self.side * center, window_half_deg=half,
                     detail=f"segment {self.segments}")
         return self._new_span(start, self.wp2)
 
