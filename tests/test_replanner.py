@@ -300,3 +300,184 @@ def test_costmap_replanning_avoids_boxes_and_keeps_the_costmap_clearance():
 def test_costmap_replanning_stops_when_no_path_is_left():
     run = _run([pp.Box((4.0, 0.0), (0.4, 30.0))], strategy="costmap")
     assert run.metrics["stop_reason"] == "no_path" and not run.metrics["collided"]
+
+
+# ---------------------------------------------------------------- the compiled detection against the old one
+# The replanner's detection before ppbook._detect, kept as the oracle: numpy points, a KD-tree of
+# the path queried with distance_upper_bound, numpy's goal check and collision monitor.
+
+
+def _oracle_points(watch, ranges, pose, mask=None):
+    r = np.asarray(ranges, dtype=float)
+    ok = np.isfinite(r) if mask is None else np.isfinite(r) & mask
+    idx = np.flatnonzero(ok)
+    if not len(idx):
+        return np.empty((0, 2)), np.empty(0), np.empty(0, dtype=int)
+    x, y, yaw = pose
+    c, s = math.cos(yaw), math.sin(yaw)
+    ri = r[idx]
+    lx, ly = ri * watch.cos[idx], ri * watch.sin[idx]
+    pts = np.empty((len(idx), 2))
+    pts[:, 0] = x + c * lx - s * ly
+    pts[:, 1] = y + s * lx + c * ly
+    return pts, ri, idx
+
+
+def _oracle_obstructed(watch, points, first):
+    from scipy.spatial import cKDTree
+
+    if len(points) == 0:
+        return np.empty(0, dtype=int)
+    d, j = cKDTree(watch.path).query(points, distance_upper_bound=watch.radius)
+    return np.where((d <= watch.radius) & (j >= first), j, -1)
+
+
+def _oracle_sense(watch, ranges, pose, labels):
+    """(points, ranges, beams, obstruction, goal covered) as the KD-tree detection gave them."""
+    from scipy.spatial import cKDTree
+
+    if labels is None or not watch.p.ignore_map_walls:
+        points, r, beams = _oracle_points(watch, ranges, pose, watch.front)
+    else:
+        labels = np.asarray(labels)
+        points, r, beams = _oracle_points(watch, ranges, pose, watch.front & (labels != 0))
+        wall = labels[beams] == 1
+        if wall.any():
+            d, j = cKDTree(watch.path).query(points[wall], distance_upper_bound=watch.wall_reach)
+            keep = ~wall
+            keep[np.flatnonzero(wall)] = (d <= watch.wall_reach) & (j >= watch.progress)
+            points, r, beams = points[keep], r[keep], beams[keep]
+    j = _oracle_obstructed(watch, points, watch.progress)
+    hit = j >= 0
+    seen = None
+    if hit.any():
+        near = int(np.argmin(np.where(hit, r, np.inf)))
+        seen = float(r[near]), points[near], int(j[near])
+    covered = (seen is not None and len(points) > 0 and bool(
+        np.hypot(points[:, 0] - watch.goal[0], points[:, 1] - watch.goal[1]).min() <= watch.radius))
+    return points, r, beams, seen, covered
+
+
+def _oracle_monitor(monitor, ranges, v):
+    r = np.asarray(ranges, dtype=float)
+    reach = monitor.hx + max(v, 0.0) * monitor.time + monitor.hy
+    near = ~(r > reach)
+    if np.count_nonzero(near) < monitor.min_points:
+        return False
+    rn = np.where(np.isnan(r[near]), monitor.range_min, r[near])
+    x, y = rn * monitor.cos[near], rn * monitor.sin[near]
+    inside = ((x >= -monitor.hx) & (x <= monitor.hx + max(v, 0.0) * monitor.time)
+              & (np.abs(y) <= monitor.hy))
+    return int(np.count_nonzero(inside)) >= monitor.min_points
+
+
+def _assert_same_sense(watch, ranges, pose, labels):
+    new, old = watch._sense(ranges, pose, labels), _oracle_sense(watch, ranges, pose, labels)
+    for a, b in zip(new[:3], old[:3]):
+        assert a.shape == b.shape and np.array_equal(a, b)
+    assert (new[3] is None) == (old[3] is None)
+    if old[3] is not None:
+        assert new[3][0] == old[3][0] and new[3][2] == old[3][2]
+        assert np.array_equal(new[3][1], old[3][1])
+    assert new[4] == old[4]
+    return new
+
+
+def _random_path(rng, kind):
+    """A path to watch: a long wiggly line, one that comes back past its start (points near
+    waypoints behind the progress), one segment, or a lone waypoint."""
+    if kind == "segment":
+        return rng.uniform(-2, 2, size=(2, 2))
+    if kind == "point":
+        return rng.uniform(-1, 1, size=(1, 2))
+    if kind == "loop":
+        a = np.linspace(0, 1.8 * math.pi, int(rng.integers(50, 400)))
+        return np.c_[1.5 * np.cos(a), 0.8 * np.sin(a)] + rng.normal(0, 0.005, (len(a), 2))
+    steps = rng.normal(0, 1, (int(rng.integers(3, 9)), 2)) * [2.0, 1.0] + [2.0, 0.0]
+    return pp.interpolate(np.r_[[[0.0, 0.0]], np.cumsum(steps, axis=0)], 60)
+
+
+@pytest.mark.parametrize("kind", ["line", "loop", "segment", "point"])
+@pytest.mark.parametrize("rules", [{}, {"detection": "seed", "detect_tolerance": 0.2},
+                                   {"ignore_map_walls": False}])
+def test_the_compiled_detection_equals_the_kd_tree_one_on_random_scans(kind, rules):
+    """Points, their beams, the obstruction (range, point, waypoint) and the goal check equal the
+    old KD-tree detection bit for bit, on random paths, poses, progress, scans (inf, NaN, short
+    readings) and labels; so does the obstruction index of every point from any first index."""
+    rng = np.random.default_rng(hash((kind, str(rules))) % 2**32)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", ReplannerWarning)
+        for _ in range(12):
+            path = _random_path(rng, kind)
+            watch = _replanner(path, **rules)
+            lo, hi = path.min(axis=0) - 0.5, path.max(axis=0) + 0.5
+            for _ in range(15):
+                watch.progress = int(rng.integers(0, len(path)))
+                pose = (*rng.uniform(lo, hi), float(rng.uniform(-math.pi, math.pi)))
+                ranges = rng.uniform(0.0, 3.5, 360)
+                ranges[rng.random(360) < 0.2] = np.inf
+                ranges[rng.random(360) < 0.05] = np.nan
+                labels = rng.integers(0, 3, 360).astype(np.uint8)
+                labels[~np.isfinite(ranges)] = 0
+                _assert_same_sense(watch, ranges, pose, labels)
+                _assert_same_sense(watch, ranges, pose, None)
+                pts = _oracle_points(watch, ranges, pose)[0]
+                first = int(rng.integers(0, len(path) + 1))
+                assert np.array_equal(watch._obstructed(pts, first),
+                                      _oracle_obstructed(watch, pts, first))
+                for got, want in zip(watch._points(ranges, pose), _oracle_points(watch, ranges, pose)):
+                    assert np.array_equal(got, want)
+
+
+def test_the_compiled_detection_is_exact_at_its_thresholds_and_on_empty_scans():
+    """A point exactly at the detection radius (or the wall reach) of a waypoint is not within it,
+    one a hair closer is (the KD-tree's strict bound); empty scans, all-NaN scans and a path of
+    one segment behave as before."""
+    path = np.array([[0.0, 0.0], [1.0, 0.0]])
+    watch = _replanner(path)
+    assert watch.radius > watch.wall_reach > 0
+    pose = (0.0, -1.0, math.pi / 2)                   # beam 0 points along +y, through (0, 0)
+    for reach in (watch.radius, watch.wall_reach):
+        for reading in (1.0 - reach, np.nextafter(1.0 - reach, 0), np.nextafter(1.0 - reach, 2)):
+            for label in (1, 2):
+                ranges = np.full(360, np.inf)
+                labels = np.zeros(360, dtype=np.uint8)
+                ranges[0], labels[0] = reading, label
+                _assert_same_sense(watch, ranges, pose, labels)
+    # the exact threshold, stated: a point whose squared distance equals radius² is out
+    x = np.nextafter(watch.radius, 0)
+    for point, inside in (((watch.radius, 0.0), False), ((x, 0.0), True)):
+        pts = np.array([[-point[0], point[1]]])
+        assert (watch._obstructed(pts, 0)[0] == 0) == inside
+        assert np.array_equal(watch._obstructed(pts, 0), _oracle_obstructed(watch, pts, 0))
+    for ranges in (np.full(360, np.inf), np.full(360, np.nan)):
+        points, r, beams, seen, covered = _assert_same_sense(watch, ranges, pose, None)
+        assert len(points) == 0 and seen is None and not covered
+    assert watch._obstructed(np.empty((0, 2)), 0).shape == (0,)
+
+
+def test_the_compiled_collision_monitor_equals_the_numpy_one():
+    """Random scans (NaN, inf, readings on the zone's edges) at random speeds, reversing too."""
+    monitor = CollisionMonitor(ReplannerParams(), RobotParams(), LidarParams())
+    rng = np.random.default_rng(3)
+    a = beam_angles(360)
+    edges = np.r_[monitor.hx / np.maximum(np.abs(np.cos(a)), 1e-9),
+                  monitor.hy / np.maximum(np.abs(np.sin(a)), 1e-9)]
+    for k in range(400):
+        ranges = rng.uniform(0.05, 0.6, 360)
+        ranges[rng.random(360) < 0.5] = np.inf
+        ranges[rng.random(360) < 0.02] = np.nan
+        if k % 2:
+            pick = rng.integers(0, 360, 20)
+            ranges[pick] = edges[pick + 360 * int(rng.integers(0, 2))]
+        v = float(rng.uniform(-0.1, 0.3))
+        assert monitor.triggered(ranges, v) == _oracle_monitor(monitor, ranges, v)
+
+
+def test_a_scan_of_the_wrong_length_is_refused_clearly():
+    rp = _replanner()
+    with pytest.raises(PPBookError, match="one reading per beam"):
+        rp.step(0.0, (0.0, 0.0, 0.0), np.full(90, np.inf))
+    monitor = CollisionMonitor(ReplannerParams(), RobotParams(), LidarParams())
+    with pytest.raises(PPBookError, match="one reading per beam"):
+        monitor.triggered(np.full(90, np.inf), 0.1)

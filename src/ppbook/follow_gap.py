@@ -60,11 +60,10 @@ class FollowGap(Replanner):
         self._tick = (pose, ranges, labels)
         if self.mode == 0:
             self._advance_progress(x, y)
-            points, r, _ = self._detection_points(ranges, pose, labels)
-            seen = self._obstruction(points, r)
+            _, _, _, seen, covered = self._sense(ranges, pose, labels)
             if seen is None or seen[0] > self.p.detect_distance:
                 return self._update()
-            if self._goal_covered(points):
+            if covered:
                 return self._stop(t, "goal_blocked", "an obstacle covers the goal")
             rng, obstruction, j = seen
             self.cut, self.steps = j, 0

@@ -501,6 +501,8 @@ class PathWatch:
         self.angles = beam_angles(lidar.lidar_beams)
         self.cos, self.sin = np.cos(self.angles), np.sin(self.angles)
         self.front = np.abs(self.angles) <= math.pi / 2 + 1e-9
+        self._every = np.ones(len(self.angles), dtype=bool)
+        self._no_labels = np.zeros(len(self.angles), dtype=np.uint8)
         self.half_width = 0.5 * robot.footprint_width
         self.goal = np.asarray(path, dtype=float)[-1].copy()
         self._watch(path)
@@ -587,11 +589,14 @@ class PathWatch:
         return not bool(np.any(np.isnan(r) | (r < self.turn_radius)))
 
     def _watch(self, path):
-        """Watch ``path`` from its start."""
-        from scipy.spatial import cKDTree
+        """Watch ``path`` from its start (its blocks indexed for :mod:`ppbook._detect`)."""
+        from . import _detect
 
         self.path = np.asarray(path, dtype=float)
-        self.tree = cKDTree(self.path)
+        self._wx = np.ascontiguousarray(self.path[:, 0])
+        self._wy = np.ascontiguousarray(self.path[:, 1])
+        self._block = _detect.block_size(len(self.path))
+        self._boxes = _detect.block_boxes(self._wx, self._wy, self._block)
         self._px, self._py = self.path[:, 0].tolist(), self.path[:, 1].tolist()
         self.last = len(self.path) - 1
         self.spacing = (float(np.median(np.hypot(*np.diff(self.path, axis=0).T)))
@@ -610,28 +615,32 @@ class PathWatch:
     def _update(self, **kw) -> Update:
         return Update(mode=self.mode, replan=self.mode > 0, return_index=self.return_index, **kw)
 
+    def _ranges(self, ranges) -> np.ndarray:
+        """``ranges`` as a float array of one reading per beam of the lidar."""
+        r = np.ascontiguousarray(ranges, dtype=float)
+        require(r.shape == self.cos.shape,
+                f"a scan must have one reading per beam ({len(self.cos)}), got shape {r.shape}")
+        return r
+
     def _points(self, ranges, pose, mask=None):
         """World points (k, 2), their ranges and beam indices, of valid finite readings."""
-        r = np.asarray(ranges, dtype=float)
-        ok = np.isfinite(r) if mask is None else np.isfinite(r) & mask
-        idx = np.flatnonzero(ok)
-        if not len(idx):
-            return _NO_POINTS
+        from . import _detect
+
+        r = self._ranges(ranges)
+        keep = self._every if mask is None else np.asarray(mask, dtype=bool)
         x, y, yaw = pose
-        c, s = math.cos(yaw), math.sin(yaw)
-        ri = r[idx]
-        lx, ly = ri * self.cos[idx], ri * self.sin[idx]
-        pts = np.empty((len(idx), 2))
-        pts[:, 0] = x + c * lx - s * ly
-        pts[:, 1] = y + s * lx + c * ly
-        return pts, ri, idx
+        pts, ri, idx = _detect.world_points(r, keep, float(x), float(y), math.cos(yaw),
+                                            math.sin(yaw), self.cos, self.sin)
+        return (pts, ri, idx) if len(idx) else _NO_POINTS
 
     def _obstructed(self, points, first):
         """For each point the nearest original waypoint index (>= ``first``) it obstructs, or -1."""
+        from . import _detect
+
         if len(points) == 0:
             return np.empty(0, dtype=int)
-        d, j = self.tree.query(points, distance_upper_bound=self.radius)
-        return np.where((d <= self.radius) & (j >= first), j, -1)
+        return _detect.obstructed(np.ascontiguousarray(points, dtype=float), self._wx, self._wy,
+                                  self._boxes, self._block, self.radius, int(first))
 
     def _advance_progress(self, x, y):
         """Nearest original waypoint, searched forward from the last one (monotone progress)."""
@@ -648,39 +657,30 @@ class PathWatch:
         self.record(t, "stop", detail=f"{reason}: {detail}" if detail else reason)
         return self._update(stop=reason)
 
-    def _detection_points(self, ranges, pose, labels):
-        """(points, ranges, beams) detection looks at: the front 180°; with ``ignore_map_walls``
-        and known labels, hits on the map's walls only where they lie within the collision
-        monitor's reach of the path (half the robot's width + ``monitor_margin``), where the
-        monitor would stop the robot (the planner kept the path off every other wall)."""
-        if labels is None or not self.p.ignore_map_walls:
-            return self._points(ranges, pose, self.front)
-        labels = np.asarray(labels)
-        points, r, beams = self._points(ranges, pose, self.front & (labels != 0))
-        wall = labels[beams] == 1
-        if wall.any():
-            d, j = self.tree.query(points[wall], distance_upper_bound=self.wall_reach)
-            keep = ~wall
-            keep[np.flatnonzero(wall)] = (d <= self.wall_reach) & (j >= self.progress)
-            points, r, beams = points[keep], r[keep], beams[keep]
-        return points, r, beams
+    def _sense(self, ranges, pose, labels):
+        """This tick's detection: (points, ranges, beams, obstruction, goal covered).
 
-    def _obstruction(self, points, r):
-        """(range [m], point, waypoint) of the nearest scan point obstructing the path ahead,
-        or None."""
-        j = self._obstructed(points, self.progress)
-        hit = j >= 0
-        if not hit.any():
-            return None
-        near = int(np.argmin(np.where(hit, r, np.inf)))
-        return float(r[near]), points[near], int(j[near])
+        The points detection looks at: the front 180°; with ``ignore_map_walls`` and known
+        labels, hits on the map's walls only where they lie within the collision monitor's reach
+        of the path ahead (half the robot's width + ``monitor_margin``), where the monitor would
+        stop the robot (the planner kept the path off every other wall). The obstruction is
+        (range [m], point, waypoint) of the nearest point obstructing the path ahead, or None;
+        goal covered, whether a point lies within the detection radius of the goal (False
+        without an obstruction). One compiled call (:func:`ppbook._detect.detect`)."""
+        from . import _detect
 
-    def _goal_covered(self, points) -> bool:
-        if len(points) == 0:
-            return False
-        return bool(np.hypot(points[:, 0] - self.goal[0], points[:, 1] - self.goal[1]).min()
-                    <= self.radius)
-
+        r = self._ranges(ranges)
+        walls = labels is not None and self.p.ignore_map_walls
+        lab = np.asarray(labels, dtype=np.uint8) if walls else self._no_labels
+        x, y, yaw = pose
+        pts, rr, beams, hit, near, covered = _detect.detect(
+            r, lab, walls, self.front, float(x), float(y), math.cos(yaw), math.sin(yaw), self.cos,
+            self.sin, self._wx, self._wy, self._boxes, self._block, self.radius, self.wall_reach,
+            self.progress, float(self.goal[0]), float(self.goal[1]))
+        if not len(beams):
+            pts, rr, beams = _NO_POINTS
+        seen = None if near < 0 else (float(rr[near]), pts[near], int(hit[near]))
+        return pts, rr, beams, seen, bool(covered)
 
 class Replanner(PathWatch):
     """The seed's SenseAndAvoid + ``replanificar`` (modes 1-3, module docstring).
@@ -833,8 +833,7 @@ class Replanner(PathWatch):
         """(range, point, waypoint) of an obstruction on the path past the return point that a
         mode 1 from there could not go round within the seed's condition
         (:meth:`_condition_margin`), or None (the rejoin lookout)."""
-        points, r, beams = self._detection_points(ranges, pose, labels)
-        seen = self._obstruction(points, r)
+        points, r, beams, seen, _ = self._sense(ranges, pose, labels)
         if seen is None or seen[0] >= self.p.detect_distance:
             return None
         ok = self._condition_margin(pose, ranges, points, beams, seen) > 2 * self.p.clearance
@@ -867,8 +866,7 @@ class Replanner(PathWatch):
     def _detect(self, t, pose, ranges, labels):
         x, y, yaw = pose
         self._advance_progress(x, y)
-        points, r, beams = self._detection_points(ranges, pose, labels)
-        seen = self._obstruction(points, r)
+        points, r, beams, seen, covered = self._sense(ranges, pose, labels)
         if seen is None:
             if (self.sighted is not None and math.hypot(x - self.last_seen[0], y - self.last_seen[1])
                     >= self.p.sighting_grace):
@@ -876,7 +874,7 @@ class Replanner(PathWatch):
             return self._update()
         self.last_seen = (x, y)
         rng, obstruction, j = seen
-        if self._goal_covered(points):
+        if covered:
             return self._stop(t, "goal_blocked", "an obstacle covers the goal")
         if self.sighted is KNOWN:
             self.sighted = (t, rng)
@@ -1104,16 +1102,15 @@ class CollisionMonitor:
         self.min_points = params.monitor_min_points
 
     def triggered(self, ranges, v: float) -> bool:
-        """Whether the zone for forward speed ``v`` [m/s] holds enough scan points."""
-        r = np.asarray(ranges, dtype=float)
-        reach = self.hx + max(v, 0.0) * self.time + self.hy
-        near = ~(r > reach)                # within reach, or NaN
-        if np.count_nonzero(near) < self.min_points:
-            return False
-        rn = np.where(np.isnan(r[near]), self.range_min, r[near])
-        x, y = rn * self.cos[near], rn * self.sin[near]
-        inside = (x >= -self.hx) & (x <= self.hx + max(v, 0.0) * self.time) & (np.abs(y) <= self.hy)
-        return int(np.count_nonzero(inside)) >= self.min_points
+        """Whether the zone for forward speed ``v`` [m/s] holds enough scan points (compiled:
+        :func:`ppbook._detect.monitor_triggered`)."""
+        from . import _detect
+
+        r = np.ascontiguousarray(ranges, dtype=float)
+        require(r.shape == self.cos.shape,
+                f"a scan must have one reading per beam ({len(self.cos)}), got shape {r.shape}")
+        return bool(_detect.monitor_triggered(r, self.cos, self.sin, self.range_min, self.hx,
+                                              self.hy, max(v, 0.0) * self.time, self.min_points))
 
 
 __all__ = ["ReplannerParams", "PathWatch", "Replanner", "Update", "CollisionMonitor", "widest_opening",

@@ -170,11 +170,10 @@ class CostmapReplanner(PathWatch):
             self.mode = 0
             self.avoided += 1
             self.record(t, "rejoined", x=x, y=y, detail="past the obstruction")
-        points, r, _ = self._detection_points(ranges, pose, labels)
-        seen = self._obstruction(points, r)
+        _, _, _, seen, covered = self._sense(ranges, pose, labels)
         if seen is None or seen[0] > self.p.detect_distance:
             return self._update()
-        if self._goal_covered(points):
+        if covered:
             return self._stop(t, "goal_blocked", "an obstacle covers the goal")
         rng, obstruction, _ = seen
         self.record(t, "sighted", x=obstruction[0], y=obstruction[1], detail=f"range {rng:.2f} m")

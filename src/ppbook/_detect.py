@@ -1,0 +1,178 @@
+"""The numba kernels behind the replanner's per-tick detection (SenseAndAvoid, seed section 4.2.3)
+and the collision monitor: scan to world points, each point's nearest waypoint within a reach,
+and the obstruction nearest the robot, in one call a tick.
+
+Private module: import it only inside functions (it imports numba). The arithmetic is the numpy
+arithmetic of :class:`ppbook.replanner.PathWatch` before, in the same order, so every point and
+every decision is equal bit for bit: a world point is ``x + c·lx − s·ly``, ``y + s·lx + c·ly``
+with ``lx = r·cos(beam)``; a waypoint is within ``reach`` of a point when
+``dx² + dy² < reach²`` (the squares summed, compared strictly: ``scipy.spatial.cKDTree``'s
+``distance_upper_bound`` rule, which the replanner used); the goal is covered when libm's
+``hypot`` (as ``np.hypot``) is at most the radius. The nearest waypoint is searched in blocks of
+the path (:func:`block_boxes`): a block whose bounding box, grown by the reach, does not hold the
+point holds no waypoint within reach of it. Of waypoints at exactly equal distance the lowest
+index wins (the KD-tree took the one it visited first). Every function here is
+``@njit(cache=True)`` and lives in this one file (numba's cache does not see a change in another
+file's function); ``ppbook warmup``'s ``simulation`` stage compiles them.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+#: waypoints per block of :func:`block_boxes` (at least; √N for a path of N waypoints)
+MIN_BLOCK = 16
+
+
+def block_size(n: int) -> int:
+    """Waypoints per block for a path of ``n`` waypoints: √n, at least :data:`MIN_BLOCK`."""
+    return max(MIN_BLOCK, int(math.isqrt(max(n, 1))))
+
+
+@njit(cache=True)
+def block_boxes(px, py, size):
+    """Bounding boxes (b, 4) [m] (x min, x max, y min, y max) of the path's blocks of ``size``
+    consecutive waypoints ``px``, ``py`` (n,)."""
+    n = len(px)
+    nb = (n + size - 1) // size
+    out = np.empty((nb, 4))
+    for b in range(nb):
+        lo, hi = b * size, min((b + 1) * size, n)
+        x0 = x1 = px[lo]
+        y0 = y1 = py[lo]
+        for j in range(lo + 1, hi):
+            x0, x1 = min(x0, px[j]), max(x1, px[j])
+            y0, y1 = min(y0, py[j]), max(y1, py[j])
+        out[b, 0], out[b, 1], out[b, 2], out[b, 3] = x0, x1, y0, y1
+    return out
+
+
+@njit(cache=True)
+def world_points(ranges, keep, x, y, c, s, cosb, sinb):
+    """(points (k, 2) [m], ranges (k,) [m], beams (k,)) of the finite readings where ``keep``,
+    in beam order, seen from (x, y) with heading cosine ``c`` and sine ``s``; ``cosb``, ``sinb``
+    the beams' bearings' cosines and sines in the robot frame."""
+    n = len(ranges)
+    k = 0
+    for i in range(n):
+        if keep[i] and math.isfinite(ranges[i]):
+            k += 1
+    pts = np.empty((k, 2))
+    r = np.empty(k)
+    beams = np.empty(k, dtype=np.int64)
+    k = 0
+    for i in range(n):
+        ri = ranges[i]
+        if keep[i] and math.isfinite(ri):
+            lx, ly = ri * cosb[i], ri * sinb[i]
+            pts[k, 0] = x + c * lx - s * ly
+            pts[k, 1] = y + s * lx + c * ly
+            r[k] = ri
+            beams[k] = i
+            k += 1
+    return pts, r, beams
+
+
+@njit(cache=True)
+def _nearest(qx, qy, px, py, boxes, size, reach):
+    """(index, squared distance [m²]) of the waypoint nearest (qx, qy) with ``dx² + dy² <
+    reach²``, or (-1, reach²)."""
+    best = reach * reach
+    slack = reach * (1.0 + 1e-9) + 1e-12       # the boxes only cull: grown a little more
+    found = -1
+    n = len(px)
+    for b in range(boxes.shape[0]):
+        if (qx < boxes[b, 0] - slack or qx > boxes[b, 1] + slack
+                or qy < boxes[b, 2] - slack or qy > boxes[b, 3] + slack):
+            continue
+        for j in range(b * size, min((b + 1) * size, n)):
+            dx, dy = qx - px[j], qy - py[j]
+            d2 = dx * dx + dy * dy
+            if d2 < best:
+                best, found = d2, j
+    return found, best
+
+
+@njit(cache=True)
+def obstructed(points, px, py, boxes, size, reach, first):
+    """For each point (k, 2) the nearest waypoint's index if it lies within ``reach`` [m] and is
+    at least ``first``, else -1 (:meth:`ppbook.replanner.PathWatch._obstructed`)."""
+    k = points.shape[0]
+    out = np.empty(k, dtype=np.int64)
+    for i in range(k):
+        j, _ = _nearest(points[i, 0], points[i, 1], px, py, boxes, size, reach)
+        out[i] = j if j >= first else -1
+    return out
+
+
+@njit(cache=True)
+def detect(ranges, labels, walls, front, x, y, c, s, cosb, sinb, px, py, boxes, size, radius,
+           wall_reach, progress, gx, gy):
+    """One tick of detection (:meth:`ppbook.replanner.PathWatch._sense`).
+
+    The points of the front's finite readings; with ``walls``, none where ``labels`` is 0 and
+    those on the map's walls (label 1) only within ``wall_reach`` [m] of a waypoint at or past
+    ``progress``. Returns (points (k, 2), ranges (k,), beams (k,), obstructed (k,): each point's
+    waypoint within ``radius`` at or past ``progress``, or -1; the point nearest the robot among
+    the obstructing ones, or -1; whether a point lies within ``radius`` of the goal (gx, gy),
+    told only when one obstructs).
+    """
+    n = len(ranges)
+    keep = np.empty(n, dtype=np.bool_)
+    for i in range(n):
+        keep[i] = front[i] and (not walls or labels[i] != 0)
+    pts, r, beams = world_points(ranges, keep, x, y, c, s, cosb, sinb)
+    k = len(r)
+    hit = np.empty(k, dtype=np.int64)
+    kept = np.ones(k, dtype=np.bool_)
+    w2 = wall_reach * wall_reach
+    m = 0
+    for i in range(k):
+        j, d2 = _nearest(pts[i, 0], pts[i, 1], px, py, boxes, size, radius)
+        if walls and labels[beams[i]] == 1 and not (j >= 0 and d2 < w2 and j >= progress):
+            kept[i] = False
+            continue
+        hit[i] = j if j >= progress else -1
+        m += 1
+    if m < k:
+        sel = np.flatnonzero(kept)
+        pts, r, beams, hit = pts[sel], r[sel], beams[sel], hit[sel]
+    near = -1
+    for i in range(m):
+        if hit[i] >= 0 and (near < 0 or r[i] < r[near]):
+            near = i
+    covered = False
+    if near >= 0:
+        for i in range(m):
+            if math.hypot(pts[i, 0] - gx, pts[i, 1] - gy) <= radius:
+                covered = True
+                break
+    return pts, r, beams, hit, near, covered
+
+
+@njit(cache=True)
+def monitor_triggered(ranges, cosb, sinb, range_min, hx, hy, ahead, min_points):
+    """Whether ``min_points`` scan points lie inside the collision monitor's zone: x in
+    [−hx, hx + ahead], |y| <= hy [m] in the robot frame; a NaN reading counts as a point at
+    ``range_min`` (:meth:`ppbook.replanner.CollisionMonitor.triggered`)."""
+    reach = hx + ahead + hy
+    near = 0
+    for i in range(len(ranges)):
+        if not ranges[i] > reach:
+            near += 1
+    if near < min_points:
+        return False
+    inside = 0
+    for i in range(len(ranges)):
+        ri = ranges[i]
+        if ri > reach:
+            continue
+        if math.isnan(ri):
+            ri = range_min
+        px, py = ri * cosb[i], ri * sinb[i]
+        if px >= -hx and px <= hx + ahead and abs(py) <= hy:
+            inside += 1
+    return inside >= min_points
