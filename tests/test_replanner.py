@@ -372,15 +372,16 @@ def _oracle_monitor(monitor, ranges, v):
 
 
 def _assert_same_sense(watch, ranges, pose, labels):
-    new, old = watch._sense(ranges, pose, labels), _oracle_sense(watch, ranges, pose, labels)
-    for a, b in zip(new[:3], old[:3]):
-        assert a.shape == b.shape and np.array_equal(a, b)
-    assert (new[3] is None) == (old[3] is None)
-    if old[3] is not None:
-        assert new[3][0] == old[3][0] and new[3][2] == old[3][2]
-        assert np.array_equal(new[3][1], old[3][1])
-    assert new[4] == old[4]
-    return new
+    """``_sense`` against the oracle; without an obstruction it gives no points (none needed)."""
+    seen, covered, *arrays = watch._sense(ranges, pose, labels)
+    points, r, beams, old_seen, old_covered = _oracle_sense(watch, ranges, pose, labels)
+    assert (seen is None) == (old_seen is None) and covered == old_covered
+    if seen is None:
+        assert all(len(a) == 0 for a in arrays)
+        return
+    assert seen[0] == old_seen[0] and seen[2] == old_seen[2] and np.array_equal(seen[1], old_seen[1])
+    for a, b in zip(arrays, (points, r, beams)):
+        assert a.shape == b.shape and a.dtype == b.dtype and np.array_equal(a, b)
 
 
 def _random_path(rng, kind):
@@ -451,8 +452,8 @@ def test_the_compiled_detection_is_exact_at_its_thresholds_and_on_empty_scans():
         assert (watch._obstructed(pts, 0)[0] == 0) == inside
         assert np.array_equal(watch._obstructed(pts, 0), _oracle_obstructed(watch, pts, 0))
     for ranges in (np.full(360, np.inf), np.full(360, np.nan)):
-        points, r, beams, seen, covered = _assert_same_sense(watch, ranges, pose, None)
-        assert len(points) == 0 and seen is None and not covered
+        _assert_same_sense(watch, ranges, pose, None)
+        assert watch._sense(ranges, pose, None)[0] is None
     assert watch._obstructed(np.empty((0, 2)), 0).shape == (0,)
 
 

@@ -33,9 +33,10 @@ def block_size(n: int) -> int:
 
 
 @njit(cache=True)
-def block_boxes(px, py, size):
-    """Bounding boxes (b, 4) [m] (x min, x max, y min, y max) of the path's blocks of ``size``
-    consecutive waypoints ``px``, ``py`` (n,)."""
+def block_boxes(path, size):
+    """Bounding boxes (b, 4) [m] (x min, x max, y min, y max) of the blocks of ``size``
+    consecutive waypoints of ``path`` (n, 2)."""
+    px, py = path[:, 0], path[:, 1]
     n = len(px)
     nb = (n + size - 1) // size
     out = np.empty((nb, 4))
@@ -97,9 +98,11 @@ def _nearest(qx, qy, px, py, boxes, size, reach):
 
 
 @njit(cache=True)
-def obstructed(points, px, py, boxes, size, reach, first):
-    """For each point (k, 2) the nearest waypoint's index if it lies within ``reach`` [m] and is
-    at least ``first``, else -1 (:meth:`ppbook.replanner.PathWatch._obstructed`)."""
+def obstructed(points, path, boxes, size, reach, first):
+    """For each point (k, 2) the nearest waypoint of ``path`` (N, 2)'s index if it lies within
+    ``reach`` [m] and is at least ``first``, else -1
+    (:meth:`ppbook.replanner.PathWatch._obstructed`)."""
+    px, py = path[:, 0], path[:, 1]
     k = points.shape[0]
     out = np.empty(k, dtype=np.int64)
     for i in range(k):
@@ -108,49 +111,54 @@ def obstructed(points, px, py, boxes, size, reach, first):
     return out
 
 
+#: columns of :func:`detect`'s output rows: the point (x, y) [m], its range [m], its beam, the
+#: waypoint it obstructs (-1: none)
+X, Y, RANGE, BEAM, WAYPOINT = range(5)
+
+
 @njit(cache=True)
-def detect(ranges, labels, walls, front, x, y, c, s, cosb, sinb, px, py, boxes, size, radius,
-           wall_reach, progress, gx, gy):
+def detect(ranges, labels, walls, beams, x, y, c, s, path, boxes, size, radius, wall_reach,
+           progress, gx, gy, out):
     """One tick of detection (:meth:`ppbook.replanner.PathWatch._sense`).
 
-    The points of the front's finite readings; with ``walls``, none where ``labels`` is 0 and
-    those on the map's walls (label 1) only within ``wall_reach`` [m] of a waypoint at or past
-    ``progress``. Returns (points (k, 2), ranges (k,), beams (k,), obstructed (k,): each point's
-    waypoint within ``radius`` at or past ``progress``, or -1; the point nearest the robot among
-    the obstructing ones, or -1; whether a point lies within ``radius`` of the goal (gx, gy),
-    told only when one obstructs).
+    ``beams`` (n, 3): each beam's bearing's cosine and sine in the robot frame and whether it
+    looks to the front (1.0) or not (0.0); ``path`` (N, 2) the waypoints [m]. The points of the
+    front's finite readings seen from (x, y), heading cosine ``c`` and sine ``s``; with
+    ``walls``, none where ``labels`` is 0 and those on the map's walls (label 1) only within
+    ``wall_reach`` [m] of a waypoint at or past ``progress``. Writes them into the rows of ``out``
+    (n, 5; columns :data:`X` ... :data:`WAYPOINT`, the waypoint within ``radius`` at or past
+    ``progress``, or -1) in beam order and returns (how many, the row of the obstructing point
+    nearest the robot or -1, whether a point lies within ``radius`` of the goal (gx, gy), told
+    only when one obstructs).
     """
     n = len(ranges)
-    keep = np.empty(n, dtype=np.bool_)
-    for i in range(n):
-        keep[i] = front[i] and (not walls or labels[i] != 0)
-    pts, r, beams = world_points(ranges, keep, x, y, c, s, cosb, sinb)
-    k = len(r)
-    hit = np.empty(k, dtype=np.int64)
-    kept = np.ones(k, dtype=np.bool_)
+    px, py = path[:, 0], path[:, 1]
     w2 = wall_reach * wall_reach
     m = 0
-    for i in range(k):
-        j, d2 = _nearest(pts[i, 0], pts[i, 1], px, py, boxes, size, radius)
-        if walls and labels[beams[i]] == 1 and not (j >= 0 and d2 < w2 and j >= progress):
-            kept[i] = False
-            continue
-        hit[i] = j if j >= progress else -1
-        m += 1
-    if m < k:
-        sel = np.flatnonzero(kept)
-        pts, r, beams, hit = pts[sel], r[sel], beams[sel], hit[sel]
     near = -1
-    for i in range(m):
-        if hit[i] >= 0 and (near < 0 or r[i] < r[near]):
-            near = i
+    for i in range(n):
+        ri = ranges[i]
+        if not (beams[i, 2] != 0.0 and math.isfinite(ri)) or (walls and labels[i] == 0):
+            continue
+        lx, ly = ri * beams[i, 0], ri * beams[i, 1]
+        qx = x + c * lx - s * ly
+        qy = y + s * lx + c * ly
+        j, d2 = _nearest(qx, qy, px, py, boxes, size, radius)
+        if walls and labels[i] == 1 and not (j >= 0 and d2 < w2 and j >= progress):
+            continue
+        if j < progress:
+            j = -1
+        out[m, X], out[m, Y], out[m, RANGE], out[m, BEAM], out[m, WAYPOINT] = qx, qy, ri, i, j
+        if j >= 0 and (near < 0 or ri < out[near, RANGE]):
+            near = m
+        m += 1
     covered = False
     if near >= 0:
-        for i in range(m):
-            if math.hypot(pts[i, 0] - gx, pts[i, 1] - gy) <= radius:
+        for k in range(m):
+            if math.hypot(out[k, X] - gx, out[k, Y] - gy) <= radius:
                 covered = True
                 break
-    return pts, r, beams, hit, near, covered
+    return m, near, covered
 
 
 @njit(cache=True)

@@ -193,20 +193,23 @@ def _scan_py(x, y, yaw, occupied, skip, res, ox, oy, oyaw, boxes, circles, n, rm
     the first occupied one is the exact hit. Each obstacle is then tested only on the beams
     that may meet its bounding circle (:func:`_beam_span`), and not at all when it lies wholly
     beyond ``rmax``; per beam the nearest hit wins (the map's wall, then the boxes and the
-    circles in their order, on a tie).
+    circles in their order, on a tie). A beam's direction is computed once, when first needed
+    (without a map, only on the beams an obstacle may meet).
     """
     rows, cols = occupied.shape
     co, so = math.cos(oyaw), math.sin(oyaw)
     gx, gy = co * (x - ox) + so * (y - oy), -so * (x - ox) + co * (y - oy)   # metres, map frame
     dirs = np.empty((n, 2))
+    known = np.zeros(n, dtype=np.bool_)          # whether dirs[i] is computed
     for i in range(n):
-        a = yaw + i * (2.0 * math.pi / n)
-        dxw, dyw = math.cos(a), math.sin(a)
-        dirs[i, 0], dirs[i, 1] = dxw, dyw
         best = math.inf
         what = 0
         # --- static map
         if rows > 0:
+            a = yaw + i * (2.0 * math.pi / n)
+            dxw, dyw = math.cos(a), math.sin(a)
+            dirs[i, 0], dirs[i, 1] = dxw, dyw
+            known[i] = True
             dx, dy = co * dxw + so * dyw, -so * dxw + co * dyw
             cx, cy = gx / res, gy / res                          # cells
             col, row = int(math.floor(cx)), int(math.floor(cy))
@@ -274,6 +277,10 @@ def _scan_py(x, y, yaw, occupied, skip, res, ox, oy, oyaw, boxes, circles, n, rm
         first, last = _beam_span(ex, ey, dist, radius, yaw, n)
         for j in range(first, last + 1):
             i = j % n
+            if not known[i]:
+                a = yaw + i * (2.0 * math.pi / n)
+                dirs[i, 0], dirs[i, 1] = math.cos(a), math.sin(a)
+                known[i] = True
             dxw, dyw = dirs[i, 0], dirs[i, 1]
             ux, uy = cb * dxw + sb * dyw, -sb * dxw + cb * dyw
             t0, t1 = -math.inf, math.inf
@@ -302,6 +309,10 @@ def _scan_py(x, y, yaw, occupied, skip, res, ox, oy, oyaw, boxes, circles, n, rm
         first, last = _beam_span(-qx, -qy, dist, radius, yaw, n)
         for j in range(first, last + 1):
             i = j % n
+            if not known[i]:
+                a = yaw + i * (2.0 * math.pi / n)
+                dirs[i, 0], dirs[i, 1] = math.cos(a), math.sin(a)
+                known[i] = True
             b2 = qx * dirs[i, 0] + qy * dirs[i, 1]
             cc = qx * qx + qy * qy - radius * radius
             disc = b2 * b2 - cc

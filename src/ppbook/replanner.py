@@ -503,8 +503,12 @@ class PathWatch:
         self.front = np.abs(self.angles) <= math.pi / 2 + 1e-9
         self._every = np.ones(len(self.angles), dtype=bool)
         self._no_labels = np.zeros(len(self.angles), dtype=np.uint8)
+        self._beams = np.ascontiguousarray(np.c_[self.cos, self.sin, self.front.astype(float)])
+        self._rows = np.empty((len(self.angles), 5))      # _sense's output rows, reused
         self.half_width = 0.5 * robot.footprint_width
         self.goal = np.asarray(path, dtype=float)[-1].copy()
+        self._gx, self._gy = float(self.goal[0]), float(self.goal[1])
+        self._kernels = _kernels()
         self._watch(path)
         spacing = self.spacing
         if params.detection == "seed":
@@ -590,13 +594,9 @@ class PathWatch:
 
     def _watch(self, path):
         """Watch ``path`` from its start (its blocks indexed for :mod:`ppbook._detect`)."""
-        from . import _detect
-
-        self.path = np.asarray(path, dtype=float)
-        self._wx = np.ascontiguousarray(self.path[:, 0])
-        self._wy = np.ascontiguousarray(self.path[:, 1])
-        self._block = _detect.block_size(len(self.path))
-        self._boxes = _detect.block_boxes(self._wx, self._wy, self._block)
+        self.path = np.ascontiguousarray(path, dtype=float)
+        self._block = self._kernels.block_size(len(self.path))
+        self._boxes = self._kernels.block_boxes(self.path, self._block)
         self._px, self._py = self.path[:, 0].tolist(), self.path[:, 1].tolist()
         self.last = len(self.path) - 1
         self.spacing = (float(np.median(np.hypot(*np.diff(self.path, axis=0).T)))
@@ -617,30 +617,23 @@ class PathWatch:
 
     def _ranges(self, ranges) -> np.ndarray:
         """``ranges`` as a float array of one reading per beam of the lidar."""
-        r = np.ascontiguousarray(ranges, dtype=float)
-        require(r.shape == self.cos.shape,
-                f"a scan must have one reading per beam ({len(self.cos)}), got shape {r.shape}")
-        return r
+        return _scan_array(ranges, self.cos.shape)
 
     def _points(self, ranges, pose, mask=None):
         """World points (k, 2), their ranges and beam indices, of valid finite readings."""
-        from . import _detect
-
         r = self._ranges(ranges)
         keep = self._every if mask is None else np.asarray(mask, dtype=bool)
         x, y, yaw = pose
-        pts, ri, idx = _detect.world_points(r, keep, float(x), float(y), math.cos(yaw),
+        pts, ri, idx = self._kernels.world_points(r, keep, float(x), float(y), math.cos(yaw),
                                             math.sin(yaw), self.cos, self.sin)
         return (pts, ri, idx) if len(idx) else _NO_POINTS
 
     def _obstructed(self, points, first):
         """For each point the nearest original waypoint index (>= ``first``) it obstructs, or -1."""
-        from . import _detect
-
         if len(points) == 0:
             return np.empty(0, dtype=int)
-        return _detect.obstructed(np.ascontiguousarray(points, dtype=float), self._wx, self._wy,
-                                  self._boxes, self._block, self.radius, int(first))
+        return self._kernels.obstructed(np.ascontiguousarray(points, dtype=float), self.path,
+                                        self._boxes, self._block, self.radius, int(first))
 
     def _advance_progress(self, x, y):
         """Nearest original waypoint, searched forward from the last one (monotone progress)."""
@@ -658,29 +651,32 @@ class PathWatch:
         return self._update(stop=reason)
 
     def _sense(self, ranges, pose, labels):
-        """This tick's detection: (points, ranges, beams, obstruction, goal covered).
+        """This tick's detection: (obstruction, goal covered, points, ranges, beams).
 
         The points detection looks at: the front 180°; with ``ignore_map_walls`` and known
         labels, hits on the map's walls only where they lie within the collision monitor's reach
         of the path ahead (half the robot's width + ``monitor_margin``), where the monitor would
         stop the robot (the planner kept the path off every other wall). The obstruction is
         (range [m], point, waypoint) of the nearest point obstructing the path ahead, or None;
-        goal covered, whether a point lies within the detection radius of the goal (False
-        without an obstruction). One compiled call (:func:`ppbook._detect.detect`)."""
-        from . import _detect
-
+        goal covered, whether a point lies within the detection radius of the goal. Without an
+        obstruction, no caller needs the points: they, their ranges and beams are then empty and
+        goal covered is False. One compiled call (:func:`ppbook._detect.detect`)."""
+        k = self._kernels
         r = self._ranges(ranges)
         walls = labels is not None and self.p.ignore_map_walls
         lab = np.asarray(labels, dtype=np.uint8) if walls else self._no_labels
         x, y, yaw = pose
-        pts, rr, beams, hit, near, covered = _detect.detect(
-            r, lab, walls, self.front, float(x), float(y), math.cos(yaw), math.sin(yaw), self.cos,
-            self.sin, self._wx, self._wy, self._boxes, self._block, self.radius, self.wall_reach,
-            self.progress, float(self.goal[0]), float(self.goal[1]))
-        if not len(beams):
-            pts, rr, beams = _NO_POINTS
-        seen = None if near < 0 else (float(rr[near]), pts[near], int(hit[near]))
-        return pts, rr, beams, seen, bool(covered)
+        out = self._rows
+        m, near, covered = k.detect(r, lab, walls, self._beams, float(x), float(y), math.cos(yaw),
+                                    math.sin(yaw), self.path, self._boxes, self._block,
+                                    self.radius, self.wall_reach, self.progress, self._gx,
+                                    self._gy, out)
+        if near < 0:
+            return (None, False, *_NO_POINTS)
+        points = out[:m, k.X:k.Y + 1].copy()
+        seen = float(out[near, k.RANGE]), points[near], int(out[near, k.WAYPOINT])
+        return (seen, bool(covered), points, out[:m, k.RANGE].copy(),
+                out[:m, k.BEAM].astype(np.int64))
 
 class Replanner(PathWatch):
     """The seed's SenseAndAvoid + ``replanificar`` (modes 1-3, module docstring).
@@ -833,7 +829,7 @@ class Replanner(PathWatch):
         """(range, point, waypoint) of an obstruction on the path past the return point that a
         mode 1 from there could not go round within the seed's condition
         (:meth:`_condition_margin`), or None (the rejoin lookout)."""
-        points, r, beams, seen, _ = self._sense(ranges, pose, labels)
+        seen, _, points, r, beams = self._sense(ranges, pose, labels)
         if seen is None or seen[0] >= self.p.detect_distance:
             return None
         ok = self._condition_margin(pose, ranges, points, beams, seen) > 2 * self.p.clearance
@@ -866,7 +862,7 @@ class Replanner(PathWatch):
     def _detect(self, t, pose, ranges, labels):
         x, y, yaw = pose
         self._advance_progress(x, y)
-        points, r, beams, seen, covered = self._sense(ranges, pose, labels)
+        seen, covered, points, r, beams = self._sense(ranges, pose, labels)
         if seen is None:
             if (self.sighted is not None and math.hypot(x - self.last_seen[0], y - self.last_seen[1])
                     >= self.p.sighting_grace):
@@ -1066,6 +1062,32 @@ for _a in _NO_POINTS:
     _a.flags.writeable = False
 
 
+def _kernels():
+    """:mod:`ppbook._detect`, imported on first use (it imports numba) with the compile note
+    when its kernels are not cached yet."""
+    global _DETECT
+    if _DETECT is None:
+        from . import _detect
+        from .kernels import note_if_compiling
+
+        note_if_compiling(_detect.detect, _detect.monitor_triggered)
+        _DETECT = _detect
+    return _DETECT
+
+
+_DETECT = None
+
+
+def _scan_array(ranges, shape) -> np.ndarray:
+    """``ranges`` as a contiguous float array of ``shape`` (one reading per beam), or a clear
+    error."""
+    r = np.ascontiguousarray(ranges, dtype=float)
+    if r.shape != shape:
+        raise ParameterError(f"a scan must have one reading per beam ({shape[0]}), got shape "
+                             f"{r.shape}: scan with the lidar the replanner was built for")
+    return r
+
+
 def _bearing(pose, point) -> float:
     """Bearing [rad] of ``point`` (x, y) from a robot at ``pose`` (x, y, yaw), in [-pi, pi]."""
     return math.remainder(math.atan2(point[1] - pose[1], point[0] - pose[0]) - pose[2],
@@ -1100,17 +1122,14 @@ class CollisionMonitor:
         self.hy = 0.5 * robot.footprint_width + params.monitor_margin
         self.time = params.monitor_time
         self.min_points = params.monitor_min_points
+        self._triggered = _kernels().monitor_triggered
 
     def triggered(self, ranges, v: float) -> bool:
         """Whether the zone for forward speed ``v`` [m/s] holds enough scan points (compiled:
         :func:`ppbook._detect.monitor_triggered`)."""
-        from . import _detect
-
-        r = np.ascontiguousarray(ranges, dtype=float)
-        require(r.shape == self.cos.shape,
-                f"a scan must have one reading per beam ({len(self.cos)}), got shape {r.shape}")
-        return bool(_detect.monitor_triggered(r, self.cos, self.sin, self.range_min, self.hx,
-                                              self.hy, max(v, 0.0) * self.time, self.min_points))
+        return self._triggered(_scan_array(ranges, self.cos.shape), self.cos, self.sin,
+                               self.range_min, self.hx, self.hy, max(v, 0.0) * self.time,
+                               self.min_points)
 
 
 __all__ = ["ReplannerParams", "PathWatch", "Replanner", "Update", "CollisionMonitor", "widest_opening",
