@@ -482,3 +482,64 @@ def test_a_scan_of_the_wrong_length_is_refused_clearly():
     monitor = CollisionMonitor(ReplannerParams(), RobotParams(), LidarParams())
     with pytest.raises(PPBookError, match="one reading per beam"):
         monitor.triggered(np.full(90, np.inf), 0.1)
+
+
+def _oracle_clear_after(watch, points):
+    from scipy.spatial import cKDTree
+
+    cand = watch.path[watch._past(points):]
+    if len(points) == 0 or len(cand) == 0:
+        return np.ones(len(cand), dtype=bool)
+    return cKDTree(points).query(cand)[0] >= watch.p.clearance
+
+
+def test_the_compiled_clearance_mask_equals_the_kd_tree_one():
+    """Which waypoints past the obstruction lie ``clearance`` from every scan point: random scans
+    about random paths, and points exactly ``clearance`` (and a hair less) from a waypoint."""
+    rng = np.random.default_rng(11)
+    for kind in ("line", "loop", "segment", "point"):
+        for _ in range(10):
+            path = _random_path(rng, kind)
+            watch = _replanner(path)
+            lo, hi = path.min(axis=0) - 0.5, path.max(axis=0) + 0.5
+            for _ in range(8):
+                watch.cut = int(rng.integers(0, len(path)))
+                pose = (*rng.uniform(lo, hi), float(rng.uniform(-math.pi, math.pi)))
+                ranges = rng.uniform(0.0, 3.5, 360)
+                ranges[rng.random(360) < 0.3] = np.inf
+                points = watch._points(ranges, pose)[0]
+                assert np.array_equal(watch._clear_after(points), _oracle_clear_after(watch, points))
+    watch = _replanner(np.array([[0.0, 0.0], [1.0, 0.0], [2.0, 0.0]]))
+    c = watch.p.clearance
+    for d in (c, np.nextafter(c, 0), np.nextafter(c, 1)):
+        points = np.array([[1.0, d], [5.0, 5.0]])
+        got = watch._clear_after(points)
+        assert np.array_equal(got, _oracle_clear_after(watch, points))
+        assert got[-2] == (d >= c)
+    assert watch._clear_after(np.empty((0, 2))).all()
+
+
+def test_the_appended_segments_cross_track_skips_only_points_they_cannot_bring_nearer():
+    """run_metrics' distance to the nearest commanded polyline, measured per appended segment
+    only where its bounding box is within the current distance, equals the distance measured
+    at every point, bit for bit (replanner runs, and random segments about random points)."""
+    from ppbook.metrics import _nearer, cross_track
+
+    runs = [_run([BOX]), _run([pp.Box((3.0, 0.0), (0.4, 0.4)), pp.Box((5.5, 0.1), (0.3, 0.5))]),
+            _run([BOX], strategy="follow_the_gap")]
+    rng = np.random.default_rng(2)
+    for run in runs:
+        assert run.appended
+        xy = run.log[["x", "y"]].to_numpy()
+        ct = cross_track(xy, run.path)
+        for seg in run.appended:
+            want = np.minimum(ct, cross_track(xy, seg))
+            got = _nearer(ct, xy, seg)
+            assert np.array_equal(got, want)
+            ct = want
+        assert run.metrics["max_cross_track"] == float(ct.max())
+    for _ in range(50):
+        xy = rng.uniform(-2, 2, (300, 2))
+        ct = rng.uniform(0, 1.5, 300)
+        seg = rng.uniform(-2, 2, (int(rng.integers(1, 6)), 2))
+        assert np.array_equal(_nearer(ct, xy, seg), np.minimum(ct, cross_track(xy, seg)))

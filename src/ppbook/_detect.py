@@ -184,3 +184,28 @@ def monitor_triggered(ranges, cosb, sinb, range_min, hx, hy, ahead, min_points):
         if px >= -hx and px <= hx + ahead and abs(py) <= hy:
             inside += 1
     return inside >= min_points
+
+
+@njit(cache=True)
+def clear_of(cand, points, clearance):
+    """Whether each waypoint of ``cand`` (m, 2) lies at least ``clearance`` [m] from every point
+    (k >= 1, 2): ``sqrt(dx² + dy²) >= clearance`` for each point, what the distance to the
+    nearest point (``cKDTree(points).query(cand)``) compared before gives; the points are taken
+    in blocks of :data:`MIN_BLOCK` whose bounding boxes, grown by ``clearance``, cull them."""
+    boxes = block_boxes(points, MIN_BLOCK)
+    reach = clearance * (1.0 + 1e-9) + 1e-12
+    out = np.ones(cand.shape[0], dtype=np.bool_)
+    for i in range(cand.shape[0]):
+        cx, cy = cand[i, 0], cand[i, 1]
+        for b in range(boxes.shape[0]):
+            if (cx < boxes[b, 0] - reach or cx > boxes[b, 1] + reach
+                    or cy < boxes[b, 2] - reach or cy > boxes[b, 3] + reach):
+                continue
+            for j in range(b * MIN_BLOCK, min((b + 1) * MIN_BLOCK, points.shape[0])):
+                dx, dy = cx - points[j, 0], cy - points[j, 1]
+                if math.sqrt(dx * dx + dy * dy) < clearance:
+                    out[i] = False
+                    break
+            if not out[i]:
+                break
+    return out

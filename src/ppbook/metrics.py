@@ -267,7 +267,7 @@ def run_metrics(log, path, stop_reason, *, dt, world=None, segments=None, events
     ct_original = projection.distance
     ct = ct_original
     for seg in (segments or [])[1:]:
-        ct = np.minimum(ct, cross_track(xy, seg))
+        ct = _nearer(ct, xy, seg)
     stop = np.asarray(log["stop"], dtype=bool)
     controlled = ~stop
     w = np.asarray(log["w"], dtype=float)
@@ -298,6 +298,22 @@ def run_metrics(log, path, stop_reason, *, dt, world=None, segments=None, events
         # oscillation, loops, stagnation, past the goal (notebook 06)
         **_motion_metrics(log, path, projection),
     }
+
+
+def _nearer(ct, xy, segment) -> np.ndarray:
+    """``np.minimum(ct, cross_track(xy, segment))``, the cross-track distance measured only for
+    the points that ``segment``'s bounding box (a lower bound of the distance to it) leaves
+    within ``ct`` [m] of it: the others keep ``ct`` (a point's distance does not depend on the
+    other points of the batch)."""
+    q = np.asarray(segment, dtype=float)
+    lo, hi = q.min(axis=0), q.max(axis=0)
+    gap = np.hypot(*np.maximum(np.maximum(lo - xy, xy - hi), 0.0).T)
+    near = np.flatnonzero(gap <= ct + 1e-9)
+    if not len(near):
+        return ct
+    ct = ct.copy()
+    ct[near] = np.minimum(ct[near], cross_track(xy[near], q))
+    return ct
 
 
 def _motion_metrics(log, path, projection) -> dict:

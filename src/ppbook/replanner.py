@@ -1028,9 +1028,8 @@ class Replanner(PathWatch):
         cand = self.path[past:]
         if len(points) == 0 or len(cand) == 0:
             return np.ones(len(cand), dtype=bool)
-        from scipy.spatial import cKDTree
-
-        return cKDTree(points).query(cand)[0] >= self.p.clearance
+        return self._kernels.clear_of(cand, np.ascontiguousarray(points, dtype=float),
+                                      float(self.p.clearance))
 
     def _return_point(self, pose, ranges, start, heading, beam):
         """Original waypoint index where the probe from ``start`` along ``heading`` meets the path
