@@ -372,16 +372,16 @@ def _oracle_monitor(monitor, ranges, v):
 
 
 def _assert_same_sense(watch, ranges, pose, labels):
-    """``_sense`` against the oracle; without an obstruction it gives no points (none needed)."""
-    seen, covered, *arrays = watch._sense(ranges, pose, labels)
+    """``_sense`` and the points it looked at (``_sensed``) against the oracle."""
+    seen, covered = watch._sense(ranges, pose, labels)
+    arrays = watch._sensed()
     points, r, beams, old_seen, old_covered = _oracle_sense(watch, ranges, pose, labels)
     assert (seen is None) == (old_seen is None) and covered == old_covered
-    if seen is None:
-        assert all(len(a) == 0 for a in arrays)
-        return
-    assert seen[0] == old_seen[0] and seen[2] == old_seen[2] and np.array_equal(seen[1], old_seen[1])
     for a, b in zip(arrays, (points, r, beams)):
         assert a.shape == b.shape and a.dtype == b.dtype and np.array_equal(a, b)
+    if seen is not None:
+        assert seen[0] == old_seen[0] and seen[2] == old_seen[2]
+        assert np.array_equal(seen[1], old_seen[1])
 
 
 def _random_path(rng, kind):

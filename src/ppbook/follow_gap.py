@@ -60,7 +60,7 @@ class FollowGap(Replanner):
         self._tick = (pose, ranges, labels)
         if self.mode == 0:
             self._advance_progress(x, y)
-            seen, covered, *_ = self._sense(ranges, pose, labels)
+            seen, covered = self._sense(ranges, pose, labels)
             if seen is None or seen[0] > self.p.detect_distance:
                 return self._update()
             if covered:

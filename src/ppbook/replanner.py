@@ -651,18 +651,18 @@ class PathWatch:
         return self._update(stop=reason)
 
     def _sense(self, ranges, pose, labels):
-        """This tick's detection: (obstruction, goal covered, points, ranges, beams).
+        """This tick's detection: (obstruction, goal covered).
 
         The points detection looks at: the front 180°; with ``ignore_map_walls`` and known
         labels, hits on the map's walls only where they lie within the collision monitor's reach
         of the path ahead (half the robot's width + ``monitor_margin``), where the monitor would
         stop the robot (the planner kept the path off every other wall). The obstruction is
         (range [m], point, waypoint) of the nearest point obstructing the path ahead, or None;
-        goal covered, whether a point lies within the detection radius of the goal. Without an
-        obstruction, no caller needs the points: they, their ranges and beams are then empty and
-        goal covered is False. One compiled call (:func:`ppbook._detect.detect`)."""
+        goal covered, whether a point lies within the detection radius of the goal (False
+        without an obstruction). One compiled call (:func:`ppbook._detect.detect`);
+        :meth:`_sensed` gives the points."""
         k = self._kernels
-        r = self._ranges(ranges)
+        r = _scan_array(ranges, self.cos.shape)
         walls = labels is not None and self.p.ignore_map_walls
         lab = np.asarray(labels, dtype=np.uint8) if walls else self._no_labels
         x, y, yaw = pose
@@ -671,12 +671,17 @@ class PathWatch:
                                     math.sin(yaw), self.path, self._boxes, self._block,
                                     self.radius, self.wall_reach, self.progress, self._gx,
                                     self._gy, out)
+        self._sensed_rows = m
         if near < 0:
-            return (None, False, *_NO_POINTS)
-        points = out[:m, k.X:k.Y + 1].copy()
-        seen = float(out[near, k.RANGE]), points[near], int(out[near, k.WAYPOINT])
-        return (seen, bool(covered), points, out[:m, k.RANGE].copy(),
-                out[:m, k.BEAM].astype(np.int64))
+            return None, False
+        return (float(out[near, k.RANGE]), out[near, k.X:k.Y + 1].copy(),
+                int(out[near, k.WAYPOINT])), bool(covered)
+
+    def _sensed(self):
+        """(points (k, 2), ranges (k,), beams (k,)) the last :meth:`_sense` looked at."""
+        k = self._kernels
+        rows = self._rows[:self._sensed_rows]
+        return rows[:, k.X:k.Y + 1].copy(), rows[:, k.RANGE].copy(), rows[:, k.BEAM].astype(np.int64)
 
 class Replanner(PathWatch):
     """The seed's SenseAndAvoid + ``replanificar`` (modes 1-3, module docstring).
@@ -829,17 +834,19 @@ class Replanner(PathWatch):
         """(range, point, waypoint) of an obstruction on the path past the return point that a
         mode 1 from there could not go round within the seed's condition
         (:meth:`_condition_margin`), or None (the rejoin lookout)."""
-        seen, _, points, r, beams = self._sense(ranges, pose, labels)
+        seen, _ = self._sense(ranges, pose, labels)
         if seen is None or seen[0] >= self.p.detect_distance:
             return None
-        ok = self._condition_margin(pose, ranges, points, beams, seen) > 2 * self.p.clearance
+        ok = self._condition_margin(pose, ranges, seen) > 2 * self.p.clearance
         return None if ok else seen
 
-    def _condition_margin(self, pose, ranges, points, beams, seen):
+    def _condition_margin(self, pose, ranges, seen):
         """The seed's free space e = range·tan α − b [m] (4.2.8) for the obstruction ``seen``
         (range, point, waypoint): b is the obstacle's reach across the path on its narrower
-        side, from the run of scan beams that hit it; the condition is e > 2·clearance."""
+        side, from the run of scan beams that hit it; the condition is e > 2·clearance. ``seen``
+        is the last :meth:`_sense`'s."""
         rng, point, j = seen
+        points, _, beams = self._sensed()
         beam = int(beams[int(np.argmin(np.hypot(*(points - point).T)))])
         rr = np.asarray(ranges, dtype=float)
         n, run = len(rr), [beam]
@@ -862,7 +869,7 @@ class Replanner(PathWatch):
     def _detect(self, t, pose, ranges, labels):
         x, y, yaw = pose
         self._advance_progress(x, y)
-        seen, covered, points, r, beams = self._sense(ranges, pose, labels)
+        seen, covered = self._sense(ranges, pose, labels)
         if seen is None:
             if (self.sighted is not None and math.hypot(x - self.last_seen[0], y - self.last_seen[1])
                     >= self.p.sighting_grace):
@@ -879,7 +886,7 @@ class Replanner(PathWatch):
             self.record(t, "sighted", x=obstruction[0], y=obstruction[1],
                         detail=f"range {rng:.2f} m, waypoint {j}")
             if rng <= self.p.detect_distance:
-                margin = (self._condition_margin(pose, ranges, points, beams, seen)
+                margin = (self._condition_margin(pose, ranges, seen)
                           if self.p.sudden_divert else -math.inf)
                 if margin <= 2 * self.p.clearance:
                     return self._stop(t, "stopped_obstacle",

@@ -170,7 +170,7 @@ class CostmapReplanner(PathWatch):
             self.mode = 0
             self.avoided += 1
             self.record(t, "rejoined", x=x, y=y, detail="past the obstruction")
-        seen, covered, *_ = self._sense(ranges, pose, labels)
+        seen, covered = self._sense(ranges, pose, labels)
         if seen is None or seen[0] > self.p.detect_distance:
             return self._update()
         if covered:

@@ -412,8 +412,9 @@ class World:
             return True
         if not self.obstacles:
             return False
-        return any(self.footprint.touches(ob, x, y, yaw) for ob in self._nearby(x, y)
-                   if ob.present(t))
+        near = self._nearby(x, y)
+        return bool(near) and any(self.footprint.touches(ob, x, y, yaw) for ob in near
+                                  if ob.present(t))
 
     def first_hit(self, x, y, yaw, t):
         """The first of the poses (x, y, yaw) (n,) [m, m, rad] at times ``t`` (n,) [s] at which
