@@ -9,7 +9,7 @@ the simulator's own), the stop reasons of the feasible misses and why each happe
 width, or not explained), the time overhead (duration over the same mission without obstacles:
 median and max); then every feasible miss with the replanner's own account and the reason found,
 and the speed of a mission avoiding two obstacles against the plain one (the bench_replanner.py
-pattern; the bar is 8x). ``--n`` placements per family (default 75: a family's Wilson interval
+pattern; the bar is 8x), with where that mission spends its CPU (:func:`avoiding_split`). ``--n`` placements per family (default 75: a family's Wilson interval
 clears 95 % only with no miss, n / (n + 1.96²) >= 0.95, from n = 73 on; 1,800 runs, about
 15-40 min of one core); ``--quick`` is 2. ``--strategies`` picks some of
 :data:`ppbook.robustness.STRATEGIES` (comma-separated names).
@@ -52,6 +52,75 @@ def two_obstacle_speed(repeat=5):
     return plain_t, [(name, t / plain_t, reason, avoided) for name, t, reason, avoided in out]
 
 
+#: what :func:`avoiding_split` times: (label, owner, method); indented labels are parts of the
+#: unindented one above them
+SPLIT = (("lidar scans", "ppbook.lidar:Lidar", "scan"),
+         ("replanner (every tick)", "ppbook.replanner:PathWatch", "step"),
+         ("  detection (mode 0)", "ppbook.replanner:Replanner", "_detect"),
+         ("  going round (mode changes)", "ppbook.replanner:Replanner", "_go_round"),
+         ("  interpolating new segments", "ppbook.replanner:Replanner", "_new_span"),
+         ("collision monitor", "ppbook.replanner:CollisionMonitor", "triggered"),
+         ("world checks", "ppbook.world:World", "collides"),
+         ("controller", "ppbook.controllers:PurePursuit", "step"),
+         ("metrics", "ppbook.metrics:", "run_metrics"))
+
+
+def avoiding_split(repeat=7):
+    """Where the two-box mission of :func:`two_obstacle_speed` (strategy "modes") spends its CPU:
+    (label, share of the run) per :data:`SPLIT` entry and the rest (the loop, setup, the log).
+
+    Each timed method is wrapped to add up its thread CPU time; a wrapper's own cost per call
+    (measured on an empty function) is taken off, and each total is the least of ``repeat``
+    runs, as is the run's."""
+    import collections
+    import importlib
+
+    length = 0.22 * 60.0
+    path = pp.interpolate([[0.0, 0.0], [length, 0.0]], 60)
+    boxes = [pp.Box((length / 3, 0.0), (0.4, 0.4)), pp.Box((2 * length / 3, 0.0), (0.4, 0.4))]
+    clock = time.thread_time
+    spent, calls = collections.Counter(), collections.Counter()
+
+    def timed(fn, label):
+        def wrapper(*args, **kwargs):
+            t0 = clock()
+            try:
+                return fn(*args, **kwargs)
+            finally:
+                spent[label] += clock() - t0
+                calls[label] += 1
+        return wrapper
+
+    empty = timed(lambda: None, "empty")
+    t0 = clock()
+    for _ in range(20000):
+        empty()
+    overhead = (clock() - t0) / 20000 - spent.pop("empty") / calls.pop("empty")  # outside the clock
+    saved = []
+    for label, owner, name in SPLIT:
+        module, _, cls = owner.partition(":")
+        obj = getattr(importlib.import_module(module), cls) if cls else importlib.import_module(module)
+        saved.append((obj, name, getattr(obj, name)))
+        setattr(obj, name, timed(getattr(obj, name), label))
+    try:
+        least, total = collections.defaultdict(lambda: float("inf")), float("inf")
+        for _ in range(repeat + 1):                 # the first run compiles what is not cached
+            spent.clear()
+            calls.clear()
+            t0 = clock()
+            pp.simulate(path, obstacles=boxes, replan=True, speed_replan=0.22)
+            run = clock() - t0 - overhead * sum(calls.values())
+            total = min(total, run)
+            for label, value in spent.items():
+                least[label] = min(least[label], max(value - 0.5 * overhead * calls[label], 0.0))
+    finally:
+        for obj, name, fn in saved:
+            setattr(obj, name, fn)
+    shares = [(label, least[label] / total) for label, _, _ in SPLIT]
+    rest = 1.0 - sum(share for label, share in shares if not label.startswith(" "))
+    return shares + [("rest (loop, setup, log)", rest)]
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--n", type=int, default=75, help="placements per family")
@@ -92,6 +161,9 @@ def main(argv=None):
           f"CPU, best of 5):")
     for name, ratio, reason, avoided in speed:
         print(f"  {name:20s} {ratio:5.1f}x ({reason}, {avoided} avoided)")
+    print("where the modes' two-box mission spends its CPU:")
+    for label, share in avoiding_split():
+        print(f"  {label:32s} {100 * share:5.1f} %")
     if args.figure:
         import matplotlib
 

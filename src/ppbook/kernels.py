@@ -1,7 +1,8 @@
 """ppbook's compiled (numba) kernels: a one-line note when they compile, and :func:`warmup`.
 
-The kernels (the planner's search, ``ppbook._search``, the lidar's raycaster, and the
-simulation's loop for a run without the lidar, ``ppbook._tracking``) are
+The kernels (the planner's search, ``ppbook._search``, the lidar's raycaster, the replanner's
+detection and collision monitor, ``ppbook._detect``, and the simulation's loop for a run without
+the lidar, ``ppbook._tracking``) are
 ``@njit(cache=True)``: the first call after an install, or after their source changed, compiles
 them (several seconds each) and stores the machine code in numba's on-disk cache (the
 ``__pycache__`` folder beside the module, or ``NUMBA_CACHE_DIR``); every later process loads it
@@ -62,8 +63,9 @@ def warmup(*, verbose: bool = False) -> dict:
 
     Runs each compiled path once on tiny inputs through the public API: the three planners
     (plain, cost-weighted, traced and pulled taut, both double-corner rules) on the default map,
-    the exact visibility-graph optimum, a lidar scan, two seconds of a replanning mission with an
-    obstacle (every kernel the replanner's loop uses), and a mission without the lidar (the
+    the exact visibility-graph optimum, a lidar scan, six seconds of a replanning mission with an
+    obstacle, up to its mode-1 diversion (every kernel the replanner's loop uses: the scan, the
+    detection, the collision monitor, the clearance checks), and a mission without the lidar (the
     compiled loop). A second call, or a call in a new process after the first, only loads the
     cache.
 
@@ -110,7 +112,7 @@ def warmup(*, verbose: bool = False) -> dict:
         "planner": planner,
         "visibility_graph": lambda: visibility_graph_path(grid, (0, 0), (7, 6)),
         "lidar": lambda: scan((0.0, 0.0, 0.0), gridmap, [Box((1.0, 0.5), (0.3, 0.3))]),
-        "simulation": lambda: simulate(planner(), gridmap=gridmap, replan=True, time_limit=2.0,
+        "simulation": lambda: simulate(planner(), gridmap=gridmap, replan=True, time_limit=6.0,
                                        obstacles=[Box((0.5, 1.5), (0.3, 0.3))]),
     }
     # the compiled loop of a run without the lidar (ppbook._tracking): one signature for all
