@@ -398,6 +398,20 @@ def _random_path(rng, kind):
     return pp.interpolate(np.r_[[[0.0, 0.0]], np.cumsum(steps, axis=0)], 60)
 
 
+def _random_scenes(rng, kind, paths, poses, inf, **rules):
+    """(watch, pose, scan) for ``poses`` random poses about each of ``paths`` random paths: the
+    readings uniform up to the lidar's range, a share ``inf`` of them without a return."""
+    for _ in range(paths):
+        path = _random_path(rng, kind)
+        watch = _replanner(path, **rules)
+        lo, hi = path.min(axis=0) - 0.5, path.max(axis=0) + 0.5
+        for _ in range(poses):
+            pose = (*rng.uniform(lo, hi), float(rng.uniform(-math.pi, math.pi)))
+            ranges = rng.uniform(0.0, 3.5, 360)
+            ranges[rng.random(360) < inf] = np.inf
+            yield watch, pose, ranges
+
+
 @pytest.mark.parametrize("kind", ["line", "loop", "segment", "point"])
 @pytest.mark.parametrize("rules", [{}, {"detection": "seed", "detect_tolerance": 0.2},
                                    {"ignore_map_walls": False}])
@@ -405,29 +419,22 @@ def test_the_compiled_detection_equals_the_kd_tree_one_on_random_scans(kind, rul
     """Points, their beams, the obstruction (range, point, waypoint) and the goal check equal the
     old KD-tree detection bit for bit, on random paths, poses, progress, scans (inf, NaN, short
     readings) and labels; so does the obstruction index of every point from any first index."""
-    rng = np.random.default_rng(hash((kind, str(rules))) % 2**32)
+    rng = np.random.default_rng(["line", "loop", "segment", "point"].index(kind) + 10 * len(rules))
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", ReplannerWarning)
-        for _ in range(12):
-            path = _random_path(rng, kind)
-            watch = _replanner(path, **rules)
-            lo, hi = path.min(axis=0) - 0.5, path.max(axis=0) + 0.5
-            for _ in range(15):
-                watch.progress = int(rng.integers(0, len(path)))
-                pose = (*rng.uniform(lo, hi), float(rng.uniform(-math.pi, math.pi)))
-                ranges = rng.uniform(0.0, 3.5, 360)
-                ranges[rng.random(360) < 0.2] = np.inf
-                ranges[rng.random(360) < 0.05] = np.nan
-                labels = rng.integers(0, 3, 360).astype(np.uint8)
-                labels[~np.isfinite(ranges)] = 0
-                _assert_same_sense(watch, ranges, pose, labels)
-                _assert_same_sense(watch, ranges, pose, None)
-                pts = _oracle_points(watch, ranges, pose)[0]
-                first = int(rng.integers(0, len(path) + 1))
-                assert np.array_equal(watch._obstructed(pts, first),
-                                      _oracle_obstructed(watch, pts, first))
-                for got, want in zip(watch._points(ranges, pose), _oracle_points(watch, ranges, pose)):
-                    assert np.array_equal(got, want)
+        for watch, pose, ranges in _random_scenes(rng, kind, 12, 15, inf=0.2, **rules):
+            n = len(watch.path)
+            watch.progress = int(rng.integers(0, n))
+            ranges[rng.random(360) < 0.05] = np.nan
+            labels = rng.integers(0, 3, 360).astype(np.uint8)
+            labels[~np.isfinite(ranges)] = 0
+            _assert_same_sense(watch, ranges, pose, labels)
+            _assert_same_sense(watch, ranges, pose, None)
+            pts = _oracle_points(watch, ranges, pose)[0]
+            first = int(rng.integers(0, n + 1))
+            assert np.array_equal(watch._obstructed(pts, first), _oracle_obstructed(watch, pts, first))
+            for got, want in zip(watch._points(ranges, pose), _oracle_points(watch, ranges, pose)):
+                assert np.array_equal(got, want)
 
 
 def test_the_compiled_detection_is_exact_at_its_thresholds_and_on_empty_scans():
@@ -498,17 +505,10 @@ def test_the_compiled_clearance_mask_equals_the_kd_tree_one():
     about random paths, and points exactly ``clearance`` (and a hair less) from a waypoint."""
     rng = np.random.default_rng(11)
     for kind in ("line", "loop", "segment", "point"):
-        for _ in range(10):
-            path = _random_path(rng, kind)
-            watch = _replanner(path)
-            lo, hi = path.min(axis=0) - 0.5, path.max(axis=0) + 0.5
-            for _ in range(8):
-                watch.cut = int(rng.integers(0, len(path)))
-                pose = (*rng.uniform(lo, hi), float(rng.uniform(-math.pi, math.pi)))
-                ranges = rng.uniform(0.0, 3.5, 360)
-                ranges[rng.random(360) < 0.3] = np.inf
-                points = watch._points(ranges, pose)[0]
-                assert np.array_equal(watch._clear_after(points), _oracle_clear_after(watch, points))
+        for watch, pose, ranges in _random_scenes(rng, kind, 10, 8, inf=0.3):
+            watch.cut = int(rng.integers(0, len(watch.path)))
+            points = watch._points(ranges, pose)[0]
+            assert np.array_equal(watch._clear_after(points), _oracle_clear_after(watch, points))
     watch = _replanner(np.array([[0.0, 0.0], [1.0, 0.0], [2.0, 0.0]]))
     c = watch.p.clearance
     for d in (c, np.nextafter(c, 0), np.nextafter(c, 1)):
