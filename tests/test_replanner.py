@@ -543,3 +543,16 @@ def test_the_appended_segments_cross_track_skips_only_points_they_cannot_bring_n
         ct = rng.uniform(0, 1.5, 300)
         seg = rng.uniform(-2, 2, (int(rng.integers(1, 6)), 2))
         assert np.array_equal(_nearer(ct, xy, seg), np.minimum(ct, cross_track(xy, seg)))
+
+
+def test_a_replanner_and_its_monitor_pickle_and_go_on_deciding_alike():
+    """The compiled detection keeps no unpicklable state (a copy decides as the original)."""
+    import pickle
+
+    rp, monitor = _replanner(), CollisionMonitor(ReplannerParams(), RobotParams(), LidarParams())
+    pose = (3.65, 0.0, 0.0)
+    scan = _box_scan(pose, BOX)                       # the box 0.15 m ahead
+    twin = pickle.loads(pickle.dumps(rp))
+    seen = rp._sense(scan, pose, None)[0]
+    assert seen is not None and twin._sense(scan, pose, None)[0][0] == seen[0]
+    assert pickle.loads(pickle.dumps(monitor)).triggered(scan, 0.2) and monitor.triggered(scan, 0.2)

@@ -508,7 +508,7 @@ class PathWatch:
         self.half_width = 0.5 * robot.footprint_width
         self.goal = np.asarray(path, dtype=float)[-1].copy()
         self._gx, self._gy = float(self.goal[0]), float(self.goal[1])
-        self._kernels = _kernels()
+        _kernels()                         # imported (and the compile note shown) now
         self._watch(path)
         spacing = self.spacing
         if params.detection == "seed":
@@ -595,8 +595,8 @@ class PathWatch:
     def _watch(self, path):
         """Watch ``path`` from its start (its blocks indexed for :mod:`ppbook._detect`)."""
         self.path = np.ascontiguousarray(path, dtype=float)
-        self._block = self._kernels.block_size(len(self.path))
-        self._boxes = self._kernels.block_boxes(self.path, self._block)
+        self._block = _kernels().block_size(len(self.path))
+        self._boxes = _kernels().block_boxes(self.path, self._block)
         self._px, self._py = self.path[:, 0].tolist(), self.path[:, 1].tolist()
         self.last = len(self.path) - 1
         self.spacing = (float(np.median(np.hypot(*np.diff(self.path, axis=0).T)))
@@ -624,7 +624,7 @@ class PathWatch:
         r = self._ranges(ranges)
         keep = self._every if mask is None else np.asarray(mask, dtype=bool)
         x, y, yaw = pose
-        pts, ri, idx = self._kernels.world_points(r, keep, float(x), float(y), math.cos(yaw),
+        pts, ri, idx = _kernels().world_points(r, keep, float(x), float(y), math.cos(yaw),
                                             math.sin(yaw), self.cos, self.sin)
         return (pts, ri, idx) if len(idx) else _NO_POINTS
 
@@ -632,7 +632,7 @@ class PathWatch:
         """For each point the nearest original waypoint index (>= ``first``) it obstructs, or -1."""
         if len(points) == 0:
             return np.empty(0, dtype=int)
-        return self._kernels.obstructed(np.ascontiguousarray(points, dtype=float), self.path,
+        return _kernels().obstructed(np.ascontiguousarray(points, dtype=float), self.path,
                                         self._boxes, self._block, self.radius, int(first))
 
     def _advance_progress(self, x, y):
@@ -661,7 +661,7 @@ class PathWatch:
         goal covered, whether a point lies within the detection radius of the goal (False
         without an obstruction). One compiled call (:func:`ppbook._detect.detect`);
         :meth:`_sensed` gives the points."""
-        k = self._kernels
+        k = _kernels()
         r = _scan_array(ranges, self.cos.shape)
         walls = labels is not None and self.p.ignore_map_walls
         lab = np.asarray(labels, dtype=np.uint8) if walls else self._no_labels
@@ -679,7 +679,7 @@ class PathWatch:
 
     def _sensed(self):
         """(points (k, 2), ranges (k,), beams (k,)) the last :meth:`_sense` looked at."""
-        k = self._kernels
+        k = _kernels()
         rows = self._rows[:self._sensed_rows]
         return rows[:, k.X:k.Y + 1].copy(), rows[:, k.RANGE].copy(), rows[:, k.BEAM].astype(np.int64)
 
@@ -1035,7 +1035,7 @@ class Replanner(PathWatch):
         cand = self.path[past:]
         if len(points) == 0 or len(cand) == 0:
             return np.ones(len(cand), dtype=bool)
-        return self._kernels.clear_of(cand, np.ascontiguousarray(points, dtype=float),
+        return _kernels().clear_of(cand, np.ascontiguousarray(points, dtype=float),
                                       float(self.p.clearance))
 
     def _return_point(self, pose, ranges, start, heading, beam):
@@ -1128,14 +1128,14 @@ class CollisionMonitor:
         self.hy = 0.5 * robot.footprint_width + params.monitor_margin
         self.time = params.monitor_time
         self.min_points = params.monitor_min_points
-        self._triggered = _kernels().monitor_triggered
+        _kernels()                         # imported (and the compile note shown) now
 
     def triggered(self, ranges, v: float) -> bool:
         """Whether the zone for forward speed ``v`` [m/s] holds enough scan points (compiled:
         :func:`ppbook._detect.monitor_triggered`)."""
-        return self._triggered(_scan_array(ranges, self.cos.shape), self.cos, self.sin,
-                               self.range_min, self.hx, self.hy, max(v, 0.0) * self.time,
-                               self.min_points)
+        return _kernels().monitor_triggered(_scan_array(ranges, self.cos.shape), self.cos,
+                                            self.sin, self.range_min, self.hx, self.hy,
+                                            max(v, 0.0) * self.time, self.min_points)
 
 
 __all__ = ["ReplannerParams", "PathWatch", "Replanner", "Update", "CollisionMonitor", "widest_opening",
