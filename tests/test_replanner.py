@@ -484,10 +484,12 @@ def test_the_compiled_collision_monitor_equals_the_numpy_one():
 
 def test_a_scan_of_the_wrong_length_is_refused_clearly():
     rp = _replanner()
-    with pytest.raises(PPBookError, match="one reading per beam"):
+    with pytest.raises(PPBookError, match="a scan must have one value per beam"):
         rp.step(0.0, (0.0, 0.0, 0.0), np.full(90, np.inf))
+    with pytest.raises(PPBookError, match="labels must have one value per beam"):
+        rp.step(0.0, (0.0, 0.0, 0.0), np.full(360, np.inf), np.zeros(90, dtype=np.uint8))
     monitor = CollisionMonitor(ReplannerParams(), RobotParams(), LidarParams())
-    with pytest.raises(PPBookError, match="one reading per beam"):
+    with pytest.raises(PPBookError, match="a scan must have one value per beam"):
         monitor.triggered(np.full(90, np.inf), 0.1)
 
 

@@ -505,6 +505,7 @@ class PathWatch:
         self._no_labels = np.zeros(len(self.angles), dtype=np.uint8)
         self._beams = np.ascontiguousarray(np.c_[self.cos, self.sin, self.front.astype(float)])
         self._rows = np.empty((len(self.angles), 5))      # _sense's output rows, reused
+        self._sensed_rows = 0                              # how many the last _sense wrote
         self.half_width = 0.5 * robot.footprint_width
         self.goal = np.asarray(path, dtype=float)[-1].copy()
         self._gx, self._gy = float(self.goal[0]), float(self.goal[1])
@@ -615,17 +616,13 @@ class PathWatch:
     def _update(self, **kw) -> Update:
         return Update(mode=self.mode, replan=self.mode > 0, return_index=self.return_index, **kw)
 
-    def _ranges(self, ranges) -> np.ndarray:
-        """``ranges`` as a float array of one reading per beam of the lidar."""
-        return _scan_array(ranges, self.cos.shape)
-
     def _points(self, ranges, pose, mask=None):
         """World points (k, 2), their ranges and beam indices, of valid finite readings."""
-        r = self._ranges(ranges)
-        keep = self._every if mask is None else np.asarray(mask, dtype=bool)
+        r = _scan_array(ranges, self.cos.shape)
+        keep = self._every if mask is None else _scan_array(mask, r.shape, bool, "mask")
         x, y, yaw = pose
         pts, ri, idx = _kernels().world_points(r, keep, float(x), float(y), math.cos(yaw),
-                                            math.sin(yaw), self.cos, self.sin)
+                                               math.sin(yaw), self.cos, self.sin)
         return (pts, ri, idx) if len(idx) else _NO_POINTS
 
     def _obstructed(self, points, first):
@@ -633,7 +630,7 @@ class PathWatch:
         if len(points) == 0:
             return np.empty(0, dtype=int)
         return _kernels().obstructed(np.ascontiguousarray(points, dtype=float), self.path,
-                                        self._boxes, self._block, self.radius, int(first))
+                                     self._boxes, self._block, self.radius, int(first))
 
     def _advance_progress(self, x, y):
         """Nearest original waypoint, searched forward from the last one (monotone progress)."""
@@ -664,7 +661,7 @@ class PathWatch:
         k = _kernels()
         r = _scan_array(ranges, self.cos.shape)
         walls = labels is not None and self.p.ignore_map_walls
-        lab = np.asarray(labels, dtype=np.uint8) if walls else self._no_labels
+        lab = _scan_array(labels, r.shape, np.uint8, "labels") if walls else self._no_labels
         x, y, yaw = pose
         out = self._rows
         m, near, covered = k.detect(r, lab, walls, self._beams, float(x), float(y), math.cos(yaw),
@@ -682,6 +679,7 @@ class PathWatch:
         k = _kernels()
         rows = self._rows[:self._sensed_rows]
         return rows[:, k.X:k.Y + 1].copy(), rows[:, k.RANGE].copy(), rows[:, k.BEAM].astype(np.int64)
+
 
 class Replanner(PathWatch):
     """The seed's SenseAndAvoid + ``replanificar`` (modes 1-3, module docstring).
@@ -1036,7 +1034,7 @@ class Replanner(PathWatch):
         if len(points) == 0 or len(cand) == 0:
             return np.ones(len(cand), dtype=bool)
         return _kernels().clear_of(cand, np.ascontiguousarray(points, dtype=float),
-                                      float(self.p.clearance))
+                                   float(self.p.clearance))
 
     def _return_point(self, pose, ranges, start, heading, beam):
         """Original waypoint index where the probe from ``start`` along ``heading`` meets the path
@@ -1084,14 +1082,14 @@ def _kernels():
 _DETECT = None
 
 
-def _scan_array(ranges, shape) -> np.ndarray:
-    """``ranges`` as a contiguous float array of ``shape`` (one reading per beam), or a clear
-    error."""
-    r = np.ascontiguousarray(ranges, dtype=float)
-    if r.shape != shape:
-        raise ParameterError(f"a scan must have one reading per beam ({shape[0]}), got shape "
-                             f"{r.shape}: scan with the lidar the replanner was built for")
-    return r
+def _scan_array(values, shape, dtype=float, what="a scan") -> np.ndarray:
+    """``values`` (a scan, its labels, a mask over its beams) as a contiguous ``dtype`` array of
+    ``shape`` (one value per beam), or a clear error."""
+    a = np.ascontiguousarray(values, dtype=dtype)
+    if a.shape != shape:
+        raise ParameterError(f"{what} must have one value per beam ({shape[0]}), got shape "
+                             f"{a.shape}: scan with the lidar the replanner was built for")
+    return a
 
 
 def _bearing(pose, point) -> float:
