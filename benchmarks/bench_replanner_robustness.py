@@ -35,19 +35,22 @@ def _cpu_best_of(fn, repeat):
     return best, out
 
 
-def two_obstacle_speed(repeat=5):
+def two_obstacle_speed(repeat=9):
     """Ratio of best-of-``repeat`` process CPU times: a 60 s mission avoiding two boxes / the
-    plain mission, per strategy (the plain mission re-timed beside each; its best time of all
-    is the baseline)."""
+    plain mission, per strategy (the plain mission timed between the avoiding runs, so a change
+    of the machine's load meets both; its best time of all is the baseline)."""
     length = 0.22 * 60.0
     path = pp.interpolate([[0.0, 0.0], [length, 0.0]], 60)
     boxes = [pp.Box((length / 3, 0.0), (0.4, 0.4)), pp.Box((2 * length / 3, 0.0), (0.4, 0.4))]
-    plain_t = _cpu_best_of(lambda: pp.simulate(path), repeat)[0]
+    plain_t = _cpu_best_of(lambda: pp.simulate(path), 2)[0]
     out = []
     for name, kw in rb.STRATEGIES.items():
-        t, run = _cpu_best_of(lambda: pp.simulate(path, obstacles=boxes, replan=True,
-                                                  speed_replan=0.22, **kw), repeat)
-        plain_t = min(plain_t, _cpu_best_of(lambda: pp.simulate(path), repeat)[0])
+        t, run = float("inf"), None
+        for _ in range(repeat):
+            once, run = _cpu_best_of(lambda: pp.simulate(path, obstacles=boxes, replan=True,
+                                                         speed_replan=0.22, **kw), 1)
+            t = min(t, once)
+            plain_t = min(plain_t, _cpu_best_of(lambda: pp.simulate(path), 1)[0])
         out.append((name, t, run.metrics["stop_reason"], run.metrics["obstacles_avoided"]))
     return plain_t, [(name, t / plain_t, reason, avoided) for name, t, reason, avoided in out]
 
@@ -158,7 +161,7 @@ def main(argv=None):
     print(misses.to_string(index=False) if len(misses) else "(none)")
     plain_t, speed = two_obstacle_speed()
     print(f"\na 60 s mission avoiding two boxes against the plain mission ({plain_t * 1e3:.1f} ms of "
-          f"CPU, best of 5):")
+          f"CPU, best of 9, interleaved):")
     for name, ratio, reason, avoided in speed:
         print(f"  {name:20s} {ratio:5.1f}x ({reason}, {avoided} avoided)")
     print("where the modes' two-box mission spends its CPU:")
