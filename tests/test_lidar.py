@@ -113,3 +113,24 @@ def test_window_reorders_across_zero_like_the_seed():
 def test_bad_lidar_parameters(kwargs, word):
     with pytest.raises(PPBookError, match=word):
         LidarParams(**kwargs)
+
+
+def test_without_a_map_the_obstacles_are_seen_exactly_as_on_an_empty_one():
+    """Without a map a beam's direction is computed only where an obstacle may meet it; on a map
+    every beam's is computed for the grid walk. An empty map around the scene gives the same
+    scan bit for bit (same directions, same hits), obstacles near, far, out of range, and
+    around the sensor."""
+    free = pp.GridMap(np.zeros((200, 200), dtype=np.int8), 0.05, origin=(-5.0, -5.0, 0.0))
+    rng = np.random.default_rng(4)
+    for k in range(40):
+        obstacles = [pp.Box(tuple(rng.uniform(-3, 3, 2)), tuple(rng.uniform(0.1, 0.8, 2)),
+                            yaw=float(rng.uniform(-3, 3))) for _ in range(int(rng.integers(0, 4)))]
+        obstacles += [pp.Cylinder(tuple(rng.uniform(-3, 3, 2)), float(rng.uniform(0.05, 0.5)))
+                      for _ in range(int(rng.integers(0, 3)))]
+        bare, mapped = Lidar(World(None, obstacles)), Lidar(World(free, obstacles))
+        for _ in range(10):
+            pose = (*rng.uniform(-1.5, 1.5, 2), float(rng.uniform(-7, 7)))
+            a = bare.scan(pose)
+            assert np.array_equal(a, mapped.scan(pose), equal_nan=True)
+            assert np.array_equal(bare.labels, mapped.labels)
+    assert np.isfinite(a).any()
