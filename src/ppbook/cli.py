@@ -36,7 +36,7 @@ commands:
   experiment   one of ppbook's named missions (ppbook experiment --list)
   sweep        a parameter grid over named missions, one CSV row per run
   exercises    the graded exercises; --release DIR writes the student notebooks
-  warmup       compile the numba kernels (planner, lidar, loop) once, ahead of a class
+  warmup       compile the numba kernels (planner, lidar, loop, replanner) once, ahead of a class
 
 examples:
   ppbook run --map default --start 0,0 --goal 1,3 --out results/query
@@ -687,7 +687,7 @@ def build_parser() -> argparse.ArgumentParser:
     warm = sub.add_parser("warmup", formatter_class=fmt, help="compile the numba kernels ahead of a class",
                           description=textwrap.dedent("""\
         Compile (or load from numba's on-disk cache) every numba kernel of ppbook: the planner,
-        the lidar and the simulation, so that the first plan of a class starts at once instead
+        the lidar, the simulation and the replanner's detection, so that the first plan of a class starts at once instead
         of compiling for several seconds. Run it once after installing or updating ppbook.
 
         example:
