@@ -199,7 +199,7 @@ def _checksum(result) -> str:
 
 
 def _read_cache(path: Path, key: str):
-    """The cached result of a run, None when absent; raises ValueError naming the damage."""
+    """The result in a single-run file, None when absent; raises ValueError naming the damage."""
     try:
         text = path.read_text(encoding="utf-8")
     except FileNotFoundError:
@@ -220,6 +220,7 @@ def _read_cache(path: Path, key: str):
 
 
 def _write_cache(path: Path, key: str, label: dict, result) -> None:
+    """Write one run as a single-run file ``<key>.json`` (atomically)."""
     from . import __version__
     from .files import atomic_write
 
@@ -227,6 +228,173 @@ def _write_cache(path: Path, key: str, label: dict, result) -> None:
            "result": result, "checksum": _checksum(result)}
     text = json.dumps(doc)   # keys in the metrics' own order (the table's columns)
     atomic_write(path, lambda tmp: tmp.write_text(text, encoding="utf-8"))
+
+
+def _batch_header(keys) -> bytes:
+    from . import __version__
+
+    return json.dumps({"layout": BATCH_LAYOUT, "version": __version__,
+                       "keys": list(keys)}).encode()
+
+
+def _header_keys(line: bytes):
+    """The keys a batch file's header line lists; None when it is unreadable."""
+    try:
+        header = json.loads(line)
+        keys = header["keys"] if header["layout"] == BATCH_LAYOUT else None
+    except (ValueError, KeyError, TypeError):
+        return None
+    return keys if isinstance(keys, list) and all(isinstance(k, str) for k in keys) else None
+
+
+def _write_batch(path: Path, records) -> None:
+    """Write finished runs ``(key, label, result)`` as one batch file (atomically): a header line
+    listing their keys, then a line per run, ``<sha256 of the document> <JSON document>``."""
+    from .files import atomic_write
+
+    lines = [_batch_header(key for key, _, _ in records)]
+    for key, label, result in records:
+        doc = json.dumps({"key": key, **label, "result": result}).encode()
+        lines.append(hashlib.sha256(doc).hexdigest().encode() + b" " + doc)
+    data = b"\n".join(lines) + b"\n"
+    atomic_write(path, lambda tmp: tmp.write_bytes(data))
+
+
+def _read_batch(path: Path):
+    """A batch file as ``(keys its header lists or None if unreadable, {key: (result, line)},
+    number of damaged lines)``; None when absent."""
+    try:
+        data = path.read_bytes()
+    except FileNotFoundError:
+        return None
+    head, _, body = data.partition(b"\n")
+    runs, damaged = {}, 0
+    for line in body.split(b"\n"):
+        if not line:
+            continue
+        digest, _, doc = line.partition(b" ")
+        try:
+            if hashlib.sha256(doc).hexdigest().encode() != digest:
+                raise ValueError("checksum mismatch")
+            record = json.loads(doc)
+            runs[record["key"]] = (record["result"], line)
+        except (ValueError, KeyError, TypeError):
+            damaged += 1
+    return _header_keys(head), runs, damaged
+
+
+#: how a batch file's name ends (a single-run file is ``<key>.json``)
+BATCH_SUFFIX = ".runs.jsonl"
+#: version of the batch files' layout
+BATCH_LAYOUT = 1
+_HEADERS: dict = {}        # batch file path -> ((mtime, size, inode), the keys its header lists)
+
+
+class _RunFiles:
+    """The finished runs in a cache folder: single-run files ``<key>.json`` (a run computed on
+    its own, and every run of the releases before batch files) and batch files
+    ``<digest>.runs.jsonl`` (a batch of runs computed together; :func:`_write_batch`)."""
+
+    def __init__(self, folder):
+        self.folder = Path(folder)
+
+    def write(self, records) -> None:
+        """Write finished runs ``(key, label, result)``: one as a single-run file, more as a
+        batch file named after their keys."""
+        if len(records) == 1:
+            _write_cache(self.folder / f"{records[0][0]}.json", *records[0])
+            return
+        digest = hashlib.sha256("".join(key for key, _, _ in records).encode()).hexdigest()
+        _write_batch(self.folder / f"{digest[:32]}{BATCH_SUFFIX}", records)
+
+    def _listing(self):
+        """(keys that have a single-run file, {key: its batch file}, batch files whose header
+        is unreadable); the headers are read once per file version (memoised)."""
+        singles, batched, unindexed = set(), {}, []
+        try:
+            with os.scandir(self.folder) as entries:
+                entries = list(entries)
+        except (FileNotFoundError, NotADirectoryError):
+            return singles, batched, unindexed
+        for entry in entries:
+            name = entry.name
+            if name.endswith(".json") and len(name) == 37 and not name.startswith("."):
+                singles.add(name[:-5])
+            elif name.endswith(BATCH_SUFFIX) and not name.startswith("."):
+                keys = self._header(entry)
+                if keys is None:
+                    unindexed.append(Path(entry.path))
+                for key in keys or ():
+                    batched.setdefault(key, Path(entry.path))
+        return singles, batched, unindexed
+
+    @staticmethod
+    def _header(entry):
+        try:
+            stat = entry.stat()
+            version = (stat.st_mtime_ns, stat.st_size, stat.st_ino)
+            known = _HEADERS.get(entry.path)
+            if known is not None and known[0] == version:
+                return known[1]
+            with open(entry.path, "rb") as handle:
+                keys = _header_keys(handle.readline())
+        except FileNotFoundError:          # removed meanwhile (repaired by another process)
+            return []
+        _HEADERS[entry.path] = (version, keys)
+        return keys
+
+    def read(self, keys):
+        """The cached results of ``keys`` as ``({key: result}, damage)``, ``damage`` a list of
+        ``(file, what is wrong, the keys among ``keys`` it lost)``. A damaged batch file is
+        rewritten with its intact runs, a damaged single-run file removed (both recomputed)."""
+        singles, batched, unindexed = self._listing()
+        found, damage, files = {}, [], {}
+        for key in keys:
+            if key in batched:
+                files.setdefault(batched[key], []).append(key)
+        for path in [*files, *unindexed]:
+            parsed = _read_batch(path)
+            if parsed is None:
+                continue
+            header, runs, bad = parsed
+            held = files.get(path, keys)          # a file without its header: any key
+            found.update((key, runs[key][0]) for key in held if key in runs)
+            lost = [key for key in header or () if key not in runs]
+            if header is None:
+                what = f"its header is unreadable; {len(runs)} intact runs kept"
+            elif lost:
+                what = f"{len(lost)} of its {len(header)} runs are unreadable"
+            elif bad:
+                what = f"{bad} damaged lines"
+            else:
+                continue
+            damage.append((path, what, [key for key in files.get(path, ()) if key not in runs]))
+            self._repair(path, runs)
+        for key in keys:
+            if key not in found and key in singles:
+                path = self.folder / f"{key}.json"
+                try:
+                    result = _read_cache(path, key)
+                except ValueError as exc:
+                    damage.append((path, str(exc), [key]))
+                    with contextlib.suppress(OSError):
+                        path.unlink()
+                    continue
+                if result is not None:
+                    found[key] = result
+        return found, damage
+
+    @staticmethod
+    def _repair(path: Path, runs: dict) -> None:
+        """Rewrite a damaged batch file with its intact runs (atomically); remove it if none."""
+        from .files import atomic_write
+
+        data = b"\n".join([_batch_header(runs), *(line for _, line in runs.values())]) + b"\n"
+        with contextlib.suppress(OSError):     # a read-only cache: reported again next time
+            if runs:
+                atomic_write(path, lambda tmp: tmp.write_bytes(data))
+            else:
+                path.unlink()
 
 
 def default_cache_dir() -> Path:
@@ -340,12 +508,14 @@ def compute(fn, tasks, *, cache_dir=None, executor=None, progress=False, desc="r
     """Evaluate ``fn(*args)`` for each task, in batches on an executor, with the on-disk cache.
 
     The engine behind :func:`sweep` and the lessons' studies: each task is ``(args, key,
-    label)``; a result already in ``cache_dir/<key>.json`` is read back (a damaged file is
-    reported with :class:`SweepCacheWarning` and recomputed); the others run on ``executor``
-    (default: :func:`shared_pool` when more than one is to be computed, else the calling
-    process), batched so that a thousand short runs cost a few submissions, and each batch's
-    results are written atomically as it arrives (an interrupted computation resumes). Two
-    processes computing the same tasks take turns (:func:`cache_lock`).
+    label)``; a result already in ``cache_dir`` (a single-run file ``<key>.json`` or a batch
+    file, :class:`_RunFiles`) is read back (a damaged file is reported with
+    :class:`SweepCacheWarning`, repaired and its lost runs recomputed); the others run on
+    ``executor`` (default: :func:`shared_pool` when more than one is to be computed, else the
+    calling process), batched so that a thousand short runs cost a few submissions, and each
+    batch's results are written atomically as one file as it arrives (an interrupted
+    computation resumes, losing only the batches in flight). Two processes computing the same
+    tasks take turns (:func:`cache_lock`).
 
     Parameters
     ----------
@@ -375,52 +545,60 @@ def compute(fn, tasks, *, cache_dir=None, executor=None, progress=False, desc="r
     results : list
         One result per task, in order.
     counts : dict
-        ``computed``, ``cached``, ``recomputed`` (damaged cache files) and ``failed``.
+        ``computed``, ``cached``, ``recomputed`` (runs lost from damaged cache files) and
+        ``failed``.
     """
-    cache = Path(cache_dir) if cache_dir is not None else None
+    cache = _RunFiles(cache_dir) if cache_dir is not None else None
     results: list = [None] * len(tasks)
     counts = {"computed": 0, "cached": 0, "recomputed": 0, "failed": 0}
-    damaged = set()
+    reported, lost, served = set(), set(), set()
 
     def lookup(indices):
+        if cache is None:
+            return list(indices)
+        found, damage = cache.read(list(dict.fromkeys(tasks[i][1] for i in indices)))
+        for path, what, keys in damage:
+            if (path, what) in reported:
+                continue
+            reported.add((path, what))
+            labels = [tasks[i][2] for i in indices if tasks[i][1] in keys]
+            names = [warn_label(label) if warn_label else str(label) for label in labels]
+            runs = (f"run {names[0]}" if len(names) == 1 else
+                    f"{len(names)} runs: {'; '.join(names[:3])}{'; ...' if len(names) > 3 else ''}"
+                    if names else "nothing of this computation")
+            warnings.warn(f"sweep cache file {path} is damaged ({what}); recomputing {runs}",
+                          SweepCacheWarning, stacklevel=4)
+            lost.update(keys)
         missing = []
         for i in indices:
-            args, key, label = tasks[i]
-            if cache is not None:
-                path = cache / f"{key}.json"
-                try:
-                    results[i] = _read_cache(path, key)
-                except ValueError as exc:
-                    if i not in damaged:
-                        damaged.add(i)
-                        warnings.warn(f"sweep cache file {path} is damaged ({exc}); recomputing "
-                                      f"run {warn_label(label) if warn_label else label}",
-                                      SweepCacheWarning, stacklevel=3)
-                        counts["recomputed"] += 1
-                if results[i] is not None:
-                    counts["cached"] += 1
-                    continue
-            missing.append(i)
+            key = tasks[i][1]
+            if key in found:
+                results[i] = found[key]
+                served.add(i)
+            else:
+                missing.append(i)
         return missing
 
     todo = lookup(range(len(tasks)))
-    if not todo:
-        return results, counts
-    # the lock is named after every task, not the missing ones: a process that finds some runs
-    # already written by another still waits for that other's lock
-    lock = (cache_lock(cache, hashlib.sha256("".join(task[1] for task in tasks).encode())
-                       .hexdigest()[:24]) if cache is not None else contextlib.nullcontext())
-    with lock:
-        if cache is not None:             # another process may have computed them meanwhile
-            todo = lookup(todo)
-        if todo:
-            _run_batches(fn, tasks, todo, results, counts, cache, executor, progress, desc,
-                         failed, on_error)
+    if todo:
+        # the lock is named after every task, not the missing ones: a process that finds some
+        # runs already written by another still waits for that other's lock
+        lock = (cache_lock(cache.folder, hashlib.sha256("".join(task[1] for task in tasks)
+                                                        .encode()).hexdigest()[:24])
+                if cache is not None else contextlib.nullcontext())
+        with lock:
+            if cache is not None:         # another process may have computed them meanwhile
+                todo = lookup(todo)
+            if todo:
+                _run_batches(fn, tasks, todo, results, counts, cache, executor, progress, desc,
+                             failed, on_error)
+    counts["cached"] = len(served)
+    counts["recomputed"] = sum(1 for i in range(len(tasks)) if i not in served and tasks[i][1] in lost)
     return results, counts
 
 
 def _run_batches(fn, tasks, todo, results, counts, cache, executor, progress, desc,
-                         failed, on_error):
+                 failed, on_error):
     from tqdm.auto import tqdm
 
     if executor is None:
@@ -437,15 +615,16 @@ def _run_batches(fn, tasks, todo, results, counts, cache, executor, progress, de
             if on_error is None:
                 raise
             out = [on_error(exc)] * len(batch)
+        finished = []
         for i, result in zip(batch, out):
             results[i] = result
-            args, key, label = tasks[i]
             if failed is not None and failed(result):
                 counts["failed"] += 1
-                continue
-            counts["computed"] += 1
-            if cache is not None:
-                _write_cache(cache / f"{key}.json", key, label, result)
+            else:
+                counts["computed"] += 1
+                finished.append((tasks[i][1], tasks[i][2], result))
+        if cache is not None and finished:
+            cache.write(finished)
         bar.update(len(batch))
 
     try:
