@@ -144,14 +144,15 @@ def _split_controller(params: dict):
 
 def _scenario_base(scenario) -> tuple:
     """A scenario's identity (:meth:`ppbook.Scenario.key`) and its effective flat parameters
-    before a run's overrides, as ``(key, {name: repr(value)})``: computed once per sweep."""
+    before a run's overrides, each as the JSON text of ``[name, repr(value)]`` (the pieces of
+    :func:`run_key`'s text), as ``(key, {name: text})``: computed once per sweep."""
     from .errors import PPBookError
 
     try:
         flat = {k: repr(v) for k, v in scenario.parameters().flat().items()}
     except PPBookError:            # its runs will fail with this error (failed runs are not cached)
         flat = {"refused": repr(sorted(dict(scenario.params).items()))}
-    return scenario.key(), flat
+    return scenario.key(), {k: json.dumps([k, v]) for k, v in flat.items()}
 
 
 def run_key(scenario, params: dict, *, base=None) -> str:
@@ -182,15 +183,19 @@ def run_key(scenario, params: dict, *, base=None) -> str:
     from .errors import PPBookError
 
     params, user_controller = _split_controller(params)
-    scenario_key, flat = base if base is not None else _scenario_base(scenario)
+    scenario_key, pairs = base if base is not None else _scenario_base(scenario)
     try:
         given = _translate(params)
     except PPBookError:            # contradictory names: the run fails, the key stays stable
         given = {f"raw:{k}": v for k, v in params.items()}
-    effective = {**flat, **{k: repr(v) for k, v in given.items()}}
-    text = json.dumps({"scenario": scenario_key, "params": sorted(effective.items()),
-                       "controller": user_controller,
-                       "source": source_digest(), "format": CACHE_FORMAT}, sort_keys=True)
+    if given:
+        pairs = {**pairs, **{k: json.dumps([k, repr(v)]) for k, v in given.items()}}
+    # json.dumps({"scenario": scenario_key, "params": sorted((name, repr(value)), ...),
+    # "controller": user_controller, "source": ..., "format": CACHE_FORMAT}, sort_keys=True),
+    # assembled from the pairs the scenario's base encoded once
+    text = (f'{{"controller": {json.dumps(user_controller)}, "format": {json.dumps(CACHE_FORMAT)}, '
+            f'"params": [{", ".join(pairs[k] for k in sorted(pairs))}], '
+            f'"scenario": {json.dumps(scenario_key)}, "source": {json.dumps(source_digest())}}}')
     return hashlib.sha256(text.encode()).hexdigest()[:32]
 
 
