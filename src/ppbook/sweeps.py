@@ -450,12 +450,17 @@ _POOL: dict = {}
 
 def shared_pool(workers: int | None = None) -> cf.ProcessPoolExecutor:
     """One process pool per Python process, reused by every :func:`sweep` and study that does
-    not bring its own executor (starting a pool costs 0.1-0.6 s; it is shut down at exit).
+    not bring its own executor (it is shut down at exit).
+
+    Starting a pool is what costs: each new worker imports the simulator and loads its compiled
+    kernels (about 1-2 s of CPU each; a forked pool's workers inherit what the calling process
+    has loaded, see :func:`compute`), so later sweeps in the same process start at once.
 
     Parameters
     ----------
     workers : int, optional
-        Worker processes; default every core. A different number starts a new pool.
+        Worker processes. Default: the running pool, whatever its size, else every core. A
+        number different from the running pool's starts a new pool.
 
     Returns
     -------
@@ -463,11 +468,14 @@ def shared_pool(workers: int | None = None) -> cf.ProcessPoolExecutor:
     """
     import atexit
 
+    pool = _POOL.get("pool")
+    usable = (pool is not None and _POOL.get("pid") == os.getpid()
+              and not getattr(pool, "_broken", False))
+    if workers is None and usable:
+        return pool
     workers = int(workers or os.cpu_count() or 1)
     require(workers >= 1, f"workers must be at least 1, got {workers}")
-    pool = _POOL.get("pool")
-    if pool is None or _POOL.get("workers") != workers or getattr(pool, "_broken", False) \
-            or _POOL.get("pid") != os.getpid():
+    if not usable or _POOL.get("workers") != workers:
         if pool is not None and _POOL.get("pid") == os.getpid():
             pool.shutdown(wait=False, cancel_futures=True)
         pool = cf.ProcessPoolExecutor(max_workers=workers)
@@ -499,13 +507,27 @@ def _call_batch(fn, batch):
 
 
 def _batches(todo: list, executor) -> list:
-    """``todo`` in chunks: one task each in the calling process (each result is cached at once),
-    else about four chunks per worker, at most 64 tasks each."""
+    """``todo`` in chunks, in order: one task each in the calling process (each result is cached
+    at once); else chunks of about a quarter of each worker's share, at most 64 tasks, and
+    shrinking towards the end (each the remaining tasks over the workers, at least half of
+    the full chunk), so that the workers finish together although runs differ in length."""
     if isinstance(executor, InlineExecutor):
-        size = 1
-    else:
-        size = max(1, min(64, -(-len(todo) // (4 * _workers_of(executor)))))
-    return [todo[i:i + size] for i in range(0, len(todo), size)]
+        return [[i] for i in todo]
+    workers = _workers_of(executor)
+    size = max(1, min(64, -(-len(todo) // (4 * workers))))
+    least = max(1, size // 2)
+    out, start = [], 0
+    while start < len(todo):
+        step = max(least, min(size, -(-(len(todo) - start) // workers)))
+        out.append(todo[start:start + step])
+        start += step
+    return out
+
+
+def _forks_cold(executor) -> bool:
+    """True for a process pool that will fork its workers at its first submission."""
+    return (isinstance(executor, cf.ProcessPoolExecutor) and not executor._processes
+            and executor._mp_context.get_start_method() == "fork")
 
 
 def compute(fn, tasks, *, cache_dir=None, executor=None, progress=False, desc="runs",
@@ -611,6 +633,12 @@ def _run_batches(fn, tasks, todo, results, counts, cache, executor, progress, de
     bar = tqdm(total=len(tasks), initial=len(tasks) - len(todo), disable=not progress, desc=desc,
                unit="run")
     futures = {}
+    batches = [(executor, batch) for batch in _batches(todo, executor)]
+    if len(todo) > 1 and _forks_cold(executor):
+        # a pool about to fork: its first task runs here first, so that every worker starts
+        # with the modules and compiled kernels the runs need instead of loading its own
+        batches = [(InlineExecutor(), todo[:1]),
+                   *((executor, batch) for batch in _batches(todo[1:], executor))]
 
     def collect(future):
         batch = futures.pop(future)
@@ -633,8 +661,8 @@ def _run_batches(fn, tasks, todo, results, counts, cache, executor, progress, de
         bar.update(len(batch))
 
     try:
-        for batch in _batches(todo, executor):
-            future = executor.submit(_call_batch, fn, [tasks[i][0] for i in batch])
+        for runner, batch in batches:
+            future = runner.submit(_call_batch, fn, [tasks[i][0] for i in batch])
             futures[future] = batch
             if future.done():          # an inline executor: collect (and cache) at once
                 collect(future)
