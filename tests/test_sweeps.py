@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import hashlib
+import itertools
 import json
 import warnings
 from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
@@ -225,6 +227,239 @@ def test_two_processes_on_one_cache_take_turns(tmp_path):
 def _sweep_counts(cache):
     df = pp.sweep(GRID, executor=InlineExecutor(), cache_dir=cache, progress=False)
     return df.attrs
+
+
+# ------------------------------------------------------------------------------ batch files
+
+GRID12 = {**GRID, "law": ["seed", "textbook"]}
+
+
+@pytest.fixture(scope="module")
+def reference12():
+    return pp.sweep(GRID12, executor=InlineExecutor(), progress=False)
+
+
+def _batch_files(folder):
+    return sorted(Path(folder).glob(f"*{sweeps.BATCH_SUFFIX}"))
+
+
+def test_each_batch_is_written_as_one_file_and_read_back(tmp_path, reference12):
+    with ThreadPoolExecutor(1) as ex:                        # four batches of three
+        df = pp.sweep(GRID12, executor=ex, cache_dir=tmp_path, progress=False)
+    files = _batch_files(tmp_path)
+    assert len(files) == 4 and list(tmp_path.glob("*.json")) == []
+    keys = [json.loads(f.read_bytes().split(b"\n")[0])["keys"] for f in files]
+    combos = [dict(zip(GRID12, v)) for v in itertools.product(*GRID12.values())]
+    assert sorted(sum(keys, [])) == sorted(sweeps.run_key(pp.get_scenario("l_path"), p)
+                                           for p in combos)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        again = pp.sweep(GRID12, executor=InlineExecutor(), cache_dir=tmp_path, progress=False)
+    assert df.attrs["computed"] == 12 and again.attrs["cached"] == 12
+    for table in (df, again):
+        pd.testing.assert_frame_equal(_metrics(table), _metrics(reference12))
+
+
+def _killed_while_writing_the_third_batch(cache):
+    """In a forked child: a sweep of four batches, killed (SIGKILL) half-way through writing
+    the third batch's file, as a power cut would."""
+    import os
+    import signal
+
+    from ppbook import files
+
+    real, calls = files.atomic_write, []
+
+    def dying(path, write, **kw):
+        calls.append(path)
+        if len(calls) < 3:
+            return real(path, write, **kw)
+
+        def half(tmp):
+            write(tmp)
+            data = tmp.read_bytes()
+            tmp.write_bytes(data[: len(data) // 2])
+            os.kill(os.getpid(), signal.SIGKILL)
+        return real(path, half, **kw)
+
+    files.atomic_write = dying
+    with ThreadPoolExecutor(1) as ex:
+        pp.sweep(GRID12, executor=ex, cache_dir=cache, progress=False)
+
+
+def test_a_sweep_killed_mid_batch_loses_only_the_runs_in_flight(tmp_path, reference12):
+    import multiprocessing as mp
+
+    child = mp.get_context("fork").Process(target=_killed_while_writing_the_third_batch,
+                                           args=(str(tmp_path),))
+    child.start()
+    child.join(120)
+    assert child.exitcode == -9                             # killed, not finished
+    assert len(_batch_files(tmp_path)) == 2                 # the half-written file never appears
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")                       # nothing damaged to report
+        df = pp.sweep(GRID12, executor=InlineExecutor(), cache_dir=tmp_path, progress=False)
+    assert df.attrs["cached"] == 6 and df.attrs["computed"] == 6
+    pd.testing.assert_frame_equal(_metrics(df), _metrics(reference12))
+
+
+def _damage(path, how):
+    data = path.read_bytes()
+    header, *lines = data.rstrip(b"\n").split(b"\n")
+    if how == "truncate":                                    # the last run cut half-way
+        path.write_bytes(data[: len(data) - len(lines[-1]) // 2])
+    elif how == "edit":                                      # valid JSON, one number changed
+        digest, _, doc = lines[1].partition(b" ")
+        record = json.loads(doc)
+        record["result"]["metrics"]["rms_cross_track"] = 123.0
+        lines[1] = digest + b" " + json.dumps(record).encode()
+        path.write_bytes(b"\n".join([header, *lines]) + b"\n")
+    elif how == "header":
+        path.write_bytes(b"\xff\x00garbage\n" + b"\n".join(lines) + b"\n")
+    else:
+        path.write_bytes(b"\xff\x00\x13" * 50)
+
+
+@pytest.mark.parametrize("how, cached, recomputed", [
+    ("truncate", 11, 1), ("edit", 11, 1),
+    ("header", 12, 0),                                       # its runs' lines are intact
+    ("garbage", 9, 0)])                                      # nothing names its runs
+def test_a_damaged_batch_file_is_reported_repaired_and_its_lost_runs_recomputed(
+        tmp_path, how, cached, recomputed, reference12):
+    with ThreadPoolExecutor(1) as ex:
+        pp.sweep(GRID12, executor=ex, cache_dir=tmp_path, progress=False)
+    victim = _batch_files(tmp_path)[1]
+    _damage(victim, how)
+    with pytest.warns(SweepCacheWarning, match=victim.name):
+        df = pp.sweep(GRID12, executor=InlineExecutor(), cache_dir=tmp_path, progress=False)
+    assert df.attrs["cached"] == cached and df.attrs["computed"] == 12 - cached
+    assert df.attrs["recomputed"] == recomputed
+    pd.testing.assert_frame_equal(_metrics(df), _metrics(reference12))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")                       # repaired: no warning now
+        again = pp.sweep(GRID12, executor=InlineExecutor(), cache_dir=tmp_path, progress=False)
+    assert again.attrs["cached"] == 12
+
+
+def test_old_single_run_files_and_batch_files_are_read_together(tmp_path, reference12):
+    scenario = pp.get_scenario("l_path")
+    combos = [dict(zip(GRID12, v)) for v in itertools.product(*GRID12.values())]
+    # a file as the releases before batch files wrote it, built here field by field
+    first = sweeps.run_one(scenario, combos[0])
+    key = sweeps.run_key(scenario, combos[0])
+    (tmp_path / f"{key}.json").write_text(json.dumps({
+        "format": 3, "key": key, "version": "0.9", "scenario": "l_path",
+        "params": {k: repr(v) for k, v in combos[0].items()}, "result": first,
+        "checksum": hashlib.sha256(json.dumps(first, sort_keys=True).encode()).hexdigest()}))
+    pp.sweep({"lookahead": [0.14], "waypoint_tolerance": [0.1], "law": ["seed", "textbook"]},
+             executor=InlineExecutor(), cache_dir=tmp_path, progress=False)   # single-run files
+    assert len(list(tmp_path.glob("*.json"))) == 3
+    with ThreadPoolExecutor(2) as ex:
+        mixed = pp.sweep(GRID12, executor=ex, cache_dir=tmp_path, progress=False)
+    assert mixed.attrs["cached"] == 3 and mixed.attrs["computed"] == 9
+    assert len(_batch_files(tmp_path)) >= 2                 # the nine new runs
+    again = pp.sweep(GRID12, executor=InlineExecutor(), cache_dir=tmp_path, progress=False)
+    assert again.attrs["cached"] == 12
+    for table in (mixed, again):
+        pd.testing.assert_frame_equal(_metrics(table), _metrics(reference12))
+
+
+def _batched_sweep(cache, grid):
+    """In a forked child: a batched sweep; its counts and the cache warnings it raised."""
+    with warnings.catch_warnings(record=True) as caught, ThreadPoolExecutor(2) as ex:
+        warnings.simplefilter("always")
+        df = pp.sweep(grid, executor=ex, cache_dir=cache, progress=False)
+    return dict(df.attrs), sum(issubclass(w.category, SweepCacheWarning) for w in caught)
+
+
+def test_concurrent_batched_sweeps_on_one_cache(tmp_path, reference12):
+    """The same sweep twice takes turns; overlapping sweeps (other locks) write side by side."""
+    import multiprocessing as mp
+
+    other = {**GRID12, "lookahead": [0.2, 0.35, 0.5]}
+    with mp.get_context("fork").Pool(2) as pool:
+        same = pool.starmap(_batched_sweep, [(str(tmp_path / "a"), GRID12)] * 2)
+        overlapping = pool.starmap(_batched_sweep, [(str(tmp_path / "b"), GRID12),
+                                                    (str(tmp_path / "b"), other)])
+    assert sorted(c["computed"] for c, _ in same) == [0, 12]
+    assert sorted(c["cached"] for c, _ in same) == [0, 12]
+    assert all(c["computed"] + c["cached"] == 12 for c, _ in overlapping)
+    assert [n for _, n in same + overlapping] == [0, 0, 0, 0]
+    union = pp.sweep({**GRID12, "lookahead": [0.14, 0.2, 0.35, 0.5]}, executor=InlineExecutor(),
+                     cache_dir=tmp_path / "b", progress=False)
+    assert union.attrs["cached"] == 16
+    pd.testing.assert_frame_equal(_metrics(union[union["lookahead"] != 0.5]),
+                                  _metrics(reference12))
+
+
+def test_the_schedule_covers_every_task_once_in_shrinking_chunks():
+    assert [len(b) for b in sweeps._batches(list(range(12)), ThreadPoolExecutor(1))] == [3] * 4
+    chunks = sweeps._batches(list(range(1000)), ThreadPoolExecutor(2))
+    sizes = [len(b) for b in chunks]
+    assert sum(chunks, []) == list(range(1000))
+    assert max(sizes) == 64 and sizes == sorted(sizes, reverse=True) and sizes[-1] < 32
+    assert sweeps._batches([5, 7], InlineExecutor()) == [[5], [7]]
+
+
+def _pid(_):
+    import os
+
+    return os.getpid()
+
+
+def test_a_fresh_forked_pool_starts_from_a_warm_caller():
+    """Its first task runs in the calling process before the workers fork, the rest in them."""
+    import multiprocessing as mp
+    import os
+
+    with ProcessPoolExecutor(2, mp_context=mp.get_context("fork")) as ex:
+        pids, counts = sweeps.compute(_pid, [((k,), f"k{k}", {}) for k in range(6)], executor=ex)
+        assert pids[0] == os.getpid() and os.getpid() not in pids[1:]
+        again, _ = sweeps.compute(_pid, [((k,), f"k{k}", {}) for k in range(6)], executor=ex)
+        assert os.getpid() not in again                      # a running pool: all in workers
+    assert counts["computed"] == 6
+
+
+def test_the_shared_pool_is_reused_whatever_its_size():
+    one = sweeps.shared_pool(1)
+    try:
+        assert sweeps.shared_pool() is one and sweeps.shared_pool(1) is one
+        two = sweeps.shared_pool(2)
+        assert two is not one and sweeps.shared_pool() is two
+    finally:
+        sweeps._shutdown_pool()
+
+
+def test_the_run_key_is_the_json_text_of_the_effective_parameters():
+    """run_key assembles its text from pre-encoded pieces: it equals the plain formula (the
+    releases before), so their cache files keep their names."""
+    from ppbook.config import _translate
+
+    def plain(scenario, params):
+        params, controller = sweeps._split_controller(params)
+        try:
+            flat = {k: repr(v) for k, v in scenario.parameters().flat().items()}
+        except pp.PPBookError:
+            flat = {"refused": repr(sorted(dict(scenario.params).items()))}
+        try:
+            given = _translate(params)
+        except pp.PPBookError:
+            given = {f"raw:{k}": v for k, v in params.items()}
+        text = json.dumps({"scenario": scenario.key(), "controller": controller,
+                           "params": sorted({**flat, **{k: repr(v) for k, v in given.items()}}
+                                            .items()),
+                           "source": sweeps.source_digest(), "format": sweeps.CACHE_FORMAT},
+                          sort_keys=True)
+        return hashlib.sha256(text.encode()).hexdigest()[:32]
+
+    runs = [{}, {"lookahead": 0.2}, {"L": 0.2, "law": "textbook"}, {"L": 0.2, "lookahead": 0.3},
+            {"controller": steer_left, "lookahead": 0.35}, {"modo_pid": True},
+            {"waypoint_tolerance": 0.05, "target": "continuous", "time_limit": 30.0}]
+    for scenario in (pp.get_scenario(n) for n in pp.list_scenarios()):
+        base = sweeps._scenario_base(scenario)
+        for params in runs:
+            assert sweeps.run_key(scenario, params) == plain(scenario, params)
+            assert sweeps.run_key(scenario, params, base=base) == plain(scenario, params)
 
 
 # ------------------------------------------------------------------------------ user controller

@@ -594,7 +594,7 @@ def compute(fn, tasks, *, cache_dir=None, executor=None, progress=False, desc="r
                     f"{len(names)} runs: {'; '.join(names[:3])}{'; ...' if len(names) > 3 else ''}"
                     if names else "nothing of this computation")
             warnings.warn(f"sweep cache file {path} is damaged ({what}); recomputing {runs}",
-                          SweepCacheWarning, stacklevel=4)
+                          SweepCacheWarning, stacklevel=3)
             lost.update(keys)
         missing = []
         for i in indices:
