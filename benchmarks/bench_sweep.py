@@ -1,5 +1,6 @@
-"""Speed of ``pp.sweep``: a 1,000-run sweep on 2 workers, the batched path against the old one,
-in the same process; then the 200-run sweep of 60 s missions with 1 and 2 workers.
+"""Speed of ``pp.sweep``: a 1,000-run sweep on 2 workers, the batched cache files against the
+previous release's path, in the same process; then the 200-run sweep of 60 s missions with 1 and
+2 workers.
 
 Run: ``python benchmarks/bench_sweep.py``.
 
@@ -8,13 +9,17 @@ Run: ``python benchmarks/bench_sweep.py``.
    that reach the goal (a looping run lasts to its time limit), with a fresh cache folder each
    time. First what each run costs, one after another in this process (CPU time): the code
    before the compiled loop (``bench_sim.before``: the Python loop, nothing kept between runs)
-   against now. ``old path`` is the engine before batching, rebuilt here as the baseline and run
-   with that code before: a new pool of 2 processes per call (forked, so it inherits it), one
-   submission and one reply per run, one cache file written per reply. ``new, first call`` is
-   :func:`ppbook.sweep` starting the shared pool (:func:`ppbook.sweeps.shared_pool`); ``new, pool
-   reused`` is a second call that finds the pool running; ``cached rerun`` reads all 1,000 files
-   back. Each is the best of 2; the ratios are old / new. On a loaded machine the wall times
-   count the other processes too: the per-run CPU times are the load-free figures.
+   against now. Then the sweep on the shared pool of 2 workers, already running:
+   ``previous`` is the previous release's engine (:func:`previous`: one cache file per run,
+   written by this process, a read attempt per run, about four equal chunks per worker, the
+   workers of a new pool loading the simulator themselves; the same run keys as now), ``new``
+   :func:`ppbook.sweep` as it is (a file per batch, chunks that shrink at the end); each the
+   best of 3, run alternately. Beside the wall time, the CPU time of this process (keys, cache
+   files, the table) and of each worker; ``idle estimate`` is what 2 idle cores would need, the
+   larger of the busiest worker and half the total CPU. Then a first call on a pool just
+   started, with and without the warm start (its first task runs here, so the forked workers
+   inherit the loaded simulator), and the rerun from each cache. On a loaded machine the wall
+   times count the other processes too: the CPU times and the ratios are the figures to read.
 2. The 200-run grid of 60 s missions (a serpentine, no map): wall time and runs per second for
    1 and 2 workers, and the scaling ratio.
 """
@@ -22,6 +27,7 @@ Run: ``python benchmarks/bench_sweep.py``.
 from __future__ import annotations
 
 import concurrent.futures as cf
+import contextlib
 import math
 import os
 import tempfile
@@ -33,7 +39,6 @@ import numpy as np
 import ppbook as pp
 from ppbook import sweeps
 
-from _timing import best_of
 from bench_sim import before
 
 GRID_1000 = {       # settings that reach the goal (a looping run lasts to its time limit)
@@ -51,24 +56,45 @@ GRID = {
 }
 
 
-def old_sweep(grid, scenario, cache_dir, workers=2):
-    """The engine before batching (the baseline): a fresh pool per call, one submission per run,
-    one cache file written as each run's reply arrives."""
-    import itertools
+class PerRunFiles(sweeps._RunFiles):
+    """The previous release's cache: every finished run its own file ``<key>.json``, written by
+    the calling process as each batch's reply arrives; each run looked up by trying to read its
+    file."""
 
-    names = list(grid)
-    combos = [dict(zip(names, v)) for v in itertools.product(*grid.values())]
-    tasks = [(scenario, p, sweeps.run_key(scenario, p)) for p in combos]
-    results = [None] * len(tasks)
-    with cf.ProcessPoolExecutor(workers) as pool:
-        futures = {pool.submit(sweeps.run_one, s, p): i for i, (s, p, _) in enumerate(tasks)}
-        for future in cf.as_completed(futures):
-            i = futures[future]
-            s, p, key = tasks[i]
-            results[i] = future.result()
-            label = {"scenario": s.name, "params": {k: repr(v) for k, v in p.items()}}
-            sweeps._write_cache(Path(cache_dir) / f"{key}.json", key, label, results[i])
-    return results
+    def write(self, records):
+        for key, label, result in records:
+            sweeps._write_cache(self.folder / f"{key}.json", key, label, result)
+
+    def read(self, keys):
+        found, damage = {}, []
+        for key in keys:
+            try:
+                result = sweeps._read_cache(self.folder / f"{key}.json", key)
+            except ValueError as exc:
+                damage.append((self.folder / f"{key}.json", str(exc), [key]))
+                continue
+            if result is not None:
+                found[key] = result
+        return found, damage
+
+
+def equal_chunks(todo, executor):
+    """The previous release's schedule: about four equal chunks per worker, at most 64 tasks."""
+    size = max(1, min(64, -(-len(todo) // (4 * sweeps._workers_of(executor)))))
+    return [todo[i:i + size] for i in range(0, len(todo), size)]
+
+
+@contextlib.contextmanager
+def previous():
+    """The previous release's sweep engine in this process: per-run cache files, equal chunks,
+    a new pool's workers loading the simulator themselves."""
+    saved = sweeps._RunFiles, sweeps._batches, sweeps._forks_cold
+    sweeps._RunFiles, sweeps._batches, sweeps._forks_cold = PerRunFiles, equal_chunks, \
+        lambda executor: False
+    try:
+        yield
+    finally:
+        sweeps._RunFiles, sweeps._batches, sweeps._forks_cold = saved
 
 
 def sixty_second_scenario(seconds=60.0, speed=pp.robot.RobotParams.max_speed):
@@ -122,58 +148,127 @@ def process_cpu(pid) -> float:
 
 
 def cpu_split(fn, pool):
-    """Run ``fn()``; (CPU time [s] of this process, of each of ``pool``'s workers) it took."""
+    """Run ``fn()``; (its wall time [s], CPU time [s] of this process, of each of ``pool``'s
+    workers, ``fn()``'s result). A pool not started yet is measured from its new workers' start."""
     pids = list(pool._processes)
     before_workers, before_self = [process_cpu(p) for p in pids], time.process_time()
-    fn()
-    return (time.process_time() - before_self,
-            [process_cpu(p) - b for p, b in zip(pids, before_workers)])
+    t0 = time.perf_counter()
+    out = fn()
+    wall, parent = time.perf_counter() - t0, time.process_time() - before_self
+    started = {p: 0.0 for p in pool._processes if p not in pids}
+    workers = {**dict(zip(pids, before_workers)), **started}
+    return wall, parent, [process_cpu(p) - b for p, b in workers.items()], out
+
+
+def sweep_in(scenario, pool):
+    """``fn(cache)``: the 1,000-run sweep on ``pool`` into the folder ``cache``."""
+    return lambda cache: pp.sweep(GRID_1000, scenario, executor=pool, cache_dir=cache,
+                                  progress=False)
+
+
+def in_fresh_folder(fn):
+    """``fn(folder)`` in a new temporary folder, as a call without arguments."""
+    def call():
+        with tempfile.TemporaryDirectory() as folder:
+            return fn(folder)
+    return call
+
+
+def show(name, measured, baseline=None):
+    wall, parent, workers, _ = measured
+    idle = max(max(workers), (parent + sum(workers)) / 2)
+    ratio = "" if baseline is None else f"  {baseline[0] / wall:4.1f}x wall, " \
+        f"{(baseline[1] + sum(baseline[2])) / (parent + sum(workers)):4.2f}x CPU"
+    print(f"  {name:<34} wall {wall:5.2f} s   CPU: here {parent:5.2f} s, workers "
+          + ", ".join(f"{w:4.2f}" for w in workers) + f" s -> idle estimate {idle:4.2f} s{ratio}")
+    return idle
+
+
+def best(measures):
+    """The repeat with the least total CPU time (the one least disturbed by the load)."""
+    return min(measures, key=lambda m: m[1] + sum(m[2]))
+
+
+FIRST_CALL = """
+import sys, tempfile, time
+sys.path.insert(0, {here!r})
+import ppbook as pp
+from ppbook import sweeps
+from bench_sweep import GRID_1000, previous
+import contextlib
+t0 = time.perf_counter()
+with ({warm} and contextlib.nullcontext() or previous()), tempfile.TemporaryDirectory() as cache:
+    pp.sweep(GRID_1000, "l_path", executor=sweeps.shared_pool(2), cache_dir=cache, progress=False)
+print(time.perf_counter() - t0)
+"""
+
+
+def first_call_in_a_new_process(warm: bool):
+    """(wall time [s] of the sweep, CPU time [s] of the whole process and its workers) of the
+    1,000-run sweep as a new Python process's first call, with or without the warm start."""
+    import resource
+    import subprocess
+    import sys
+
+    def children():
+        usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+        return usage.ru_utime + usage.ru_stime
+
+    start = children()
+    out = subprocess.run([sys.executable, "-c", FIRST_CALL.format(
+        here=str(Path(__file__).resolve().parent), warm=warm)], check=True,
+        capture_output=True, text=True).stdout
+    return float(out.split()[-1]), children() - start
 
 
 def thousand_runs():
     scenario = pp.get_scenario("l_path")
     runs = math.prod(len(v) for v in GRID_1000.values())
-    print(f"{runs}-run sweep on the L path, 2 workers ({os.cpu_count()} cores visible)")
+    print(f"{runs}-run sweep on the L path, 2 workers ({os.cpu_count()} cores visible, load "
+          f"average {os.getloadavg()[0]:.1f})")
     old_run, new_run = per_run_cost(GRID_1000, scenario)
-    print(f"  one run, one after another (CPU): {1000 * old_run:5.2f} ms before, "
-          f"{1000 * new_run:5.2f} ms now ({old_run / new_run:.1f}x); 1,000 runs over 2 workers: "
-          f"{runs * new_run / 2:.2f} s of each worker's time (was {runs * old_run / 2:.2f} s)")
+    print(f"  one run, one after another (CPU): {1000 * old_run:5.2f} ms before the compiled "
+          f"loop, {1000 * new_run:5.2f} ms now ({old_run / new_run:.1f}x); 1,000 runs over 2 "
+          f"workers: {runs * new_run / 2:.2f} s of each worker's time")
 
-    def fresh(fn):
-        def call():
-            with tempfile.TemporaryDirectory() as cache:
-                return fn(cache)
-        return call
-
-    with before():
-        old, _ = best_of(fresh(lambda c: old_sweep(GRID_1000, scenario, c)), repeat=2)
     sweeps._shutdown_pool()
-    first, _ = timed(fresh(lambda c: pp.sweep(GRID_1000, scenario, executor=sweeps.shared_pool(2),
-                                              cache_dir=c, progress=False)))
-    reused, df = best_of(fresh(lambda c: pp.sweep(GRID_1000, scenario,
-                                                  executor=sweeps.shared_pool(2), cache_dir=c,
-                                                  progress=False)), repeat=2)
-    parent, workers = cpu_split(fresh(lambda c: pp.sweep(
-        GRID_1000, scenario, executor=sweeps.shared_pool(2), cache_dir=c, progress=False)),
-        sweeps.shared_pool(2))
-    with tempfile.TemporaryDirectory() as cache:
-        pp.sweep(GRID_1000, scenario, executor=sweeps.shared_pool(2), cache_dir=cache,
-                 progress=False)
-        again, hit = best_of(lambda: pp.sweep(GRID_1000, scenario, cache_dir=cache,
-                                              progress=False), repeat=2)
-    print(f"  old path (pool per call, a submission per run): {old:6.2f} s")
-    print(f"  new, first call (starts the shared pool):       {first:6.2f} s  "
-          f"{old / first:4.1f}x faster")
-    print(f"  new, pool reused:                               {reused:6.2f} s  "
-          f"{old / reused:4.1f}x faster  (reached goal {df['reached_goal'].mean():.0%})")
-    print(f"  cached rerun ({hit.attrs['cached']} runs from the cache):      {again:6.2f} s  "
-          f"{old / again:4.0f}x faster")
-    print(f"  target <= 2 s on 2 workers (pool reused): {reused <= 2.0} "
-          f"(wall time on this machine's load)")
-    idle = max(max(workers), (parent + sum(workers)) / 2)
-    print(f"  its CPU time: this process {parent:.2f} s (tasks, cache files, table), workers "
-          + ", ".join(f"{w:.2f} s" for w in workers)
-          + f" -> at least {idle:.2f} s of wall time on 2 idle cores (target 2 s)")
+    pool = sweeps.shared_pool(2)
+    in_fresh_folder(lambda c: pp.sweep({"lookahead": [0.2, 0.3]}, scenario, executor=pool,
+                                       cache_dir=c, progress=False))()      # the pool runs
+    old, new = [], []
+    for _ in range(3):
+        with previous():
+            old.append(cpu_split(in_fresh_folder(sweep_in(scenario, pool)), pool))
+        new.append(cpu_split(in_fresh_folder(sweep_in(scenario, pool)), pool))
+    print("  on the running shared pool (best of 3 each, by CPU):")
+    old, new = best(old), best(new)
+    show("previous (a file per run)", old)
+    idle = show("new (a file per batch)", new, old)
+    print(f"  target <= 2 s on 2 workers: idle estimate {idle:.2f} s -> {idle <= 2.0}; wall "
+          f"{new[0]:.2f} s on this machine's load -> {new[0] <= 2.0}"
+          f" (reached goal {new[3]['reached_goal'].mean():.0%})")
+
+    print("  the first call in a new Python process (the CLI, a fresh kernel), CPU of the "
+          "process and its workers:")
+    cold = {name: min((first_call_in_a_new_process(warm) for _ in range(2)), key=lambda m: m[1])
+            for name, warm in (("previous", False), ("new", True))}
+    for name, what in (("previous", "workers load the simulator"),
+                       ("new", "workers forked from a warm caller")):
+        wall, cpu = cold[name]
+        ratio = "" if name == "previous" else f"  {cold['previous'][1] / cpu:4.2f}x CPU"
+        print(f"  {name + ' (' + what + ')':<52} sweep wall {wall:5.2f} s, CPU {cpu:5.2f} s{ratio}")
+
+    print("  the rerun from the cache (all 1,000 runs read back):")
+    reruns = {}
+    pool = sweeps.shared_pool(2)
+    for name, context in (("previous", previous), ("new", contextlib.nullcontext)):
+        with context(), tempfile.TemporaryDirectory() as cache:
+            sweep_in(scenario, pool)(cache)
+            reruns[name] = best([cpu_split(lambda: sweep_in(scenario, pool)(cache), pool)
+                                 for _ in range(3)])
+            assert reruns[name][3].attrs["cached"] == runs
+    show("previous (1,000 files)", reruns["previous"])
+    show("new (batch files)", reruns["new"], reruns["previous"])
 
 
 def sixty_second_missions():

@@ -588,12 +588,14 @@ def compute(fn, tasks, *, cache_dir=None, executor=None, progress=False, desc="r
             if (path, what) in reported:
                 continue
             reported.add((path, what))
-            labels = [tasks[i][2] for i in indices if tasks[i][1] in keys]
-            names = [warn_label(label) if warn_label else str(label) for label in labels]
-            runs = (f"run {names[0]}" if len(names) == 1 else
-                    f"{len(names)} runs: {'; '.join(names[:3])}{'; ...' if len(names) > 3 else ''}"
-                    if names else "nothing of this computation")
-            warnings.warn(f"sweep cache file {path} is damaged ({what}); recomputing {runs}",
+            keys = set(keys)
+            names = [warn_label(tasks[i][2]) if warn_label else str(tasks[i][2])
+                     for i in indices if tasks[i][1] in keys]
+            runs = (f"recomputing run {names[0]}" if len(names) == 1 else
+                    f"recomputing {len(names)} runs: {'; '.join(names[:3])}"
+                    f"{'; ...' if len(names) > 3 else ''}" if names else
+                    "the runs it lost are computed again")
+            warnings.warn(f"sweep cache file {path} is damaged ({what}); {runs}",
                           SweepCacheWarning, stacklevel=3)
             lost.update(keys)
         missing = []
@@ -620,7 +622,7 @@ def compute(fn, tasks, *, cache_dir=None, executor=None, progress=False, desc="r
                 _run_batches(fn, tasks, todo, results, counts, cache, executor, progress, desc,
                              failed, on_error)
     counts["cached"] = len(served)
-    counts["recomputed"] = sum(1 for i in range(len(tasks)) if i not in served and tasks[i][1] in lost)
+    counts["recomputed"] = sum(i not in served and tasks[i][1] in lost for i in range(len(tasks)))
     return results, counts
 
 
@@ -731,12 +733,14 @@ def sweep(grid, scenarios=None, *, executor=None, cache_dir=None, progress=True)
         is to be computed, else the calling process. An executor you pass is not shut down.
         Runs are submitted in batches (about four per worker).
     cache_dir : path, optional
-        Folder of the on-disk cache: one JSON file per finished run, keyed by the scenario (its
-        map by content), the run's full effective parameters and a digest of ppbook's source
-        (:func:`run_key`), written atomically as each batch finishes. Runs found there are not
-        recomputed; a damaged file is reported (:class:`SweepCacheWarning`), recomputed and
-        overwritten. Failed runs are not cached. Two processes running the same sweep on one
-        folder take turns (:func:`cache_lock`). :func:`default_cache_dir` is the lessons'.
+        Folder of the on-disk cache: one file per finished batch (a run computed on its own:
+        ``<key>.json``), each run keyed by the scenario (its map by content), the run's full
+        effective parameters and a digest of ppbook's source (:func:`run_key`), written
+        atomically as each batch finishes. Runs found there, from any sweep, are not
+        recomputed; a damaged file is reported (:class:`SweepCacheWarning`) and repaired, its
+        lost runs recomputed. Failed runs are not cached. Two processes running the same sweep
+        on one folder take turns (:func:`cache_lock`). :func:`default_cache_dir` is the
+        lessons'.
     progress : bool
         Show a tqdm progress bar (a widget in JupyterLab).
 
