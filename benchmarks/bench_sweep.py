@@ -176,7 +176,7 @@ def in_fresh_folder(fn):
 
 def show(name, measured, baseline=None):
     wall, parent, workers, _ = measured
-    idle = max(max(workers), (parent + sum(workers)) / 2)
+    idle = max(parent, *workers, (parent + sum(workers)) / 2)
     ratio = "" if baseline is None else f"  {baseline[0] / wall:4.1f}x wall, " \
         f"{(baseline[1] + sum(baseline[2])) / (parent + sum(workers)):4.2f}x CPU"
     print(f"  {name:<34} wall {wall:5.2f} s   CPU: here {parent:5.2f} s, workers "

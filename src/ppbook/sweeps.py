@@ -142,6 +142,12 @@ def _split_controller(params: dict):
     return {k: v for k, v in params.items() if k != "controller"}, callable_identity(fn)
 
 
+@functools.lru_cache(maxsize=4096)
+def _pair_text(name: str, value: str) -> str:
+    """The JSON text of ``[name, value]`` (a sweep repeats each grid value many times)."""
+    return json.dumps([name, value])
+
+
 def _scenario_base(scenario) -> tuple:
     """A scenario's identity (:meth:`ppbook.Scenario.key`) and its effective flat parameters
     before a run's overrides, each as the JSON text of ``[name, repr(value)]`` (the pieces of
@@ -152,7 +158,7 @@ def _scenario_base(scenario) -> tuple:
         flat = {k: repr(v) for k, v in scenario.parameters().flat().items()}
     except PPBookError:            # its runs will fail with this error (failed runs are not cached)
         flat = {"refused": repr(sorted(dict(scenario.params).items()))}
-    return scenario.key(), {k: json.dumps([k, v]) for k, v in flat.items()}
+    return scenario.key(), {k: _pair_text(k, v) for k, v in flat.items()}
 
 
 def run_key(scenario, params: dict, *, base=None) -> str:
@@ -189,7 +195,7 @@ def run_key(scenario, params: dict, *, base=None) -> str:
     except PPBookError:            # contradictory names: the run fails, the key stays stable
         given = {f"raw:{k}": v for k, v in params.items()}
     if given:
-        pairs = {**pairs, **{k: json.dumps([k, repr(v)]) for k, v in given.items()}}
+        pairs = {**pairs, **{k: _pair_text(k, repr(v)) for k, v in given.items()}}
     # json.dumps({"scenario": scenario_key, "params": sorted((name, repr(value)), ...),
     # "controller": user_controller, "source": ..., "format": CACHE_FORMAT}, sort_keys=True),
     # assembled from the pairs the scenario's base encoded once
@@ -326,11 +332,11 @@ class _RunFiles:
             if name.endswith(".json") and len(name) == 37 and not name.startswith("."):
                 singles.add(name[:-5])
             elif name.endswith(BATCH_SUFFIX) and not name.startswith("."):
-                keys = self._header(entry)
+                keys, path = self._header(entry), Path(entry.path)
                 if keys is None:
-                    unindexed.append(Path(entry.path))
+                    unindexed.append(path)
                 for key in keys or ():
-                    batched.setdefault(key, Path(entry.path))
+                    batched.setdefault(key, path)
         return singles, batched, unindexed
 
     @staticmethod
