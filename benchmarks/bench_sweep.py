@@ -12,14 +12,18 @@ Run: ``python benchmarks/bench_sweep.py``.
    against now. Then the sweep on the shared pool of 2 workers, already running:
    ``previous`` is the previous release's engine (:func:`previous`: one cache file per run,
    written by this process, a read attempt per run, about four equal chunks per worker, the
-   workers of a new pool loading the simulator themselves; the same run keys as now), ``new``
-   :func:`ppbook.sweep` as it is (a file per batch, chunks that shrink at the end); each the
-   best of 3, run alternately. Beside the wall time, the CPU time of this process (keys, cache
-   files, the table) and of each worker; ``idle estimate`` is what 2 idle cores would need, the
-   larger of the busiest worker and half the total CPU. Then a first call on a pool just
-   started, with and without the warm start (its first task runs here, so the forked workers
-   inherit the loaded simulator), and the rerun from each cache. On a loaded machine the wall
-   times count the other processes too: the CPU times and the ratios are the figures to read.
+   workers of a new pool loading the simulator themselves; the same run keys as now, which
+   this release assembles 1.8x faster), ``new`` :func:`ppbook.sweep` as it is (a file per
+   batch, chunks that shrink at the end); 4 repeats each, run alternately, each figure the
+   least of its repeats. Beside the wall time, the CPU time of this process (keys, cache files,
+   the table) and of each worker; ``idle estimate`` is what 2 idle cores would need, the
+   largest of this process's CPU, the busiest worker's and half the total. Then the first call
+   in a new Python process (as the CLI or a fresh kernel makes it), with and without the warm
+   start (a new forked pool's first task runs in the caller, so that the workers inherit the
+   loaded simulator), by the CPU of that process and its workers; and the rerun from each
+   cache. On a loaded machine the wall times count the other processes, and even the CPU
+   times grow with the load (shared caches): the ratios and this process's CPU are the
+   figures to read.
 2. The 200-run grid of 60 s missions (a serpentine, no map): wall time and runs per second for
    1 and 2 workers, and the scaling ratio.
 """
@@ -185,8 +189,10 @@ def show(name, measured, baseline=None):
 
 
 def best(measures):
-    """The repeat with the least total CPU time (the one least disturbed by the load)."""
-    return min(measures, key=lambda m: m[1] + sum(m[2]))
+    """Each figure's least over the repeats (the least disturbed by the load): the wall time,
+    this process's CPU, the workers' CPU of the repeat where they used least; the last table."""
+    walls, parents, workers, outs = zip(*measures)
+    return min(walls), min(parents), min(workers, key=sum), outs[-1]
 
 
 FIRST_CALL = """
@@ -236,11 +242,11 @@ def thousand_runs():
     in_fresh_folder(lambda c: pp.sweep({"lookahead": [0.2, 0.3]}, scenario, executor=pool,
                                        cache_dir=c, progress=False))()      # the pool runs
     old, new = [], []
-    for _ in range(3):
+    for _ in range(4):
         with previous():
             old.append(cpu_split(in_fresh_folder(sweep_in(scenario, pool)), pool))
         new.append(cpu_split(in_fresh_folder(sweep_in(scenario, pool)), pool))
-    print("  on the running shared pool (best of 3 each, by CPU):")
+    print("  on the running shared pool (least of 4 alternate repeats, each figure):")
     old, new = best(old), best(new)
     show("previous (a file per run)", old)
     idle = show("new (a file per batch)", new, old)
