@@ -392,6 +392,14 @@ def test_concurrent_batched_sweeps_on_one_cache(tmp_path, reference12):
                                   _metrics(reference12))
 
 
+def test_a_sweep_run_builds_no_dataframe(monkeypatch):
+    """A run's metrics come from the recorded arrays: run_one never builds a pandas table."""
+    monkeypatch.setattr(pd, "DataFrame", lambda *a, **k: pytest.fail("a DataFrame was built"))
+    for params in ({"lookahead": 0.3}, {"lookahead": 0.2, "target": "continuous"}):
+        result = sweeps.run_one(pp.get_scenario("l_path"), params)
+        assert result["error"] is None and result["metrics"]["reached_goal"]
+
+
 def test_the_schedule_covers_every_task_once_in_shrinking_chunks():
     assert [len(b) for b in sweeps._batches(list(range(12)), ThreadPoolExecutor(1))] == [3] * 4
     chunks = sweeps._batches(list(range(1000)), ThreadPoolExecutor(2))
