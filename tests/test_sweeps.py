@@ -5,6 +5,7 @@ from __future__ import annotations
 import hashlib
 import itertools
 import json
+import os
 import warnings
 from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
 
@@ -263,7 +264,6 @@ def test_each_batch_is_written_as_one_file_and_read_back(tmp_path, reference12):
 def _killed_while_writing_the_third_batch(cache):
     """In a forked child: a sweep of four batches, killed (SIGKILL) half-way through writing
     the third batch's file, as a power cut would."""
-    import os
     import signal
 
     from ppbook import files
@@ -296,10 +296,30 @@ def test_a_sweep_killed_mid_batch_loses_only_the_runs_in_flight(tmp_path, refere
     child.join(120)
     assert child.exitcode == -9                             # killed, not finished
     assert len(_batch_files(tmp_path)) == 2                 # the half-written file never appears
+    (left,) = tmp_path.glob(".*.tmp")                       # only its temporary file
     with warnings.catch_warnings():
         warnings.simplefilter("error")                       # nothing damaged to report
         df = pp.sweep(GRID12, executor=InlineExecutor(), cache_dir=tmp_path, progress=False)
     assert df.attrs["cached"] == 6 and df.attrs["computed"] == 6
+    pd.testing.assert_frame_equal(_metrics(df), _metrics(reference12))
+    assert left.exists()                                    # a writer may still own a new one
+    os.utime(left, (left.stat().st_atime, left.stat().st_mtime - 2 * 86400))
+    pp.sweep(GRID12, executor=InlineExecutor(), cache_dir=tmp_path, progress=False)
+    assert not left.exists()                                # a day old: a killed writer's
+
+
+def test_a_batch_file_of_another_layout_is_left_alone(tmp_path, reference12):
+    with ThreadPoolExecutor(1) as ex:
+        pp.sweep(GRID12, executor=ex, cache_dir=tmp_path, progress=False)
+    victim = _batch_files(tmp_path)[0]
+    header, _, body = victim.read_bytes().partition(b"\n")
+    newer = json.dumps({**json.loads(header), "layout": sweeps.BATCH_LAYOUT + 1}).encode()
+    victim.write_bytes(newer + b"\n" + body)                # as a later release might write it
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")                       # not reported as damaged
+        df = pp.sweep(GRID12, executor=InlineExecutor(), cache_dir=tmp_path, progress=False)
+    assert df.attrs["cached"] == 9 and df.attrs["computed"] == 3
+    assert victim.read_bytes() == newer + b"\n" + body      # nor rewritten
     pd.testing.assert_frame_equal(_metrics(df), _metrics(reference12))
 
 
@@ -410,15 +430,12 @@ def test_the_schedule_covers_every_task_once_in_shrinking_chunks():
 
 
 def _pid(_):
-    import os
-
     return os.getpid()
 
 
 def test_a_fresh_forked_pool_starts_from_a_warm_caller():
     """Its first task runs in the calling process before the workers fork, the rest in them."""
     import multiprocessing as mp
-    import os
 
     with ProcessPoolExecutor(2, mp_context=mp.get_context("fork")) as ex:
         pids, counts = sweeps.compute(_pid, [((k,), f"k{k}", {}) for k in range(6)], executor=ex)

@@ -249,10 +249,13 @@ def _batch_header(keys) -> bytes:
 
 
 def _header_keys(line: bytes):
-    """The keys a batch file's header line lists; None when it is unreadable."""
+    """The keys a batch file's header line lists; None when it is unreadable, ``()`` for a file
+    of another layout (another release's: left alone)."""
     try:
         header = json.loads(line)
-        keys = header["keys"] if header["layout"] == BATCH_LAYOUT else None
+        if header["layout"] != BATCH_LAYOUT:
+            return ()
+        keys = header["keys"]
     except (ValueError, KeyError, TypeError):
         return None
     return keys if isinstance(keys, list) and all(isinstance(k, str) for k in keys) else None
@@ -329,7 +332,9 @@ class _RunFiles:
             return singles, batched, unindexed
         for entry in entries:
             name = entry.name
-            if name.endswith(".json") and len(name) == 37 and not name.startswith("."):
+            if name.startswith(".") and name.endswith(".tmp"):
+                self._forget_if_stale(entry)
+            elif name.endswith(".json") and len(name) == 37:
                 singles.add(name[:-5])
             elif name.endswith(BATCH_SUFFIX) and not name.startswith("."):
                 keys, path = self._header(entry), Path(entry.path)
@@ -338,6 +343,16 @@ class _RunFiles:
                 for key in keys or ():
                     batched.setdefault(key, path)
         return singles, batched, unindexed
+
+    @staticmethod
+    def _forget_if_stale(entry, age=86400.0) -> None:
+        """Remove a temporary file a killed writer left (older than ``age`` [s]; a live
+        :func:`ppbook.files.atomic_write` renames its own within moments)."""
+        import time
+
+        with contextlib.suppress(OSError):
+            if time.time() - entry.stat().st_mtime > age:
+                os.unlink(entry.path)
 
     @staticmethod
     def _header(entry):
