@@ -656,12 +656,11 @@ def _run_batches(fn, tasks, todo, results, counts, cache, executor, progress, de
     bar = tqdm(total=len(tasks), initial=len(tasks) - len(todo), disable=not progress, desc=desc,
                unit="run")
     futures = {}
-    batches = [(executor, batch) for batch in _batches(todo, executor)]
-    if len(todo) > 1 and _forks_cold(executor):
-        # a pool about to fork: its first task runs here first, so that every worker starts
-        # with the modules and compiled kernels the runs need instead of loading its own
-        batches = [(InlineExecutor(), todo[:1]),
-                   *((executor, batch) for batch in _batches(todo[1:], executor))]
+    # a pool about to fork: its first task runs here first, so that every worker starts with
+    # the modules and compiled kernels the runs need instead of loading its own
+    first = todo[:1] if len(todo) > 1 and _forks_cold(executor) else []
+    batches = [*((InlineExecutor(), [i]) for i in first),
+               *((executor, batch) for batch in _batches(todo[len(first):], executor))]
 
     def collect(future):
         batch = futures.pop(future)
