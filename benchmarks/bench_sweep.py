@@ -11,19 +11,15 @@ Run: ``python benchmarks/bench_sweep.py``.
    before the compiled loop (``bench_sim.before``: the Python loop, nothing kept between runs)
    against now. Then the sweep on the shared pool of 2 workers, already running:
    ``previous`` is the previous release's engine (:func:`previous`: one cache file per run,
-   written by this process, a read attempt per run, about four equal chunks per worker, the
-   workers of a new pool loading the simulator themselves; the same run keys as now, which
-   this release assembles 1.8x faster), ``new`` :func:`ppbook.sweep` as it is (a file per
-   batch, chunks that shrink at the end); 4 repeats each, run alternately, each figure the
-   least of its repeats. Beside the wall time, the CPU time of this process (keys, cache files,
-   the table) and of each worker; ``idle estimate`` is what 2 idle cores would need, the
-   largest of this process's CPU, the busiest worker's and half the total. Then the first call
-   in a new Python process (as the CLI or a fresh kernel makes it), with and without the warm
-   start (a new forked pool's first task runs in the caller, so that the workers inherit the
-   loaded simulator), by the CPU of that process and its workers; and the rerun from each
-   cache. On a loaded machine the wall times count the other processes, and even the CPU
-   times grow with the load (shared caches): the ratios and this process's CPU are the
-   figures to read.
+   written by this process, a read attempt per run, about four equal chunks per worker; the
+   same run keys as now, which this release assembles 1.8x faster), ``new`` :func:`ppbook.sweep`
+   as it is (a file per batch, chunks that shrink at the end); 4 repeats each, run alternately,
+   each figure the least of its repeats. Beside the wall time, the CPU time of this process
+   (keys, cache files, the table) and of each worker; ``idle estimate`` is what 2 idle cores
+   would need, the largest of this process's CPU, the busiest worker's and half the total. Then
+   the rerun from each cache. On a loaded machine the wall times count the other processes,
+   and even the CPU times grow with the load (shared caches): the ratios and this process's
+   CPU are the figures to read.
 2. The 200-run grid of 60 s missions (a serpentine, no map): wall time and runs per second for
    1 and 2 workers, and the scaling ratio.
 """
@@ -90,15 +86,13 @@ def equal_chunks(todo, executor):
 
 @contextlib.contextmanager
 def previous():
-    """The previous release's sweep engine in this process: per-run cache files, equal chunks,
-    a new pool's workers loading the simulator themselves."""
-    saved = sweeps._RunFiles, sweeps._batches, sweeps._forks_cold
-    sweeps._RunFiles, sweeps._batches, sweeps._forks_cold = PerRunFiles, equal_chunks, \
-        lambda executor: False
+    """The previous release's sweep engine in this process: per-run cache files, equal chunks."""
+    saved = sweeps._RunFiles, sweeps._batches
+    sweeps._RunFiles, sweeps._batches = PerRunFiles, equal_chunks
     try:
         yield
     finally:
-        sweeps._RunFiles, sweeps._batches, sweeps._forks_cold = saved
+        sweeps._RunFiles, sweeps._batches = saved
 
 
 def sixty_second_scenario(seconds=60.0, speed=pp.robot.RobotParams.max_speed):
@@ -195,38 +189,6 @@ def best(measures):
     return min(walls), min(parents), min(workers, key=sum), outs[-1]
 
 
-FIRST_CALL = """
-import sys, tempfile, time
-sys.path.insert(0, {here!r})
-import ppbook as pp
-from ppbook import sweeps
-from bench_sweep import GRID_1000, previous
-import contextlib
-t0 = time.perf_counter()
-with ({warm} and contextlib.nullcontext() or previous()), tempfile.TemporaryDirectory() as cache:
-    pp.sweep(GRID_1000, "l_path", executor=sweeps.shared_pool(2), cache_dir=cache, progress=False)
-print(time.perf_counter() - t0)
-"""
-
-
-def first_call_in_a_new_process(warm: bool):
-    """(wall time [s] of the sweep, CPU time [s] of the whole process and its workers) of the
-    1,000-run sweep as a new Python process's first call, with or without the warm start."""
-    import resource
-    import subprocess
-    import sys
-
-    def children():
-        usage = resource.getrusage(resource.RUSAGE_CHILDREN)
-        return usage.ru_utime + usage.ru_stime
-
-    start = children()
-    out = subprocess.run([sys.executable, "-c", FIRST_CALL.format(
-        here=str(Path(__file__).resolve().parent), warm=warm)], check=True,
-        capture_output=True, text=True).stdout
-    return float(out.split()[-1]), children() - start
-
-
 def thousand_runs():
     scenario = pp.get_scenario("l_path")
     runs = math.prod(len(v) for v in GRID_1000.values())
@@ -253,16 +215,6 @@ def thousand_runs():
     print(f"  target <= 2 s on 2 workers: idle estimate {idle:.2f} s -> {idle <= 2.0}; wall "
           f"{new[0]:.2f} s on this machine's load -> {new[0] <= 2.0}"
           f" (reached goal {new[3]['reached_goal'].mean():.0%})")
-
-    print("  the first call in a new Python process (the CLI, a fresh kernel), CPU of the "
-          "process and its workers:")
-    cold = {name: min((first_call_in_a_new_process(warm) for _ in range(2)), key=lambda m: m[1])
-            for name, warm in (("previous", False), ("new", True))}
-    for name, what in (("previous", "workers load the simulator"),
-                       ("new", "workers forked from a warm caller")):
-        wall, cpu = cold[name]
-        ratio = "" if name == "previous" else f"  {cold['previous'][1] / cpu:4.2f}x CPU"
-        print(f"  {name + ' (' + what + ')':<52} sweep wall {wall:5.2f} s, CPU {cpu:5.2f} s{ratio}")
 
     print("  the rerun from the cache (all 1,000 runs read back):")
     reruns = {}

@@ -429,22 +429,6 @@ def test_the_schedule_covers_every_task_once_in_shrinking_chunks():
     assert sweeps._batches([5, 7], InlineExecutor()) == [[5], [7]]
 
 
-def _pid(_):
-    return os.getpid()
-
-
-def test_a_fresh_forked_pool_starts_from_a_warm_caller():
-    """Its first task runs in the calling process before the workers fork, the rest in them."""
-    import multiprocessing as mp
-
-    with ProcessPoolExecutor(2, mp_context=mp.get_context("fork")) as ex:
-        pids, counts = sweeps.compute(_pid, [((k,), f"k{k}", {}) for k in range(6)], executor=ex)
-        assert pids[0] == os.getpid() and os.getpid() not in pids[1:]
-        again, _ = sweeps.compute(_pid, [((k,), f"k{k}", {}) for k in range(6)], executor=ex)
-        assert os.getpid() not in again                      # a running pool: all in workers
-    assert counts["computed"] == 6
-
-
 def test_the_shared_pool_is_reused_whatever_its_size():
     one = sweeps.shared_pool(1)
     try:

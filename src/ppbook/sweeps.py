@@ -474,8 +474,8 @@ def shared_pool(workers: int | None = None) -> cf.ProcessPoolExecutor:
     not bring its own executor (it is shut down at exit).
 
     Starting a pool is what costs: each new worker imports the simulator and loads its compiled
-    kernels (about 1-2 s of CPU each; a forked pool's workers inherit what the calling process
-    has loaded, see :func:`compute`), so later sweeps in the same process start at once.
+    kernels (about 1-2 s of CPU each, less for the modules a forked worker inherits from the
+    calling process), so later sweeps in the same process start at once.
 
     Parameters
     ----------
@@ -543,12 +543,6 @@ def _batches(todo: list, executor) -> list:
         out.append(todo[start:start + step])
         start += step
     return out
-
-
-def _forks_cold(executor) -> bool:
-    """True for a process pool that will fork its workers at its first submission."""
-    return (isinstance(executor, cf.ProcessPoolExecutor) and not executor._processes
-            and executor._mp_context.get_start_method() == "fork")
 
 
 def compute(fn, tasks, *, cache_dir=None, executor=None, progress=False, desc="runs",
@@ -656,11 +650,6 @@ def _run_batches(fn, tasks, todo, results, counts, cache, executor, progress, de
     bar = tqdm(total=len(tasks), initial=len(tasks) - len(todo), disable=not progress, desc=desc,
                unit="run")
     futures = {}
-    # a pool about to fork: its first task runs here first, so that every worker starts with
-    # the modules and compiled kernels the runs need instead of loading its own
-    first = todo[:1] if len(todo) > 1 and _forks_cold(executor) else []
-    batches = [*((InlineExecutor(), [i]) for i in first),
-               *((executor, batch) for batch in _batches(todo[len(first):], executor))]
 
     def collect(future):
         batch = futures.pop(future)
@@ -683,8 +672,8 @@ def _run_batches(fn, tasks, todo, results, counts, cache, executor, progress, de
         bar.update(len(batch))
 
     try:
-        for runner, batch in batches:
-            future = runner.submit(_call_batch, fn, [tasks[i][0] for i in batch])
+        for batch in _batches(todo, executor):
+            future = executor.submit(_call_batch, fn, [tasks[i][0] for i in batch])
             futures[future] = batch
             if future.done():          # an inline executor: collect (and cache) at once
                 collect(future)
