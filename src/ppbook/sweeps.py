@@ -142,16 +142,23 @@ def _split_controller(params: dict):
     return {k: v for k, v in params.items() if k != "controller"}, callable_identity(fn)
 
 
+@functools.lru_cache(maxsize=4096)
+def _pair_text(name: str, value: str) -> str:
+    """The JSON text of ``[name, value]`` (a sweep repeats each grid value many times)."""
+    return json.dumps([name, value])
+
+
 def _scenario_base(scenario) -> tuple:
     """A scenario's identity (:meth:`ppbook.Scenario.key`) and its effective flat parameters
-    before a run's overrides, as ``(key, {name: repr(value)})``: computed once per sweep."""
+    before a run's overrides, each as the JSON text of ``[name, repr(value)]`` (the pieces of
+    :func:`run_key`'s text), as ``(key, {name: text})``: computed once per sweep."""
     from .errors import PPBookError
 
     try:
         flat = {k: repr(v) for k, v in scenario.parameters().flat().items()}
     except PPBookError:            # its runs will fail with this error (failed runs are not cached)
         flat = {"refused": repr(sorted(dict(scenario.params).items()))}
-    return scenario.key(), flat
+    return scenario.key(), {k: _pair_text(k, v) for k, v in flat.items()}
 
 
 def run_key(scenario, params: dict, *, base=None) -> str:
@@ -182,15 +189,19 @@ def run_key(scenario, params: dict, *, base=None) -> str:
     from .errors import PPBookError
 
     params, user_controller = _split_controller(params)
-    scenario_key, flat = base if base is not None else _scenario_base(scenario)
+    scenario_key, pairs = base if base is not None else _scenario_base(scenario)
     try:
         given = _translate(params)
     except PPBookError:            # contradictory names: the run fails, the key stays stable
         given = {f"raw:{k}": v for k, v in params.items()}
-    effective = {**flat, **{k: repr(v) for k, v in given.items()}}
-    text = json.dumps({"scenario": scenario_key, "params": sorted(effective.items()),
-                       "controller": user_controller,
-                       "source": source_digest(), "format": CACHE_FORMAT}, sort_keys=True)
+    if given:
+        pairs = {**pairs, **{k: _pair_text(k, repr(v)) for k, v in given.items()}}
+    # json.dumps({"scenario": scenario_key, "params": sorted((name, repr(value)), ...),
+    # "controller": user_controller, "source": ..., "format": CACHE_FORMAT}, sort_keys=True),
+    # assembled from the pairs the scenario's base encoded once
+    text = (f'{{"controller": {json.dumps(user_controller)}, "format": {json.dumps(CACHE_FORMAT)}, '
+            f'"params": [{", ".join(pairs[k] for k in sorted(pairs))}], '
+            f'"scenario": {json.dumps(scenario_key)}, "source": {json.dumps(source_digest())}}}')
     return hashlib.sha256(text.encode()).hexdigest()[:32]
 
 
@@ -199,7 +210,7 @@ def _checksum(result) -> str:
 
 
 def _read_cache(path: Path, key: str):
-    """The cached result of a run, None when absent; raises ValueError naming the damage."""
+    """The result in a single-run file, None when absent; raises ValueError naming the damage."""
     try:
         text = path.read_text(encoding="utf-8")
     except FileNotFoundError:
@@ -220,6 +231,7 @@ def _read_cache(path: Path, key: str):
 
 
 def _write_cache(path: Path, key: str, label: dict, result) -> None:
+    """Write one run as a single-run file ``<key>.json`` (atomically)."""
     from . import __version__
     from .files import atomic_write
 
@@ -227,6 +239,188 @@ def _write_cache(path: Path, key: str, label: dict, result) -> None:
            "result": result, "checksum": _checksum(result)}
     text = json.dumps(doc)   # keys in the metrics' own order (the table's columns)
     atomic_write(path, lambda tmp: tmp.write_text(text, encoding="utf-8"))
+
+
+def _batch_header(keys) -> bytes:
+    from . import __version__
+
+    return json.dumps({"layout": BATCH_LAYOUT, "version": __version__,
+                       "keys": list(keys)}).encode()
+
+
+def _header_keys(line: bytes):
+    """The keys a batch file's header line lists; None when it is unreadable, ``()`` for a file
+    of another layout (another release's: left alone)."""
+    try:
+        header = json.loads(line)
+        if header["layout"] != BATCH_LAYOUT:
+            return ()
+        keys = header["keys"]
+    except (ValueError, KeyError, TypeError):
+        return None
+    return keys if isinstance(keys, list) and all(isinstance(k, str) for k in keys) else None
+
+
+def _write_batch(path: Path, records) -> None:
+    """Write finished runs ``(key, label, result)`` as one batch file (atomically): a header line
+    listing their keys, then a line per run, ``<sha256 of the document> <JSON document>``."""
+    from .files import atomic_write
+
+    lines = [_batch_header(key for key, _, _ in records)]
+    for key, label, result in records:
+        doc = json.dumps({"key": key, **label, "result": result}).encode()
+        lines.append(hashlib.sha256(doc).hexdigest().encode() + b" " + doc)
+    data = b"\n".join(lines) + b"\n"
+    atomic_write(path, lambda tmp: tmp.write_bytes(data))
+
+
+def _read_batch(path: Path):
+    """A batch file as ``(keys its header lists or None if unreadable, {key: (result, line)},
+    number of damaged lines)``; None when absent."""
+    try:
+        data = path.read_bytes()
+    except FileNotFoundError:
+        return None
+    head, _, body = data.partition(b"\n")
+    runs, damaged = {}, 0
+    for line in body.split(b"\n"):
+        if not line:
+            continue
+        digest, _, doc = line.partition(b" ")
+        try:
+            if hashlib.sha256(doc).hexdigest().encode() != digest:
+                raise ValueError("checksum mismatch")
+            record = json.loads(doc)
+            runs[record["key"]] = (record["result"], line)
+        except (ValueError, KeyError, TypeError):
+            damaged += 1
+    return _header_keys(head), runs, damaged
+
+
+#: how a batch file's name ends (a single-run file is ``<key>.json``)
+BATCH_SUFFIX = ".runs.jsonl"
+#: version of the batch files' layout
+BATCH_LAYOUT = 1
+_HEADERS: dict = {}        # batch file path -> ((mtime, size, inode), the keys its header lists)
+
+
+class _RunFiles:
+    """The finished runs in a cache folder: single-run files ``<key>.json`` (a run computed on
+    its own, and every run of the releases before batch files) and batch files
+    ``<digest>.runs.jsonl`` (a batch of runs computed together; :func:`_write_batch`)."""
+
+    def __init__(self, folder):
+        self.folder = Path(folder)
+
+    def write(self, records) -> None:
+        """Write finished runs ``(key, label, result)``: one as a single-run file, more as a
+        batch file named after their keys."""
+        if len(records) == 1:
+            _write_cache(self.folder / f"{records[0][0]}.json", *records[0])
+            return
+        digest = hashlib.sha256("".join(key for key, _, _ in records).encode()).hexdigest()
+        _write_batch(self.folder / f"{digest[:32]}{BATCH_SUFFIX}", records)
+
+    def _listing(self):
+        """(keys that have a single-run file, {key: its batch file}, batch files whose header
+        is unreadable); the headers are read once per file version (memoised)."""
+        singles, batched, unindexed = set(), {}, []
+        try:
+            with os.scandir(self.folder) as entries:
+                entries = list(entries)
+        except (FileNotFoundError, NotADirectoryError):
+            return singles, batched, unindexed
+        for entry in entries:
+            name = entry.name
+            if name.startswith(".") and name.endswith(".tmp"):
+                self._forget_if_stale(entry)
+            elif name.endswith(".json") and len(name) == 37:
+                singles.add(name[:-5])
+            elif name.endswith(BATCH_SUFFIX) and not name.startswith("."):
+                keys, path = self._header(entry), Path(entry.path)
+                if keys is None:
+                    unindexed.append(path)
+                for key in keys or ():
+                    batched.setdefault(key, path)
+        return singles, batched, unindexed
+
+    @staticmethod
+    def _forget_if_stale(entry, age=86400.0) -> None:
+        """Remove a temporary file a killed writer left (older than ``age`` [s]; a live
+        :func:`ppbook.files.atomic_write` renames its own within moments)."""
+        import time
+
+        with contextlib.suppress(OSError):
+            if time.time() - entry.stat().st_mtime > age:
+                os.unlink(entry.path)
+
+    @staticmethod
+    def _header(entry):
+        try:
+            stat = entry.stat()
+            version = (stat.st_mtime_ns, stat.st_size, stat.st_ino)
+            known = _HEADERS.get(entry.path)
+            if known is not None and known[0] == version:
+                return known[1]
+            with open(entry.path, "rb") as handle:
+                keys = _header_keys(handle.readline())
+        except FileNotFoundError:          # removed meanwhile (repaired by another process)
+            return []
+        _HEADERS[entry.path] = (version, keys)
+        return keys
+
+    def read(self, keys):
+        """The cached results of ``keys`` as ``({key: result}, damage)``, ``damage`` a list of
+        ``(file, what is wrong, the keys among ``keys`` it lost)``. A damaged batch file is
+        rewritten with its intact runs, a damaged single-run file removed (both recomputed)."""
+        singles, batched, unindexed = self._listing()
+        found, damage, files = {}, [], {}
+        for key in keys:
+            if key in batched:
+                files.setdefault(batched[key], []).append(key)
+        for path in [*files, *unindexed]:
+            parsed = _read_batch(path)
+            if parsed is None:
+                continue
+            header, runs, bad = parsed
+            held = files.get(path, keys)          # a file without its header: any key
+            found.update((key, runs[key][0]) for key in held if key in runs)
+            lost = [key for key in header or () if key not in runs]
+            if header is None:
+                what = f"its header is unreadable; {len(runs)} intact runs kept"
+            elif lost:
+                what = f"{len(lost)} of its {len(header)} runs are unreadable"
+            elif bad:
+                what = f"{bad} damaged lines"
+            else:
+                continue
+            damage.append((path, what, [key for key in files.get(path, ()) if key not in runs]))
+            self._repair(path, runs)
+        for key in keys:
+            if key not in found and key in singles:
+                path = self.folder / f"{key}.json"
+                try:
+                    result = _read_cache(path, key)
+                except ValueError as exc:
+                    damage.append((path, str(exc), [key]))
+                    with contextlib.suppress(OSError):
+                        path.unlink()
+                    continue
+                if result is not None:
+                    found[key] = result
+        return found, damage
+
+    @staticmethod
+    def _repair(path: Path, runs: dict) -> None:
+        """Rewrite a damaged batch file with its intact runs (atomically); remove it if none."""
+        from .files import atomic_write
+
+        data = b"\n".join([_batch_header(runs), *(line for _, line in runs.values())]) + b"\n"
+        with contextlib.suppress(OSError):     # a read-only cache: reported again next time
+            if runs:
+                atomic_write(path, lambda tmp: tmp.write_bytes(data))
+            else:
+                path.unlink()
 
 
 def default_cache_dir() -> Path:
@@ -277,12 +471,17 @@ _POOL: dict = {}
 
 def shared_pool(workers: int | None = None) -> cf.ProcessPoolExecutor:
     """One process pool per Python process, reused by every :func:`sweep` and study that does
-    not bring its own executor (starting a pool costs 0.1-0.6 s; it is shut down at exit).
+    not bring its own executor (it is shut down at exit).
+
+    Starting a pool is what costs: each new worker imports the simulator and loads its compiled
+    kernels (about 1-2 s of CPU each, less for the modules a forked worker inherits from the
+    calling process), so later sweeps in the same process start at once.
 
     Parameters
     ----------
     workers : int, optional
-        Worker processes; default every core. A different number starts a new pool.
+        Worker processes. Default: the running pool, whatever its size, else every core. A
+        number different from the running pool's starts a new pool.
 
     Returns
     -------
@@ -290,11 +489,14 @@ def shared_pool(workers: int | None = None) -> cf.ProcessPoolExecutor:
     """
     import atexit
 
+    pool = _POOL.get("pool")
+    usable = (pool is not None and _POOL.get("pid") == os.getpid()
+              and not getattr(pool, "_broken", False))
+    if workers is None and usable:
+        return pool
     workers = int(workers or os.cpu_count() or 1)
     require(workers >= 1, f"workers must be at least 1, got {workers}")
-    pool = _POOL.get("pool")
-    if pool is None or _POOL.get("workers") != workers or getattr(pool, "_broken", False) \
-            or _POOL.get("pid") != os.getpid():
+    if not usable or _POOL.get("workers") != workers:
         if pool is not None and _POOL.get("pid") == os.getpid():
             pool.shutdown(wait=False, cancel_futures=True)
         pool = cf.ProcessPoolExecutor(max_workers=workers)
@@ -326,13 +528,21 @@ def _call_batch(fn, batch):
 
 
 def _batches(todo: list, executor) -> list:
-    """``todo`` in chunks: one task each in the calling process (each result is cached at once),
-    else about four chunks per worker, at most 64 tasks each."""
+    """``todo`` in chunks, in order: one task each in the calling process (each result is cached
+    at once); else chunks of about a quarter of each worker's share, at most 64 tasks, and
+    shrinking towards the end (each the remaining tasks over the workers, at least half of
+    the full chunk), so that the workers finish together although runs differ in length."""
     if isinstance(executor, InlineExecutor):
-        size = 1
-    else:
-        size = max(1, min(64, -(-len(todo) // (4 * _workers_of(executor)))))
-    return [todo[i:i + size] for i in range(0, len(todo), size)]
+        return [[i] for i in todo]
+    workers = _workers_of(executor)
+    size = max(1, min(64, -(-len(todo) // (4 * workers))))
+    least = max(1, size // 2)
+    out, start = [], 0
+    while start < len(todo):
+        step = max(least, min(size, -(-(len(todo) - start) // workers)))
+        out.append(todo[start:start + step])
+        start += step
+    return out
 
 
 def compute(fn, tasks, *, cache_dir=None, executor=None, progress=False, desc="runs",
@@ -340,12 +550,14 @@ def compute(fn, tasks, *, cache_dir=None, executor=None, progress=False, desc="r
     """Evaluate ``fn(*args)`` for each task, in batches on an executor, with the on-disk cache.
 
     The engine behind :func:`sweep` and the lessons' studies: each task is ``(args, key,
-    label)``; a result already in ``cache_dir/<key>.json`` is read back (a damaged file is
-    reported with :class:`SweepCacheWarning` and recomputed); the others run on ``executor``
-    (default: :func:`shared_pool` when more than one is to be computed, else the calling
-    process), batched so that a thousand short runs cost a few submissions, and each batch's
-    results are written atomically as it arrives (an interrupted computation resumes). Two
-    processes computing the same tasks take turns (:func:`cache_lock`).
+    label)``; a result already in ``cache_dir`` (a single-run file ``<key>.json`` or a batch
+    file, :class:`_RunFiles`) is read back (a damaged file is reported with
+    :class:`SweepCacheWarning`, repaired and its lost runs recomputed); the others run on
+    ``executor`` (default: :func:`shared_pool` when more than one is to be computed, else the
+    calling process), batched so that a thousand short runs cost a few submissions, and each
+    batch's results are written atomically as one file as it arrives (an interrupted
+    computation resumes, losing only the batches in flight). Two processes computing the same
+    tasks take turns (:func:`cache_lock`).
 
     Parameters
     ----------
@@ -375,52 +587,62 @@ def compute(fn, tasks, *, cache_dir=None, executor=None, progress=False, desc="r
     results : list
         One result per task, in order.
     counts : dict
-        ``computed``, ``cached``, ``recomputed`` (damaged cache files) and ``failed``.
+        ``computed``, ``cached``, ``recomputed`` (runs lost from damaged cache files) and
+        ``failed``.
     """
-    cache = Path(cache_dir) if cache_dir is not None else None
+    cache = _RunFiles(cache_dir) if cache_dir is not None else None
     results: list = [None] * len(tasks)
     counts = {"computed": 0, "cached": 0, "recomputed": 0, "failed": 0}
-    damaged = set()
+    reported, lost, served = set(), set(), set()
 
     def lookup(indices):
+        if cache is None:
+            return list(indices)
+        found, damage = cache.read(list(dict.fromkeys(tasks[i][1] for i in indices)))
+        for path, what, keys in damage:
+            if (path, what) in reported:
+                continue
+            reported.add((path, what))
+            keys = set(keys)
+            names = [warn_label(tasks[i][2]) if warn_label else str(tasks[i][2])
+                     for i in indices if tasks[i][1] in keys]
+            runs = (f"recomputing run {names[0]}" if len(names) == 1 else
+                    f"recomputing {len(names)} runs: {'; '.join(names[:3])}"
+                    f"{'; ...' if len(names) > 3 else ''}" if names else
+                    "the runs it lost are computed again")
+            warnings.warn(f"sweep cache file {path} is damaged ({what}); {runs}",
+                          SweepCacheWarning, stacklevel=3)
+            lost.update(keys)
         missing = []
         for i in indices:
-            args, key, label = tasks[i]
-            if cache is not None:
-                path = cache / f"{key}.json"
-                try:
-                    results[i] = _read_cache(path, key)
-                except ValueError as exc:
-                    if i not in damaged:
-                        damaged.add(i)
-                        warnings.warn(f"sweep cache file {path} is damaged ({exc}); recomputing "
-                                      f"run {warn_label(label) if warn_label else label}",
-                                      SweepCacheWarning, stacklevel=3)
-                        counts["recomputed"] += 1
-                if results[i] is not None:
-                    counts["cached"] += 1
-                    continue
-            missing.append(i)
+            key = tasks[i][1]
+            if key in found:
+                results[i] = found[key]
+                served.add(i)
+            else:
+                missing.append(i)
         return missing
 
     todo = lookup(range(len(tasks)))
-    if not todo:
-        return results, counts
-    # the lock is named after every task, not the missing ones: a process that finds some runs
-    # already written by another still waits for that other's lock
-    lock = (cache_lock(cache, hashlib.sha256("".join(task[1] for task in tasks).encode())
-                       .hexdigest()[:24]) if cache is not None else contextlib.nullcontext())
-    with lock:
-        if cache is not None:             # another process may have computed them meanwhile
-            todo = lookup(todo)
-        if todo:
-            _run_batches(fn, tasks, todo, results, counts, cache, executor, progress, desc,
-                         failed, on_error)
+    if todo:
+        # the lock is named after every task, not the missing ones: a process that finds some
+        # runs already written by another still waits for that other's lock
+        lock = (cache_lock(cache.folder, hashlib.sha256("".join(task[1] for task in tasks)
+                                                        .encode()).hexdigest()[:24])
+                if cache is not None else contextlib.nullcontext())
+        with lock:
+            if cache is not None:         # another process may have computed them meanwhile
+                todo = lookup(todo)
+            if todo:
+                _run_batches(fn, tasks, todo, results, counts, cache, executor, progress, desc,
+                             failed, on_error)
+    counts["cached"] = len(served)
+    counts["recomputed"] = sum(i not in served and tasks[i][1] in lost for i in range(len(tasks)))
     return results, counts
 
 
 def _run_batches(fn, tasks, todo, results, counts, cache, executor, progress, desc,
-                         failed, on_error):
+                 failed, on_error):
     from tqdm.auto import tqdm
 
     if executor is None:
@@ -437,15 +659,16 @@ def _run_batches(fn, tasks, todo, results, counts, cache, executor, progress, de
             if on_error is None:
                 raise
             out = [on_error(exc)] * len(batch)
+        finished = []
         for i, result in zip(batch, out):
             results[i] = result
-            args, key, label = tasks[i]
             if failed is not None and failed(result):
                 counts["failed"] += 1
-                continue
-            counts["computed"] += 1
-            if cache is not None:
-                _write_cache(cache / f"{key}.json", key, label, result)
+            else:
+                counts["computed"] += 1
+                finished.append((tasks[i][1], tasks[i][2], result))
+        if cache is not None and finished:
+            cache.write(finished)
         bar.update(len(batch))
 
     try:
@@ -519,12 +742,14 @@ def sweep(grid, scenarios=None, *, executor=None, cache_dir=None, progress=True)
         is to be computed, else the calling process. An executor you pass is not shut down.
         Runs are submitted in batches (about four per worker).
     cache_dir : path, optional
-        Folder of the on-disk cache: one JSON file per finished run, keyed by the scenario (its
-        map by content), the run's full effective parameters and a digest of ppbook's source
-        (:func:`run_key`), written atomically as each batch finishes. Runs found there are not
-        recomputed; a damaged file is reported (:class:`SweepCacheWarning`), recomputed and
-        overwritten. Failed runs are not cached. Two processes running the same sweep on one
-        folder take turns (:func:`cache_lock`). :func:`default_cache_dir` is the lessons'.
+        Folder of the on-disk cache: one file per finished batch (a run computed on its own:
+        ``<key>.json``), each run keyed by the scenario (its map by content), the run's full
+        effective parameters and a digest of ppbook's source (:func:`run_key`), written
+        atomically as each batch finishes. Runs found there, from any sweep, are not
+        recomputed; a damaged file is reported (:class:`SweepCacheWarning`) and repaired, its
+        lost runs recomputed. Failed runs are not cached. Two processes running the same sweep
+        on one folder take turns (:func:`cache_lock`). :func:`default_cache_dir` is the
+        lessons'.
     progress : bool
         Show a tqdm progress bar (a widget in JupyterLab).
 
