@@ -12,31 +12,61 @@ does), so it includes the computation.
 The browser adds the PNG's trip over the websocket and its decode (a few ms for 50-100 kB);
 tests/test_browser.py measures key press -> new image in Chromium.
 
-Run: ``python benchmarks/bench_widgets.py``.
+``--baseline REF`` also builds every explorer from the package as of git ``REF`` (imported from
+a temporary copy as another package) and times both in turn in this process: the last columns
+give the old CPU time and new/old.
+
+Run: ``python benchmarks/bench_widgets.py [--baseline main]``.
 """
 
 from __future__ import annotations
 
+import argparse
+import importlib
+import io
 import os
 import statistics
+import subprocess
 import sys
+import tarfile
+import tempfile
 import time
+from pathlib import Path
 
 os.environ.setdefault("MPLBACKEND", "Agg")
 
-import ppbook as pp  # noqa: E402
-from ppbook import lessons  # noqa: E402
-from ppbook.widgets import _common  # noqa: E402
-from ppbook.widgets import (avoidance, control, experiments, interpolation, maps,  # noqa: E402
-                            overview, planning, replanner, studies)
+import ppbook  # noqa: E402
 
 REPEAT = 7
 NEW_MOVES = 3
 TARGET_MS = 150.0
 
 
-def explorers():
-    """(notebook, name, explorer VBox, control key to move) for every explorer of the workbook."""
+def baseline_package(ref):
+    """ppbook as of git ``ref``, imported from a temporary copy as the package ``ppbook_baseline``
+    (its maps read from this repository's data/maps)."""
+    root = Path(__file__).resolve().parents[1]
+    archive = subprocess.run(["git", "-C", str(root), "archive", ref, "src/ppbook"],
+                             capture_output=True, check=True).stdout
+    folder = Path(tempfile.mkdtemp(prefix="ppbook-baseline-"))
+    with tarfile.open(fileobj=io.BytesIO(archive)) as tar:
+        tar.extractall(folder, filter="data")
+    (folder / "src" / "ppbook").rename(folder / "src" / "ppbook_baseline")
+    (folder / "data").symlink_to(root / "data")
+    sys.path.insert(0, str(folder / "src"))
+    return importlib.import_module("ppbook_baseline")
+
+
+def explorers(pp=ppbook):
+    """(notebook, name, explorer VBox, control key to move) for every explorer of the workbook,
+    built with the package ``pp`` (this ppbook, or :func:`baseline_package`)."""
+    def widgets(name):
+        return importlib.import_module(f"{pp.__name__}.widgets.{name}")
+
+    lessons = importlib.import_module(f"{pp.__name__}.lessons")
+    avoidance, control, experiments, interpolation, maps, overview, planning, replanner, studies = (
+        widgets(n) for n in ("avoidance", "control", "experiments", "interpolation", "maps",
+                             "overview", "planning", "replanner", "studies"))
     gridmap = pp.load_map("default")
     costmap = pp.seed_costmap(gridmap)
     plan00 = pp.plan(costmap, (-5.5, -4.5), (-5.5, 6.2))
@@ -78,10 +108,11 @@ def _two_values(widget):
     return value, (up if up != value else max(widget.min, value - step))
 
 
-def measure(box, key):
+def measure(box, key, pp=ppbook):
     """(median callback [ms], median render [ms], PNG kB, CSS size, median CPU [ms]) over REPEAT
     moves back and forth, and the median callback and CPU [ms] of NEW_MOVES moves to new
-    settings."""
+    settings (``pp``: the package that built ``box``)."""
+    _common = importlib.import_module(f"{pp.__name__}.widgets._common")
     renders = []
     original = _common.figure_png
 
@@ -139,23 +170,33 @@ def _new_values(widget, n, seen):
     return out
 
 
-def main() -> int:
-    rows = []
-    for notebook, name, box, key in explorers():
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--baseline", metavar="REF", help="also time the explorers of git REF")
+    args = parser.parse_args(argv)
+    old = baseline_package(args.baseline) if args.baseline else None
+    rows, olds = [], []
+    pairs = zip(explorers(), explorers(old)) if old else ((e, None) for e in explorers())
+    for (notebook, name, box, key), before in pairs:
         total, render, kb, size, cpu, fresh, fresh_cpu = measure(box, key)
         rows.append((notebook, name, key, total, render, total / render, kb, size, cpu, fresh,
                      fresh_cpu))
+        if before is not None:       # the old explorer timed right after the new one
+            olds.append(measure(before[2], before[3], old)[4])
     print(f"explorer latency: slider move -> new PNG (median of {REPEAT}); baseline = bare "
-          f"matplotlib render of the same figure, same process; pixel ratio {_common.PIXEL_RATIO}")
+          f"matplotlib render of the same figure, same process; pixel ratio "
+          f"{importlib.import_module('ppbook.widgets._common').PIXEL_RATIO}")
     print("CPU ms: the callback's CPU time in this process (on a busy, shared machine the wall "
           "time includes waiting for a core; the CPU time is what an idle core needs)")
     print(f"{'nb':<3} {'explorer':<34} {'slider':<17} {'callback ms':>11} {'CPU ms':>7} "
           f"{'render ms':>10} {'ratio':>6} {'new setting ms':>14} {'its CPU':>7} {'PNG kB':>7}  "
-          f"{'CSS size':<16} {'<150 ms':<7}")
-    for notebook, name, key, total, render, ratio, kb, size, cpu, fresh, fresh_cpu in rows:
+          f"{'CSS size':<16} {'<150 ms':<7}"
+          + (f" {args.baseline + ' CPU ms':>12} {'new/old':>7}" if old else ""))
+    for k, (notebook, name, key, total, render, ratio, kb, size, cpu, fresh, fresh_cpu) in enumerate(rows):
         ok = "yes" if total < TARGET_MS else "NO"
         print(f"{notebook:<3} {name:<34} {key:<17} {total:>11.0f} {cpu:>7.0f} {render:>10.0f} "
-              f"{ratio:>6.2f} {fresh:>14.0f} {fresh_cpu:>7.0f} {kb:>7.0f}  {size:<16} {ok:<7}")
+              f"{ratio:>6.2f} {fresh:>14.0f} {fresh_cpu:>7.0f} {kb:>7.0f}  {size:<16} {ok:<7}"
+              + (f" {olds[k]:>12.0f} {cpu / olds[k]:>7.2f}" if old else ""))
     slow = [r for r in rows if r[3] >= TARGET_MS]
     print(f"{len(rows) - len(slow)} of {len(rows)} explorers answer under {TARGET_MS:.0f} ms")
     return 0

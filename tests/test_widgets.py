@@ -294,3 +294,36 @@ def test_the_trace_explorer_s_kept_figure_shows_what_a_new_figure_shows():
     assert moved.shape == fresh.shape and np.mean(np.any(moved != fresh, axis=-1)) < 1e-3
     step.value = step.max                        # the search's end: the path on a new figure
     assert box.last_error is None and not plt.get_fignums()
+
+
+def test_the_text_caching_canvas_draws_what_agg_draws():
+    """Explorers render on a canvas that keeps text layouts and glyph bitmaps: every pixel is
+    Agg's, for text at whole and fractional pixel positions, rotated, not antialiased, in
+    mathtext, drawn again after the glyphs were cached at other positions and dpi."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    from ppbook.widgets._agg import TextCachingCanvas
+
+    def figure(shift, dpi):
+        fig = Figure(figsize=(4.0, 3.0), dpi=dpi)
+        ax = fig.add_subplot()
+        ax.plot([0, 1], [0, 1], label="a line, 0.25 m/s")
+        ax.set(xlim=(shift, 1 + shift), xlabel="x [m]", ylabel="y [m]", title=f"shift {shift:.3f}")
+        ax.text(0.1 + shift, 0.5, "Text at 1/7 px steps: ÄÖ ω κ", fontsize=9 + shift)
+        ax.text(0.3, 0.2 + shift, "rotated 30°", rotation=30)
+        ax.text(0.5, 0.8, "not antialiased", antialiased=False)
+        ax.text(0.2, 0.3, r"$\kappa = 2y/L^2$")
+        ax.legend()
+        return fig
+
+    cached_once = TextCachingCanvas(figure(0.0, 100))
+    cached_once.draw()                                   # the caches filled at other positions
+    for shift in (0.0, 1 / 7, 0.31):
+        for dpi in (100, 137):
+            agg = FigureCanvasAgg(figure(shift, dpi))
+            ours = TextCachingCanvas(figure(shift, dpi))
+            agg.draw()
+            ours.draw()
+            ours.draw()                                  # and drawn from the caches
+            assert np.array_equal(np.asarray(agg.buffer_rgba()), np.asarray(ours.buffer_rgba()))

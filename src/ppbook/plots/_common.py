@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from matplotlib.layout_engine import ConstrainedLayoutEngine
+
 
 def axes_for(ax=None, *, figsize=(6.0, 6.0), equal=True, layout=None):
     """Return ``ax``, or a new figure's axes of ``figsize`` [in] when ``ax`` is None.
@@ -19,15 +21,72 @@ def axes_for(ax=None, *, figsize=(6.0, 6.0), equal=True, layout=None):
     return ax
 
 
+def _overhang(fig):
+    """How far [figure fraction] the axes' labels, ticks and legends reach past the figure's
+    (left, bottom, right, top) edges, after a draw; zeros when all is inside."""
+    renderer = fig._get_renderer()
+    over = [0.0, 0.0, 0.0, 0.0]
+    for ax in fig.axes:
+        box = ax.get_tightbbox(renderer)
+        if box is None:
+            continue
+        box = box.transformed(fig.transFigure.inverted())
+        for k, reach in enumerate((-box.x0, -box.y0, box.x1 - 1.0, box.y1 - 1.0)):
+            over[k] = max(over[k], reach)
+    return over
+
+
+def settled_layout(fig):
+    """Give ``fig`` a :class:`SettledConstrainedLayout` (keeping a constrained layout's pads),
+    unless it has another kind of layout engine. Returns the figure."""
+    engine = fig.get_layout_engine()
+    if engine is None or (type(engine) is ConstrainedLayoutEngine):
+        params = engine.get() if engine is not None else {}
+        fig.set_layout_engine(SettledConstrainedLayout(**params))
+    return fig
+
+
+class SettledConstrainedLayout(ConstrainedLayoutEngine):
+    """Constrained layout that leaves no axis label, tick label or legend outside the figure.
+
+    An equal-aspect axes with a legend beside it gets fewer y ticks when it is narrower, so
+    matplotlib's two layout passes can end on margins measured for the narrower tick labels,
+    clipping the y label at the figure's left edge. This engine lays the figure out again with
+    the overhang and its pad added to the margin on that side (at most three times, while it
+    helps).
+    """
+
+    def execute(self, fig):
+        """Lay ``fig`` out (see the class docstring)."""
+        out = super().execute(fig)
+        over = _overhang(fig)
+        for _ in range(3):
+            if max(over) <= 0.0:
+                break
+            rect = self._params["rect"]
+            width, height = fig.get_size_inches()        # the engine's own pad on that side too
+            pads = [self._params["w_pad"] / width, self._params["h_pad"] / height] * 2
+            left, bottom, right, top = (v + pad if v > 0.0 else 0.0 for v, pad in zip(over, pads))
+            self._params["rect"] = (rect[0] + left, rect[1] + bottom, rect[2] - left - right,
+                                    rect[3] - bottom - top)
+            out = super().execute(fig)
+            before, over = over, _overhang(fig)
+            if max(over) >= max(before):    # a margin does not help (e.g. a legend too wide)
+                self._params["rect"] = rect
+                return super().execute(fig)
+        return out
+
+
 def legend_outside(ax, *, where="right", **kwargs):
     """A legend beside the axes (``where="right"``) or below them (``"below"``), off the data.
 
-    A figure without a layout engine gets the constrained one, so the legend is inside the saved
-    image (with or without a tight bounding box). Returns the Legend.
+    A figure without a layout engine, or with the constrained one, gets
+    :class:`SettledConstrainedLayout`, so the legend, the tick labels and the axis labels are
+    inside the saved image (with or without a tight bounding box). Returns the Legend.
     """
     fig = ax.figure
-    if fig.get_layout_engine() is None and len(fig.axes) == 1:
-        fig.set_layout_engine("constrained")   # (a colour bar already placed would not survive it)
+    if fig.get_layout_engine() is not None or len(fig.axes) == 1:
+        settled_layout(fig)   # (a colour bar already placed would not survive a new engine)
     options = dict(fontsize="small", framealpha=0.9)
     if where == "below":
         options.update(loc="upper center", bbox_to_anchor=(0.5, -0.17), ncol=2)

@@ -220,12 +220,13 @@ def _attached(artist, fig):
 
 
 def _render(fig):
-    """Render ``fig`` with Agg; the canvas (RGBA buffer). A kept figure with ``moving``
+    """Render ``fig`` with Agg (text kept between renders, :mod:`._agg`); the canvas (RGBA
+    buffer). A kept figure with ``moving``
     artists draws the rest once (kept as a background, :func:`_background_key`) and then only
     those, in their order."""
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from ._agg import TextCachingCanvas
 
-    canvas = fig.canvas if isinstance(fig.canvas, FigureCanvasAgg) else FigureCanvasAgg(fig)
+    canvas = fig.canvas if isinstance(fig.canvas, TextCachingCanvas) else TextCachingCanvas(fig)
     moving = getattr(fig, "moving", None)
     if not moving:           # a kept figure keeps its canvas: text measured once is reused
         canvas.draw()

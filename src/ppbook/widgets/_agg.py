@@ -1,0 +1,118 @@
+"""An Agg canvas that keeps the text it has laid out and the glyphs it has rasterised.
+
+An explorer redraws the same strings (tick labels, legends, titles) on every slider move; plain
+Agg lays each string out with libraqm and rasterises each glyph with FreeType every time (about
+a third of a redraw). :class:`TextCachingCanvas` draws exactly the same pixels: a string's
+layout is kept per font, size and dpi; a glyph's coverage bitmap per glyph, size, rotation and
+sub-pixel phase (the 1/64 px FreeType works in), moved by whole pixels, which FreeType's
+integer rasteriser renders identically. Only plain text is cached (mathtext and TeX go through
+Agg as before); tests/test_widgets.py compares the two canvases pixel for pixel.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg, RendererAgg, get_hinting_flag
+from matplotlib.ft2font import RenderMode
+
+MAX_ENTRIES = 20_000
+"""Entries each cache holds before it is emptied (a few MB of glyph bitmaps at most)."""
+
+_layouts: dict = {}
+_glyphs: dict = {}
+_heights: dict = {}
+
+
+def _layout(font, size, dpi, s, flags, features, language):
+    """(font, glyph index, x, y [px]) of each glyph of ``s`` in ``font`` at ``size`` [pt] and
+    ``dpi``, laid out once."""
+    key = (id(font), size, dpi, s, flags, features, language)
+    kept = _layouts.get(key)
+    if kept is None:
+        if len(_layouts) >= MAX_ENTRIES:
+            _layouts.clear()
+        items = font._layout(s, flags=flags, features=features, language=language)
+        kept = _layouts[key] = (font, tuple((i.ft_object, i.glyph_index, i.x, i.y) for i in items))
+    return kept[1]          # (the font is kept too, so its id is never reused)
+
+
+def _height_metrics(prop, dpi):
+    """What :meth:`matplotlib.text.Text._get_layout` reads from the OS/2 or hhea table."""
+    from matplotlib.font_manager import fontManager, get_font
+
+    font = get_font(fontManager._find_fonts_by_props(prop))
+    for table_name, gap, ascent, descent in (
+            ("OS/2", "sTypoLineGap", "sTypoAscender", "sTypoDescender"),
+            ("hhea", "lineGap", "ascent", "descent")):
+        table = font.get_sfnt_table(table_name)
+        if table is None:
+            continue
+        scale = 1 / font.get_sfnt_table("head")["unitsPerEm"] * prop.get_size_in_points() * dpi / 72
+        return table[ascent] * scale, -table[descent] * scale, table[gap] * scale
+    return None, None, None
+
+
+class TextCachingRenderer(RendererAgg):
+    """:class:`~matplotlib.backends.backend_agg.RendererAgg` whose plain text reuses layouts
+    and glyph bitmaps (same pixels, see the module docstring)."""
+
+    def _get_font_height_metrics(self, prop):
+        """(ascent, descent, line gap) [px] of ``prop``'s font, as :class:`matplotlib.text.Text`
+        reads them from the font's tables for every layout, read once per font and dpi."""
+        key = (hash(prop), self.dpi)
+        metrics = _heights.get(key)
+        if metrics is None:
+            if len(_heights) >= MAX_ENTRIES:
+                _heights.clear()
+            metrics = _heights[key] = _height_metrics(prop, self.dpi)
+        return metrics
+
+    def draw_text(self, gc, x, y, s, prop, angle, ismath=False, mtext=None):
+        """Draw the string ``s`` at (x, y) [px, y downwards] as RendererAgg does."""
+        if ismath:
+            return super().draw_text(gc, x, y, s, prop, angle, ismath, mtext)
+        font = self._prepare_font(prop)
+        size, flags = prop.get_size_in_points(), get_hinting_flag()
+        items = _layout(font, size, self.dpi, s, flags,
+                        mtext.get_fontfeatures() if mtext is not None else None,
+                        mtext.get_language() if mtext is not None else None)
+        cos, sin = math.cos(math.radians(angle)), math.sin(math.radians(angle))
+        matrix = (0x10000 * np.array([[cos, -sin], [sin, cos]])).round().astype(int)
+        antialiased = gc.get_antialiased()
+        height = self.height
+        for ft_object, glyph_index, dx, dy in items:
+            px = round(0x40 * (x + dx * cos - dy * sin))
+            py = round(0x40 * (height - y + dx * sin + dy * cos))
+            key = (id(ft_object), size, self.dpi, glyph_index, angle, px & 63, py & 63, flags,
+                   antialiased)
+            glyph = _glyphs.get(key)
+            if glyph is None:
+                if len(_glyphs) >= MAX_ENTRIES:
+                    _glyphs.clear()
+                ft_object.set_size(size, self.dpi)
+                ft_object._set_transform(matrix, [px & 63, py & 63])
+                bitmap = ft_object._render_glyph(
+                    glyph_index, flags, RenderMode.NORMAL if antialiased else RenderMode.MONO)
+                buffer = np.array(bitmap.buffer)
+                if not antialiased:
+                    buffer *= 0xff
+                glyph = _glyphs[key] = (buffer, bitmap.left, bitmap.top, ft_object)
+            buffer, left, top, _ = glyph
+            self._renderer.draw_text_image(buffer, left + (px >> 6),
+                                           int(height) - (top + (py >> 6)) + buffer.shape[0], 0, gc)
+
+
+class TextCachingCanvas(FigureCanvasAgg):
+    """:class:`~matplotlib.backends.backend_agg.FigureCanvasAgg` drawing with
+    :class:`TextCachingRenderer`."""
+
+    def get_renderer(self):
+        """The canvas's renderer, made again when the figure's pixel size or dpi changed."""
+        w, h = self.get_width_height(physical=True)
+        key = w, h, self.figure.dpi
+        if self._lastKey != key:
+            self.renderer = TextCachingRenderer(w, h, self.figure.dpi)
+            self._lastKey = key
+        return self.renderer
