@@ -15,14 +15,23 @@ import math
 
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg, RendererAgg, get_hinting_flag
-from matplotlib.ft2font import RenderMode
+from matplotlib.ft2font import FT2Font
+
+GLYPH_BY_GLYPH = all(hasattr(FT2Font, name) for name in ("_layout", "_render_glyph", "_set_transform"))
+"""Whether this matplotlib's Agg draws text glyph by glyph (3.11 on), as the cache does; with
+an older one plain Agg draws the text."""
 
 MAX_ENTRIES = 20_000
 """Entries each cache holds before it is emptied (a few MB of glyph bitmaps at most)."""
 
-_layouts: dict = {}
-_glyphs: dict = {}
-_heights: dict = {}
+_layouts: dict = {}   # (font, size, dpi, string, ...) -> glyphs laid out
+_glyphs: dict = {}    # (font, size, dpi, glyph, angle, sub-pixel phase, ...) -> bitmap
+_heights: dict = {}   # (font properties, dpi) -> ascent, descent, line gap
+_RENDER_MODES = {}    # antialiased -> FreeType render mode
+if GLYPH_BY_GLYPH:
+    from matplotlib.ft2font import RenderMode
+
+    _RENDER_MODES = {True: RenderMode.NORMAL, False: RenderMode.MONO}
 
 
 def _layout(font, size, dpi, s, flags, features, language):
@@ -71,7 +80,7 @@ class TextCachingRenderer(RendererAgg):
 
     def draw_text(self, gc, x, y, s, prop, angle, ismath=False, mtext=None):
         """Draw the string ``s`` at (x, y) [px, y downwards] as RendererAgg does."""
-        if ismath:
+        if ismath or not GLYPH_BY_GLYPH:
             return super().draw_text(gc, x, y, s, prop, angle, ismath, mtext)
         font = self._prepare_font(prop)
         size, flags = prop.get_size_in_points(), get_hinting_flag()
@@ -94,7 +103,7 @@ class TextCachingRenderer(RendererAgg):
                 ft_object.set_size(size, self.dpi)
                 ft_object._set_transform(matrix, [px & 63, py & 63])
                 bitmap = ft_object._render_glyph(
-                    glyph_index, flags, RenderMode.NORMAL if antialiased else RenderMode.MONO)
+                    glyph_index, flags, _RENDER_MODES[antialiased])
                 buffer = np.array(bitmap.buffer)
                 if not antialiased:
                     buffer *= 0xff
