@@ -327,3 +327,25 @@ def test_the_text_caching_canvas_draws_what_agg_draws():
             ours.draw()
             ours.draw()                                  # and drawn from the caches
             assert np.array_equal(np.asarray(agg.buffer_rgba()), np.asarray(ours.buffer_rgba()))
+
+
+def test_figure_png_holds_exactly_the_pixels_rendered():
+    """The explorers' own PNG writer (rows unfiltered): decoded by Pillow, it is the rendered
+    figure's pixels, cropped to the ink plus the margin."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    from ppbook.widgets._common import figure_png
+
+    fig = Figure(figsize=(3.0, 2.0), dpi=100)
+    ax = fig.add_subplot()
+    ax.imshow(np.random.default_rng(0).integers(0, 255, (20, 30, 3), dtype=np.uint8))
+    ax.set_title("noise")
+    png, width, height = figure_png(fig, margin=0)
+    rendered = FigureCanvasAgg(fig)
+    rendered.draw()
+    rgb = np.asarray(rendered.buffer_rgba())[..., :3]
+    ink = np.argwhere(np.any(rgb != 255, axis=-1))
+    (top, left), (bottom, right) = ink.min(axis=0), ink.max(axis=0) + 1
+    assert (width, height) == (right - left, bottom - top)
+    assert np.array_equal(_pixels(png), rgb[top:bottom, left:right])

@@ -65,7 +65,8 @@ def figure_png(fig, *, max_width=MAX_WIDTH, max_height=MAX_HEIGHT, pixel_ratio=P
     browser never enlarges it (crisp). Blank bands (rows or columns of the figure's background
     colour, e.g. around an equal-aspect map in a square figure) are cut off the rendered pixels,
     leaving ``margin`` CSS px: no blank bands, and no second render as a tight bounding box
-    would need. PNG with fast zlib level 1, since it only travels to the browser.
+    would need. PNG with fast zlib level 1 (:func:`_rgb_png`), since it only travels to the
+    browser.
     """
     import numpy as np
     from matplotlib.colors import to_rgba
@@ -86,13 +87,37 @@ def figure_png(fig, *, max_width=MAX_WIDTH, max_height=MAX_HEIGHT, pixel_ratio=P
         pad = int(margin * pixel_ratio)
         box = (max(cols[0] - pad, 0), max(rows[0] - pad, 0),
                min(cols[-1] + 1 + pad, width), min(rows[-1] + 1 + pad, height))
-    image = Image.frombuffer("RGBA", (width, height), rgba, "raw", "RGBA", 0, 1).crop(box)
     if background[3] < 255:  # a transparent figure: show it on white, as the notebook does
-        image = Image.alpha_composite(Image.new("RGBA", image.size, "white"), image)
-    buffer = io.BytesIO()
-    image.convert("RGB").save(buffer, format="PNG", compress_level=1)
-    return (buffer.getvalue(), int(round((box[2] - box[0]) / pixel_ratio)),
+        image = Image.frombuffer("RGBA", (width, height), rgba, "raw", "RGBA", 0, 1).crop(box)
+        rgb = np.asarray(Image.alpha_composite(Image.new("RGBA", image.size, "white"),
+                                               image).convert("RGB"))
+    else:
+        rgb = rgba[box[1]:box[3], box[0]:box[2], :3]
+    return (_rgb_png(rgb), int(round((box[2] - box[0]) / pixel_ratio)),
             int(round((box[3] - box[1]) / pixel_ratio)))
+
+
+def _rgb_png(rgb, level=1):
+    """PNG bytes of an (H, W, 3) uint8 image: rows unfiltered, zlib at ``level`` (1: fast).
+
+    For figures (flat colours, thin lines) this is about the size of Pillow's PNG and about 3x
+    faster to write (Pillow tries five row filters a row).
+    """
+    import struct
+    import zlib
+
+    import numpy as np
+
+    height, width, _ = rgb.shape
+    rows = np.zeros((height, 1 + 3 * width), np.uint8)          # filter byte 0: none
+    rows[:, 1:] = rgb.reshape(height, 3 * width)
+
+    def chunk(kind, data):
+        return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data))
+
+    return (b"\x89PNG\r\n\x1a\n"
+            + chunk(b"IHDR", struct.pack(">IIBBBBB", width, height, 8, 2, 0, 0, 0))
+            + chunk(b"IDAT", zlib.compress(rows.tobytes(), level)) + chunk(b"IEND", b""))
 
 
 class _LayoutCache:
