@@ -55,9 +55,12 @@ def draw_obstacles(ax, obstacles, *, t=None, label="obstacle (not in the map)"):
     return patches
 
 
-def _events(run, kind):
+def _event_points(run):
+    """The kinds (k,) and (x, y) points (k, 2) [m] of ``run.events``, as numpy arrays."""
     ev = run.events
-    return ev[ev["event"] == kind] if ev is not None and len(ev) else ev.iloc[0:0]
+    if ev is None or not len(ev):
+        return np.array([], dtype=object), np.empty((0, 2))
+    return ev["event"].to_numpy(dtype=object), ev[["x", "y"]].to_numpy(dtype=float)
 
 
 def zoom_to(ax, points, margin=0.8):
@@ -109,21 +112,21 @@ def plot_avoidance(run, ax=None, *, show_map=True, legend=True, zoom=True, title
     for k, seg in enumerate(run.appended):
         ax.plot(seg[:, 0], seg[:, 1], "--", color=REPLANNED_COLOR, lw=1.8, zorder=5,
                 label="replanned path" if k == 0 else None)
-    wp = run.events[run.events["event"].isin(["mode1", "mode2", "mode3"])] if len(run.events) else None
-    if wp is not None and len(wp):
-        ax.plot(wp["x"], wp["y"], "s", color=REPLANNED_COLOR, ms=6, mec="k", mew=0.5,
+    kinds, at = _event_points(run)          # numpy, not pandas: a redraw in an explorer
+    replanning = np.isin(kinds, ["mode1", "mode2", "mode3"])
+    if replanning.any():
+        ax.plot(*at[replanning].T, "s", color=REPLANNED_COLOR, ms=6, mec="k", mew=0.5,
                 label="replanning waypoints", zorder=5)
-    cut = _events(run, "sighted")
-    if len(cut):
-        ax.plot(cut["x"], cut["y"], "X", color=CUT_COLOR, ms=9, mec="k", mew=0.5,
+    if (kinds == "sighted").any():
+        ax.plot(*at[kinds == "sighted"].T, "X", color=CUT_COLOR, ms=9, mec="k", mew=0.5,
                 label="path meets the obstacle", zorder=6)
-    back = _events(run, "mode3")
-    if len(back):
-        ax.plot(back["x"], back["y"], "o", color=RETURN_COLOR, ms=9, mec="k", mew=0.5,
+    if (kinds == "mode3").any():
+        ax.plot(*at[kinds == "mode3"].T, "o", color=RETURN_COLOR, ms=9, mec="k", mew=0.5,
                 label="return point", zorder=6)
     log = run.log
-    ax.plot(log["x"], log["y"], "-", color=ROBOT_COLOR, lw=3.0, label="robot", zorder=4)
-    ax.plot(log["x"].iloc[-1], log["y"].iloc[-1], "o", color="k", ms=4, zorder=7)
+    x, y = log["x"].to_numpy(), log["y"].to_numpy()
+    ax.plot(x, y, "-", color=ROBOT_COLOR, lw=3.0, label="robot", zorder=4)
+    ax.plot(x[-1], y[-1], "o", color="k", ms=4, zorder=7)
     if zoom:
         pts = [path, log[["x", "y"]].to_numpy(), *run.appended]
         pts += [np.atleast_2d(ob.center) for ob in run.obstacles]
