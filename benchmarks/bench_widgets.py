@@ -22,9 +22,11 @@ Run: ``python benchmarks/bench_widgets.py [--baseline main]``.
 from __future__ import annotations
 
 import argparse
+import atexit
 import importlib
 import io
 import os
+import shutil
 import statistics
 import subprocess
 import sys
@@ -40,6 +42,8 @@ import ppbook  # noqa: E402
 REPEAT = 7
 NEW_MOVES = 3
 TARGET_MS = 150.0
+"""Issue 15's target for a slider move, checked on the CPU time (the wall time of a loaded
+machine includes waiting for a core)."""
 
 
 def baseline_package(ref):
@@ -49,6 +53,7 @@ def baseline_package(ref):
     archive = subprocess.run(["git", "-C", str(root), "archive", ref, "src/ppbook"],
                              capture_output=True, check=True).stdout
     folder = Path(tempfile.mkdtemp(prefix="ppbook-baseline-"))
+    atexit.register(shutil.rmtree, folder, ignore_errors=True)
     with tarfile.open(fileobj=io.BytesIO(archive)) as tar:
         tar.extractall(folder, filter="data")
     (folder / "src" / "ppbook").rename(folder / "src" / "ppbook_baseline")
@@ -190,15 +195,16 @@ def main(argv=None) -> int:
           "time includes waiting for a core; the CPU time is what an idle core needs)")
     print(f"{'nb':<3} {'explorer':<34} {'slider':<17} {'callback ms':>11} {'CPU ms':>7} "
           f"{'render ms':>10} {'ratio':>6} {'new setting ms':>14} {'its CPU':>7} {'PNG kB':>7}  "
-          f"{'CSS size':<16} {'<150 ms':<7}"
+          f"{'CSS size':<16} {'CPU<150':<7}"
           + (f" {args.baseline + ' CPU ms':>12} {'new/old':>7}" if old else ""))
     for k, (notebook, name, key, total, render, ratio, kb, size, cpu, fresh, fresh_cpu) in enumerate(rows):
-        ok = "yes" if total < TARGET_MS else "NO"
+        ok = "yes" if cpu < TARGET_MS else "NO"
         print(f"{notebook:<3} {name:<34} {key:<17} {total:>11.0f} {cpu:>7.0f} {render:>10.0f} "
               f"{ratio:>6.2f} {fresh:>14.0f} {fresh_cpu:>7.0f} {kb:>7.0f}  {size:<16} {ok:<7}"
               + (f" {olds[k]:>12.0f} {cpu / olds[k]:>7.2f}" if old else ""))
-    slow = [r for r in rows if r[3] >= TARGET_MS]
-    print(f"{len(rows) - len(slow)} of {len(rows)} explorers answer under {TARGET_MS:.0f} ms")
+    slow = [r for r in rows if r[8] >= TARGET_MS]
+    print(f"{len(rows) - len(slow)} of {len(rows)} explorers answer a move back and forth in under "
+          f"{TARGET_MS:.0f} ms of CPU")
     return 0
 
 
