@@ -1,5 +1,6 @@
-"""Figures with a legend beside an equal-aspect axes (figure 4.12: notebooks 03, 04, 08) keep
-every axis label, tick label and legend inside the figure, in plain cells and in explorers."""
+"""Figures with a legend beside an equal-aspect axes (figure 4.12: notebooks 03, 04, 08) and
+notebook 08's panels keep every axis label, tick label, title and legend inside the figure, in
+plain cells and in explorers."""
 
 from __future__ import annotations
 
@@ -36,6 +37,15 @@ def _plain_figures():
     yield "draw_replanner, a 1.2 m box", lambda: draw_replanner(x=3.0, size=1.2)
     yield "plot_case (notebook 03)", lambda: plot_case(n03.simulate_case(0.5, 1.3))
     yield "explore_experiment (notebook 08)", lambda: explore_experiment()
+    yield "plot_runs (notebook 08's panels)", _two_strategies
+
+
+def _two_strategies():
+    from ppbook.lessons import n08_map_experiments as n08
+    from ppbook.plots.experiments import plot_runs
+
+    scenario = n08.moved("default_obstacle", s=7.0, size=0.5)
+    plot_runs([n08.run(scenario, "modes"), n08.run(scenario, "costmap")], ["modes", "costmap"])
 
 
 @pytest.mark.parametrize("name", [name for name, _ in _plain_figures()])

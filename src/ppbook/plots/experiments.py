@@ -7,6 +7,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ._common import SettledConstrainedLayout
+
 #: widest figure [in] at dpi 100 that fits JupyterLab's output area (968 px) with the inline
 #: backend's tight bounding box
 MAX_WIDTH_IN = 9.4
@@ -69,7 +71,7 @@ def plot_runs(runs, titles, *, ncols=None, width=MAX_WIDTH_IN, same_limits=True,
     panel_h = min(panel_w * aspect, max_panel_height)
     width = min(width, ncols * (panel_h / aspect + frame))  # tall panels: no blank bands
     fig, axes = plt.subplots(nrows, ncols, figsize=(width, (panel_h + 0.75) * nrows + 0.55),
-                             layout="constrained", squeeze=False)
+                             layout=SettledConstrainedLayout(), squeeze=False)
     flat = axes.ravel()
     for ax, r, title, (lo, hi) in zip(flat, runs, titles, boxes):
         plot_avoidance(r, ax=ax, legend=False, zoom=False, title=title)
