@@ -38,6 +38,15 @@ def _plain_figures():
     yield "plot_case (notebook 03)", lambda: plot_case(n03.simulate_case(0.5, 1.3))
     yield "explore_experiment (notebook 08)", lambda: explore_experiment()
     yield "plot_runs (notebook 08's panels)", _two_strategies
+    yield "Run.plot, a title wider than the axes (notebook 06)", _long_title
+
+
+def _long_title():
+    from ppbook.lessons import n06_lookahead_and_tolerance_studies as n06
+
+    n06.cell_run("curvy", law="textbook", target="seed", lookahead=0.5, waypoint_tolerance=0.05
+                 ).plot(legend="outside", title="curvy: textbook law, seed's supply, L = 0.5 m, "
+                                                "tolerance 0.05 m")
 
 
 def _two_strategies():

@@ -22,16 +22,17 @@ def axes_for(ax=None, *, figsize=(6.0, 6.0), equal=True, layout=None):
 
 
 def _overhang(fig):
-    """How far [figure fraction] the axes' labels, ticks and legends reach past the figure's
-    (left, bottom, right, top) edges, after a draw; zeros when all is inside."""
+    """How far [px] the axes' labels, ticks, titles and legends reach past the figure's (left,
+    bottom, right, top) edges, after a draw; zeros when all is inside."""
     renderer = fig._get_renderer()
+    edges = fig.bbox
     over = [0.0, 0.0, 0.0, 0.0]
     for ax in fig.axes:
         box = ax.get_tightbbox(renderer)
         if box is None:
             continue
-        box = box.transformed(fig.transFigure.inverted())
-        for k, reach in enumerate((-box.x0, -box.y0, box.x1 - 1.0, box.y1 - 1.0)):
+        for k, reach in enumerate((edges.x0 - box.x0, edges.y0 - box.y0, box.x1 - edges.x1,
+                                   box.y1 - edges.y1)):
             over[k] = max(over[k], reach)
     return over
 
@@ -47,7 +48,7 @@ def settled_layout(fig):
 
 
 class SettledConstrainedLayout(ConstrainedLayoutEngine):
-    """Constrained layout that leaves no axis label, tick label or legend outside the figure.
+    """Constrained layout that leaves no axis label, tick label, title or legend outside the figure.
 
     An equal-aspect axes with a legend beside it gets fewer y ticks when it is narrower, so
     matplotlib's two layout passes can end on margins measured for the narrower tick labels,
@@ -61,12 +62,13 @@ class SettledConstrainedLayout(ConstrainedLayoutEngine):
         out = super().execute(fig)
         over = _overhang(fig)
         for _ in range(3):
-            if max(over) <= 0.0:
+            if max(over) <= TOLERANCE_PX:
                 break
             rect = self._params["rect"]
-            width, height = fig.get_size_inches()        # the engine's own pad on that side too
-            pads = [self._params["w_pad"] / width, self._params["h_pad"] / height] * 2
-            left, bottom, right, top = (v + pad if v > 0.0 else 0.0 for v, pad in zip(over, pads))
+            size = list(fig.bbox.size) * 2                  # [px] of (left, bottom, right, top)
+            pads = [self._params["w_pad"] * fig.dpi, self._params["h_pad"] * fig.dpi] * 2
+            left, bottom, right, top = ((v + pad) / n if v > TOLERANCE_PX else 0.0
+                                        for v, pad, n in zip(over, pads, size))
             self._params["rect"] = (rect[0] + left, rect[1] + bottom, rect[2] - left - right,
                                     rect[3] - bottom - top)
             out = super().execute(fig)
@@ -75,6 +77,10 @@ class SettledConstrainedLayout(ConstrainedLayoutEngine):
                 self._params["rect"] = rect
                 return super().execute(fig)
         return out
+
+
+TOLERANCE_PX = 1.0
+"""Overhang [px] :class:`SettledConstrainedLayout` leaves alone (a text box's empty fringe)."""
 
 
 def legend_outside(ax, *, where="right", **kwargs):
