@@ -64,17 +64,18 @@ class SettledConstrainedLayout(ConstrainedLayoutEngine):
         for _ in range(3):
             if max(over) <= TOLERANCE_PX:
                 break
-            rect = self._params["rect"]
+            params = self.get()
+            rect = params["rect"]
             size = list(fig.bbox.size) * 2                  # [px] of (left, bottom, right, top)
-            pads = [self._params["w_pad"] * fig.dpi, self._params["h_pad"] * fig.dpi] * 2
+            pads = [params["w_pad"] * fig.dpi, params["h_pad"] * fig.dpi] * 2
             left, bottom, right, top = ((v + pad) / n if v > TOLERANCE_PX else 0.0
                                         for v, pad, n in zip(over, pads, size))
-            self._params["rect"] = (rect[0] + left, rect[1] + bottom, rect[2] - left - right,
-                                    rect[3] - bottom - top)
+            self.set(rect=(rect[0] + left, rect[1] + bottom, rect[2] - left - right,
+                           rect[3] - bottom - top))
             out = super().execute(fig)
             before, over = over, _overhang(fig)
             if max(over) >= max(before):    # a margin does not help (e.g. a legend too wide)
-                self._params["rect"] = rect
+                self.set(rect=rect)
                 return super().execute(fig)
         return out
 
