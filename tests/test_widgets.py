@@ -327,6 +327,13 @@ def test_the_text_caching_canvas_draws_what_agg_draws():
             ours.draw()
             ours.draw()                                  # and drawn from the caches
             assert np.array_equal(np.asarray(agg.buffer_rgba()), np.asarray(ours.buffer_rgba()))
+    import matplotlib
+
+    from ppbook.widgets import _agg
+
+    if matplotlib.__version__.startswith("3.11."):   # the internals the cache was written for
+        assert _agg.GLYPH_BY_GLYPH and _agg._glyphs and _agg._layouts, \
+            "the text cache fell back to plain Agg or was never used"
 
 
 def test_figure_png_holds_exactly_the_pixels_rendered():

@@ -80,8 +80,18 @@ class TextCachingRenderer(RendererAgg):
 
     def draw_text(self, gc, x, y, s, prop, angle, ismath=False, mtext=None):
         """Draw the string ``s`` at (x, y) [px, y downwards] as RendererAgg does."""
+        global GLYPH_BY_GLYPH
         if ismath or not GLYPH_BY_GLYPH:
             return super().draw_text(gc, x, y, s, prop, angle, ismath, mtext)
+        try:
+            return self._draw_cached_text(gc, x, y, s, prop, angle, mtext)
+        except (AttributeError, TypeError, ValueError):
+            # matplotlib's private text internals changed: plain Agg from now on
+            GLYPH_BY_GLYPH = False
+            return super().draw_text(gc, x, y, s, prop, angle, ismath, mtext)
+
+    def _draw_cached_text(self, gc, x, y, s, prop, angle, mtext):
+        """:meth:`draw_text` of plain text through the layout and glyph caches."""
         font = self._prepare_font(prop)
         size, flags = prop.get_size_in_points(), get_hinting_flag()
         items = _layout(font, size, self.dpi, s, flags,
