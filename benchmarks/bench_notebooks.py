@@ -12,12 +12,21 @@ compute <= 60 s on a warm cache, issue 17 §2).
 
 ``--notebook 06`` also executes that notebook twice with nbclient on one cache (PPBOOK_FAST=1)
 and prints both wall times (the target: a second Run All of 06 <= 10 s).
+
+``--cells [NN ...]`` executes each notebook (default all nine) with nbclient twice on one cache
+(the first run fills it) and times the second, warm run cell by cell in the kernel: wall and
+CPU time (the kernel process, its threads and its worker processes), the kernel's start, and
+in a fresh process ``import ppbook`` and the numba kernels' load from their cache
+(``ppbook.warmup``). Printed: each notebook's warm total and its slowest cells (``--top``),
+then the slowest cells of all. PPBOOK_FAST=1 as the tests use it; ``--full`` runs the full mode
+(the target of issue 17 §2: all nine notebooks <= 60 s of compute on a warm cache).
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import warnings
 import os
 import subprocess
 import sys
@@ -48,18 +57,163 @@ def findings_seconds(module: str, cache: str) -> tuple[float, dict]:
     return doc["seconds"], doc["verdicts"]
 
 
-def notebook_seconds(number: str, cache: str) -> float:
-    """Wall time [s] of executing notebook ``number`` with nbclient on ``cache``."""
+def notebook_seconds(number: str, cache: str, *, full: bool = False) -> tuple[float, float]:
+    """Executing notebook ``number`` with nbclient on ``cache``: wall time [s] of the whole
+    execution (the kernel's start included) and the sum of its cells' CPU times [s]."""
+    run = timed_cells(number, cache, full=full)
+    return run["total"], sum(c[2] for c in run["cells"])
+
+
+#: registered in the kernel before the notebook's cells: each cell's wall and CPU time [s] (the
+#: kernel, its threads, its live and its finished worker processes)
+_TIMER = """
+def _ppbook_bench_timer(profile_dir):
+    import cProfile, time, psutil
+    me, records, start = psutil.Process(), [], {}
+
+    def cpu():
+        t = me.cpu_times()
+        live = 0.0
+        for child in me.children(recursive=True):
+            try:
+                c = child.cpu_times()
+                live += c.user + c.system
+            except psutil.Error:
+                pass
+        return t.user + t.system + t.children_user + t.children_system + live
+
+    def pre(info):
+        if profile_dir:
+            start["profile"] = cProfile.Profile()
+            start["profile"].enable()
+        start.update(wall=time.perf_counter(), cpu=cpu())
+
+    def post(result):
+        if start:  # not the cell that registers the timer
+            records.append((time.perf_counter() - start["wall"], cpu() - start["cpu"]))
+            if profile_dir:
+                start["profile"].disable()
+                start["profile"].dump_stats(f"{profile_dir}/cell{len(records):03d}.prof")
+
+    ip = get_ipython()
+    ip.events.register("pre_run_cell", pre)
+    ip.events.register("post_run_cell", post)
+    return records
+_ppbook_bench_records = _ppbook_bench_timer(%r)
+"""
+_REPORT = "import json; print(json.dumps(_ppbook_bench_records))"
+
+_IMPORT_CHILD = """
+import importlib, json, time
+t0 = time.perf_counter(); c0 = time.process_time()
+import ppbook
+for name in ("sim", "planning", "replanner", "analysis", "lessons", "plots.maps",
+             "plots.replanner", "widgets.control"):
+    importlib.import_module("ppbook." + name)
+import matplotlib.pyplot
+t1 = time.perf_counter(); c1 = time.process_time()
+ppbook.warmup()
+t2 = time.perf_counter(); c2 = time.process_time()
+print(json.dumps({"import": [t1 - t0, c1 - c0], "kernels": [t2 - t1, c2 - c1]}))
+"""
+
+
+def _notebook_path(number: str) -> Path:
+    (path,) = (REPO / "notebooks").glob(f"{number}_*.ipynb")
+    return path
+
+
+def timed_cells(number: str, cache: str, *, full: bool = False, profile: str | None = None) -> dict:
+    """Execute notebook ``number`` with nbclient on ``cache``, as tests/test_notebooks.py does
+    (the inline backend, widget state stored); returns the kernel's start [s] and, per code
+    cell, ``(index, wall [s], cpu [s], first source line)``. With ``profile`` (a folder), each
+    cell's cProfile statistics go to ``profile/cellKKK.prof`` (K counts the code cells from 1)."""
     import nbformat
     from nbclient import NotebookClient
 
-    (path,) = (REPO / "notebooks").glob(f"{number}_*.ipynb")
-    os.environ.update(PPBOOK_CACHE=cache, PPBOOK_FAST="1")
+    path = _notebook_path(number)
+    env = {"PPBOOK_CACHE": cache, "MPLBACKEND": "module://matplotlib_inline.backend_inline"}
+    saved = {k: os.environ.get(k) for k in (*env, "PPBOOK_FAST")}
+    os.environ.update(env)
+    if full:
+        os.environ.pop("PPBOOK_FAST", None)
+    else:
+        os.environ["PPBOOK_FAST"] = "1"
     nb = nbformat.read(path, as_version=4)
-    t0 = time.perf_counter()
-    NotebookClient(nb, timeout=1200, kernel_name="python3",
-                   resources={"metadata": {"path": str(path.parent)}}).execute()
-    return time.perf_counter() - t0
+    warnings.filterwarnings("ignore", message="Cell is missing an id field")
+    code = [(i, c.source) for i, c in enumerate(nb.cells) if c.cell_type == "code"]
+    nb.cells = ([nbformat.v4.new_code_cell(_TIMER % profile)] + nb.cells
+                + [nbformat.v4.new_code_cell(_REPORT)])
+    times = {}
+    client = NotebookClient(nb, timeout=1200, kernel_name="python3", store_widget_state=True,
+                            resources={"metadata": {"path": str(path.parent)}},
+                            on_notebook_start=lambda **_: times.setdefault(
+                                "ready", time.perf_counter()))
+    try:
+        t0 = time.perf_counter()
+        client.execute()
+        total = time.perf_counter() - t0
+    finally:
+        for k, v in saved.items():
+            if v is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = v
+    report = "".join(o.get("text", "") for o in nb.cells[-1].outputs if o.get("name") == "stdout")
+    records = json.loads(report)
+    assert len(records) == len(code), (len(records), len(code))
+    cells = [(i, wall, cpu, (src.strip().splitlines() or [""])[0][:60])
+             for (i, src), (wall, cpu) in zip(code, records)]
+    return {"kernel_start": times["ready"] - t0, "total": total, "cells": cells}
+
+
+def import_seconds() -> dict:
+    """Wall and CPU [s] of ``import ppbook`` with the modules a notebook uses (the package is
+    lazy: numpy, pandas, matplotlib, numba come with them) and of loading every numba kernel from its cache
+    (``ppbook.warmup``, run once first so the cache is warm), each in a fresh process."""
+    run = lambda: json.loads(subprocess.run(  # noqa: E731
+        [sys.executable, "-c", _IMPORT_CHILD], check=True, capture_output=True,
+        text=True, env={**os.environ, "MPLBACKEND": "Agg"}).stdout.strip().splitlines()[-1])
+    run()
+    return run()
+
+
+def cells_report(numbers, *, full=False, top=5, profile=None):
+    """Print each notebook's warm execution cell by cell (see the module's docstring)."""
+    mode = "full mode" if full else "PPBOOK_FAST=1"
+    fixed = import_seconds()
+    print(f"fresh process: import ppbook and its modules {fixed['import'][0]:.2f} s wall / "
+          f"{fixed['import'][1]:.2f} s CPU; numba kernels from their cache (ppbook.warmup) "
+          f"{fixed['kernels'][0]:.2f} s / {fixed['kernels'][1]:.2f} s CPU")
+    print(f"warm cache, {mode}: per notebook, the second nbclient execution")
+    every, sums = [], {"wall": 0.0, "cpu": 0.0, "start": 0.0}
+    for number in numbers:
+        with tempfile.TemporaryDirectory(prefix="bench-notebooks-") as cache:
+            cold = timed_cells(number, cache, full=full)
+            folder = None
+            if profile:
+                folder = Path(profile) / number
+                folder.mkdir(parents=True, exist_ok=True)
+            warm = timed_cells(number, cache, full=full, profile=folder and str(folder))
+        wall = sum(c[1] for c in warm["cells"])
+        cpu = sum(c[2] for c in warm["cells"])
+        sums["wall"] += wall
+        sums["cpu"] += cpu
+        sums["start"] += warm["kernel_start"]
+        print(f"{number}: cells {wall:6.1f} s wall / {cpu:6.1f} s CPU (first run "
+              f"{sum(c[1] for c in cold['cells']):.1f} s wall); kernel start "
+              f"{warm['kernel_start']:.1f} s; nbclient in all {warm['total']:.1f} s", flush=True)
+        for index, w, c, line in sorted(warm["cells"], key=lambda r: -r[2])[:top]:
+            print(f"    cell {index:3d}: {w:6.2f} s wall {c:6.2f} s CPU  {line}")
+        every += [(number, *cell) for cell in warm["cells"]]
+    print(f"all: cells {sums['wall']:.1f} s wall / {sums['cpu']:.1f} s CPU, kernel starts "
+          f"{sums['start']:.1f} s")
+    if len(numbers) == len(MODULES):
+        print(f"all nine notebooks ({mode}) <= 60 s of compute on a warm cache: "
+              f"{sums['cpu'] <= 60}")
+    print(f"the {top * 2} slowest cells (CPU):")
+    for number, index, w, c, line in sorted(every, key=lambda r: -r[3])[:top * 2]:
+        print(f"  {number} cell {index:3d}: {w:6.2f} s wall {c:6.2f} s CPU  {line}")
 
 
 def main(argv=None):
@@ -70,7 +224,20 @@ def main(argv=None):
     args.add_argument("--cache", default=None,
                       help="use this cache folder instead of a new one (kept; the first column is "
                            "then the first call on it, not a cold one)")
+    args.add_argument("--cells", nargs="*", default=None,
+                      help="time each notebook's warm execution cell by cell, e.g. 01 06 "
+                           "(no number: all nine); skips the findings() table")
+    args.add_argument("--full", action="store_true",
+                      help="--cells and --notebook in full mode (no PPBOOK_FAST)")
+    args.add_argument("--profile", default=None,
+                      help="--cells: write each warm cell's cProfile statistics to "
+                           "PROFILE/NN/cellKKK.prof")
+    args.add_argument("--top", type=int, default=5, help="--cells: slowest cells shown per notebook")
     opts = args.parse_args(argv)
+    if opts.cells is not None:
+        numbers = opts.cells or [m[1:3] for m in MODULES]
+        cells_report(numbers, full=opts.full, top=opts.top, profile=opts.profile)
+        return
     modules = [m for m in MODULES if not opts.modules or any(m.startswith(p) for p in opts.modules)]
     total = {"cold": 0.0, "warm": 0.0}
     print(f"{'module':40s} {'cold [s]':>9s} {'warm [s]':>9s} {'cold/warm':>10s}  same verdicts")
@@ -87,11 +254,13 @@ def main(argv=None):
     if len(modules) == len(MODULES):
         print(f"all nine notebooks' compute on a warm cache <= 60 s: {total['warm'] <= 60}")
     if opts.notebook:
+        mode = "full mode" if opts.full else "PPBOOK_FAST=1"
         with tempfile.TemporaryDirectory(prefix="bench-notebooks-") as cache:
-            first = notebook_seconds(opts.notebook, cache)
-            second = notebook_seconds(opts.notebook, cache)
-        print(f"notebook {opts.notebook}: first Run All {first:.1f} s, second {second:.1f} s "
-              f"({first / second:.1f}x); second <= 10 s: {second <= 10}")
+            first, first_cpu = notebook_seconds(opts.notebook, cache, full=opts.full)
+            second, second_cpu = notebook_seconds(opts.notebook, cache, full=opts.full)
+        print(f"notebook {opts.notebook} ({mode}): first Run All {first:.1f} s "
+              f"({first_cpu:.1f} s CPU in its cells), second {second:.1f} s ({second_cpu:.1f} s "
+              f"CPU; {first / second:.1f}x); second <= 10 s: {second <= 10}")
 
 
 if __name__ == "__main__":

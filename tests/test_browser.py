@@ -171,7 +171,10 @@ _ANIMATIONS = """() => [...document.querySelectorAll('.ppbook-animation img, img
   .map(img => { const r = img.getBoundingClientRect();
                 return {width: r.width, height: r.height, natural: img.naturalWidth}; })"""
 
-_WATCH = """(i) => {
+#: on explorer ``i``'s slider handle: focus it, watch the explorer's images for a new ``src``
+#: (``window.__ppbookChanged`` = its time); returns the handle's top [px] and the time [ms]
+_WATCH = """(handle, i) => {
+  handle.focus();
   const o = document.querySelector(`[data-ppbook-explorer="${i}"]`);
   window.__ppbookChanged = null;
   const imgs = [...o.querySelectorAll('img.widget-image')];
@@ -182,7 +185,17 @@ _WATCH = """(i) => {
       window.__ppbookChanged = performance.now(); watch.disconnect(); }
   });
   watch.observe(o, {attributes: true, subtree: true, childList: true, attributeFilter: ['src']});
-  return performance.now();
+  return {top: handle.getBoundingClientRect().top, t0: performance.now()};
+}"""
+
+#: once explorer ``i``'s new images are decoded and laid out (two animation frames later):
+#: the time the image changed [ms] and the handle's top [px]
+_SETTLED = """async (handle, i) => {
+  const o = document.querySelector(`[data-ppbook-explorer="${i}"]`);
+  await Promise.all([...o.querySelectorAll('img.widget-image')]
+                    .map(img => img.decode().catch(() => null)));
+  await new Promise(r => requestAnimationFrame(() => requestAnimationFrame(r)));
+  return {changed: window.__ppbookChanged, top: handle.getBoundingClientRect().top};
 }"""
 
 
@@ -203,16 +216,27 @@ def _shut_down_kernels(lab):
 
 _SCROLL_TO_TOP = """(e) => {
   const outer = e.closest('.jp-WindowedPanel-outer') || e.closest('.jp-Notebook');
-  outer.scrollTop += e.getBoundingClientRect().top - outer.getBoundingClientRect().top - 8;
+  const off = e.getBoundingClientRect().top - outer.getBoundingClientRect().top - 8;
+  outer.scrollTop += off;
+  return Math.abs(off);
 }"""
+
+#: resolves after two animation frames: the layout of what changed before the call is done
+_TWO_FRAMES = "() => new Promise(r => requestAnimationFrame(() => requestAnimationFrame(r)))"
+
+#: most scroll steps of :func:`_scroll_to_top` (it stops once the target stays at the top)
+SCROLL_STEPS = 8
 
 
 def _scroll_to_top(page, locator):
-    """Scroll the notebook so ``locator`` is at the top; twice, since cells scrolled past get
-    their real heights (content-visibility estimates them) and move the target."""
-    for _ in range(3):
-        locator.evaluate(_SCROLL_TO_TOP)
-        page.wait_for_timeout(250)
+    """Scroll the notebook so ``locator`` is at the top, again until it stays there: cells
+    scrolled past get their real heights (content-visibility estimates them) and move the
+    target. After each step the page is given two animation frames and 100 ms to lay out."""
+    for _ in range(SCROLL_STEPS):
+        if locator.evaluate(_SCROLL_TO_TOP) < 1.0:
+            return
+        page.evaluate(_TWO_FRAMES)
+        page.wait_for_timeout(100)
 
 
 def _run_all(page, url):
@@ -222,26 +246,23 @@ def _run_all(page, url):
     page.wait_for_selector(".jp-Notebook-ExecutionIndicator[data-status='idle']")
     page.click(".lm-MenuBar-itemLabel:text-is('Run')")
     page.click("li.lm-Menu-item:has-text('Run All Cells')")
-    page.wait_for_function(_ALL_RAN, timeout=600_000, polling=500)
+    page.wait_for_function(_ALL_RAN, timeout=600_000, polling=100)
     page.wait_for_selector(".jp-Notebook-ExecutionIndicator[data-status='idle']", timeout=120_000)
 
 
 def _move_slider(page, index, key="ArrowRight"):
-    """Press ``key`` on the explorer's first slider; return seconds until its image changed."""
+    """Press ``key`` on the explorer's first slider (scrolled into view by the caller, as a
+    student has it: controls and figure in view); return seconds until its image changed."""
     out = page.locator(f"[data-ppbook-explorer='{index}']")
     handle = out.locator(".widget-slider .noUi-handle, .widget-slider .slider-handle").first
-    handle.focus()
-    _scroll_to_top(page, out)  # the explorer's controls and figure in view, as a student has it
-    top = handle.evaluate("e => e.getBoundingClientRect().top")
-    t0 = page.evaluate(_WATCH, index)
+    before = handle.evaluate(_WATCH, index)
     page.keyboard.press(key)
     page.wait_for_function("() => window.__ppbookChanged !== null",
                            timeout=int(1000 * SLIDER_LATENCY_LIMIT_S) + 1000, polling="raf")
-    latency = (page.evaluate("() => window.__ppbookChanged") - t0) / 1000.0
-    page.wait_for_timeout(200)
-    moved = handle.evaluate("e => e.getBoundingClientRect().top") - top
+    after = handle.evaluate(_SETTLED, index)  # the new figure decoded and laid out
+    moved = after["top"] - before["top"]
     assert abs(moved) < 1.0, f"the page jumped {moved:.0f} px when the figure was redrawn"
-    return latency
+    return (after["changed"] - before["t0"]) / 1000.0
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])
@@ -282,8 +303,9 @@ def test_notebook_in_jupyterlab(path, lab, browser, shots):
 
         latencies = []
         for explorer in explorers:
+            # once: the presses that follow must not move the page (asserted at each)
+            _scroll_to_top(page, page.locator(f"[data-ppbook-explorer='{explorer['index']}']"))
             latencies.append([_move_slider(page, explorer["index"], key) for key in PRESSES])
-            page.wait_for_timeout(300)
             page.locator(f"[data-ppbook-explorer='{explorer['index']}']").screenshot(
                 path=str(shots / f"{path.stem}_explorer{explorer['index']}.png"))
             if explorer["index"] == 0:

@@ -8,6 +8,7 @@ declared before any of them runs; :func:`findings` decides them.
 
 from __future__ import annotations
 
+import weakref
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -179,12 +180,18 @@ def mission(gridmap=None):
     return plan(seed_costmap(gridmap), *MISSION)
 
 
+#: run -> {spacing: its body clearance per tick}: a run is immutable, and the notebook asks
+#: twice for the same run (its metrics table, then its findings)
+_BODY_CLEARANCE = weakref.WeakKeyDictionary()
+
+
 def body_clearance(run, *, spacing=OUTLINE_SPACING) -> np.ndarray:
     """Distance [m] of the robot's footprint (its rectangle's outline) to the nearest wall cell,
     at every tick of ``run``.
 
     The rectangle is convex and the walls lie outside it, so its distance to a wall is the
-    smallest distance of its outline; the outline is sampled every ``spacing`` metres.
+    smallest distance of its outline; the outline is sampled every ``spacing`` metres. Computed
+    once per run and spacing (a run does not change).
 
     Parameters
     ----------
@@ -193,6 +200,13 @@ def body_clearance(run, *, spacing=OUTLINE_SPACING) -> np.ndarray:
     spacing : float
         Largest gap between outline samples [m].
     """
+    memo = _BODY_CLEARANCE.setdefault(run, {})
+    if spacing not in memo:
+        memo[spacing] = _body_clearance(run, spacing)
+    return memo[spacing].copy()
+
+
+def _body_clearance(run, spacing):
     from ..world import static_map
 
     robot = run.params.robot

@@ -113,8 +113,10 @@ _BY_KEY = {c.key: c for c in CLAIMS}
 # ------------------------------------------------------------------------------ studies
 
 
+@cached_study
 def footprint_study(gridmap, queries=(QUERY, SEED_QUERY)):
-    """The seed's footprint against the Burger's own, distance-only Lazy Theta*, seed inflation.
+    """The seed's footprint against the Burger's own, distance-only Lazy Theta*, seed inflation
+    (a study: computed once, then read back).
 
     Parameters
     ----------
