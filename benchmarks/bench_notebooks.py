@@ -10,8 +10,9 @@ tests pays). Fresh processes, so no in-process memo counts; imports are not time
 warm and cold / warm per module, and the totals against the target (all nine notebooks'
 compute <= 60 s on a warm cache, issue 17 §2).
 
-``--notebook 06`` also executes that notebook twice with nbclient on one cache (PPBOOK_FAST=1)
-and prints both wall times (the target: a second Run All of 06 <= 10 s).
+``--notebook 06`` also executes that notebook twice with nbclient on one cache (PPBOOK_FAST=1;
+``--full``: the full mode, a student's Run All) and prints both wall times and their cells' CPU
+(the target: a second Run All of 06 <= 10 s).
 
 ``--cells [NN ...]`` executes each notebook (default all nine) with nbclient twice on one cache
 (the first run fills it) and times the second, warm run cell by cell in the kernel: wall and
