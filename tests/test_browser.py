@@ -14,6 +14,10 @@ notebook, runs all cells, and then
   (``PPBOOK_UPDATE_SCREENSHOT=1`` also refreshes ``docs/workbook_jupyterlab.png``, the README's
   screenshot).
 
+A notebook with exercises is opened as its released student copy (solutions replaced by a stub,
+``ppbook exercises --release``), the copy a student opens: after Run All every grading cell must
+say "not done yet" (the teacher's copy is executed by tests/test_notebooks.py).
+
 One JupyterLab server and one browser serve all notebooks (``PPBOOK_FAST=1``). Needs Debian's
 ``chromium`` (never ``playwright install``). Outside CI the test is skipped when Chromium is
 missing; in CI (``CI`` set) a missing Chromium is a failure, not a skip.
@@ -79,6 +83,11 @@ def lab(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("lab")
     work = tmp / "work"
     shutil.copytree(REPO / "notebooks", work)  # Run All must never write into the repo
+    from ppbook.exercises.release import release_notebook
+
+    for path in work.glob("[0-9][0-9]_*.ipynb"):
+        if "exercises.check(" in path.read_text():
+            release_notebook(path, work)       # the student copy, in place of the teacher's
     settings = tmp / "settings" / "@jupyterlab" / "apputils-extension"
     settings.mkdir(parents=True)
     (settings / "notification.jupyterlab-settings").write_text(
@@ -161,6 +170,12 @@ _EXPLORERS = """() => [...document.querySelectorAll('.jp-OutputArea-output')]
             images: [...o.querySelectorAll('img.widget-image')].map(img => {
               const r = img.getBoundingClientRect();
               return {natural: img.naturalWidth, shown: r.width, shownHeight: r.height}; })}; })"""
+
+#: the text of each grading cell's output (a code cell calling ``exercises.check(``)
+_GRADED = """() => [...document.querySelectorAll('.jp-Notebook .jp-CodeCell')]
+  .filter(c => ((c.querySelector('.jp-InputArea-editor') || {}).textContent || '')
+                 .includes('exercises.check('))
+  .map(c => (c.querySelector('.jp-OutputArea') || {}).textContent || '')"""
 
 #: every static output image (not an explorer's, not an animation's): natural and shown width [px]
 _STATIC_IMAGES = """() => [...document.querySelectorAll('.jp-OutputArea-output img')]
@@ -275,6 +290,11 @@ def test_notebook_in_jupyterlab(path, lab, browser, shots):
         ran = time.perf_counter() - start
         errors = page.evaluate(_ERRORS)
         assert not errors, f"{path.name}: error output after Run All: {errors[:2]}"
+        if "exercises.check(" in path.read_text():
+            graded = page.evaluate(_GRADED)
+            assert graded and all("not done" in text for text in graded), (
+                f"{path.name}: the student copy's grading cells must say 'not done yet': "
+                f"{[text[:80] for text in graded]}")
 
         explorers = page.evaluate(_EXPLORERS)
         for explorer in explorers:

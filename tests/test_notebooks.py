@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 import time
 from pathlib import Path
 
@@ -93,8 +94,13 @@ def test_every_notebook_from_01_has_its_exercises():
 @pytest.mark.parametrize("path", EXERCISED, ids=[p.stem for p in EXERCISED])
 def test_the_student_copy_executes_and_reports_not_done(path, monkeypatch, tmp_path):
     """The released copy (solutions replaced by a stub) runs with no error output, and every
-    grading cell says "not done yet"."""
+    grading cell says "not done yet". Where Debian's Chromium is installed (always in CI),
+    tests/test_browser.py runs the student copies in JupyterLab, where a student opens them,
+    with the same two assertions; this executes them with nbclient on a machine without it."""
     from ppbook.exercises.release import release_notebook
+
+    if Path(shutil.which("chromium") or "/usr/bin/chromium").exists():
+        pytest.skip("the student copy runs in JupyterLab (tests/test_browser.py, same assertions)")
 
     copy = release_notebook(path, tmp_path)
     nb, _ = _execute(copy, monkeypatch)
