@@ -24,6 +24,22 @@ def pytest_configure(config):
         os.environ["PPBOOK_CACHE"] = str(cache.mkdir("ppbook-studies"))
 
 
+@pytest.hookimpl(hookwrapper=True)
+def pytest_collection(session):
+    """Let pytest cache its assertion-rewritten test modules (``tests/__pycache__``) while it
+    collects, even where ``PYTHONDONTWRITEBYTECODE`` is set (this machine, CI machines): without
+    it every worker rewrites all ~10,000 lines of tests again, a third of its collection time.
+    Python's own bytecode writing is as the environment asks again once collection ends."""
+    import sys
+
+    before = sys.dont_write_bytecode
+    sys.dont_write_bytecode = False
+    try:
+        yield
+    finally:
+        sys.dont_write_bytecode = before
+
+
 #: the longest units of the core tests, longest first (numba compiling every kernel in a fresh
 #: process; the module fixtures that plan on the MovingAI maps or compute a notebook's studies):
 #: started first, so they run beside the short tests instead of at the end
@@ -83,6 +99,28 @@ def realdata() -> Path:
     if path is None:
         pytest.skip("../shared/realdata is not present (third-party data is not part of the repo)")
     return path
+
+
+#: the modules that test the process pool itself (:func:`ppbook.sweeps.shared_pool`)
+POOL_TESTS = ("tests/test_sweeps.py",)
+
+
+@pytest.fixture(scope="module", autouse=True)
+def _studies_in_the_worker(request):
+    """Under pytest-xdist, a sweep or study without an executor of its own runs its runs in the
+    test's process instead of starting a pool of every core in each worker: the workers already
+    keep every core busy, so the pool only adds its processes' start (imports, kernel loads) and
+    the pickling. The results are the same (each run is computed alone either way); the pool
+    itself is tested by :data:`POOL_TESTS`, which keep it."""
+    if not os.environ.get("PYTEST_XDIST_WORKER") or os.environ.get("PPBOOK_TEST_POOL") or \
+            request.node.nodeid.startswith(POOL_TESTS):
+        yield
+        return
+    from ppbook import sweeps
+
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(sweeps, "shared_pool", lambda workers=None: sweeps.InlineExecutor())
+        yield
 
 
 @pytest.fixture(autouse=True)

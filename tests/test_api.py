@@ -13,6 +13,7 @@ ppbook module (not starting with "_").
 from __future__ import annotations
 
 import dataclasses
+import functools
 import importlib
 import inspect
 import pkgutil
@@ -152,27 +153,39 @@ def _kwargs_calls():
     }
 
 
+@functools.lru_cache(maxsize=None)
+def _inputs(what):
+    """The inputs the plotting calls draw, built once on first use (not at collection)."""
+    gm = ppbook.GridMap(np.zeros((20, 20), np.int8), 0.1)
+    if what == "gridmap":
+        return gm
+    if what == "costmap":
+        return ppbook.inflate(gm, 0.3, 1.0, robot_radius=0.1)
+    if what == "grid_plan":
+        return ppbook.plan_grid(np.zeros((3, 3), bool), (0, 0), (3, 3))
+    if what == "response":
+        from ppbook.analysis import pure_pursuit_linear_model
+
+        return pure_pursuit_linear_model(0.22, 0.2, "textbook").response()
+    from ppbook.lessons import n04_replanner_modes
+
+    return n04_replanner_modes.avoid([n04_replanner_modes.one_box()])
+
+
 def _matplotlib_calls():
     """Functions whose **kwargs go to matplotlib, which rejects unknown names itself."""
-    from ppbook.analysis import pure_pursuit_linear_model
-    from ppbook.plots import analysis, maps, paths
+    from ppbook.plots import analysis, maps, paths, replanner
 
-    gm = ppbook.GridMap(np.zeros((20, 20), np.int8), 0.1)
-    grid_plan = ppbook.plan_grid(np.zeros((3, 3), bool), (0, 0), (3, 3))
-    response = pure_pursuit_linear_model(0.22, 0.2, "textbook").response()
-    from ppbook.lessons import n04_replanner_modes
-    from ppbook.plots import replanner
-
-    run = n04_replanner_modes.avoid([n04_replanner_modes.one_box()])
     return {
         "ppbook.plots.replanner.plot_decision":
-            lambda: replanner.plot_decision(run, "mode1", bogus_name=1),
+            lambda: replanner.plot_decision(_inputs("run"), "mode1", bogus_name=1),
         "ppbook.plots.analysis.plot_error_response":
-            lambda: analysis.plot_error_response(response, bogus_name=1),
+            lambda: analysis.plot_error_response(_inputs("response"), bogus_name=1),
         "ppbook.plots.maps.plot_costmap":
-            lambda: maps.plot_costmap(ppbook.inflate(gm, 0.3, 1.0, robot_radius=0.1), bogus_name=1),
-        "ppbook.plots.maps.plot_gridmap": lambda: maps.plot_gridmap(gm, bogus_name=1),
-        "ppbook.plots.paths.plot_grid_plan": lambda: paths.plot_grid_plan(grid_plan, bogus_name=1),
+            lambda: maps.plot_costmap(_inputs("costmap"), bogus_name=1),
+        "ppbook.plots.maps.plot_gridmap": lambda: maps.plot_gridmap(_inputs("gridmap"), bogus_name=1),
+        "ppbook.plots.paths.plot_grid_plan":
+            lambda: paths.plot_grid_plan(_inputs("grid_plan"), bogus_name=1),
     }
 
 

@@ -3,6 +3,7 @@ that raises or is not written yet is reported, and each reference agrees with pp
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -15,6 +16,22 @@ NAMES = ex.list_exercises()
 MISTAKES = [(name, m) for name in NAMES for m in ex.get_exercise(name).mistakes]
 
 
+@pytest.fixture(scope="module")
+def checked():
+    """``checked(name, mistake=None)``: ``ex.check`` of exercise ``name``'s reference (or of its
+    typical ``mistake``), computed once per module: several tests read the same grading (it is
+    deterministic: derandomized inputs, the same simulated runs), and those that simulate cost
+    a second or more each."""
+    @functools.lru_cache(maxsize=None)
+    def check(name, mistake=None):
+        exercise = ex.get_exercise(name)
+        fn = exercise.reference if mistake is None else \
+            next(m for m in exercise.mistakes if m.name == mistake).model
+        return ex.check(name, fn)
+
+    return check
+
+
 def test_every_notebook_01_to_08_has_an_exercise():
     by_notebook = {ex.get_exercise(n).notebook for n in NAMES}
     assert by_notebook == {f"0{k}" for k in range(1, 9)}
@@ -24,15 +41,15 @@ def test_every_notebook_01_to_08_has_an_exercise():
 
 
 @pytest.mark.parametrize("name", NAMES)
-def test_the_reference_passes(name):
-    result = ex.check(name, ex.get_exercise(name).reference)
+def test_the_reference_passes(name, checked):
+    result = checked(name)
     assert result.passed and result.status == "passed" and not result.failures
     assert "def " + name in ex.solution(name)
 
 
 @pytest.mark.parametrize("name, mistake", MISTAKES, ids=[f"{n}-{m.name}" for n, m in MISTAKES])
-def test_each_typical_mistake_fails_with_its_own_hint(name, mistake):
-    result = ex.check(name, mistake.model)
+def test_each_typical_mistake_fails_with_its_own_hint(name, mistake, checked):
+    result = checked(name, mistake.name)
     assert not result.passed and result.status == "failed"
     assert result.feedback.startswith(mistake.hint)
     assert "expected" in result.feedback and "received" in result.feedback
@@ -93,8 +110,8 @@ def test_a_wrong_answer_found_only_by_generated_inputs_is_shrunk_to_a_small_case
 # ------------------------------------------------------------------ go_to_goal in the simulator
 
 
-def test_go_to_goal_s_reference_drives_notebook_07_s_map_path_in_the_simulator():
-    result = ex.check("go_to_goal", ex.get_exercise("go_to_goal").reference)
+def test_go_to_goal_s_reference_drives_notebook_07_s_map_path_in_the_simulator(checked):
+    result = checked("go_to_goal")
     assert result.passed and "In the simulator: on section 2's map path" in result.feedback
     assert "your law reached the goal" in result.feedback
     assert "farthest 0 mm from the reference run" in result.feedback
@@ -105,7 +122,7 @@ def test_go_to_goal_s_reference_drives_notebook_07_s_map_path_in_the_simulator()
 
 @pytest.mark.parametrize("mistake", ["beta_sign", "kb_sign", "gains_swapped", "degrees",
                                      "world_bearing"])
-def test_go_to_goal_s_typical_mistakes_also_fail_in_the_simulator(mistake):
+def test_go_to_goal_s_typical_mistakes_also_fail_in_the_simulator(mistake, checked):
     from ppbook.exercises.n07_pp_vs_pid import PATH_TOLERANCE, simulated_trial
 
     model = next(m for m in ex.get_exercise("go_to_goal").mistakes if m.name == mistake)
@@ -113,7 +130,7 @@ def test_go_to_goal_s_typical_mistakes_also_fail_in_the_simulator(mistake):
     assert not trial.passed and trial.figure is not None
     stray_mm = float(trial.summary.split("farthest ")[1].split(" mm")[0])
     assert stray_mm > 1e3 * PATH_TOLERANCE          # each leaves the reference's trajectory
-    result = ex.check("go_to_goal", model.model)
+    result = checked("go_to_goal", mistake)
     assert result.feedback.startswith(model.hint) and "In the simulator:" in result.feedback
 
 
@@ -292,7 +309,7 @@ def test_the_reference_finder_in_simulate_is_the_replanner_s_own_run():
                               theirs.log[["x", "y", "yaw"]].to_numpy())
 
 
-def test_the_reference_finder_passes_in_simulation_and_shows_both_runs():
+def test_the_reference_finder_passes_in_simulation_and_shows_both_runs(checked):
     from ppbook.exercises import n04_replanner_modes as n04
 
     score = n04.opening_in_simulation(_opening_reference())
@@ -300,23 +317,23 @@ def test_the_reference_finder_passes_in_simulation_and_shows_both_runs():
     assert all(f"on {name} (" in score.summary for name in n04.OPENING_SCENARIOS)
     assert len(score.figure.axes) >= len(n04.OPENING_SCENARIOS)
     assert all(len(ax.lines) >= 2 for ax in score.figure.axes[:len(n04.OPENING_SCENARIOS)])
-    result = ex.check("widest_opening", _opening_reference())
+    result = checked("widest_opening")
     assert result.passed and "In the simulator" in result.feedback and result.figure is not None
 
 
 @pytest.mark.parametrize("mistake", ["run_start", "closed_runs", "narrowest_run", "last_on_tie"])
-def test_a_wrong_finder_fails_in_simulation_with_its_hint(mistake):
+def test_a_wrong_finder_fails_in_simulation_with_its_hint(mistake, checked):
     # the narrowest gap leaves the track on one scenario, the other tie on the other
     model = next(m for m in ex.get_exercise("widest_opening").mistakes if m.name == mistake)
-    result = ex.check("widest_opening", model.model)
+    result = checked("widest_opening", mistake)
     assert not result.passed and result.feedback.startswith(model.hint)
     assert "In the simulator" in result.feedback and "differs" in result.feedback
     assert result.figure is not None
 
 
-def test_the_narrowest_opening_fails_with_its_hint():
+def test_the_narrowest_opening_fails_with_its_hint(checked):
     model = next(m for m in ex.get_exercise("widest_opening").mistakes if m.name == "narrowest_run")
-    result = ex.check("widest_opening", model.model)
+    result = checked("widest_opening", "narrowest_run")
     assert not result.passed and result.feedback.startswith(model.hint)
 
 
@@ -352,8 +369,8 @@ def test_simulate_refuses_an_opening_finder_it_cannot_use():
 # ------------------------------------------------------------------ the curvature law in the simulator
 
 
-def test_the_reference_curvature_drives_the_l_path_in_the_simulator():
-    result = ex.check("pure_pursuit_curvature", ex.get_exercise("pure_pursuit_curvature").reference)
+def test_the_reference_curvature_drives_the_l_path_in_the_simulator(checked):
+    result = checked("pure_pursuit_curvature")
     assert result.passed and "In the simulator: on the L path" in result.feedback
     assert "farthest 0 mm from the reference run" in result.feedback
     labels = {t.get_text() for t in result.figure.axes[0].get_legend().get_texts()}
@@ -394,44 +411,40 @@ def test_the_feedback_figure_is_shown_once_inside_the_result_not_left_open_in_py
 # ------------------------------------------------------------------ what the feedback shows
 
 
-def _mistake(name, mistake):
-    return next(m for m in ex.get_exercise(name).mistakes if m.name == mistake)
-
-
-def test_the_failing_input_is_shown_by_its_argument_names():
-    result = ex.check("go_to_goal", _mistake("go_to_goal", "gains_swapped").model)
+def test_the_failing_input_is_shown_by_its_argument_names(checked):
+    result = checked("go_to_goal", "gains_swapped")
     shown = result.feedback.split("First failing input ")[1].split(":")[0]
     assert shown.startswith("x=") and "gtheta=" in shown and "kb=" in shown
     assert "<td>x=" in result._repr_html_()
 
 
-def test_a_case_barely_off_is_not_the_one_shown():
+def test_a_case_barely_off_is_not_the_one_shown(checked):
     # ka and kb swapped: on the fixed case with alpha = beta the answer is off in the 6th digit only
     from ppbook.exercises._grader import CLEAR
 
-    result = ex.check("go_to_goal", _mistake("go_to_goal", "gains_swapped").model)
+    result = checked("go_to_goal", "gains_swapped")
     gaps = [f.gap for f in result.failures]
     assert min(gaps) < CLEAR <= gaps[0]                 # such a case exists, and is not shown first
 
 
-def test_a_long_answer_shows_its_ends_and_its_length():
-    result = ex.check("front_window", _mistake("front_window", "off_by_one").model)
+def test_a_long_answer_shows_its_ends_and_its_length(checked):
+    result = checked("front_window", "off_by_one")
     assert "(91 values)" in result.feedback and "(90 values)" in result.feedback
     assert "44, 45]" in result.feedback                # the end where the two differ is shown
 
 
-def test_the_window_figure_draws_the_case_the_function_gets_wrong():
-    result = ex.check("front_window", _mistake("front_window", "one_degree_beams").model)
+def test_the_window_figure_draws_the_case_the_function_gets_wrong(checked):
+    result = checked("front_window", "one_degree_beams")
     assert result.figure.axes[0].get_title() == "±45°, 720 beams"
-    passed = ex.check("front_window", ex.get_exercise("front_window").reference)
+    passed = checked("front_window")
     assert passed.figure.axes[0].get_title() == "±45°, 360 beams"
 
 
-def test_a_run_that_hides_the_error_says_the_check_needs_both():
+def test_a_run_that_hides_the_error_says_the_check_needs_both(checked):
     # no wrap: the map path never needs it, the generated inputs do
-    result = ex.check("go_to_goal", _mistake("go_to_goal", "no_wrap").model)
+    result = checked("go_to_goal", "no_wrap")
     assert not result.passed and "the check needs both" in result.feedback
-    hidden = ex.check("widest_opening", _mistake("widest_opening", "minus_one").model)
+    hidden = checked("widest_opening", "minus_one")
     assert "differs" not in hidden.feedback and "the check needs both" in hidden.feedback
 
 
