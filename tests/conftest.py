@@ -101,28 +101,6 @@ def realdata() -> Path:
     return path
 
 
-#: the modules that test the process pool itself (:func:`ppbook.sweeps.shared_pool`)
-POOL_TESTS = ("tests/test_sweeps.py",)
-
-
-@pytest.fixture(scope="module", autouse=True)
-def _studies_in_the_worker(request):
-    """Under pytest-xdist, a sweep or study without an executor of its own runs its runs in the
-    test's process instead of starting a pool of every core in each worker: the workers already
-    keep every core busy, so the pool only adds its processes' start (imports, kernel loads) and
-    the pickling. The results are the same (each run is computed alone either way); the pool
-    itself is tested by :data:`POOL_TESTS`, which keep it."""
-    if not os.environ.get("PYTEST_XDIST_WORKER") or os.environ.get("PPBOOK_TEST_POOL") or \
-            request.node.nodeid.startswith(POOL_TESTS):
-        yield
-        return
-    from ppbook import sweeps
-
-    with pytest.MonkeyPatch.context() as patch:
-        patch.setattr(sweeps, "shared_pool", lambda workers=None: sweeps.InlineExecutor())
-        yield
-
-
 @pytest.fixture(autouse=True)
 def _close_figures():
     yield
