@@ -24,6 +24,22 @@ def pytest_configure(config):
         os.environ["PPBOOK_CACHE"] = str(cache.mkdir("ppbook-studies"))
 
 
+@pytest.hookimpl(hookwrapper=True)
+def pytest_collection(session):
+    """Let pytest cache its assertion-rewritten test modules (``tests/__pycache__``) while it
+    collects, even where ``PYTHONDONTWRITEBYTECODE`` is set (this machine, CI machines): without
+    it every worker rewrites all ~10,000 lines of tests again, a third of its collection time.
+    Python's own bytecode writing is as the environment asks again once collection ends."""
+    import sys
+
+    before = sys.dont_write_bytecode
+    sys.dont_write_bytecode = False
+    try:
+        yield
+    finally:
+        sys.dont_write_bytecode = before
+
+
 #: the longest units of the core tests, longest first (numba compiling every kernel in a fresh
 #: process; the module fixtures that plan on the MovingAI maps or compute a notebook's studies):
 #: started first, so they run beside the short tests instead of at the end
