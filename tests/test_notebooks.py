@@ -13,9 +13,7 @@ import shutil
 import time
 from pathlib import Path
 
-import nbformat
 import pytest
-from nbclient import NotebookClient
 
 NOTEBOOKS = sorted((Path(__file__).resolve().parents[1] / "notebooks").glob("[0-9][0-9]_*.ipynb"))
 IDS = [p.stem for p in NOTEBOOKS]
@@ -49,6 +47,9 @@ def _errors_in(outputs):
 
 def _execute(path, monkeypatch):
     """Execute the notebook at ``path``; returns (notebook, seconds)."""
+    import nbformat                      # imported here: jsonschema's import costs every
+    from nbclient import NotebookClient  # worker seconds at collection, notebook tests or not
+
     monkeypatch.setenv("MPLBACKEND", "module://matplotlib_inline.backend_inline")
     monkeypatch.setenv("PPBOOK_FAST", os.environ.get("PPBOOK_FAST", "1"))
     nb = nbformat.read(path, as_version=4)
