@@ -15,10 +15,14 @@ notebook, runs all cells, and then
   screenshot).
 
 A notebook with exercises is opened as its released student copy (solutions replaced by a stub,
-``ppbook exercises --release``), the copy a student opens: after Run All every grading cell must
-say "not done yet" (the teacher's copy is executed by tests/test_notebooks.py).
+``ppbook exercises --release``), the copy a student opens, followed by the teacher's check: each
+solution cell of the teacher's copy and its grading cell again. After Run All every grading cell
+of the student copy must say "not done yet" and every one of the teacher's check "passed". So
+one Run All runs every cell of both copies (no cell but its grading cell uses a solution:
+tests/test_notebooks.py checks it, and runs the copies with nbclient where Chromium is missing).
 
-One JupyterLab server and one browser serve all notebooks (``PPBOOK_FAST=1``). Needs Debian's
+Each worker that runs browser tests has one JupyterLab server and one browser; the notebooks
+are split in two xdist groups (:data:`BROWSER_GROUPS`), so two workers share them (``PPBOOK_FAST=1``). Needs Debian's
 ``chromium`` (never ``playwright install``). Outside CI the test is skipped when Chromium is
 missing; in CI (``CI`` set) a missing Chromium is a failure, not a skip.
 """
@@ -57,8 +61,11 @@ BROWSER_LATENCY_LIMIT_S = 1.5
 #: the keys pressed on each explorer's first slider: two steps to values not seen yet (the
 #: explorer computes them), then back over values it has shown (it draws them again)
 PRESSES = ("ArrowRight", "ArrowRight", "ArrowLeft", "ArrowLeft", "ArrowRight")
-# one worker runs every browser test (one JupyterLab server, one notebook at a time)
-pytestmark = [pytest.mark.browser, pytest.mark.xdist_group("browser")]
+#: xdist groups the notebooks are dealt into, in turn (one JupyterLab server per worker)
+BROWSER_GROUPS = 2
+#: marks the cells of the teacher's check appended to a student copy (:func:`_with_teachers_check`)
+TEACHERS_CHECK = "# teacher's check (appended by tests/test_browser.py)"
+pytestmark = pytest.mark.browser
 
 
 def _chromium_or_skip():
@@ -76,6 +83,26 @@ def _free_port() -> int:
         return s.getsockname()[1]
 
 
+def _with_teachers_check(copy, teachers):
+    """Append to the student ``copy`` (in place) each solution cell of the ``teachers`` notebook
+    with the grading cell that follows it, each first line :data:`TEACHERS_CHECK`."""
+    from ppbook.exercises.release import BEGIN
+
+    nb, cells = json.loads(copy.read_text()), json.loads(teachers.read_text())["cells"]
+    check, graded = [], True
+    for k, cell in enumerate(cells):
+        source = "".join(cell["source"])
+        if cell["cell_type"] == "code" and (BEGIN in source or (
+                "exercises.check(" in source and not graded)):
+            graded = BEGIN not in source
+            check.append({"cell_type": "code", "execution_count": None, "id": f"teacher-{k}",
+                          "metadata": {}, "outputs": [], "source": f"{TEACHERS_CHECK}\n{source}"})
+    nb["cells"].append({"cell_type": "markdown", "id": "teachers-check", "metadata": {},
+                        "source": "## Teacher's check: the solutions, graded"})
+    nb["cells"] += check
+    copy.write_text(json.dumps(nb, indent=1, ensure_ascii=False))
+
+
 @pytest.fixture(scope="module")
 def lab(tmp_path_factory):
     """One JupyterLab server on loopback serving a scratch copy of notebooks/; yields URL maker."""
@@ -87,7 +114,7 @@ def lab(tmp_path_factory):
 
     for path in work.glob("[0-9][0-9]_*.ipynb"):
         if "exercises.check(" in path.read_text():
-            release_notebook(path, work)       # the student copy, in place of the teacher's
+            _with_teachers_check(release_notebook(path, work), REPO / "notebooks" / path.name)
     settings = tmp / "settings" / "@jupyterlab" / "apputils-extension"
     settings.mkdir(parents=True)
     (settings / "notification.jupyterlab-settings").write_text(
@@ -171,11 +198,11 @@ _EXPLORERS = """() => [...document.querySelectorAll('.jp-OutputArea-output')]
               const r = img.getBoundingClientRect();
               return {natural: img.naturalWidth, shown: r.width, shownHeight: r.height}; })}; })"""
 
-#: the text of each grading cell's output (a code cell calling ``exercises.check(``)
+#: each grading cell (a code cell calling ``exercises.check(``): its source and its output's text
 _GRADED = """() => [...document.querySelectorAll('.jp-Notebook .jp-CodeCell')]
-  .filter(c => ((c.querySelector('.jp-InputArea-editor') || {}).textContent || '')
-                 .includes('exercises.check('))
-  .map(c => (c.querySelector('.jp-OutputArea') || {}).textContent || '')"""
+  .map(c => ({source: (c.querySelector('.jp-InputArea-editor') || {}).textContent || '',
+              output: (c.querySelector('.jp-OutputArea') || {}).textContent || ''}))
+  .filter(c => c.source.includes('exercises.check('))"""
 
 #: every static output image (not an explorer's, not an animation's): natural and shown width [px]
 _STATIC_IMAGES = """() => [...document.querySelectorAll('.jp-OutputArea-output img')]
@@ -280,7 +307,9 @@ def _move_slider(page, index, key="ArrowRight"):
     return (after["changed"] - before["t0"]) / 1000.0
 
 
-@pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])
+@pytest.mark.parametrize("path", [
+    pytest.param(p, marks=pytest.mark.xdist_group(f"browser{k % BROWSER_GROUPS}"), id=p.stem)
+    for k, p in enumerate(NOTEBOOKS)])
 def test_notebook_in_jupyterlab(path, lab, browser, shots):
     page = browser.new_page(viewport=VIEWPORT)
     page.set_default_timeout(120_000)
@@ -292,9 +321,13 @@ def test_notebook_in_jupyterlab(path, lab, browser, shots):
         assert not errors, f"{path.name}: error output after Run All: {errors[:2]}"
         if "exercises.check(" in path.read_text():
             graded = page.evaluate(_GRADED)
-            assert graded and all("not done" in text for text in graded), (
+            student = [c["output"] for c in graded if TEACHERS_CHECK not in c["source"]]
+            teacher = [c["output"] for c in graded if TEACHERS_CHECK in c["source"]]
+            assert student and all("not done" in text for text in student), (
                 f"{path.name}: the student copy's grading cells must say 'not done yet': "
-                f"{[text[:80] for text in graded]}")
+                f"{[text[:80] for text in student]}")
+            assert len(teacher) == len(student) and all(": passed" in t for t in teacher), (
+                f"{path.name}: the teacher's solutions must pass: {[t[:80] for t in teacher]}")
 
         explorers = page.evaluate(_EXPLORERS)
         for explorer in explorers:

@@ -7,6 +7,7 @@ outputs too.
 
 from __future__ import annotations
 
+import ast
 import json
 import os
 import shutil
@@ -69,9 +70,20 @@ def _error_outputs(nb):
     return errors
 
 
+def _chromium_installed():
+    return Path(shutil.which("chromium") or "/usr/bin/chromium").exists()
+
+
 @pytest.mark.notebook
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=IDS)
 def test_executes_without_errors(path, monkeypatch):
+    """The teacher's copy runs with no error output. Where Debian's Chromium is installed
+    (always in CI), tests/test_browser.py runs every cell of it in JupyterLab instead: the
+    student copy, then the teacher's solutions and their grading cells (equivalent, by
+    :func:`test_no_cell_but_its_grading_cell_uses_a_solution`); this runs it with nbclient on a
+    machine without Chromium."""
+    if _chromium_installed():
+        pytest.skip("the teacher's cells run in JupyterLab (tests/test_browser.py, same assertion)")
     nb, elapsed = _execute(path, monkeypatch)
     errors = _error_outputs(nb)
     assert not errors, f"{path.name}: error outputs {errors[:3]}"
@@ -100,7 +112,7 @@ def test_the_student_copy_executes_and_reports_not_done(path, monkeypatch, tmp_p
     with the same two assertions; this executes them with nbclient on a machine without it."""
     from ppbook.exercises.release import release_notebook
 
-    if Path(shutil.which("chromium") or "/usr/bin/chromium").exists():
+    if _chromium_installed():
         pytest.skip("the student copy runs in JupyterLab (tests/test_browser.py, same assertions)")
 
     copy = release_notebook(path, tmp_path)
@@ -108,3 +120,34 @@ def test_the_student_copy_executes_and_reports_not_done(path, monkeypatch, tmp_p
     assert not _error_outputs(nb), f"student copy of {path.name}: {_error_outputs(nb)[:3]}"
     graded = [c for c in nb.cells if c.cell_type == "code" and "exercises.check(" in c.source]
     assert graded and all("not done" in str(c.outputs) for c in graded)
+
+
+def _defined_functions(source):
+    return {node.name for node in ast.parse(source).body
+            if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef))}
+
+
+@pytest.mark.parametrize("path", EXERCISED, ids=[p.stem for p in EXERCISED])
+def test_no_cell_but_its_grading_cell_uses_a_solution(path):
+    """Running a notebook's student copy and then its solution cells and grading cells is
+    running the teacher's copy (what lets tests/test_browser.py do both in one Run All): every
+    solution block lies inside a function the cell defines, and no other cell names that
+    function except a grading cell (``exercises.check(``)."""
+    from ppbook.exercises.release import BEGIN
+
+    cells = ["".join(c["source"]) for c in json.loads(path.read_text())["cells"]
+             if c["cell_type"] == "code"]
+    solutions = [s for s in cells if BEGIN in s]
+    assert solutions, f"{path.name} calls exercises.check but has no solution block"
+    for source in solutions:
+        defined = _defined_functions(source)
+        outside = [line for line in source.split("\n") if line.strip() == BEGIN
+                   and not line.startswith((" ", "\t"))]
+        assert defined and not outside, (
+            f"{path.name}: a solution block must lie inside a function the cell defines")
+        for other in cells:
+            if other is source or "exercises.check(" in other:
+                continue
+            used = {n.id for n in ast.walk(ast.parse(other)) if isinstance(n, ast.Name)}
+            assert not defined & used, (f"{path.name}: a cell other than the grading cell uses "
+                                        f"the solution {sorted(defined & used)}")
