@@ -162,19 +162,116 @@ def test_line_of_sight_jumps_agree_with_segment_is_free_in_open_space(kind, frac
         np.testing.assert_array_equal(got, expected)
 
 
-def test_clearance_is_the_largest_free_square():
+def _step_walk(pad, pinch, seg):
+    """The line-of-sight walk without jumps (every cell in turn): the oracle of the jumping walk."""
+    from ppbook import _search
+
+    no_jumps = np.zeros((4, pad.shape[0] - 1, pad.shape[1] - 1), np.uint8)
+    return _search.segments_visible(pad, pinch, no_jumps, *seg.T)
+
+
+@pytest.mark.parametrize("kind", ["cells", "rectangles"])
+def test_quadrant_jumps_agree_with_the_step_walk_on_random_grids(kind):
+    """The jumping walk against the walk that visits every cell: random segments and segments
+    from every blocked cell's corners (where the walk starts next to an obstacle and jumps into
+    the open quadrant), on grids of several densities, with double corners passed and blocked."""
+    from ppbook import _search
+    from ppbook.planning import _pinch
+
+    rng = np.random.default_rng(17)
+    checked = 0
+    for seed, fraction in enumerate([0.02, 0.05, 0.1, 0.2, 0.3, 0.45] * 2):
+        rows, cols = rng.integers(20, 70, size=2)
+        grid = random_grid((rows, cols), fraction, seed=seed, kind=kind)
+        pad = np.pad(grid, 1, constant_values=True).astype(np.uint8)
+        clear = _search.clearance(pad)
+        corners = np.argwhere(np.pad(grid, 1)[:-1, :-1] | np.pad(grid, 1)[1:, 1:])[:, ::-1]  # (x, y)
+        ends = np.concatenate([corners[rng.integers(0, len(corners), 1500)],
+                               rng.integers(0, [cols + 1, rows + 1], size=(1500, 2))])
+        seg = np.column_stack([ends[rng.permutation(len(ends))], rng.integers(0, [cols + 1, rows + 1],
+                                                                             size=(len(ends), 2))])
+        seg = np.concatenate([seg, seg[:, [2, 3, 0, 1]]])  # both directions
+        for double_corners in ("pass", "block"):
+            pinch = _pinch(grid, double_corners)
+            np.testing.assert_array_equal(_search.segments_visible(pad, pinch, clear, *seg.T),
+                                          _step_walk(pad, pinch, seg), err_msg=f"{kind} {fraction} {seed}")
+            checked += len(seg)
+    assert checked > 100_000
+
+
+def test_quadrant_jumps_at_the_corners_of_a_free_square():
+    """Hand-made cases where a jump ends next to the edge of its free square: a pinched corner
+    (two blocked cells touching diagonally) at the square's far corner, on a 45° diagonal through
+    it; blocked cells just beyond the square's edges, passed along grid lines and at slopes that
+    graze them; and the grid's border, passed along from inside."""
+    from ppbook import _search
+    from ppbook.planning import _pinch
+
+    for m in (3, 4, 7):
+        grid = np.zeros((2 * m + 3, 2 * m + 3), bool)
+        grid[m, m - 1] = grid[m - 1, m] = True  # cells (m - 1, m) and (m, m - 1): they pinch corner (m, m)
+        pad = np.pad(grid, 1, constant_values=True).astype(np.uint8)
+        clear = _search.clearance(pad)
+        assert clear[3, 0, 0] == m  # the free square at the origin: its far corner is the pinched one
+        side = 2 * m + 3
+        seg = np.array([(0, 0, 2 * m, 2 * m), (0, 0, m, m), (2 * m, 2 * m, 0, 0), (1, 1, m + 2, m + 2),
+                        (0, m, side, m), (0, m - 1, side, m - 1), (0, m + 1, side, m + 1),
+                        (m, 0, m, side), (m - 1, 0, m - 1, side), (0, 0, side, 0), (0, side, side, side),
+                        (0, 0, 0, side), (side, 0, side, side), (0, 0, side, m), (0, 0, m, side),
+                        (0, 1, side, m + 1), (0, 0, 2 * m, 2 * m - 1), (0, 0, 2 * m - 1, 2 * m)])
+        for double_corners in ("pass", "block"):
+            pinch = _pinch(grid, double_corners)
+            expected = segments_are_free(grid, seg[:, :2], seg[:, 2:], double_corners=double_corners)
+            np.testing.assert_array_equal(_search.segments_visible(pad, pinch, clear, *seg.T), expected)
+            np.testing.assert_array_equal(_step_walk(pad, pinch, seg), expected)
+        # through the pinched corner: visible only when double corners pass
+        assert segment_is_free(grid, (0, 0), (2 * m, 2 * m))
+        assert not segment_is_free(grid, (0, 0), (2 * m, 2 * m), double_corners="block")
+
+
+def test_clearance_is_the_largest_free_square_in_each_quadrant():
     from ppbook import _search
 
     grid = random_grid((23, 31), 0.04, seed=2)
+    grid[5:9, 3:20] = True  # a long block, so that the four quadrants differ
     pad = np.pad(grid, 1, constant_values=True)
     clear = _search.clearance(pad.astype(np.uint8))
     rows, cols = grid.shape
+    assert clear.shape == (4, rows + 1, cols + 1) and clear.dtype == np.uint8
+
+    def square(x, y, k, m):
+        """The padded cells of the m x m square at vertex (x, y) in quadrant k (bit 0: +x, bit 1: +y)."""
+        xs = slice(x + 1, x + m + 1) if k & 1 else slice(x - m + 1, x + 1)
+        ys = slice(y + 1, y + m + 1) if k & 2 else slice(y - m + 1, y + 1)
+        return pad[ys, xs]
+
     for y in range(rows + 1):
         for x in range(cols + 1):
-            m = int(clear[y, x])
-            # vertex (x, y): the square of half-side m covers cells x-m..x+m-1 = pad columns x-m+1..x+m
+            for k in range(4):
+                m = int(clear[k, y, x])
+                assert not square(x, y, k, m).any() and square(x, y, k, m + 1).any(), (x, y, k, m)
+            m = int(clear[:, y, x].min())  # the largest free square centred on the vertex: half-side m
             assert not pad[y - m + 1:y + m + 1, x - m + 1:x + m + 1].any()
-            assert pad[y - m:y + m + 2, x - m:x + m + 2].any()  # and one more ring is not free
+    assert (clear[:, 0, :] == 0)[[0, 1]].all() and (clear[:, :, 0] == 0)[[0, 2]].all()  # the border
+
+
+def test_clearance_saturates_at_255_and_the_walk_stays_exact():
+    """A free grid wider than the uint8 clearance: squares are capped at 255 cells, and the
+    jumping walk still agrees with the step-by-step walk, also past the cap."""
+    from ppbook import _search
+    from ppbook.planning import _pinch
+
+    grid = np.zeros((300, 310), bool)
+    grid[270, 40:280] = True  # one wall across the top
+    pad = np.pad(grid, 1, constant_values=True).astype(np.uint8)
+    clear = _search.clearance(pad)
+    assert clear[3, 0, 0] == 255 and clear[0, 300, 310] == 30  # the free square west of the wall's end
+    pinch = _pinch(grid, "pass")
+    seg = np.random.default_rng(5).integers(0, [311, 301, 311, 301], size=(4000, 4))
+    jumped = _search.segments_visible(pad, pinch, clear, *seg.T)
+    stepped = _search.segments_visible(pad, pinch, np.zeros_like(clear), *seg.T)
+    np.testing.assert_array_equal(jumped, stepped)
+    assert 0.1 < jumped.mean() < 0.95  # both answers, many times
 
 
 def test_segment_is_free_conventions():

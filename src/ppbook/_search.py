@@ -11,7 +11,7 @@ Conventions (see :mod:`ppbook.planning`): vertex (x, y) is a cell corner, x = 0.
 vertex index ``y * (cols + 1) + x``. ``pad`` is the blocked grid padded with one ring of blocked
 cells, so cell (x, y) is ``pad[y + 1, x + 1]`` and everything outside the grid is blocked.
 ``cost`` is padded the same way (normalised cell costs in [0, 1]; outside = 1). ``clear`` is the
-vertices' clearance (:func:`clearance`): the line-of-sight walk jumps across free squares.
+vertices' quadrant clearance (:func:`clearance`): the line-of-sight walk jumps across free squares.
 """
 
 from __future__ import annotations
@@ -35,37 +35,58 @@ MAX_CLEARANCE = 255
 
 @njit(cache=True, error_model="numpy")
 def clearance(pad):
-    """Vertex clearance, uint8 (rows + 1, cols + 1) indexed [y, x]: the largest m (at most 255)
-    such that every cell of the square [x - m, x + m] x [y - m, y + m] is free (0 next to a
-    blocked cell or the border). Two-pass chessboard distance transform of the cells, then the
-    minimum over the four cells around each vertex."""
-    n_rows, n_cols = pad.shape
-    d = np.empty((n_rows, n_cols), np.int32)
-    for i in range(n_rows):
-        for j in range(n_cols):
-            d[i, j] = 0 if pad[i, j] else n_rows + n_cols
-    for i in range(1, n_rows - 1):  # the padded ring is blocked: 0, never updated
-        for j in range(1, n_cols - 1):
-            if d[i, j]:
-                d[i, j] = min(d[i, j], d[i - 1, j - 1] + 1, d[i - 1, j] + 1, d[i - 1, j + 1] + 1,
-                              d[i, j - 1] + 1)
-    for i in range(n_rows - 2, 0, -1):
-        for j in range(n_cols - 2, 0, -1):
-            if d[i, j]:
-                d[i, j] = min(d[i, j], d[i + 1, j + 1] + 1, d[i + 1, j] + 1, d[i + 1, j - 1] + 1,
-                              d[i, j + 1] + 1)
-    out = np.empty((n_rows - 1, n_cols - 1), np.uint8)
-    for y in range(n_rows - 1):
-        for x in range(n_cols - 1):
-            out[y, x] = min(d[y, x], d[y, x + 1], d[y + 1, x], d[y + 1, x + 1], MAX_CLEARANCE)
+    """Quadrant clearance, uint8 (4, rows + 1, cols + 1) indexed [k, y, x]: the side m (at most
+    255) of the largest square of free cells with a corner at vertex (x, y) in quadrant k of it
+    (k = 1 if towards +x, plus 2 if towards +y: k = 3 is the cells [x, x + m) x [y, y + m)); 0
+    when the quadrant's cell at the vertex is blocked or outside the grid. The smallest of the
+    four is the half-side of the largest free square centred on the vertex.
+
+    Row by row, away from the quadrant: m = min(1 + m of the diagonal neighbour, the run of
+    free cells from the vertex's cell along x, the run along y) (the maximal-square recurrence)."""
+    rows = pad.shape[0] - 2
+    cols = pad.shape[1] - 2
+    width = cols + 1
+    out = np.empty((4, rows + 1, width), np.uint8)
+    run_x = np.empty(width, np.int32)
+    run_y = np.empty(width, np.int32)
+    for k in range(4):
+        sx = 1 if k & 1 else -1
+        sy = 1 if k & 2 else -1
+        cx = (sx + 1) // 2  # the quadrant's cell at vertex (x, y) is pad[y + cy, x + cx]
+        run_y[:] = 0
+        q = out[k]
+        for t in range(rows + 1):
+            y = rows - t if sy == 1 else t
+            cells = pad[y + (sy + 1) // 2]
+            run = 0
+            if sx == 1:
+                for x in range(cols, -1, -1):
+                    run = 0 if cells[x + cx] else run + 1
+                    run_x[x] = run
+            else:
+                for x in range(width):
+                    run = 0 if cells[x + cx] else run + 1
+                    run_x[x] = run
+            for x in range(width):
+                run_y[x] = 0 if cells[x + cx] else run_y[x] + 1
+            if t == 0:  # the row along the grid's edge: its cells in this quadrant are outside
+                q[y] = 0
+                continue
+            row = q[y]
+            diagonal = q[y + sy]
+            for x in range(width):
+                # blocked: run_x = 0; free: the cell is inside the grid, x + sx is a vertex
+                d = np.int32(diagonal[x + sx]) + 1 if 0 <= x + sx <= cols else 1
+                row[x] = min(d, run_x[x], run_y[x], MAX_CLEARANCE)
     return out
 
 
 @njit(cache=True, error_model="numpy", inline="always")
 def jump_ahead(clearance_here, a, b, f, da, db, sa, sb, a_end):
     """One jump of the line-of-sight walk along its major axis a (minor axis b, error term f,
-    steps sa, sb, |deltas| da >= db > 0 or db = 0): from a corner of clearance m, m - 1 steps
-    (at most to a_end) stay inside its free square. Returns (jumped, a, b, f)."""
+    steps sa, sb, |deltas| da >= db > 0 or db = 0): from a vertex whose free square in the
+    walk's quadrant has side m, m - 1 steps (at most to a_end) stay inside that square.
+    Returns (jumped, a, b, f)."""
     jump = np.int64(clearance_here) - 1
     if jump < MIN_JUMP:
         return False, a, b, f
@@ -84,10 +105,14 @@ def line_of_sight(pad, pinch, clear, cost, weighted, x0, y0, x1, y1):
     marked in ``pinch`` (uint8, (rows + 1, cols + 1), indexed [y, x]): then passing through it
     (not ending at it) is not allowed.
 
-    Unless ``weighted``, the walk jumps: at vertex (x, y) with clearance m (``clear[y, x]``,
-    uint8 (rows + 1, cols + 1); all zeros disables the jumps) the next m - 1 steps along the
-    major axis stay inside the free square of half-side m, which holds no blocked cell and no
-    pinched corner, so they are skipped at once (same result, far fewer steps in open space).
+    Unless ``weighted``, the walk jumps: at vertex (x, y), with m the side of the free square
+    of cells at (x, y) in the quadrant the segment heads into (``clear[k, y, x]``, uint8
+    (4, rows + 1, cols + 1), see :func:`clearance`; all zeros disables the jumps), the next
+    m - 1 steps along the major axis stay inside that closed square: the segment crosses no
+    cell outside it and passes through none of its four corners but (x, y), where a pinch was
+    already checked, and every other corner of the square's cells touches two adjacent free
+    cells, so it is not pinched. Those steps are skipped at once (same result; a segment
+    leaving an obstacle's corner into open space costs a few steps, not one per cell).
 
     Returns ``(visible, mean_cost)``; ``mean_cost`` is the mean normalised cost of the cells the
     walk visits (for a piece along a grid line, the cheaper of the two cells beside it),
@@ -106,6 +131,7 @@ def line_of_sight(pad, pinch, clear, cost, weighted, x0, y0, x1, y1):
     # padded index of the cell ahead: cell (x + (sx - 1) / 2, y + (sy - 1) / 2) -> pad[y + oy, x + ox]
     ox = 1 if sx == 1 else 0
     oy = 1 if sy == 1 else 0
+    quadrant = ox + 2 * oy  # the plane of ``clear`` ahead of the walk
     x = x0
     y = y0
     f = 0
@@ -114,7 +140,7 @@ def line_of_sight(pad, pinch, clear, cost, weighted, x0, y0, x1, y1):
     if dx >= dy:
         while x != x1:
             if not weighted:
-                jumped, x, y, f = jump_ahead(clear[y, x], x, y, f, dx, dy, sx, sy, x1)
+                jumped, x, y, f = jump_ahead(clear[quadrant, y, x], x, y, f, dx, dy, sx, sy, x1)
                 if jumped:
                     continue
             f += dy
@@ -144,7 +170,7 @@ def line_of_sight(pad, pinch, clear, cost, weighted, x0, y0, x1, y1):
     else:
         while y != y1:
             if not weighted:
-                jumped, y, x, f = jump_ahead(clear[y, x], y, x, f, dy, dx, sy, sx, y1)
+                jumped, y, x, f = jump_ahead(clear[quadrant, y, x], y, x, f, dy, dx, sy, sx, y1)
                 if jumped:
                     continue
             f += dx
@@ -324,8 +350,8 @@ def search(pad, pinch, clear, cost, weight, start_x, start_y, goal_x, goal_y, mo
     pinch : uint8 (rows + 1, cols + 1)
         Corners a path may not pass through (double corners, when they are to be blocked);
         such a corner is never expanded unless it is the start, and reached only as the goal.
-    clear : uint8 (rows + 1, cols + 1)
-        Vertex clearance (:func:`clearance`) for the line-of-sight jumps; zeros walk every step.
+    clear : uint8 (4, rows + 1, cols + 1)
+        Quadrant clearance (:func:`clearance`) for the line-of-sight jumps; zeros walk every step.
     cost : float64, same shape as ``pad`` (or any 2-D array when ``weight == 0``)
         Normalised cell costs in [0, 1].
     weight : float
@@ -532,7 +558,8 @@ def taut_chain(pad, clear, ax, ay, vx, vy, bx, by):
     on v's side. Returns its interior vertices (xs, ys); empty when a sees b.
 
     Only the leftmost and the rightmost such corner of each lattice row can be a hull vertex;
-    a row is scanned from each end, jumping across free squares with the clearance map."""
+    a row is scanned from each end, jumping across the points whose four cells are free (the
+    free squares of the quadrant clearance ``clear`` ahead of the scan)."""
     turn = cross(vx - ax, vy - ay, bx - vx, by - vy)
     if turn == 0:
         return np.empty(0, np.int64), np.empty(0, np.int64)
@@ -565,12 +592,13 @@ def taut_chain(pad, clear, ax, ay, vx, vy, bx, by):
         found_left = hi + 1
         x = lo
         while x <= hi:
-            c = np.int64(clear[y, x])
-            if c > 0:
+            # the c - 1 points right of x have four free cells each (the free squares east of x)
+            c = np.int64(min(clear[1, y, x], clear[3, y, x]))
+            if c > 0 and min(clear[0, y, x], clear[2, y, x]) > 0:  # and so has x
                 x += c
             elif (x == ax and y == ay) or (x == bx and y == by) or \
                     not wraps_blocked_cell(pad, x, y, ax, ay, vx, vy, bx, by, sigma):
-                x += 1
+                x += max(c, 1)
             else:
                 px[m] = x
                 py[m] = y
@@ -579,12 +607,12 @@ def taut_chain(pad, clear, ax, ay, vx, vy, bx, by):
                 break
         x = hi
         while x > found_left:
-            c = np.int64(clear[y, x])
-            if c > 0:
+            c = np.int64(min(clear[0, y, x], clear[2, y, x]))  # the same, west of x
+            if c > 0 and min(clear[1, y, x], clear[3, y, x]) > 0:
                 x -= c
             elif (x == ax and y == ay) or (x == bx and y == by) or \
                     not wraps_blocked_cell(pad, x, y, ax, ay, vx, vy, bx, by, sigma):
-                x -= 1
+                x -= max(c, 1)
             else:
                 px[m] = x
                 py[m] = y

@@ -274,7 +274,7 @@ def plan_grid(blocked, start, goal, algorithm="lazy_theta_star", *, trace=False,
     pinch = _pinch(grid, double_corners)
     pad = _padded(grid, 1, np.uint8)
     # the line-of-sight walk jumps across free squares (A* walks only to weigh cells, never jumps)
-    clear = _search.clearance(pad) if algorithm != "astar" or taut else np.zeros((1, 1), np.uint8)
+    clear = _search.clearance(pad) if algorithm != "astar" or taut else np.zeros((4, 1, 1), np.uint8)
     note_if_compiling(_search.search, _search.clearance, *((_search.taut_path,) if taut else ()))
     found, vertices, path_cost, expansions, los_checks, order, order_parent = _search.search(
         pad, pinch, clear, cost, weight, sx, sy, gx, gy, _search.MODES[algorithm], bool(trace))
