@@ -268,15 +268,19 @@ def heuristic(x, y, gx, gy, mode):
     return distance(x, y, gx, gy)
 
 
+G, PARENT, SLOT = 0, 2, 3  # node[v, G]; link[v, PARENT], link[v, SLOT] (link: node as int32)
+CLOSED = -2
+
 # The open list: an indexed 4-ary min-heap (each vertex at most once, decrease-key in place;
 # half the depth of a binary heap) ordered by f, ties to the larger g. ``keys[i] = (f, g)`` and
-# ``vertex[i]`` of heap slot i; ``slot[v]`` is vertex v's slot, -1 when v is not in the heap.
+# ``vertex[i]`` of heap slot i; ``link[v, SLOT]`` is vertex v's slot, -1 when v is not in the heap
+# (CLOSED once it is expanded).
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def heap_update(keys, vertex, slot, size, f, g, v):
+def heap_update(keys, vertex, link, size, f, g, v):
     """Insert v with key (f, g), or lower its key when it is queued (f never rises); returns size."""
-    i = slot[v]
+    i = link[v, SLOT]
     if i < 0:
         i = size
         size += 1
@@ -288,20 +292,20 @@ def heap_update(keys, vertex, slot, size, f, g, v):
         keys[i, 1] = keys[up, 1]
         w = vertex[up]
         vertex[i] = w
-        slot[w] = i
+        link[w, SLOT] = i
         i = up
     keys[i, 0] = f
     keys[i, 1] = g
     vertex[i] = v
-    slot[v] = i
+    link[v, SLOT] = i
     return size
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def heap_pop(keys, vertex, slot, size):
+def heap_pop(keys, vertex, link, size):
     """Remove the smallest entry; returns (its vertex, new size)."""
     v = vertex[0]
-    slot[v] = -1
+    link[v, SLOT] = -1
     size -= 1
     if size == 0:
         return v, size
@@ -330,12 +334,12 @@ def heap_pop(keys, vertex, slot, size):
         keys[i, 1] = cg
         w = vertex[child]
         vertex[i] = w
-        slot[w] = i
+        link[w, SLOT] = i
         i = child
     keys[i, 0] = lf
     keys[i, 1] = lg
     vertex[i] = lv
-    slot[lv] = i
+    link[lv, SLOT] = i
     return v, size
 
 
@@ -372,37 +376,42 @@ def search(pad, pinch, clear, cost, weight, start_x, start_y, goal_x, goal_y, mo
     n_vertices = (rows + 1) * width
     weighted = weight > 0.0
     pinched = pinch.any()  # no pinched corner: skip the per-neighbour look-up
-    g = np.full(n_vertices, np.inf)
-    parent = np.full(n_vertices, -1, np.int32)
-    closed = np.zeros(n_vertices, np.bool_)
-    verified = np.zeros(n_vertices, np.bool_)  # Lazy Theta*: line of sight to parent confirmed
+    lazy = mode == LAZY_THETA_STAR
+    # per vertex, in one 16-byte row (the few rows round an expansion share cache lines): g, and
+    # beside it as two int32 the parent (Lazy Theta*: ~parent while its line of sight is
+    # assumed, not checked) and the heap slot (-1: not queued, CLOSED: expanded)
+    node = np.empty((n_vertices, 2), np.float64)
+    link = node.view(np.int32)
+    for v in range(n_vertices):
+        node[v, G] = np.inf
+        link[v, PARENT] = -1
+        link[v, SLOT] = -1
     order = np.empty(n_vertices if trace else 0, np.int64)
     order_parent = np.empty(n_vertices if trace else 0, np.int64)
     keys = np.empty((n_vertices, 2), np.float64)
     vertex = np.empty(n_vertices, np.int32)
-    slot = np.full(n_vertices, -1, np.int32)
     size = 0
 
     start = start_y * width + start_x
     goal = goal_y * width + goal_x
-    g[start] = 0.0
-    parent[start] = start
-    verified[start] = True
-    size = heap_update(keys, vertex, slot, size, heuristic(start_x, start_y, goal_x, goal_y, mode), 0.0, start)
+    node[start, G] = 0.0
+    link[start, PARENT] = start
+    size = heap_update(keys, vertex, link, size, heuristic(start_x, start_y, goal_x, goal_y, mode), 0.0, start)
     expansions = 0
     los_checks = 0
     found = False
     while size > 0:
-        s, size = heap_pop(keys, vertex, slot, size)
+        s, size = heap_pop(keys, vertex, link, size)
         x = s % width
         y = s // width
         # the lattice moves out of s, from its four cells (see VALID_MOVES)
         valid = VALID_MOVES[pad[y, x] | (pad[y, x + 1] << 1) | (pad[y + 1, x] << 2) | (pad[y + 1, x + 1] << 3)]
-        if mode == LAZY_THETA_STAR and not verified[s]:
+        gs = node[s, G]
+        if lazy and link[s, PARENT] < 0:
             # SetVertex (Nash et al. 2010): check the lazily assumed line of sight to the parent;
             # if it fails (or, with cell costs, the true edge is dearer than assumed), take the
             # argmin over closed neighbours, updating the running best.
-            p = parent[s]
+            p = ~link[s, PARENT]
             px = p % width
             py = p // width
             los_checks += 1
@@ -410,41 +419,40 @@ def search(pad, pinch, clear, cost, weight, start_x, start_y, goal_x, goal_y, mo
             best = np.inf
             best_parent = -1
             if visible:
-                best = g[p] + distance(px, py, x, y) * (1.0 + weight * mean_cost)
+                best = node[p, G] + distance(px, py, x, y) * (1.0 + weight * mean_cost)
                 best_parent = p
-            if best > g[s]:
+            if best > gs:
                 for k in range(8):
                     if not (valid >> k) & 1:
                         continue
                     mx = MOVE_X[k]
                     my = MOVE_Y[k]
                     n = (y + my) * width + x + mx
-                    if not closed[n]:
+                    if link[n, SLOT] != CLOSED:
                         continue
-                    candidate = g[n] + edge_cost(pad, pinch, clear, cost, weight, x + mx, y + my, x, y)
+                    candidate = node[n, G] + edge_cost(pad, pinch, clear, cost, weight, x + mx, y + my, x, y)
                     if candidate < best:
                         best = candidate
                         best_parent = n
-            verified[s] = True
-            parent[s] = best_parent
-            if best > g[s]:
+            link[s, PARENT] = best_parent
+            if best > gs:
                 # the key was optimistic: re-queue with the true key, never expand on a stale one
-                g[s] = best
-                size = heap_update(keys, vertex, slot, size, best + heuristic(x, y, goal_x, goal_y, mode),
+                node[s, G] = best
+                size = heap_update(keys, vertex, link, size, best + heuristic(x, y, goal_x, goal_y, mode),
                                    best, s)
                 continue
-        closed[s] = True
+        link[s, SLOT] = CLOSED
         if trace:
             order[expansions] = s
-            order_parent[expansions] = parent[s]
+            order_parent[expansions] = link[s, PARENT]
         expansions += 1
         if s == goal:
             found = True
             break
-        p = parent[s]
+        p = link[s, PARENT]
         px = p % width
         py = p // width
-        gp = g[p]
+        gp = node[p, G]
         for k in range(8):
             if not (valid >> k) & 1:
                 continue
@@ -453,19 +461,19 @@ def search(pad, pinch, clear, cost, weight, start_x, start_y, goal_x, goal_y, mo
             nx = x + mx
             ny = y + my
             n = ny * width + nx
-            if closed[n] or (pinched and pinch[ny, nx] and n != goal):
+            if link[n, SLOT] == CLOSED or (pinched and pinch[ny, nx] and n != goal):
                 continue
-            if mode == LAZY_THETA_STAR and p != s:
+            if lazy and p != s:
                 # Lazy Theta*: assume line of sight to the parent; its length is a lower bound
                 # of the edge cost, so the key stays optimistic until SetVertex checks it.
                 candidate = gp + distance(px, py, nx, ny)
-                candidate_parent = p
+                candidate_parent = ~p  # assumed
             else:
                 # the lattice move (Theta*: unless the path through the parent is shorter, below)
                 if weighted:
-                    candidate = g[s] + edge_cost(pad, pinch, clear, cost, weight, x, y, nx, ny)
+                    candidate = gs + edge_cost(pad, pinch, clear, cost, weight, x, y, nx, ny)
                 else:
-                    candidate = g[s] + (SQRT2 if mx != 0 and my != 0 else 1.0)
+                    candidate = gs + (SQRT2 if mx != 0 and my != 0 else 1.0)
                 candidate_parent = s
                 if mode == THETA_STAR and p != s:
                     los_checks += 1
@@ -475,11 +483,10 @@ def search(pad, pinch, clear, cost, weight, start_x, start_y, goal_x, goal_y, mo
                         if weight == 0.0 or through_parent <= candidate:
                             candidate = through_parent
                             candidate_parent = p
-            if candidate < g[n]:
-                g[n] = candidate
-                parent[n] = candidate_parent
-                verified[n] = candidate_parent == s
-                size = heap_update(keys, vertex, slot, size,
+            if candidate < node[n, G]:
+                node[n, G] = candidate
+                link[n, PARENT] = candidate_parent
+                size = heap_update(keys, vertex, link, size,
                                    candidate + heuristic(nx, ny, goal_x, goal_y, mode), candidate, n)
     if not found:
         return (False, np.empty(0, np.int64), np.inf, expansions, los_checks,
@@ -487,14 +494,14 @@ def search(pad, pinch, clear, cost, weight, start_x, start_y, goal_x, goal_y, mo
     length = 1
     v = goal
     while v != start:
-        v = parent[v]
+        v = link[v, PARENT]
         length += 1
     path = np.empty(length, np.int64)
     v = goal
     for i in range(length - 1, -1, -1):
         path[i] = v
-        v = parent[v]
-    return True, path, g[goal], expansions, los_checks, order[:expansions], order_parent[:expansions]
+        v = link[v, PARENT]
+    return True, path, node[goal, G], expansions, los_checks, order[:expansions], order_parent[:expansions]
 
 
 # --------------------------------------------------------------------------------------------
