@@ -2,9 +2,11 @@
 
 1. Scale: Lazy Theta* on 100² to 1600² cells (20% random rectangles, ppbook.planning.random_grid
    seed 0, corner (0, 0) to the opposite corner), this tree against the search kernels of commits
-   BEFORE (main before issue 17) and PREVIOUS (the previous round of that work), each loaded from
-   git into a temporary module and timed in this run, with the growth exponents of time and of
-   expansions from 400² to 1600² (time ∝ side^k; the expansions' k is 2).
+   BEFORE (main before issue 17), PREVIOUS (its first round: corner-clearance jumps, 4-ary heap)
+   and MAIN (its second round: inlined helpers, taut paths), each loaded from git into a
+   temporary module and timed in this run, with the growth exponents of time and of expansions
+   from 400² to 1600² (time ∝ side^k; the expansions' k is 2). Every row also checks that each
+   kernel finds the same path length and expansions as this tree.
 2. The C++ original: on an idle machine the BEFORE kernel took 25.9 ms on the 400² map and the
    C++ Lazy Theta* 25 ms (FACTS.md), so its time in this run is estimated as BEFORE's x 25 / 25.9.
 3. Peers on the 400² map (best of REPEATS): ppbook's Lazy Theta*, Theta* and A*; the
@@ -41,6 +43,8 @@ SHAPE = (400, 400)
 SIDES = (100, 200, 400, 800, 1600)
 BEFORE = "0d619fb"  # main before issue 17's planner work
 PREVIOUS = "c2e59aa"  # main after the first round of it (corner-clearance jumps, 4-ary heap)
+MAIN = "6a751e4"  # main after the second round (inlined helpers, lattice-move table, taut paths)
+BASELINES = {"before": BEFORE, "previous": PREVIOUS, "main": MAIN}
 CPP_MS, BEFORE_IDLE_MS = 25.0, 25.9  # 400² map, idle machine: C++ Lazy Theta*, BEFORE's kernel
 
 
@@ -68,7 +72,7 @@ def before_kernel(commit=BEFORE):
 
 def before_plan(kernel, blocked, start, goal, double_corners="pass"):
     """Lazy Theta* of an earlier kernel, with that commit's plan_grid input preparation;
-    (length, expansions, los)."""
+    (length, expansions, los, path (n, 2))."""
     pad = _padded(blocked, 1, np.uint8)
     clear = (kernel.clearance(pad),) if hasattr(kernel, "clearance") else ()  # PREVIOUS has the jumps
     found, vertices, _, expansions, los, _, _ = kernel.search(
@@ -76,7 +80,7 @@ def before_plan(kernel, blocked, start, goal, double_corners="pass"):
         *start, *goal, kernel.LAZY_THETA_STAR, False)
     width = blocked.shape[1] + 1
     path = np.column_stack([vertices % width, vertices // width]).astype(float)
-    return float(np.hypot(*np.diff(path, axis=0).T).sum()), int(expansions), int(los)
+    return float(np.hypot(*np.diff(path, axis=0).T).sum()), int(expansions), int(los), path
 
 
 def interleaved_cpu_best(runs, repeats):
@@ -98,37 +102,40 @@ def corner_query(side):
     return blocked, (0, 0), (side, side)
 
 
-def scale_table(kernel, previous):
-    """Lazy Theta* from 100² to 1600²: times (this tree, BEFORE and PREVIOUS), expansions, growth exponents."""
+def scale_table(kernels):
+    """Lazy Theta* from 100² to 1600²: times (this tree and each of ``kernels`` {name: module or
+    None}), expansions, growth exponents."""
+    names = list(kernels)
     print(f"\nLazy Theta* at scale (20% random rectangles, corner to corner), this tree against commits "
-          f"{BEFORE} (before) and {PREVIOUS} (previous); CPU time, best of 7 interleaved (1600²: 3):")
-    print(f"{'cells':>6} {'before [ms]':>12} {'previous':>9} {'now [ms]':>9} {'x before':>9} {'x previous':>10} "
-          f"{'expanded':>9} {'LOS':>8}")
+          + ", ".join(f"{BASELINES[n]} ({n})" for n in names)
+          + "; CPU time of this thread, best of 7 interleaved (1600²: 3):")
+    print(f"{'cells':>6} " + " ".join(f"{n + ' [ms]':>13}" for n in names) + f" {'now [ms]':>9} "
+          + " ".join(f"{'x ' + n:>10}" for n in names) + f" {'expanded':>9} {'LOS':>8}")
     rows = {}
     for side in SIDES:
         blocked, start, goal = corner_query(side)
         runs = {"now": lambda b=blocked, s=start, g=goal: plan_grid(b, s, g)}
-        for name, old in (("before", kernel), ("previous", previous)):
+        for name, old in kernels.items():
             if old is not None:
                 runs[name] = lambda b=blocked, s=start, g=goal, k=old: before_plan(k, b, s, g)
         times, results = interleaved_cpu_best(runs, 3 if side >= 1600 else 7)
         now, result = times["now"], results["now"]
-        before, prev = times.get("before", math.nan), times.get("previous", math.nan)
-        for name in ("before", "previous"):
+        for name in names:
             if name in results:
-                length, expansions, _ = results[name]
-                if abs(length - result.length) > 1e-9 or expansions != result.expansions:
+                length, expansions, _, path = results[name]
+                if not np.array_equal(path, result.path) or expansions != result.expansions:
                     print(f"  ({side}²: the {name} kernel's path differs: length {length:.4f} vs "
                           f"{result.length:.4f}, expanded {expansions} vs {result.expansions})")
-        rows[side] = (before, prev, now, result.expansions)
-        print(f"{side:>5}² {1e3 * before:12.1f} {1e3 * prev:9.1f} {1e3 * now:9.1f} {before / now:8.2f}x "
-              f"{prev / now:9.2f}x {result.expansions:9d} {result.los_checks:8d}")
+        old_times = [times.get(n, math.nan) for n in names]
+        rows[side] = (*old_times, now, result.expansions)
+        print(f"{side:>5}² " + " ".join(f"{1e3 * t:13.1f}" for t in old_times) + f" {1e3 * now:9.1f} "
+              + " ".join(f"{t / now:9.2f}x" for t in old_times) + f" {result.expansions:9d} {result.los_checks:8d}")
     k = {name: math.log(rows[1600][i] / rows[400][i]) / math.log(4)
-         for i, name in enumerate(("before", "previous", "now", "expanded"))}
-    print(f"growth exponent 400² -> 1600² (time ∝ side^k): now {k['now']:.2f}, previous {k['previous']:.2f}, "
-          f"before {k['before']:.2f}, expansions {k['expanded']:.2f}")
-    if kernel is not None:
-        before, now = rows[400][0], rows[400][2]
+         for i, name in enumerate((*names, "now", "expanded"))}
+    print("growth exponent 400² -> 1600² (time ∝ side^k): now " + f"{k['now']:.2f}, "
+          + ", ".join(f"{n} {k[n]:.2f}" for n in reversed(names)) + f", expansions {k['expanded']:.2f}")
+    if kernels.get("before") is not None:
+        before, now = rows[400][names.index("before")], rows[400][len(names)]
         cpp = before * CPP_MS / BEFORE_IDLE_MS
         print(f"400²: the C++ original's time in this run ≈ BEFORE's {1e3 * before:.1f} ms x {CPP_MS:g} / "
               f"{BEFORE_IDLE_MS:g} = {1e3 * cpp:.1f} ms; ppbook {1e3 * now:.1f} ms = {cpp / now:.2f}x faster "
@@ -248,7 +255,10 @@ def pathfinding_astar(blocked, start_cell, goal_cell):
     return build, search, float(np.hypot(*np.diff(pts, axis=0).T).sum())
 
 
-def movingai_summary(kernel, rows_per_map=40):
+def movingai_summary(kernels, rows_per_map=40):
+    """Any-angle quality on the MovingAI maps (this tree, plain and pulled taut, and BEFORE), the
+    taut pass's cost (this tree's and MAIN's, each against this tree's search), and how many
+    searches differ from BEFORE's and MAIN's (path vertices or expansions)."""
     shared = Path(os.environ.get("PPBOOK_SHARED", Path(__file__).resolve().parents[2] / "shared"))
     bench = shared / "realdata" / "movingai"
     if not bench.is_dir():
@@ -258,11 +268,12 @@ def movingai_summary(kernel, rows_per_map=40):
 
     from ppbook.maps import load_movingai
 
+    before, main = kernels.get("before"), kernels.get("main")
     table = pd.read_csv(bench / "anyangle_benchmark" / "expected_lengths.csv")
     print(f"\nMovingAI any-angle benchmark, mean length / optimal (Polyanya), {rows_per_map} trusted rows "
           "per map, double_corners='block' (goal: Lazy Theta* <= 1.001):")
-    print(f"{'map':<16} {'A*':>9} {'Lazy Theta*':>12} {'taut':>9} {'taut cost':>10} {'before':>9} "
-          f"{'ref Theta*':>11} {'paths changed':>14}")
+    print(f"{'map':<16} {'A*':>9} {'Lazy Theta*':>12} {'taut':>9} {'taut cost':>10} {'main taut':>10} "
+          f"{'before':>9} {'ref Theta*':>11} {'changed vs before':>18} {'vs main':>8}")
     for name in ("AR0500SR", "maze512-2-5", "Milan_1_1024", "random512-20-0"):
         path = bench / "anyangle_benchmark" / "maps" / f"{name}.map"
         blocked = load_movingai(path if path.is_file() else bench / name / f"{name}.map")
@@ -270,10 +281,14 @@ def movingai_summary(kernel, rows_per_map=40):
                      & (table["theta_star_length"] >= table["polyanya_length"] - 1e-6)]
         rows = rows.iloc[np.linspace(0, len(rows) - 1, rows_per_map).round().astype(int)]
         ratios = {"astar": [], "lazy_theta_star": [], "taut": [], "before": []}
-        search_s = taut_s = 0.0
+        changed = {"before": 0, "main": 0}
+        search_s = taut_s = main_taut_s = 0.0
         pad = _padded(blocked, 1, np.uint8)
         clear = _search.clearance(pad)
-        _search.taut_path(pad, clear, np.zeros(1, np.int64), np.zeros(1, np.int64))  # compiled before timing
+        main_clear = main.clearance(pad) if main is not None else None
+        for kernel, c in ((_search, clear), (main, main_clear)):  # compiled before timing
+            if kernel is not None:
+                kernel.taut_path(pad, c, np.zeros(1, np.int64), np.zeros(1, np.int64))
         for r in rows.itertuples():
             start, goal = (r.start_x, r.start_y), (r.goal_x, r.goal_y)
             for algorithm in ("astar", "lazy_theta_star"):
@@ -281,22 +296,31 @@ def movingai_summary(kernel, rows_per_map=40):
                 result = plan_grid(blocked, start, goal, algorithm, double_corners="block")
                 search_s += (time.thread_time() - t0) * (algorithm == "lazy_theta_star")
                 ratios[algorithm].append(result.length / r.polyanya_length)
+            vertices = result.path.astype(np.int64).T
             t0 = time.thread_time()  # the pass plan_grid(..., taut=True) makes on this path
-            xs, ys = _search.taut_path(pad, clear, *result.path.astype(np.int64).T)
+            xs, ys = _search.taut_path(pad, clear, *vertices)
             taut_s += time.thread_time() - t0
             ratios["taut"].append(float(np.hypot(np.diff(xs), np.diff(ys)).sum()) / r.polyanya_length)
-            if kernel is not None:
-                length = before_plan(kernel, blocked, start, goal, "block")[0]
-                ratios["before"].append(length / r.polyanya_length)
+            if main is not None:
+                t0 = time.thread_time()
+                main_xs, main_ys = main.taut_path(pad, main_clear, *vertices)
+                main_taut_s += time.thread_time() - t0
+                changed["main"] += not (np.array_equal(main_xs, xs) and np.array_equal(main_ys, ys))
+            for key, kernel in (("before", before), ("main", main)):
+                if kernel is not None:
+                    length, expansions, _, old_path = before_plan(kernel, blocked, start, goal, "block")
+                    changed[key] += not np.array_equal(old_path, result.path) or expansions != result.expansions
+                    if key == "before":
+                        ratios["before"].append(length / r.polyanya_length)
         reference = (rows["theta_star_length"] / rows["polyanya_length"]).mean()
-        changed = (np.abs(np.subtract(ratios["lazy_theta_star"], ratios["before"])) > 1e-12).sum() \
-            if kernel is not None else "?"
         print(f"{name:<16} {np.mean(ratios['astar']):9.4f} {np.mean(ratios['lazy_theta_star']):12.5f} "
               f"{np.mean(ratios['taut']):9.5f} {100 * taut_s / search_s:9.1f}% "
-              f"{np.mean(ratios['before']) if kernel is not None else math.nan:9.5f} {reference:11.5f} "
-              f"{changed:>14}")
-    print("(taut: the pass plan_grid(..., taut=True) adds, on the same Lazy Theta* paths; its cost is its time "
-          "against plan_grid's)")
+              f"{100 * main_taut_s / search_s if main is not None else math.nan:9.1f}% "
+              f"{np.mean(ratios['before']) if before is not None else math.nan:9.5f} {reference:11.5f} "
+              f"{changed['before'] if before is not None else '?':>18} {changed['main'] if main is not None else '?':>8}")
+    print("(taut: the pass plan_grid(..., taut=True) adds, on the same Lazy Theta* paths; its cost is its CPU "
+          "time against this tree's plan_grid, also for MAIN's pass; changed: searches whose path vertices or "
+          "expansions differ from that kernel's, or (vs main) whose taut path differs)")
 
 
 def main():
@@ -310,15 +334,15 @@ def main():
     t0 = time.perf_counter()
     plan_grid(blocked, start, goal)
     print(f"first call (numba compile or cache load): {time.perf_counter() - t0:.2f} s")
-    kernel, previous = before_kernel(BEFORE), before_kernel(PREVIOUS)
-    for commit, old in ((BEFORE, kernel), (PREVIOUS, previous)):
+    kernels = {name: before_kernel(commit) for name, commit in BASELINES.items()}
+    for name, old in kernels.items():
         if old is None:
-            print(f"(commit {commit} not available from git: no figures for it)")
+            print(f"(commit {BASELINES[name]} not available from git: no figures for it)")
         else:
             t0 = time.perf_counter()
             before_plan(old, blocked, start, goal)
-            print(f"first call of the {commit} kernel: {time.perf_counter() - t0:.2f} s")
-    scale_table(kernel, previous)
+            print(f"first call of the {BASELINES[name]} kernel ({name}): {time.perf_counter() - t0:.2f} s")
+    scale_table(kernels)
 
     results = {}
     for algorithm in ("lazy_theta_star", "theta_star", "astar"):
@@ -344,7 +368,7 @@ def main():
     print(f"Lazy Theta* is {results['pathfinding A* (search)'][0] / lazy_t:.1f}x faster than pathfinding's "
           f"A* search ({results['pathfinding A* (+ grid build)'][0] / lazy_t:.1f}x with its grid build) "
           f"and {results['heapq Lazy Theta* (baseline)'][0] / lazy_t:.1f}x faster than the heapq baseline")
-    movingai_summary(kernel)
+    movingai_summary(kernels)
 
 
 if __name__ == "__main__":
