@@ -6,7 +6,9 @@
    and MAIN (its second round: inlined helpers, taut paths), each loaded from git into a
    temporary module and timed in this run, with the growth exponents of time and of expansions
    from 400² to 1600² (time ∝ side^k; the expansions' k is 2). Every row also checks that each
-   kernel finds the same path length and expansions as this tree.
+   kernel finds the same path and expansions as this tree. ``now`` plans again on the grid of
+   its previous call (as a replanner does: the padding, pinch map and clearance plan_grid keeps
+   are reused), ``cold`` on a grid it has not seen (all made anew each call).
 2. The C++ original: on an idle machine the BEFORE kernel took 25.9 ms on the 400² map and the
    C++ Lazy Theta* 25 ms (FACTS.md), so its time in this run is estimated as BEFORE's x 25 / 25.9.
 3. Peers on the 400² map (best of REPEATS): ppbook's Lazy Theta*, Theta* and A*; the
@@ -14,7 +16,8 @@
    timed separately); and a plain heapq Lazy Theta* written the obvious way below.
 4. When $PPBOOK_SHARED/realdata (or ../shared/realdata) is present, the MovingAI any-angle
    quality summary: mean length / optimum, this tree (plain and ``taut=True``, with the taut
-   pass's time against the search's) and BEFORE.
+   pass's time against the search's, also MAIN's taut pass) and BEFORE, and how many searches
+   (path vertices or expansions) differ from BEFORE's and MAIN's.
 
 Run:  python benchmarks/bench_planning.py
 """
@@ -36,6 +39,7 @@ from pathlib import Path
 import numpy as np
 
 from ppbook import _search
+from ppbook import planning
 from ppbook.planning import _padded, _pinch, plan_grid, random_grid
 
 REPEATS = 3
@@ -96,6 +100,13 @@ def interleaved_cpu_best(runs, repeats):
     return times, results
 
 
+def plan_cold(blocked, start, goal):
+    """plan_grid on a grid it has not seen: the padding, pinch map and clearance made anew
+    (``now`` plans again on the grid of its previous call, as a replanner does, and reuses them)."""
+    planning._last_grid = None
+    return plan_grid(blocked, start, goal)
+
+
 def corner_query(side):
     blocked = random_grid((side, side), 0.2, seed=0, kind="rectangles")
     blocked[0, 0] = blocked[-1, -1] = False
@@ -109,12 +120,13 @@ def scale_table(kernels):
     print(f"\nLazy Theta* at scale (20% random rectangles, corner to corner), this tree against commits "
           + ", ".join(f"{BASELINES[n]} ({n})" for n in names)
           + "; CPU time of this thread, best of 7 interleaved (1600²: 3):")
-    print(f"{'cells':>6} " + " ".join(f"{n + ' [ms]':>13}" for n in names) + f" {'now [ms]':>9} "
+    print(f"{'cells':>6} " + " ".join(f"{n + ' [ms]':>13}" for n in names) + f" {'now [ms]':>9} {'cold':>6} "
           + " ".join(f"{'x ' + n:>10}" for n in names) + f" {'expanded':>9} {'LOS':>8}")
     rows = {}
     for side in SIDES:
         blocked, start, goal = corner_query(side)
-        runs = {"now": lambda b=blocked, s=start, g=goal: plan_grid(b, s, g)}
+        runs = {"now": lambda b=blocked, s=start, g=goal: plan_grid(b, s, g),
+                "cold": lambda b=blocked, s=start, g=goal: plan_cold(b, s, g)}
         for name, old in kernels.items():
             if old is not None:
                 runs[name] = lambda b=blocked, s=start, g=goal, k=old: before_plan(k, b, s, g)
@@ -127,19 +139,22 @@ def scale_table(kernels):
                     print(f"  ({side}²: the {name} kernel's path differs: length {length:.4f} vs "
                           f"{result.length:.4f}, expanded {expansions} vs {result.expansions})")
         old_times = [times.get(n, math.nan) for n in names]
-        rows[side] = (*old_times, now, result.expansions)
-        print(f"{side:>5}² " + " ".join(f"{1e3 * t:13.1f}" for t in old_times) + f" {1e3 * now:9.1f} "
+        rows[side] = (*old_times, now, result.expansions, times["cold"])
+        print(f"{side:>5}² " + " ".join(f"{1e3 * t:13.1f}" for t in old_times)
+              + f" {1e3 * now:9.1f} {1e3 * times['cold']:6.1f} "
               + " ".join(f"{t / now:9.2f}x" for t in old_times) + f" {result.expansions:9d} {result.los_checks:8d}")
     k = {name: math.log(rows[1600][i] / rows[400][i]) / math.log(4)
-         for i, name in enumerate((*names, "now", "expanded"))}
-    print("growth exponent 400² -> 1600² (time ∝ side^k): now " + f"{k['now']:.2f}, "
+         for i, name in enumerate((*names, "now", "expanded", "cold"))}
+    print("growth exponent 400² -> 1600² (time ∝ side^k): now " + f"{k['now']:.2f} (cold {k['cold']:.2f}), "
           + ", ".join(f"{n} {k[n]:.2f}" for n in reversed(names)) + f", expansions {k['expanded']:.2f}")
     if kernels.get("before") is not None:
-        before, now = rows[400][names.index("before")], rows[400][len(names)]
+        before, now, cold = rows[400][names.index("before")], rows[400][len(names)], rows[400][-1]
         cpp = before * CPP_MS / BEFORE_IDLE_MS
         print(f"400²: the C++ original's time in this run ≈ BEFORE's {1e3 * before:.1f} ms x {CPP_MS:g} / "
               f"{BEFORE_IDLE_MS:g} = {1e3 * cpp:.1f} ms; ppbook {1e3 * now:.1f} ms = {cpp / now:.2f}x faster "
-              f"than the C++ original (target 2x); on an idle machine ≈ {BEFORE_IDLE_MS * now / before:.1f} ms")
+              f"than the C++ original (target 2x; on a grid not seen before {1e3 * cold:.1f} ms = "
+              f"{cpp / cold:.2f}x); on an idle machine ≈ {BEFORE_IDLE_MS * now / before:.1f} ms "
+              f"({BEFORE_IDLE_MS * cold / before:.1f} ms)")
 
 
 # ---------------------------------------------------------------------------------------------

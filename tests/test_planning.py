@@ -318,6 +318,28 @@ def test_trace_is_consistent_and_matches_counters():
         assert tuple(parents[-1]) == tuple(result.path[-2])
 
 
+def test_plans_reuse_the_last_grids_arrays_and_see_a_changed_grid():
+    """plan_grid keeps what it derives from the last grid (padding, pinch maps, clearance) while
+    the next grid is equal; a grid changed in place between plans is planned on as changed."""
+    from ppbook import planning
+
+    grid = np.zeros((10, 10), bool)
+    assert len(plan_grid(grid, (0, 0), (10, 10)).path) == 2
+    grid[3:7, 3:7] = True  # the caller's array, changed in place
+    around = plan_grid(grid, (0, 0), (10, 10))
+    assert len(around.path) > 2 and path_is_free(grid, around.path)
+    kept = planning._last_grid
+    assert plan_grid(grid.copy(), (0, 0), (10, 10)).length == around.length and planning._last_grid is kept
+    double = np.array([[True, False], [False, True]])
+    assert plan_grid(double, (2, 0), (0, 2)).length == pytest.approx(np.hypot(2, 2))
+    with pytest.raises(NoPathError):  # the same grid, the other double_corners: its own pinch map
+        plan_grid(double, (2, 0), (0, 2), double_corners="block")
+    with pytest.raises(PlanningError, match="'pass' or 'block'"):
+        plan_grid(double, (2, 0), (0, 2), double_corners=["block"])
+    grid[3:7, 3:7] = False
+    assert len(plan_grid(grid, (0, 0), (10, 10)).path) == 2
+
+
 def test_pure_python_run_agrees_with_compiled():
     from ppbook import _search
 

@@ -186,6 +186,44 @@ def _padded(array: np.ndarray, fill, dtype) -> np.ndarray:
     return out
 
 
+class _GridArrays:
+    """What the kernel derives from one grid, each made on first use and then kept: the padded
+    cells, the pinch map of each ``double_corners`` and the quadrant clearance."""
+
+    def __init__(self, grid: np.ndarray):
+        self.grid = grid.copy()  # the key: a copy, so that changing the caller's array is seen
+        self.pad = _padded(grid, 1, np.uint8)
+        self._pinch = {}
+        self._clearance = None
+
+    def pinch(self, double_corners) -> np.ndarray:
+        if double_corners not in DOUBLE_CORNERS:
+            return _pinch(self.grid, double_corners)  # raises the error that names the choices
+        if double_corners not in self._pinch:
+            self._pinch[double_corners] = _pinch(self.grid, double_corners)
+        return self._pinch[double_corners]
+
+    def clearance(self) -> np.ndarray:
+        from . import _search
+
+        if self._clearance is None:
+            self._clearance = _search.clearance(self.pad)
+        return self._clearance
+
+
+_last_grid: _GridArrays | None = None
+
+
+def _grid_arrays(grid: np.ndarray) -> _GridArrays:
+    """The derived arrays of ``grid``, reused while the grids planned on stay equal (replanning on
+    one map prepares it once; comparing it with the last one costs a few µs per 100k cells)."""
+    global _last_grid
+    last = _last_grid
+    if last is None or last.grid.shape != grid.shape or not np.array_equal(last.grid, grid):
+        last = _last_grid = _GridArrays(grid)
+    return last
+
+
 # --------------------------------------------------------------------------------------------
 # the search
 
@@ -200,8 +238,9 @@ def plan_grid(blocked, start, goal, algorithm="lazy_theta_star", *, trace=False,
     once per expanded vertex and does SetVertex as Nash et al. (2010); a vertex whose key turns
     out optimistic is re-queued with its true key instead of being expanded on a stale one. The
     line-of-sight walk visits every cell a segment crosses, except that it jumps across squares
-    known to be free (each corner's clearance, computed once per call), so a long check in open
-    space costs a few steps.
+    known to be free (the largest free square in each quadrant of each corner, computed once per
+    grid and kept while the next plan is on an equal grid), so a long check in open space, or
+    leaving an obstacle's corner into it, costs a few steps.
 
     Parameters
     ----------
@@ -271,10 +310,11 @@ def plan_grid(blocked, start, goal, algorithm="lazy_theta_star", *, trace=False,
         cost = np.zeros((1, 1))
     require(not (taut and weight > 0), "taut=True pulls the path to its shortest length; with cost_weight > 0 "
             "the search minimises another cost, so use one or the other", ParameterError)
-    pinch = _pinch(grid, double_corners)
-    pad = _padded(grid, 1, np.uint8)
+    arrays = _grid_arrays(grid)
+    pinch = arrays.pinch(double_corners)
+    pad = arrays.pad
     # the line-of-sight walk jumps across free squares (A* walks only to weigh cells, never jumps)
-    clear = _search.clearance(pad) if algorithm != "astar" or taut else np.zeros((4, 1, 1), np.uint8)
+    clear = arrays.clearance() if algorithm != "astar" or taut else np.zeros((4, 1, 1), np.uint8)
     note_if_compiling(_search.search, _search.clearance, *((_search.taut_path,) if taut else ()))
     found, vertices, path_cost, expansions, los_checks, order, order_parent = _search.search(
         pad, pinch, clear, cost, weight, sx, sy, gx, gy, _search.MODES[algorithm], bool(trace))
@@ -440,9 +480,9 @@ def _lattice_segments_free(grid, p, q, double_corners) -> np.ndarray:
     from .kernels import note_if_compiling
 
     note_if_compiling(_search.segments_visible, _search.clearance)
-    pad = _padded(grid, 1, np.uint8)
+    arrays = _grid_arrays(grid)
     p, q = np.asarray(p, np.int64), np.asarray(q, np.int64)
-    return _search.segments_visible(pad, _pinch(grid, double_corners), _search.clearance(pad),
+    return _search.segments_visible(arrays.pad, arrays.pinch(double_corners), arrays.clearance(),
                                     p[:, 0], p[:, 1], q[:, 0], q[:, 1])
 
 
