@@ -311,7 +311,10 @@ def movingai_summary(kernels, rows_per_map=40):
                 result = plan_grid(blocked, start, goal, algorithm, double_corners="block")
                 search_s += (time.thread_time() - t0) * (algorithm == "lazy_theta_star")
                 ratios[algorithm].append(result.length / r.polyanya_length)
-            vertices = result.path.astype(np.int64).T
+            # contiguous, as plan_grid passes them (a strided view would be another signature for numba,
+            # compiled or loaded from its cache inside the timed call: that, not the pass, was the 560 %
+            # once reported for AR0500SR)
+            vertices = [np.ascontiguousarray(c, np.int64) for c in result.path.T]
             t0 = time.thread_time()  # the pass plan_grid(..., taut=True) makes on this path
             xs, ys = _search.taut_path(pad, clear, *vertices)
             taut_s += time.thread_time() - t0
