@@ -299,7 +299,7 @@ def movingai_summary(kernels, rows_per_map=40):
         changed = {"before": 0, "main": 0}
         search_s = taut_s = main_taut_s = 0.0
         pad = _padded(blocked, 1, np.uint8)
-        clear = _search.clearance(pad)
+        clear = _search.clearance(pad).min(axis=0)  # the centred clearance plan_grid's taut pass takes
         main_clear = main.clearance(pad) if main is not None else None
         for kernel, c in ((_search, clear), (main, main_clear)):  # compiled before timing
             if kernel is not None:

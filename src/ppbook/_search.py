@@ -565,8 +565,8 @@ def taut_chain(pad, clear, ax, ay, vx, vy, bx, by):
     on v's side. Returns its interior vertices (xs, ys); empty when a sees b.
 
     Only the leftmost and the rightmost such corner of each lattice row can be a hull vertex;
-    a row is scanned from each end, jumping across the points whose four cells are free (the
-    free squares of the quadrant clearance ``clear`` ahead of the scan)."""
+    a row is scanned from each end, jumping across free squares with the centred clearance
+    ``clear`` (uint8 (rows + 1, cols + 1): the smallest of the four quadrants' of :func:`clearance`)."""
     turn = cross(vx - ax, vy - ay, bx - vx, by - vy)
     if turn == 0:
         return np.empty(0, np.int64), np.empty(0, np.int64)
@@ -599,13 +599,12 @@ def taut_chain(pad, clear, ax, ay, vx, vy, bx, by):
         found_left = hi + 1
         x = lo
         while x <= hi:
-            # the c - 1 points right of x have four free cells each (the free squares east of x)
-            c = np.int64(min(clear[1, y, x], clear[3, y, x]))
-            if c > 0 and min(clear[0, y, x], clear[2, y, x]) > 0:  # and so has x
+            c = np.int64(clear[y, x])
+            if c > 0:
                 x += c
             elif (x == ax and y == ay) or (x == bx and y == by) or \
                     not wraps_blocked_cell(pad, x, y, ax, ay, vx, vy, bx, by, sigma):
-                x += max(c, 1)
+                x += 1
             else:
                 px[m] = x
                 py[m] = y
@@ -614,12 +613,12 @@ def taut_chain(pad, clear, ax, ay, vx, vy, bx, by):
                 break
         x = hi
         while x > found_left:
-            c = np.int64(min(clear[0, y, x], clear[2, y, x]))  # the same, west of x
-            if c > 0 and min(clear[1, y, x], clear[3, y, x]) > 0:
+            c = np.int64(clear[y, x])
+            if c > 0:
                 x -= c
             elif (x == ax and y == ay) or (x == bx and y == by) or \
                     not wraps_blocked_cell(pad, x, y, ax, ay, vx, vy, bx, by, sigma):
-                x -= max(c, 1)
+                x -= 1
             else:
                 px[m] = x
                 py[m] = y
@@ -676,7 +675,8 @@ def taut_path(pad, clear, xs, ys):
     """Pull a valid lattice path taut: replace each interior vertex v (between a and b) by
     :func:`taut_chain` until no vertex changes. Every change keeps the path valid and makes it
     strictly shorter; the result bends only at corners of blocked cells, each wrapped tightly
-    (locally shortest: the shortest path of its homotopy class). Returns (xs, ys)."""
+    (locally shortest: the shortest path of its homotopy class). ``clear``: the centred
+    clearance, as :func:`taut_chain` takes it. Returns (xs, ys)."""
     px = [xs[i] for i in range(xs.shape[0])]
     py = [ys[i] for i in range(ys.shape[0])]
     i = 1

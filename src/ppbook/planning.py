@@ -188,13 +188,13 @@ def _padded(array: np.ndarray, fill, dtype) -> np.ndarray:
 
 class _GridArrays:
     """What the kernel derives from one grid, each made on first use and then kept: the padded
-    cells, the pinch map of each ``double_corners`` and the quadrant clearance."""
+    cells, the pinch map of each ``double_corners``, the quadrant clearance and the centred one."""
 
     def __init__(self, grid: np.ndarray):
         self.grid = grid.copy()  # the key: a copy, so that changing the caller's array is seen
         self.pad = _padded(grid, 1, np.uint8)
         self._pinch = {}
-        self._clearance = None
+        self._clearance = self._centred = None
 
     def pinch(self, double_corners) -> np.ndarray:
         if double_corners not in DOUBLE_CORNERS:
@@ -209,6 +209,12 @@ class _GridArrays:
         if self._clearance is None:
             self._clearance = _search.clearance(self.pad)
         return self._clearance
+
+    def centred_clearance(self) -> np.ndarray:
+        """The half-side of the largest free square centred on each vertex (the taut pass's)."""
+        if self._centred is None:
+            self._centred = self.clearance().min(axis=0)
+        return self._centred
 
 
 _last_grid: _GridArrays | None = None
@@ -314,7 +320,7 @@ def plan_grid(blocked, start, goal, algorithm="lazy_theta_star", *, trace=False,
     pinch = arrays.pinch(double_corners)
     pad = arrays.pad
     # the line-of-sight walk jumps across free squares (A* walks only to weigh cells, never jumps)
-    clear = arrays.clearance() if algorithm != "astar" or taut else np.zeros((4, 1, 1), np.uint8)
+    clear = arrays.clearance() if algorithm != "astar" else np.zeros((4, 1, 1), np.uint8)
     note_if_compiling(_search.search, _search.clearance, *((_search.taut_path,) if taut else ()))
     found, vertices, path_cost, expansions, los_checks, order, order_parent = _search.search(
         pad, pinch, clear, cost, weight, sx, sy, gx, gy, _search.MODES[algorithm], bool(trace))
@@ -325,7 +331,7 @@ def plan_grid(blocked, start, goal, algorithm="lazy_theta_star", *, trace=False,
     width = grid.shape[1] + 1
     xs, ys = vertices % width, vertices // width
     if taut:
-        xs, ys = _search.taut_path(pad, clear, xs, ys)
+        xs, ys = _search.taut_path(pad, arrays.centred_clearance(), xs, ys)
     path = np.column_stack([xs, ys]).astype(float)
     length = polyline_length(path)
     traced = {}
