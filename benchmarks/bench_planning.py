@@ -315,15 +315,18 @@ def movingai_summary(kernels, rows_per_map=40):
             # compiled or loaded from its cache inside the timed call: that, not the pass, was the 560 %
             # once reported for AR0500SR)
             vertices = [np.ascontiguousarray(c, np.int64) for c in result.path.T]
-            t0 = time.thread_time()  # the pass plan_grid(..., taut=True) makes on this path
-            xs, ys = _search.taut_path(pad, clear, *vertices)
-            taut_s += time.thread_time() - t0
+            # the pass plan_grid(..., taut=True) makes on this path, and MAIN's: best of 2 interleaved
+            # (the first run of either pays for bringing the path's rows into the cache)
+            passes = {"now": lambda: _search.taut_path(pad, clear, *vertices)}
+            if main is not None:
+                passes["main"] = lambda: main.taut_path(pad, main_clear, *vertices)
+            times, tight = interleaved_cpu_best(passes, 2)
+            xs, ys = tight["now"]
+            taut_s += times["now"]
             ratios["taut"].append(float(np.hypot(np.diff(xs), np.diff(ys)).sum()) / r.polyanya_length)
             if main is not None:
-                t0 = time.thread_time()
-                main_xs, main_ys = main.taut_path(pad, main_clear, *vertices)
-                main_taut_s += time.thread_time() - t0
-                changed["main"] += not (np.array_equal(main_xs, xs) and np.array_equal(main_ys, ys))
+                main_taut_s += times["main"]
+                changed["main"] += not (np.array_equal(tight["main"][0], xs) and np.array_equal(tight["main"][1], ys))
             for key, kernel in (("before", before), ("main", main)):
                 if kernel is not None:
                     length, expansions, _, old_path = before_plan(kernel, blocked, start, goal, "block")
@@ -335,10 +338,11 @@ def movingai_summary(kernels, rows_per_map=40):
               f"{np.mean(ratios['taut']):9.5f} {100 * taut_s / search_s:9.1f}% "
               f"{100 * main_taut_s / search_s if main is not None else math.nan:9.1f}% "
               f"{np.mean(ratios['before']) if before is not None else math.nan:9.5f} {reference:11.5f} "
-              f"{changed['before'] if before is not None else '?':>18} {changed['main'] if main is not None else '?':>8}")
+              f"{changed['before'] if before is not None else '?':>18} "
+              f"{changed['main'] if main is not None else '?':>8}")
     print("(taut: the pass plan_grid(..., taut=True) adds, on the same Lazy Theta* paths; its cost is its CPU "
-          "time against this tree's plan_grid, also for MAIN's pass; changed: searches whose path vertices or "
-          "expansions differ from that kernel's, or (vs main) whose taut path differs)")
+          "time (best of 2) against this tree's plan_grid, also for MAIN's pass; changed: searches whose path "
+          "vertices or expansions differ from that kernel's, or (vs main) whose taut path differs)")
 
 
 def main():

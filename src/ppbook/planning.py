@@ -272,7 +272,7 @@ def plan_grid(blocked, start, goal, algorithm="lazy_theta_star", *, trace=False,
         neighbours, until none changes. Exact, never longer, still valid; the path then bends
         only where it wraps a blocked corner (the shortest path of its homotopy class). On the
         MovingAI maps it brings Lazy Theta*'s mean length/optimum from 1.0004-1.0037 to at most
-        1.001 for about 0.5-3% of the search's time (``benchmarks/bench_planning.py``).
+        1.001 for about 0.2-3% of the search's time (``benchmarks/bench_planning.py``).
         ``expansions``, ``los_checks`` and the trace stay those of the search.
 
     Returns
