@@ -11,7 +11,7 @@ Conventions (see :mod:`ppbook.planning`): vertex (x, y) is a cell corner, x = 0.
 vertex index ``y * (cols + 1) + x``. ``pad`` is the blocked grid padded with one ring of blocked
 cells, so cell (x, y) is ``pad[y + 1, x + 1]`` and everything outside the grid is blocked.
 ``cost`` is padded the same way (normalised cell costs in [0, 1]; outside = 1). ``clear`` is the
-vertices' clearance (:func:`clearance`): the line-of-sight walk jumps across free squares.
+vertices' quadrant clearance (:func:`clearance`): the line-of-sight walk jumps across free squares.
 """
 
 from __future__ import annotations
@@ -35,37 +35,58 @@ MAX_CLEARANCE = 255
 
 @njit(cache=True, error_model="numpy")
 def clearance(pad):
-    """Vertex clearance, uint8 (rows + 1, cols + 1) indexed [y, x]: the largest m (at most 255)
-    such that every cell of the square [x - m, x + m] x [y - m, y + m] is free (0 next to a
-    blocked cell or the border). Two-pass chessboard distance transform of the cells, then the
-    minimum over the four cells around each vertex."""
-    n_rows, n_cols = pad.shape
-    d = np.empty((n_rows, n_cols), np.int32)
-    for i in range(n_rows):
-        for j in range(n_cols):
-            d[i, j] = 0 if pad[i, j] else n_rows + n_cols
-    for i in range(1, n_rows - 1):  # the padded ring is blocked: 0, never updated
-        for j in range(1, n_cols - 1):
-            if d[i, j]:
-                d[i, j] = min(d[i, j], d[i - 1, j - 1] + 1, d[i - 1, j] + 1, d[i - 1, j + 1] + 1,
-                              d[i, j - 1] + 1)
-    for i in range(n_rows - 2, 0, -1):
-        for j in range(n_cols - 2, 0, -1):
-            if d[i, j]:
-                d[i, j] = min(d[i, j], d[i + 1, j + 1] + 1, d[i + 1, j] + 1, d[i + 1, j - 1] + 1,
-                              d[i, j + 1] + 1)
-    out = np.empty((n_rows - 1, n_cols - 1), np.uint8)
-    for y in range(n_rows - 1):
-        for x in range(n_cols - 1):
-            out[y, x] = min(d[y, x], d[y, x + 1], d[y + 1, x], d[y + 1, x + 1], MAX_CLEARANCE)
+    """Quadrant clearance, uint8 (4, rows + 1, cols + 1) indexed [k, y, x]: the side m (at most
+    255) of the largest square of free cells with a corner at vertex (x, y) in quadrant k of it
+    (k = 1 if towards +x, plus 2 if towards +y: k = 3 is the cells [x, x + m) x [y, y + m)); 0
+    when the quadrant's cell at the vertex is blocked or outside the grid. The smallest of the
+    four is the half-side of the largest free square centred on the vertex.
+
+    Row by row, away from the quadrant: m = min(1 + m of the diagonal neighbour, the run of
+    free cells from the vertex's cell along x, the run along y) (the maximal-square recurrence)."""
+    rows = pad.shape[0] - 2
+    cols = pad.shape[1] - 2
+    width = cols + 1
+    out = np.empty((4, rows + 1, width), np.uint8)
+    run_x = np.empty(width, np.int32)
+    run_y = np.empty(width, np.int32)
+    for k in range(4):
+        sx = 1 if k & 1 else -1
+        sy = 1 if k & 2 else -1
+        cx = (sx + 1) // 2  # the quadrant's cell at vertex (x, y) is pad[y + cy, x + cx]
+        run_y[:] = 0
+        q = out[k]
+        for t in range(rows + 1):
+            y = rows - t if sy == 1 else t
+            cells = pad[y + (sy + 1) // 2]
+            run = 0
+            if sx == 1:
+                for x in range(cols, -1, -1):
+                    run = 0 if cells[x + cx] else run + 1
+                    run_x[x] = run
+            else:
+                for x in range(width):
+                    run = 0 if cells[x + cx] else run + 1
+                    run_x[x] = run
+            for x in range(width):
+                run_y[x] = 0 if cells[x + cx] else run_y[x] + 1
+            if t == 0:  # the row along the grid's edge: its cells in this quadrant are outside
+                q[y] = 0
+                continue
+            row = q[y]
+            diagonal = q[y + sy]
+            for x in range(width):
+                # blocked: run_x = 0; free: the cell is inside the grid, x + sx is a vertex
+                d = np.int32(diagonal[x + sx]) + 1 if 0 <= x + sx <= cols else 1
+                row[x] = min(d, run_x[x], run_y[x], MAX_CLEARANCE)
     return out
 
 
 @njit(cache=True, error_model="numpy", inline="always")
 def jump_ahead(clearance_here, a, b, f, da, db, sa, sb, a_end):
     """One jump of the line-of-sight walk along its major axis a (minor axis b, error term f,
-    steps sa, sb, |deltas| da >= db > 0 or db = 0): from a corner of clearance m, m - 1 steps
-    (at most to a_end) stay inside its free square. Returns (jumped, a, b, f)."""
+    steps sa, sb, |deltas| da >= db > 0 or db = 0): from a vertex whose free square in the
+    walk's quadrant has side m, m - 1 steps (at most to a_end) stay inside that square.
+    Returns (jumped, a, b, f)."""
     jump = np.int64(clearance_here) - 1
     if jump < MIN_JUMP:
         return False, a, b, f
@@ -84,10 +105,14 @@ def line_of_sight(pad, pinch, clear, cost, weighted, x0, y0, x1, y1):
     marked in ``pinch`` (uint8, (rows + 1, cols + 1), indexed [y, x]): then passing through it
     (not ending at it) is not allowed.
 
-    Unless ``weighted``, the walk jumps: at vertex (x, y) with clearance m (``clear[y, x]``,
-    uint8 (rows + 1, cols + 1); all zeros disables the jumps) the next m - 1 steps along the
-    major axis stay inside the free square of half-side m, which holds no blocked cell and no
-    pinched corner, so they are skipped at once (same result, far fewer steps in open space).
+    Unless ``weighted``, the walk jumps: at vertex (x, y), with m the side of the free square
+    of cells at (x, y) in the quadrant the segment heads into (``clear[k, y, x]``, uint8
+    (4, rows + 1, cols + 1), see :func:`clearance`; all zeros disables the jumps), the next
+    m - 1 steps along the major axis stay inside that closed square: the segment crosses no
+    cell outside it and passes through none of its four corners but (x, y), where a pinch was
+    already checked, and every other corner of the square's cells touches two adjacent free
+    cells, so it is not pinched. Those steps are skipped at once (same result; a segment
+    leaving an obstacle's corner into open space costs a few steps, not one per cell).
 
     Returns ``(visible, mean_cost)``; ``mean_cost`` is the mean normalised cost of the cells the
     walk visits (for a piece along a grid line, the cheaper of the two cells beside it),
@@ -106,6 +131,7 @@ def line_of_sight(pad, pinch, clear, cost, weighted, x0, y0, x1, y1):
     # padded index of the cell ahead: cell (x + (sx - 1) / 2, y + (sy - 1) / 2) -> pad[y + oy, x + ox]
     ox = 1 if sx == 1 else 0
     oy = 1 if sy == 1 else 0
+    quadrant = ox + 2 * oy  # the plane of ``clear`` ahead of the walk
     x = x0
     y = y0
     f = 0
@@ -114,7 +140,7 @@ def line_of_sight(pad, pinch, clear, cost, weighted, x0, y0, x1, y1):
     if dx >= dy:
         while x != x1:
             if not weighted:
-                jumped, x, y, f = jump_ahead(clear[y, x], x, y, f, dx, dy, sx, sy, x1)
+                jumped, x, y, f = jump_ahead(clear[quadrant, y, x], x, y, f, dx, dy, sx, sy, x1)
                 if jumped:
                     continue
             f += dy
@@ -144,7 +170,7 @@ def line_of_sight(pad, pinch, clear, cost, weighted, x0, y0, x1, y1):
     else:
         while y != y1:
             if not weighted:
-                jumped, y, x, f = jump_ahead(clear[y, x], y, x, f, dy, dx, sy, sx, y1)
+                jumped, y, x, f = jump_ahead(clear[quadrant, y, x], y, x, f, dy, dx, sy, sx, y1)
                 if jumped:
                     continue
             f += dx
@@ -242,15 +268,19 @@ def heuristic(x, y, gx, gy, mode):
     return distance(x, y, gx, gy)
 
 
+G, PARENT, SLOT = 0, 2, 3  # node[v, G]; link[v, PARENT], link[v, SLOT] (link: node as int32)
+CLOSED = -2
+
 # The open list: an indexed 4-ary min-heap (each vertex at most once, decrease-key in place;
 # half the depth of a binary heap) ordered by f, ties to the larger g. ``keys[i] = (f, g)`` and
-# ``vertex[i]`` of heap slot i; ``slot[v]`` is vertex v's slot, -1 when v is not in the heap.
+# ``vertex[i]`` of heap slot i; ``link[v, SLOT]`` is vertex v's slot, -1 when v is not in the heap
+# (CLOSED once it is expanded).
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def heap_update(keys, vertex, slot, size, f, g, v):
+def heap_update(keys, vertex, link, size, f, g, v):
     """Insert v with key (f, g), or lower its key when it is queued (f never rises); returns size."""
-    i = slot[v]
+    i = link[v, SLOT]
     if i < 0:
         i = size
         size += 1
@@ -262,20 +292,20 @@ def heap_update(keys, vertex, slot, size, f, g, v):
         keys[i, 1] = keys[up, 1]
         w = vertex[up]
         vertex[i] = w
-        slot[w] = i
+        link[w, SLOT] = i
         i = up
     keys[i, 0] = f
     keys[i, 1] = g
     vertex[i] = v
-    slot[v] = i
+    link[v, SLOT] = i
     return size
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def heap_pop(keys, vertex, slot, size):
+def heap_pop(keys, vertex, link, size):
     """Remove the smallest entry; returns (its vertex, new size)."""
     v = vertex[0]
-    slot[v] = -1
+    link[v, SLOT] = -1
     size -= 1
     if size == 0:
         return v, size
@@ -304,12 +334,12 @@ def heap_pop(keys, vertex, slot, size):
         keys[i, 1] = cg
         w = vertex[child]
         vertex[i] = w
-        slot[w] = i
+        link[w, SLOT] = i
         i = child
     keys[i, 0] = lf
     keys[i, 1] = lg
     vertex[i] = lv
-    slot[lv] = i
+    link[lv, SLOT] = i
     return v, size
 
 
@@ -324,8 +354,8 @@ def search(pad, pinch, clear, cost, weight, start_x, start_y, goal_x, goal_y, mo
     pinch : uint8 (rows + 1, cols + 1)
         Corners a path may not pass through (double corners, when they are to be blocked);
         such a corner is never expanded unless it is the start, and reached only as the goal.
-    clear : uint8 (rows + 1, cols + 1)
-        Vertex clearance (:func:`clearance`) for the line-of-sight jumps; zeros walk every step.
+    clear : uint8 (4, rows + 1, cols + 1)
+        Quadrant clearance (:func:`clearance`) for the line-of-sight jumps; zeros walk every step.
     cost : float64, same shape as ``pad`` (or any 2-D array when ``weight == 0``)
         Normalised cell costs in [0, 1].
     weight : float
@@ -346,37 +376,42 @@ def search(pad, pinch, clear, cost, weight, start_x, start_y, goal_x, goal_y, mo
     n_vertices = (rows + 1) * width
     weighted = weight > 0.0
     pinched = pinch.any()  # no pinched corner: skip the per-neighbour look-up
-    g = np.full(n_vertices, np.inf)
-    parent = np.full(n_vertices, -1, np.int32)
-    closed = np.zeros(n_vertices, np.bool_)
-    verified = np.zeros(n_vertices, np.bool_)  # Lazy Theta*: line of sight to parent confirmed
+    lazy = mode == LAZY_THETA_STAR
+    # per vertex, in one 16-byte row (the few rows round an expansion share cache lines): g, and
+    # beside it as two int32 the parent (Lazy Theta*: ~parent while its line of sight is
+    # assumed, not checked) and the heap slot (-1: not queued, CLOSED: expanded)
+    node = np.empty((n_vertices, 2), np.float64)
+    link = node.view(np.int32)
+    for v in range(n_vertices):
+        node[v, G] = np.inf
+        link[v, PARENT] = -1
+        link[v, SLOT] = -1
     order = np.empty(n_vertices if trace else 0, np.int64)
     order_parent = np.empty(n_vertices if trace else 0, np.int64)
     keys = np.empty((n_vertices, 2), np.float64)
     vertex = np.empty(n_vertices, np.int32)
-    slot = np.full(n_vertices, -1, np.int32)
     size = 0
 
     start = start_y * width + start_x
     goal = goal_y * width + goal_x
-    g[start] = 0.0
-    parent[start] = start
-    verified[start] = True
-    size = heap_update(keys, vertex, slot, size, heuristic(start_x, start_y, goal_x, goal_y, mode), 0.0, start)
+    node[start, G] = 0.0
+    link[start, PARENT] = start
+    size = heap_update(keys, vertex, link, size, heuristic(start_x, start_y, goal_x, goal_y, mode), 0.0, start)
     expansions = 0
     los_checks = 0
     found = False
     while size > 0:
-        s, size = heap_pop(keys, vertex, slot, size)
+        s, size = heap_pop(keys, vertex, link, size)
         x = s % width
         y = s // width
         # the lattice moves out of s, from its four cells (see VALID_MOVES)
         valid = VALID_MOVES[pad[y, x] | (pad[y, x + 1] << 1) | (pad[y + 1, x] << 2) | (pad[y + 1, x + 1] << 3)]
-        if mode == LAZY_THETA_STAR and not verified[s]:
+        gs = node[s, G]
+        if lazy and link[s, PARENT] < 0:
             # SetVertex (Nash et al. 2010): check the lazily assumed line of sight to the parent;
             # if it fails (or, with cell costs, the true edge is dearer than assumed), take the
             # argmin over closed neighbours, updating the running best.
-            p = parent[s]
+            p = ~link[s, PARENT]
             px = p % width
             py = p // width
             los_checks += 1
@@ -384,41 +419,40 @@ def search(pad, pinch, clear, cost, weight, start_x, start_y, goal_x, goal_y, mo
             best = np.inf
             best_parent = -1
             if visible:
-                best = g[p] + distance(px, py, x, y) * (1.0 + weight * mean_cost)
+                best = node[p, G] + distance(px, py, x, y) * (1.0 + weight * mean_cost)
                 best_parent = p
-            if best > g[s]:
+            if best > gs:
                 for k in range(8):
                     if not (valid >> k) & 1:
                         continue
                     mx = MOVE_X[k]
                     my = MOVE_Y[k]
                     n = (y + my) * width + x + mx
-                    if not closed[n]:
+                    if link[n, SLOT] != CLOSED:
                         continue
-                    candidate = g[n] + edge_cost(pad, pinch, clear, cost, weight, x + mx, y + my, x, y)
+                    candidate = node[n, G] + edge_cost(pad, pinch, clear, cost, weight, x + mx, y + my, x, y)
                     if candidate < best:
                         best = candidate
                         best_parent = n
-            verified[s] = True
-            parent[s] = best_parent
-            if best > g[s]:
+            link[s, PARENT] = best_parent
+            if best > gs:
                 # the key was optimistic: re-queue with the true key, never expand on a stale one
-                g[s] = best
-                size = heap_update(keys, vertex, slot, size, best + heuristic(x, y, goal_x, goal_y, mode),
+                node[s, G] = best
+                size = heap_update(keys, vertex, link, size, best + heuristic(x, y, goal_x, goal_y, mode),
                                    best, s)
                 continue
-        closed[s] = True
+        link[s, SLOT] = CLOSED
         if trace:
             order[expansions] = s
-            order_parent[expansions] = parent[s]
+            order_parent[expansions] = link[s, PARENT]
         expansions += 1
         if s == goal:
             found = True
             break
-        p = parent[s]
+        p = link[s, PARENT]
         px = p % width
         py = p // width
-        gp = g[p]
+        gp = node[p, G]
         for k in range(8):
             if not (valid >> k) & 1:
                 continue
@@ -427,19 +461,19 @@ def search(pad, pinch, clear, cost, weight, start_x, start_y, goal_x, goal_y, mo
             nx = x + mx
             ny = y + my
             n = ny * width + nx
-            if closed[n] or (pinched and pinch[ny, nx] and n != goal):
+            if link[n, SLOT] == CLOSED or (pinched and pinch[ny, nx] and n != goal):
                 continue
-            if mode == LAZY_THETA_STAR and p != s:
+            if lazy and p != s:
                 # Lazy Theta*: assume line of sight to the parent; its length is a lower bound
                 # of the edge cost, so the key stays optimistic until SetVertex checks it.
                 candidate = gp + distance(px, py, nx, ny)
-                candidate_parent = p
+                candidate_parent = ~p  # assumed
             else:
                 # the lattice move (Theta*: unless the path through the parent is shorter, below)
                 if weighted:
-                    candidate = g[s] + edge_cost(pad, pinch, clear, cost, weight, x, y, nx, ny)
+                    candidate = gs + edge_cost(pad, pinch, clear, cost, weight, x, y, nx, ny)
                 else:
-                    candidate = g[s] + (SQRT2 if mx != 0 and my != 0 else 1.0)
+                    candidate = gs + (SQRT2 if mx != 0 and my != 0 else 1.0)
                 candidate_parent = s
                 if mode == THETA_STAR and p != s:
                     los_checks += 1
@@ -449,11 +483,10 @@ def search(pad, pinch, clear, cost, weight, start_x, start_y, goal_x, goal_y, mo
                         if weight == 0.0 or through_parent <= candidate:
                             candidate = through_parent
                             candidate_parent = p
-            if candidate < g[n]:
-                g[n] = candidate
-                parent[n] = candidate_parent
-                verified[n] = candidate_parent == s
-                size = heap_update(keys, vertex, slot, size,
+            if candidate < node[n, G]:
+                node[n, G] = candidate
+                link[n, PARENT] = candidate_parent
+                size = heap_update(keys, vertex, link, size,
                                    candidate + heuristic(nx, ny, goal_x, goal_y, mode), candidate, n)
     if not found:
         return (False, np.empty(0, np.int64), np.inf, expansions, los_checks,
@@ -461,14 +494,14 @@ def search(pad, pinch, clear, cost, weight, start_x, start_y, goal_x, goal_y, mo
     length = 1
     v = goal
     while v != start:
-        v = parent[v]
+        v = link[v, PARENT]
         length += 1
     path = np.empty(length, np.int64)
     v = goal
     for i in range(length - 1, -1, -1):
         path[i] = v
-        v = parent[v]
-    return True, path, g[goal], expansions, los_checks, order[:expansions], order_parent[:expansions]
+        v = link[v, PARENT]
+    return True, path, node[goal, G], expansions, los_checks, order[:expansions], order_parent[:expansions]
 
 
 # --------------------------------------------------------------------------------------------
@@ -532,7 +565,8 @@ def taut_chain(pad, clear, ax, ay, vx, vy, bx, by):
     on v's side. Returns its interior vertices (xs, ys); empty when a sees b.
 
     Only the leftmost and the rightmost such corner of each lattice row can be a hull vertex;
-    a row is scanned from each end, jumping across free squares with the clearance map."""
+    a row is scanned from each end, jumping across free squares with the centred clearance
+    ``clear`` (uint8 (rows + 1, cols + 1): the smallest of the four quadrants' of :func:`clearance`)."""
     turn = cross(vx - ax, vy - ay, bx - vx, by - vy)
     if turn == 0:
         return np.empty(0, np.int64), np.empty(0, np.int64)
@@ -641,7 +675,8 @@ def taut_path(pad, clear, xs, ys):
     """Pull a valid lattice path taut: replace each interior vertex v (between a and b) by
     :func:`taut_chain` until no vertex changes. Every change keeps the path valid and makes it
     strictly shorter; the result bends only at corners of blocked cells, each wrapped tightly
-    (locally shortest: the shortest path of its homotopy class). Returns (xs, ys)."""
+    (locally shortest: the shortest path of its homotopy class). ``clear``: the centred
+    clearance, as :func:`taut_chain` takes it. Returns (xs, ys)."""
     px = [xs[i] for i in range(xs.shape[0])]
     py = [ys[i] for i in range(ys.shape[0])]
     i = 1

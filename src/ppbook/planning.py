@@ -186,6 +186,50 @@ def _padded(array: np.ndarray, fill, dtype) -> np.ndarray:
     return out
 
 
+class _GridArrays:
+    """What the kernel derives from one grid, each made on first use and then kept: the padded
+    cells, the pinch map of each ``double_corners``, the quadrant clearance and the centred one."""
+
+    def __init__(self, grid: np.ndarray):
+        self.grid = grid.copy()  # the key: a copy, so that changing the caller's array is seen
+        self.pad = _padded(grid, 1, np.uint8)
+        self._pinch = {}
+        self._clearance = self._centred = None
+
+    def pinch(self, double_corners) -> np.ndarray:
+        if double_corners not in DOUBLE_CORNERS:
+            return _pinch(self.grid, double_corners)  # raises the error that names the choices
+        if double_corners not in self._pinch:
+            self._pinch[double_corners] = _pinch(self.grid, double_corners)
+        return self._pinch[double_corners]
+
+    def clearance(self) -> np.ndarray:
+        from . import _search
+
+        if self._clearance is None:
+            self._clearance = _search.clearance(self.pad)
+        return self._clearance
+
+    def centred_clearance(self) -> np.ndarray:
+        """The half-side of the largest free square centred on each vertex (the taut pass's)."""
+        if self._centred is None:
+            self._centred = self.clearance().min(axis=0)
+        return self._centred
+
+
+_last_grid: _GridArrays | None = None
+
+
+def _grid_arrays(grid: np.ndarray) -> _GridArrays:
+    """The derived arrays of ``grid``, reused while the grids planned on stay equal (replanning on
+    one map prepares it once; comparing it with the last one costs a few µs per 100k cells)."""
+    global _last_grid
+    last = _last_grid
+    if last is None or last.grid.shape != grid.shape or not np.array_equal(last.grid, grid):
+        last = _last_grid = _GridArrays(grid)
+    return last
+
+
 # --------------------------------------------------------------------------------------------
 # the search
 
@@ -200,8 +244,9 @@ def plan_grid(blocked, start, goal, algorithm="lazy_theta_star", *, trace=False,
     once per expanded vertex and does SetVertex as Nash et al. (2010); a vertex whose key turns
     out optimistic is re-queued with its true key instead of being expanded on a stale one. The
     line-of-sight walk visits every cell a segment crosses, except that it jumps across squares
-    known to be free (each corner's clearance, computed once per call), so a long check in open
-    space costs a few steps.
+    known to be free (the largest free square in each quadrant of each corner, computed once per
+    grid and kept while the next plan is on an equal grid), so a long check in open space, or
+    leaving an obstacle's corner into it, costs a few steps.
 
     Parameters
     ----------
@@ -227,7 +272,7 @@ def plan_grid(blocked, start, goal, algorithm="lazy_theta_star", *, trace=False,
         neighbours, until none changes. Exact, never longer, still valid; the path then bends
         only where it wraps a blocked corner (the shortest path of its homotopy class). On the
         MovingAI maps it brings Lazy Theta*'s mean length/optimum from 1.0004-1.0037 to at most
-        1.001 for about 0.2-10% of the search's time (``benchmarks/bench_planning.py``).
+        1.001 for about 0.2-3% of the search's time (``benchmarks/bench_planning.py``).
         ``expansions``, ``los_checks`` and the trace stay those of the search.
 
     Returns
@@ -271,10 +316,11 @@ def plan_grid(blocked, start, goal, algorithm="lazy_theta_star", *, trace=False,
         cost = np.zeros((1, 1))
     require(not (taut and weight > 0), "taut=True pulls the path to its shortest length; with cost_weight > 0 "
             "the search minimises another cost, so use one or the other", ParameterError)
-    pinch = _pinch(grid, double_corners)
-    pad = _padded(grid, 1, np.uint8)
+    arrays = _grid_arrays(grid)
+    pinch = arrays.pinch(double_corners)
+    pad = arrays.pad
     # the line-of-sight walk jumps across free squares (A* walks only to weigh cells, never jumps)
-    clear = _search.clearance(pad) if algorithm != "astar" or taut else np.zeros((1, 1), np.uint8)
+    clear = arrays.clearance() if algorithm != "astar" else np.zeros((4, 1, 1), np.uint8)
     note_if_compiling(_search.search, _search.clearance, *((_search.taut_path,) if taut else ()))
     found, vertices, path_cost, expansions, los_checks, order, order_parent = _search.search(
         pad, pinch, clear, cost, weight, sx, sy, gx, gy, _search.MODES[algorithm], bool(trace))
@@ -285,7 +331,7 @@ def plan_grid(blocked, start, goal, algorithm="lazy_theta_star", *, trace=False,
     width = grid.shape[1] + 1
     xs, ys = vertices % width, vertices // width
     if taut:
-        xs, ys = _search.taut_path(pad, clear, xs, ys)
+        xs, ys = _search.taut_path(pad, arrays.centred_clearance(), xs, ys)
     path = np.column_stack([xs, ys]).astype(float)
     length = polyline_length(path)
     traced = {}
@@ -440,9 +486,9 @@ def _lattice_segments_free(grid, p, q, double_corners) -> np.ndarray:
     from .kernels import note_if_compiling
 
     note_if_compiling(_search.segments_visible, _search.clearance)
-    pad = _padded(grid, 1, np.uint8)
+    arrays = _grid_arrays(grid)
     p, q = np.asarray(p, np.int64), np.asarray(q, np.int64)
-    return _search.segments_visible(pad, _pinch(grid, double_corners), _search.clearance(pad),
+    return _search.segments_visible(arrays.pad, arrays.pinch(double_corners), arrays.clearance(),
                                     p[:, 0], p[:, 1], q[:, 0], q[:, 1])
 
 
