@@ -7,6 +7,12 @@ layout is kept per font, size and dpi; a glyph's coverage bitmap per glyph, size
 sub-pixel phase (the 1/64 px FreeType works in), moved by whole pixels, which FreeType's
 integer rasteriser renders identically. Only plain text is cached (mathtext and TeX go through
 Agg as before); tests/test_widgets.py compares the two canvases pixel for pixel.
+
+:class:`PngCanvas` adds a PNG writer (:func:`png_bytes`) to it, for the notebooks' inline
+figures (:func:`ppbook.plots.inline_figures`): the pixels, size, dpi and text of Agg's PNG,
+written without Pillow's row filters. This module is a matplotlib backend module for saving
+(``fig.savefig(..., backend="module://ppbook.widgets._agg")``), its ``FigureCanvas`` being
+:class:`PngCanvas`.
 """
 
 from __future__ import annotations
@@ -27,6 +33,7 @@ MAX_ENTRIES = 20_000
 _layouts: dict = {}   # (font, size, dpi, string, ...) -> glyphs laid out
 _glyphs: dict = {}    # (font, size, dpi, glyph, angle, sub-pixel phase, ...) -> bitmap
 _heights: dict = {}   # (font properties, dpi) -> ascent, descent, line gap
+_extents: dict = {}   # (font files, size, dpi, string, hinting) -> width, height, descent
 _RENDER_MODES = {}    # antialiased -> FreeType render mode
 if GLYPH_BY_GLYPH:
     from matplotlib.ft2font import RenderMode
@@ -77,6 +84,22 @@ class TextCachingRenderer(RendererAgg):
                 _heights.clear()
             metrics = _heights[key] = _height_metrics(prop, self.dpi)
         return metrics
+
+    def get_text_width_height_descent(self, s, prop, ismath):
+        """Width, height and descent [px] of the string ``s`` as RendererAgg measures it,
+        measured once per font, size, dpi and string (plain text; mathtext and TeX as Agg)."""
+        if ismath or not GLYPH_BY_GLYPH:
+            return super().get_text_width_height_descent(s, prop, ismath)
+        from matplotlib.font_manager import fontManager
+
+        key = (tuple(fontManager._find_fonts_by_props(prop)), prop.get_size_in_points(),
+               self.dpi, s, get_hinting_flag())
+        extent = _extents.get(key)
+        if extent is None:
+            if len(_extents) >= MAX_ENTRIES:
+                _extents.clear()
+            extent = _extents[key] = super().get_text_width_height_descent(s, prop, ismath)
+        return extent
 
     def draw_text(self, gc, x, y, s, prop, angle, ismath=False, mtext=None):
         """Draw the string ``s`` at (x, y) [px, y downwards] as RendererAgg does."""
@@ -135,3 +158,71 @@ class TextCachingCanvas(FigureCanvasAgg):
             self.renderer = TextCachingRenderer(w, h, self.figure.dpi)
             self._lastKey = key
         return self.renderer
+
+
+class PngCanvas(TextCachingCanvas):
+    """:class:`TextCachingCanvas` writing its PNGs with :func:`png_bytes`: the same pixels
+    (RGBA), size, dpi (pHYs) and text (``Software``, metadata) as Agg's PNG through Pillow,
+    in about a third of the time (Pillow tries five row filters a row)."""
+
+    def print_png(self, filename_or_obj, *, metadata=None, pil_kwargs=None, **_):
+        """Write the figure to a PNG file or file object, as
+        :meth:`~matplotlib.backends.backend_agg.FigureCanvasAgg.print_png` does (Pillow's own
+        options, ``pil_kwargs``, go to Pillow)."""
+        import matplotlib
+        from matplotlib import cbook
+
+        text = {"Software": f"Matplotlib version{matplotlib.__version__}, https://matplotlib.org/",
+                **(metadata or {})}
+        text = {k: v for k, v in text.items() if v is not None}
+        if pil_kwargs is not None or not all(_latin1(k) and _latin1(v) for k, v in text.items()):
+            return super().print_png(filename_or_obj, metadata=metadata, pil_kwargs=pil_kwargs)
+        FigureCanvasAgg.draw(self)
+        data = png_bytes(np.asarray(self.buffer_rgba()), level=PNG_LEVEL, dpi=self.figure.dpi,
+                         text=text)
+        with cbook.open_file_cm(filename_or_obj, "wb") as file:
+            file.write(data)
+
+
+FigureCanvas = PngCanvas
+"""The canvas matplotlib uses when this module is named as a backend."""
+
+PNG_LEVEL = 6
+"""zlib level of :class:`PngCanvas`'s PNGs (unfiltered rows at level 6 are about Pillow's size)."""
+
+
+def _latin1(value):
+    try:
+        value.encode("latin-1")
+    except (AttributeError, UnicodeEncodeError):
+        return False
+    return True
+
+
+def png_bytes(pixels, *, level=1, dpi=None, text=None):
+    """PNG bytes of an (H, W, 3) RGB or (H, W, 4) RGBA uint8 image: rows unfiltered, zlib at
+    ``level`` (1: fast), ``dpi`` [pixels per inch] in a pHYs chunk as Pillow writes it, and
+    ``text`` (a dict of latin-1 strings) in tEXt chunks.
+
+    For figures (flat colours, thin lines) this is about the size of Pillow's PNG and about 3x
+    faster to write (Pillow tries five row filters a row).
+    """
+    import struct
+    import zlib
+
+    height, width, channels = pixels.shape
+    rows = np.zeros((height, 1 + channels * width), np.uint8)       # filter byte 0: none
+    rows[:, 1:] = pixels.reshape(height, channels * width)
+
+    def chunk(kind, data):
+        return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data))
+
+    colour_type = {3: 2, 4: 6}[channels]
+    head = [chunk(b"IHDR", struct.pack(">IIBBBBB", width, height, 8, colour_type, 0, 0, 0))]
+    for key, value in (text or {}).items():
+        head.append(chunk(b"tEXt", key.encode("latin-1") + b"\0" + value.encode("latin-1")))
+    if dpi is not None:
+        per_metre = int(dpi / 0.0254 + 0.5)
+        head.append(chunk(b"pHYs", struct.pack(">IIB", per_metre, per_metre, 1)))
+    return (b"\x89PNG\r\n\x1a\n" + b"".join(head)
+            + chunk(b"IDAT", zlib.compress(rows.tobytes(), level)) + chunk(b"IEND", b""))
