@@ -65,7 +65,7 @@ def figure_png(fig, *, max_width=MAX_WIDTH, max_height=MAX_HEIGHT, pixel_ratio=P
     browser never enlarges it (crisp). Blank bands (rows or columns of the figure's background
     colour, e.g. around an equal-aspect map in a square figure) are cut off the rendered pixels,
     leaving ``margin`` CSS px: no blank bands, and no second render as a tight bounding box
-    would need. PNG with fast zlib level 1 (:func:`_rgb_png`), since it only travels to the
+    would need. PNG with fast zlib level 1 (:func:`._agg.png_bytes`), since it only travels to the
     browser.
     """
     import numpy as np
@@ -93,31 +93,10 @@ def figure_png(fig, *, max_width=MAX_WIDTH, max_height=MAX_HEIGHT, pixel_ratio=P
                                                image).convert("RGB"))
     else:
         rgb = rgba[box[1]:box[3], box[0]:box[2], :3]
-    return (_rgb_png(rgb), int(round((box[2] - box[0]) / pixel_ratio)),
+    from ._agg import png_bytes
+
+    return (png_bytes(rgb), int(round((box[2] - box[0]) / pixel_ratio)),
             int(round((box[3] - box[1]) / pixel_ratio)))
-
-
-def _rgb_png(rgb, level=1):
-    """PNG bytes of an (H, W, 3) uint8 image: rows unfiltered, zlib at ``level`` (1: fast).
-
-    For figures (flat colours, thin lines) this is about the size of Pillow's PNG and about 3x
-    faster to write (Pillow tries five row filters a row).
-    """
-    import struct
-    import zlib
-
-    import numpy as np
-
-    height, width, _ = rgb.shape
-    rows = np.zeros((height, 1 + 3 * width), np.uint8)          # filter byte 0: none
-    rows[:, 1:] = rgb.reshape(height, 3 * width)
-
-    def chunk(kind, data):
-        return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data))
-
-    return (b"\x89PNG\r\n\x1a\n"
-            + chunk(b"IHDR", struct.pack(">IIBBBBB", width, height, 8, 2, 0, 0, 0))
-            + chunk(b"IDAT", zlib.compress(rows.tobytes(), level)) + chunk(b"IEND", b""))
 
 
 class _LayoutCache:
