@@ -672,17 +672,52 @@ def peaks_at_transitions(r, window: float = 2.0) -> dict:
     window : float
         [s].
     """
-    from scipy.signal import find_peaks
-
     t = r.log["t"].to_numpy()
     w = np.abs(r.log["w"].to_numpy())
     dt = r.params.sim.dt
-    idx, _ = find_peaks(w, height=0.5 * w.max(), distance=max(1, int(round(1.0 / dt))))
+    idx = find_peaks(w, height=0.5 * w.max(), distance=max(1, int(round(1.0 / dt))))
     ev = r.events
     times = ev.loc[ev["event"].isin(["mode1", "mode2", "mode3", "rejoined"]), "t"].to_numpy()
     near = [bool(np.any((t[i] - times >= -dt) & (t[i] - times <= window))) for i in idx]
     return {"peaks": len(idx), "at a transition": int(sum(near)), "peak times [s]": t[idx].round(1).tolist(),
             "transition times [s]": times.round(1).tolist()}
+
+
+def find_peaks(x, *, height: float, distance: int) -> np.ndarray:
+    """Indices of the peaks of ``x`` that ``scipy.signal.find_peaks(x, height=height,
+    distance=distance)`` returns (without importing scipy.signal, a second of a kernel's start):
+    local maxima (a plateau's middle, rounded down; not the ends), at least ``height``, then
+    the highest first, dropping the peaks fewer than ``distance`` samples from a kept one.
+
+    Parameters
+    ----------
+    x : array_like
+        The signal (1-D).
+    height : float
+        The least height of a peak.
+    distance : int
+        The least distance between peaks [samples], at least 1.
+    """
+    x = np.asarray(x, dtype=float)
+    if len(x) < 3:
+        return np.zeros(0, dtype=np.intp)
+    rising = np.flatnonzero(np.diff(x)) + 1      # where a new value (plateau) starts
+    starts = np.concatenate(([0], rising))
+    ends = np.concatenate((rising, [len(x)])) - 1
+    values = x[starts]
+    inner = (starts > 0) & (ends < len(x) - 1)
+    up = np.concatenate(([False], values[1:] > values[:-1]))
+    down = np.concatenate((values[:-1] > values[1:], [False]))
+    top = inner & up & down
+    peaks = (starts[top] + ends[top]) // 2
+    peaks = peaks[x[peaks] >= height]
+    keep = np.ones(len(peaks), dtype=bool)
+    for j in np.argsort(x[peaks])[::-1]:
+        if keep[j]:
+            near = np.abs(peaks - peaks[j]) < math.ceil(distance)
+            near[j] = False
+            keep[near] = False
+    return peaks[keep]
 
 
 def turn_after(r, event: str, seconds: float = 3.0) -> float:
@@ -908,6 +943,6 @@ def findings(comp=None, fam=None, segments=None, corridor=None):
 __all__ = ["CLAIMS", "EXPERIMENTS", "FAMILIES", "STRATEGIES", "SCHEDULES", "SEED_TIMES_7_2",
            "SEGMENT_LENGTHS", "Comparison", "comparison", "corridor_clearance", "families",
            "family", "family_summary", "findings", "local_path", "mode_times", "moved", "obstacle_count",
-           "peaks_at_transitions", "place", "prefetch", "proportionality", "refused_returns",
+           "peaks_at_transitions", "find_peaks", "place", "prefetch", "proportionality", "refused_returns",
            "robustness_study", "run",
            "segment_length_study", "strategy_params", "timing_table", "turn_after"]
