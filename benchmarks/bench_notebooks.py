@@ -104,6 +104,61 @@ _ppbook_bench_records = _ppbook_bench_timer(%r)
 """
 _REPORT = "import json; print(json.dumps(_ppbook_bench_records))"
 
+#: registered in the kernel with ``--sample``: a thread that looks at the main thread's stack
+#: every few ms and counts what it is doing (the first category whose marker is on the stack)
+_SAMPLER = """
+def _ppbook_bench_sampler(interval):
+    import collections, sys, threading, time
+    main, counts = threading.main_thread().ident, collections.Counter()
+    markers = %r
+
+    def what(frame):
+        names = []
+        while frame is not None:
+            names.append(frame.f_code.co_filename + ":" + frame.f_code.co_name)
+            frame = frame.f_back
+        stack = "\\n".join(names)
+        if "interactiveshell.py:run_cell" not in stack:
+            return None                                 # idle between cells
+        for label, needles in markers:
+            if any(n in stack for n in needles):
+                return label
+        for name in names:                  # innermost first: the package it is in
+            for root in ("site-packages/", "src/ppbook/"):
+                if root in name:
+                    return "other: " + name.split(root)[1].split("/")[0].split(":")[0]
+        return "other"
+
+    def loop():
+        while True:
+            time.sleep(interval)
+            frame = sys._current_frames().get(main)
+            label = what(frame) if frame is not None else None
+            if label is not None:
+                counts[label] += 1
+
+    threading.Thread(target=loop, daemon=True).start()
+    return counts
+_ppbook_bench_samples = _ppbook_bench_sampler(0.005)
+"""
+_SAMPLE_REPORT = "import json; print(json.dumps(dict(_ppbook_bench_samples)))"
+#: ``--sample``'s categories, first match wins (a marker: part of a frame's "file:function")
+SAMPLE_CATEGORIES = (
+    ("import", ("<frozen importlib._bootstrap>:_find_and_load",)),
+    ("numba load/compile", ("numba/core/dispatcher.py:",)),
+    ("exercises.check", ("ppbook/exercises/_grader.py:grade",)),
+    ("figure: print (inline PNG)", ("pylabtools.py:print_figure",)),
+    ("figure: pyplot's redraw / layout", ("matplotlib/pyplot.py:_draw_all_if_interactive",
+                                          "ppbook/plots/inline.py:_lay_out_changed_figures")),
+    ("figure: explorers' PNG", ("ppbook/widgets/_common.py:figure_png",)),
+    ("figure: plotting", ("/ppbook/plots/", "matplotlib/axes/", "matplotlib/pyplot.py:subplots",
+                          "matplotlib/figure.py:")),
+    ("pandas display", ("pandas/io/formats/",)),
+    ("widgets", ("ipywidgets/",)),
+    ("sweeps / studies", ("ppbook/sweeps.py:",)),
+    ("simulation", ("ppbook/sim.py:", "ppbook/replanner.py:")),
+)
+
 _IMPORT_CHILD = """
 import importlib, json, time
 t0 = time.perf_counter(); c0 = time.process_time()
@@ -124,11 +179,14 @@ def _notebook_path(number: str) -> Path:
     return path
 
 
-def timed_cells(number: str, cache: str, *, full: bool = False, profile: str | None = None) -> dict:
+def timed_cells(number: str, cache: str, *, full: bool = False, profile: str | None = None,
+                sample: bool = False) -> dict:
     """Execute notebook ``number`` with nbclient on ``cache``, as tests/test_notebooks.py does
     (the inline backend, widget state stored); returns the kernel's start [s] and, per code
     cell, ``(index, wall [s], cpu [s], first source line)``. With ``profile`` (a folder), each
-    cell's cProfile statistics go to ``profile/cellKKK.prof`` (K counts the code cells from 1)."""
+    cell's cProfile statistics go to ``profile/cellKKK.prof`` (K counts the code cells from 1).
+    With ``sample``, also ``samples``: what the kernel's main thread was doing, sampled every
+    5 ms (:data:`SAMPLE_CATEGORIES` -> count)."""
     import nbformat
     from nbclient import NotebookClient
 
@@ -143,8 +201,12 @@ def timed_cells(number: str, cache: str, *, full: bool = False, profile: str | N
     nb = nbformat.read(path, as_version=4)
     warnings.filterwarnings("ignore", message="Cell is missing an id field")
     code = [(i, c.source) for i, c in enumerate(nb.cells) if c.cell_type == "code"]
-    nb.cells = ([nbformat.v4.new_code_cell(_TIMER % profile)] + nb.cells
-                + [nbformat.v4.new_code_cell(_REPORT)])
+    head = [nbformat.v4.new_code_cell(_TIMER % profile)]
+    tail = [nbformat.v4.new_code_cell(_REPORT)]
+    if sample:
+        head.append(nbformat.v4.new_code_cell(_SAMPLER % (SAMPLE_CATEGORIES,)))
+        tail.append(nbformat.v4.new_code_cell(_SAMPLE_REPORT))
+    nb.cells = head + nb.cells + tail
     times = {}
     client = NotebookClient(nb, timeout=1200, kernel_name="python3", store_widget_state=True,
                             resources={"metadata": {"path": str(path.parent)}},
@@ -160,12 +222,20 @@ def timed_cells(number: str, cache: str, *, full: bool = False, profile: str | N
                 os.environ.pop(k, None)
             else:
                 os.environ[k] = v
-    report = "".join(o.get("text", "") for o in nb.cells[-1].outputs if o.get("name") == "stdout")
-    records = json.loads(report)
+    def printed(cell):
+        return "".join(o.get("text", "") for o in cell.outputs if o.get("name") == "stdout")
+
+    records = json.loads(printed(nb.cells[-len(tail)]))
+    if sample:
+        samples = json.loads(printed(nb.cells[-1]))
+        records = records[1:]                       # the sampler's own cell
     assert len(records) == len(code), (len(records), len(code))
     cells = [(i, wall, cpu, (src.strip().splitlines() or [""])[0][:60])
              for (i, src), (wall, cpu) in zip(code, records)]
-    return {"kernel_start": times["ready"] - t0, "total": total, "cells": cells}
+    out = {"kernel_start": times["ready"] - t0, "total": total, "cells": cells}
+    if sample:
+        out["samples"] = samples
+    return out
 
 
 def import_seconds() -> dict:
@@ -179,15 +249,16 @@ def import_seconds() -> dict:
     return run()
 
 
-def cells_report(numbers, *, full=False, top=5, profile=None):
-    """Print each notebook's warm execution cell by cell (see the module's docstring)."""
+def cells_report(numbers, *, full=False, top=5, profile=None, sample=False):
+    """Print each notebook's warm execution cell by cell (see the module's docstring); with
+    ``sample``, also what the kernel spent its cells on (:data:`SAMPLE_CATEGORIES`)."""
     mode = "full mode" if full else "PPBOOK_FAST=1"
     fixed = import_seconds()
     print(f"fresh process: import ppbook and its modules {fixed['import'][0]:.2f} s wall / "
           f"{fixed['import'][1]:.2f} s CPU; numba kernels from their cache (ppbook.warmup) "
           f"{fixed['kernels'][0]:.2f} s / {fixed['kernels'][1]:.2f} s CPU")
     print(f"warm cache, {mode}: per notebook, the second nbclient execution")
-    every, sums = [], {"wall": 0.0, "cpu": 0.0, "start": 0.0}
+    every, sums, shares = [], {"wall": 0.0, "cpu": 0.0, "start": 0.0}, {}
     for number in numbers:
         with tempfile.TemporaryDirectory(prefix="bench-notebooks-") as cache:
             cold = timed_cells(number, cache, full=full)
@@ -195,7 +266,8 @@ def cells_report(numbers, *, full=False, top=5, profile=None):
             if profile:
                 folder = Path(profile) / number
                 folder.mkdir(parents=True, exist_ok=True)
-            warm = timed_cells(number, cache, full=full, profile=folder and str(folder))
+            warm = timed_cells(number, cache, full=full, profile=folder and str(folder),
+                               sample=sample)
         wall = sum(c[1] for c in warm["cells"])
         cpu = sum(c[2] for c in warm["cells"])
         sums["wall"] += wall
@@ -206,9 +278,22 @@ def cells_report(numbers, *, full=False, top=5, profile=None):
               f"{warm['kernel_start']:.1f} s; nbclient in all {warm['total']:.1f} s", flush=True)
         for index, w, c, line in sorted(warm["cells"], key=lambda r: -r[2])[:top]:
             print(f"    cell {index:3d}: {w:6.2f} s wall {c:6.2f} s CPU  {line}")
+        if sample:
+            counts = warm["samples"]
+            n = sum(counts.values()) or 1
+            for label, k in sorted(counts.items(), key=lambda kv: -kv[1]):
+                shares[label] = shares.get(label, 0.0) + k / n * cpu
+            print("    spent on (share of the samples): " + ", ".join(
+                f"{label} {100 * k / n:.0f} %" for label, k in
+                sorted(counts.items(), key=lambda kv: -kv[1])), flush=True)
         every += [(number, *cell) for cell in warm["cells"]]
     print(f"all: cells {sums['wall']:.1f} s wall / {sums['cpu']:.1f} s CPU, kernel starts "
           f"{sums['start']:.1f} s")
+    if shares:
+        print("all: the cells' CPU by what the kernel was doing (each notebook's samples "
+              "weighted by its CPU): " + ", ".join(
+                  f"{label} {sec:.1f} s" for label, sec in sorted(shares.items(),
+                                                                  key=lambda kv: -kv[1])))
     if len(numbers) == len(MODULES):
         print(f"all nine notebooks ({mode}) <= 60 s of compute on a warm cache: "
               f"{sums['cpu'] <= 60}")
@@ -234,10 +319,14 @@ def main(argv=None):
                       help="--cells: write each warm cell's cProfile statistics to "
                            "PROFILE/NN/cellKKK.prof")
     args.add_argument("--top", type=int, default=5, help="--cells: slowest cells shown per notebook")
+    args.add_argument("--sample", action="store_true",
+                      help="--cells: sample the kernel's stack every 5 ms and print what its "
+                           "cells spent their time on (imports, numba, figures, checks, ...)")
     opts = args.parse_args(argv)
     if opts.cells is not None:
         numbers = opts.cells or [m[1:3] for m in MODULES]
-        cells_report(numbers, full=opts.full, top=opts.top, profile=opts.profile)
+        cells_report(numbers, full=opts.full, top=opts.top, profile=opts.profile,
+                     sample=opts.sample)
         return
     modules = [m for m in MODULES if not opts.modules or any(m.startswith(p) for p in opts.modules)]
     total = {"cold": 0.0, "warm": 0.0}

@@ -156,3 +156,19 @@ def test_inline_figures_in_a_kernel(monkeypatch):
     assert printed(nb.cells[1]).split() == ["True", "True"]
     assert printed(nb.cells[3]).split() == ["True", "True", "True"]
     _assert_same_png(png(nb.cells[2]), png(nb.cells[0]))
+
+
+def test_a_checks_figure_is_agg_and_pillows_png():
+    """A graded exercise's figure, shown inside its HTML: the PNG Agg + Pillow write at 80 dpi."""
+    import base64
+    import re
+
+    from ppbook.exercises._grader import CheckResult
+
+    shown = CheckResult("x", True, "passed", "passed", figure=_text_figure())._repr_html_()
+    (encoded,) = re.findall(r"data:image/png;base64,([^']+)'", shown)
+    theirs = io.BytesIO()
+    fig = _text_figure()
+    fig.savefig(theirs, format="png", dpi=80)
+    plt.close("all")
+    _assert_same_png(base64.b64decode(encoded), theirs.getvalue())

@@ -219,8 +219,10 @@ class CheckResult:
             import base64
             import io
 
+            from ..plots.inline import PNG_BACKEND
+
             buf = io.BytesIO()
-            self.figure.savefig(buf, format="png", dpi=80)
+            self.figure.savefig(buf, format="png", dpi=80, backend=PNG_BACKEND)  # Agg's pixels
             picture = (f"<img src='data:image/png;base64,{base64.b64encode(buf.getvalue()).decode()}'"
                        f" style='max-width:100%'>")
         return head + body + rows + picture
