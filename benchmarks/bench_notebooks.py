@@ -21,6 +21,12 @@ in a fresh process ``import ppbook`` and the numba kernels' load from their cach
 (``ppbook.warmup``). Printed: each notebook's warm total and its slowest cells (``--top``),
 then the slowest cells of all. PPBOOK_FAST=1 as the tests use it; ``--full`` runs the full mode
 (the target of issue 17 §2: all nine notebooks <= 60 s of compute on a warm cache).
+``--sample`` adds what the kernel spent its cells on (its stack sampled every 5 ms: imports,
+numba, figures, checks, studies, ...).
+
+``--compare-inline [NN ...]`` executes each notebook warm with and without its
+``pp.plots.inline_figures()`` line (ppbook's canvas for the inline figures), alternating, and
+prints the cells' CPU of both and their ratio.
 """
 
 from __future__ import annotations
@@ -180,13 +186,14 @@ def _notebook_path(number: str) -> Path:
 
 
 def timed_cells(number: str, cache: str, *, full: bool = False, profile: str | None = None,
-                sample: bool = False) -> dict:
+                sample: bool = False, without: str | None = None) -> dict:
     """Execute notebook ``number`` with nbclient on ``cache``, as tests/test_notebooks.py does
     (the inline backend, widget state stored); returns the kernel's start [s] and, per code
     cell, ``(index, wall [s], cpu [s], first source line)``. With ``profile`` (a folder), each
     cell's cProfile statistics go to ``profile/cellKKK.prof`` (K counts the code cells from 1).
     With ``sample``, also ``samples``: what the kernel's main thread was doing, sampled every
-    5 ms (:data:`SAMPLE_CATEGORIES` -> count)."""
+    5 ms (:data:`SAMPLE_CATEGORIES` -> count). ``without``: the notebook's code lines that start
+    with it are left out (``--compare-inline``)."""
     import nbformat
     from nbclient import NotebookClient
 
@@ -200,6 +207,11 @@ def timed_cells(number: str, cache: str, *, full: bool = False, profile: str | N
         os.environ["PPBOOK_FAST"] = "1"
     nb = nbformat.read(path, as_version=4)
     warnings.filterwarnings("ignore", message="Cell is missing an id field")
+    if without:
+        for cell in nb.cells:
+            if cell.cell_type == "code":
+                cell.source = "\n".join(line for line in cell.source.split("\n")
+                                        if not line.startswith(without))
     code = [(i, c.source) for i, c in enumerate(nb.cells) if c.cell_type == "code"]
     head = [nbformat.v4.new_code_cell(_TIMER % profile)]
     tail = [nbformat.v4.new_code_cell(_REPORT)]
@@ -302,6 +314,32 @@ def cells_report(numbers, *, full=False, top=5, profile=None, sample=False):
         print(f"  {number} cell {index:3d}: {w:6.2f} s wall {c:6.2f} s CPU  {line}")
 
 
+INLINE_LINE = "pp.plots.inline_figures()"
+"""The setup line of every notebook that draws its figures on ppbook's canvas."""
+
+
+def compare_inline(numbers, *, full=False, repeats=2):
+    """Print, per notebook, its warm cells' CPU with and without its :data:`INLINE_LINE` (the
+    two alternating, ``repeats`` each, the least of each cell's times summed) and the ratio."""
+    mode = "full mode" if full else "PPBOOK_FAST=1"
+    print(f"warm cache, {mode}: cells' CPU without / with {INLINE_LINE} (least of {repeats} "
+          f"alternating runs per cell)")
+    totals = [0.0, 0.0]
+    for number in numbers:
+        with tempfile.TemporaryDirectory(prefix="bench-notebooks-") as cache:
+            timed_cells(number, cache, full=full)                 # fills the cache
+            runs = {INLINE_LINE: [], None: []}
+            for k in range(repeats):
+                for without in ((INLINE_LINE, None) if k % 2 == 0 else (None, INLINE_LINE)):
+                    runs[without].append([c[2] for c in timed_cells(
+                        number, cache, full=full, without=without)["cells"]])
+        plain, ours = (sum(min(cell) for cell in zip(*runs[w])) for w in (INLINE_LINE, None))
+        totals[0] += plain
+        totals[1] += ours
+        print(f"{number}: {plain:6.1f} s -> {ours:6.1f} s CPU ({ours / plain:.2f}x)", flush=True)
+    print(f"all: {totals[0]:.1f} s -> {totals[1]:.1f} s CPU ({totals[1] / totals[0]:.2f}x)")
+
+
 def main(argv=None):
     args = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     args.add_argument("--modules", nargs="*", default=None,
@@ -322,7 +360,15 @@ def main(argv=None):
     args.add_argument("--sample", action="store_true",
                       help="--cells: sample the kernel's stack every 5 ms and print what its "
                            "cells spent their time on (imports, numba, figures, checks, ...)")
+    args.add_argument("--compare-inline", nargs="*", default=None,
+                      help="each notebook's warm cells' CPU with and without its "
+                           "inline_figures() line, alternating (no number: all nine)")
+    args.add_argument("--repeats", type=int, default=2, help="--compare-inline: runs of each")
     opts = args.parse_args(argv)
+    if opts.compare_inline is not None:
+        compare_inline(opts.compare_inline or [m[1:3] for m in MODULES], full=opts.full,
+                       repeats=opts.repeats)
+        return
     if opts.cells is not None:
         numbers = opts.cells or [m[1:3] for m in MODULES]
         cells_report(numbers, full=opts.full, top=opts.top, profile=opts.profile,
