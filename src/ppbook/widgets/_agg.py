@@ -163,7 +163,7 @@ class TextCachingCanvas(FigureCanvasAgg):
 class PngCanvas(TextCachingCanvas):
     """:class:`TextCachingCanvas` writing its PNGs with :func:`png_bytes`: the same pixels
     (RGBA), size, dpi (pHYs) and text (``Software``, metadata) as Agg's PNG through Pillow,
-    in about a third of the time (Pillow tries five row filters a row)."""
+    in about half the time (Pillow tries five row filters a row)."""
 
     def print_png(self, filename_or_obj, *, metadata=None, pil_kwargs=None, **_):
         """Write the figure to a PNG file or file object, as
@@ -188,7 +188,8 @@ FigureCanvas = PngCanvas
 """The canvas matplotlib uses when this module is named as a backend."""
 
 PNG_LEVEL = 6
-"""zlib level of :class:`PngCanvas`'s PNGs (unfiltered rows at level 6 are about Pillow's size)."""
+"""zlib level of :class:`PngCanvas`'s PNGs: unfiltered rows at level 6 are no larger than
+Pillow's (the notebooks' figures: 11-22 % smaller) and written in about half its time."""
 
 
 def _latin1(value):
