@@ -546,11 +546,13 @@ def _figure_scores(table):
 # ------------------------------------------------------------------------------ small-L oscillation
 
 
+@cached_study
 def sampled_stability_limit(v=RobotParams.max_speed, law="seed", dt=0.05, *, lo=0.005, hi=1.0) -> float:
     """Smallest L [m] whose sampled (20 Hz) linear loop is stable, by bisection (seed 5.5).
 
     :func:`ppbook.analysis.discretise` of :func:`ppbook.analysis.pure_pursuit_linear_model`;
-    below this L the linear model predicts a growing oscillation.
+    below this L the linear model predicts a growing oscillation. Cached (a study): the models
+    need python-control, whose import costs a notebook kernel more than the bisection.
 
     Parameters
     ----------
@@ -583,6 +585,32 @@ def sampled_stability_limit(v=RobotParams.max_speed, law="seed", dt=0.05, *, lo=
     return hi
 
 
+@cached_study
+def sampled_loops_stable(speed, models, dt=0.05) -> list:
+    """Whether the sampled linear loop of each ``(law, L [m])`` of ``models`` is stable at
+    ``speed`` [m/s] with control period ``dt`` [s] (:func:`ppbook.analysis.discretise` of
+    :func:`ppbook.analysis.pure_pursuit_linear_model`). Cached (a study): the models need
+    python-control, whose import costs a notebook kernel more than the models.
+
+    Parameters
+    ----------
+    speed : float
+        [m/s].
+    models : list of (str, float)
+        (law, L [m]) pairs.
+    dt : float
+        [s].
+
+    Returns
+    -------
+    list
+        One ``stable`` flag per model, in order.
+    """
+    from ..analysis import discretise, pure_pursuit_linear_model
+
+    return [discretise(pure_pursuit_linear_model(speed, L, law), dt).stable for law, L in models]
+
+
 def oscillation_table(studies: Studies, *, speed=RobotParams.max_speed):
     """Small L against the linear model (seed 5.5, figure 5.14; notebook 05's model), from the
     ``oscillation`` sweep: per law, supply and L the sampled model's stability (its limit:
@@ -604,14 +632,13 @@ def oscillation_table(studies: Studies, *, speed=RobotParams.max_speed):
     """
     import pandas as pd
 
-    from ..analysis import discretise, pure_pursuit_linear_model
-
     df = studies["oscillation"]
+    groups = list(df.groupby(["law", "target", "lookahead"], sort=False))
+    stable = sampled_loops_stable(speed, [(law, L) for (law, _, L), _ in groups])
     rows = []
-    for (law, target, L), g in df.groupby(["law", "target", "lookahead"], sort=False):
-        d = discretise(pure_pursuit_linear_model(speed, L, law), 0.05)
+    for ((law, target, L), g), model_stable in zip(groups, stable):
         by_tau = g.set_index("actuator_tau")
-        rows.append({"law": law, "supply": target, "L [m]": L, "model stable": d.stable,
+        rows.append({"law": law, "supply": target, "L [m]": L, "model stable": model_stable,
                      **{f"ω rev/m, lag {tau:g} s": by_tau.loc[tau, "w_reversals_per_m"]
                         for tau in LAGS},
                      "saturated [%], ideal": 100 * by_tau.loc[0.0, "saturated_fraction"]})
@@ -1302,7 +1329,8 @@ def lag_sensitivity(studies: Studies, *, figures=None, loops=None, end_table=Non
 
 __all__ = ["CLAIMS", "SEED_NODE", "SEED_PAIRS", "SEED_PAIR", "PATHS", "LAG", "CHATTER", "grids",
            "cache_dir", "run_studies", "Studies", "failed", "chatters", "score", "cell_run",
-           "SeedFigures", "seed_figures", "sampled_stability_limit", "oscillation_table",
+           "SeedFigures", "seed_figures", "sampled_stability_limit", "sampled_loops_stable",
+           "oscillation_table",
            "curvature_shortfall", "loop_explanation", "min_loop_free_tolerance", "loop_counts",
            "end_oscillation_table", "end_of_path_table", "stopping_table", "simulate_scheduled",
            "adaptive_vs_fixed", "held_out_scenarios", "tune", "held_out_comparison",
