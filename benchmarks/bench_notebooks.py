@@ -21,6 +21,12 @@ in a fresh process ``import ppbook`` and the numba kernels' load from their cach
 (``ppbook.warmup``). Printed: each notebook's warm total and its slowest cells (``--top``),
 then the slowest cells of all. PPBOOK_FAST=1 as the tests use it; ``--full`` runs the full mode
 (the target of issue 17 §2: all nine notebooks <= 60 s of compute on a warm cache).
+``--sample`` adds what the kernel spent its cells on (its stack sampled every 5 ms: imports,
+numba, figures, checks, studies, ...).
+
+``--compare-inline [NN ...]`` executes each notebook warm with and without its
+``pp.plots.inline_figures()`` line (ppbook's canvas for the inline figures), alternating, and
+prints the cells' CPU of both and their ratio.
 """
 
 from __future__ import annotations
@@ -104,6 +110,61 @@ _ppbook_bench_records = _ppbook_bench_timer(%r)
 """
 _REPORT = "import json; print(json.dumps(_ppbook_bench_records))"
 
+#: registered in the kernel with ``--sample``: a thread that looks at the main thread's stack
+#: every few ms and counts what it is doing (the first category whose marker is on the stack)
+_SAMPLER = """
+def _ppbook_bench_sampler(interval):
+    import collections, sys, threading, time
+    main, counts = threading.main_thread().ident, collections.Counter()
+    markers = %r
+
+    def what(frame):
+        names = []
+        while frame is not None:
+            names.append(frame.f_code.co_filename + ":" + frame.f_code.co_name)
+            frame = frame.f_back
+        stack = "\\n".join(names)
+        if "interactiveshell.py:run_cell" not in stack:
+            return None                                 # idle between cells
+        for label, needles in markers:
+            if any(n in stack for n in needles):
+                return label
+        for name in names:                  # innermost first: the package it is in
+            for root in ("site-packages/", "src/ppbook/"):
+                if root in name:
+                    return "other: " + name.split(root)[1].split("/")[0].split(":")[0]
+        return "other"
+
+    def loop():
+        while True:
+            time.sleep(interval)
+            frame = sys._current_frames().get(main)
+            label = what(frame) if frame is not None else None
+            if label is not None:
+                counts[label] += 1
+
+    threading.Thread(target=loop, daemon=True).start()
+    return counts
+_ppbook_bench_samples = _ppbook_bench_sampler(0.005)
+"""
+_SAMPLE_REPORT = "import json; print(json.dumps(dict(_ppbook_bench_samples)))"
+#: ``--sample``'s categories, first match wins (a marker: part of a frame's "file:function")
+SAMPLE_CATEGORIES = (
+    ("import", ("<frozen importlib._bootstrap>:_find_and_load",)),
+    ("numba load/compile", ("numba/core/dispatcher.py:",)),
+    ("exercises.check", ("ppbook/exercises/_grader.py:grade",)),
+    ("figure: print (inline PNG)", ("pylabtools.py:print_figure",)),
+    ("figure: pyplot's redraw / layout", ("matplotlib/pyplot.py:_draw_all_if_interactive",
+                                          "ppbook/plots/inline.py:_lay_out_changed_figures")),
+    ("figure: explorers' PNG", ("ppbook/widgets/_common.py:figure_png",)),
+    ("figure: plotting", ("/ppbook/plots/", "matplotlib/axes/", "matplotlib/pyplot.py:subplots",
+                          "matplotlib/figure.py:")),
+    ("pandas display", ("pandas/io/formats/",)),
+    ("widgets", ("ipywidgets/",)),
+    ("sweeps / studies", ("ppbook/sweeps.py:",)),
+    ("simulation", ("ppbook/sim.py:", "ppbook/replanner.py:")),
+)
+
 _IMPORT_CHILD = """
 import importlib, json, time
 t0 = time.perf_counter(); c0 = time.process_time()
@@ -124,11 +185,15 @@ def _notebook_path(number: str) -> Path:
     return path
 
 
-def timed_cells(number: str, cache: str, *, full: bool = False, profile: str | None = None) -> dict:
+def timed_cells(number: str, cache: str, *, full: bool = False, profile: str | None = None,
+                sample: bool = False, without: str | None = None) -> dict:
     """Execute notebook ``number`` with nbclient on ``cache``, as tests/test_notebooks.py does
     (the inline backend, widget state stored); returns the kernel's start [s] and, per code
     cell, ``(index, wall [s], cpu [s], first source line)``. With ``profile`` (a folder), each
-    cell's cProfile statistics go to ``profile/cellKKK.prof`` (K counts the code cells from 1)."""
+    cell's cProfile statistics go to ``profile/cellKKK.prof`` (K counts the code cells from 1).
+    With ``sample``, also ``samples``: what the kernel's main thread was doing, sampled every
+    5 ms (:data:`SAMPLE_CATEGORIES` -> count). ``without``: the notebook's code lines that start
+    with it are left out (``--compare-inline``)."""
     import nbformat
     from nbclient import NotebookClient
 
@@ -142,9 +207,18 @@ def timed_cells(number: str, cache: str, *, full: bool = False, profile: str | N
         os.environ["PPBOOK_FAST"] = "1"
     nb = nbformat.read(path, as_version=4)
     warnings.filterwarnings("ignore", message="Cell is missing an id field")
+    if without:
+        for cell in nb.cells:
+            if cell.cell_type == "code":
+                cell.source = "\n".join(line for line in cell.source.split("\n")
+                                        if not line.startswith(without))
     code = [(i, c.source) for i, c in enumerate(nb.cells) if c.cell_type == "code"]
-    nb.cells = ([nbformat.v4.new_code_cell(_TIMER % profile)] + nb.cells
-                + [nbformat.v4.new_code_cell(_REPORT)])
+    head = [nbformat.v4.new_code_cell(_TIMER % profile)]
+    tail = [nbformat.v4.new_code_cell(_REPORT)]
+    if sample:
+        head.append(nbformat.v4.new_code_cell(_SAMPLER % (SAMPLE_CATEGORIES,)))
+        tail.append(nbformat.v4.new_code_cell(_SAMPLE_REPORT))
+    nb.cells = head + nb.cells + tail
     times = {}
     client = NotebookClient(nb, timeout=1200, kernel_name="python3", store_widget_state=True,
                             resources={"metadata": {"path": str(path.parent)}},
@@ -160,12 +234,20 @@ def timed_cells(number: str, cache: str, *, full: bool = False, profile: str | N
                 os.environ.pop(k, None)
             else:
                 os.environ[k] = v
-    report = "".join(o.get("text", "") for o in nb.cells[-1].outputs if o.get("name") == "stdout")
-    records = json.loads(report)
+    def printed(cell):
+        return "".join(o.get("text", "") for o in cell.outputs if o.get("name") == "stdout")
+
+    records = json.loads(printed(nb.cells[-len(tail)]))
+    if sample:
+        samples = json.loads(printed(nb.cells[-1]))
+        records = records[1:]                       # the sampler's own cell
     assert len(records) == len(code), (len(records), len(code))
     cells = [(i, wall, cpu, (src.strip().splitlines() or [""])[0][:60])
              for (i, src), (wall, cpu) in zip(code, records)]
-    return {"kernel_start": times["ready"] - t0, "total": total, "cells": cells}
+    out = {"kernel_start": times["ready"] - t0, "total": total, "cells": cells}
+    if sample:
+        out["samples"] = samples
+    return out
 
 
 def import_seconds() -> dict:
@@ -179,15 +261,16 @@ def import_seconds() -> dict:
     return run()
 
 
-def cells_report(numbers, *, full=False, top=5, profile=None):
-    """Print each notebook's warm execution cell by cell (see the module's docstring)."""
+def cells_report(numbers, *, full=False, top=5, profile=None, sample=False):
+    """Print each notebook's warm execution cell by cell (see the module's docstring); with
+    ``sample``, also what the kernel spent its cells on (:data:`SAMPLE_CATEGORIES`)."""
     mode = "full mode" if full else "PPBOOK_FAST=1"
     fixed = import_seconds()
     print(f"fresh process: import ppbook and its modules {fixed['import'][0]:.2f} s wall / "
           f"{fixed['import'][1]:.2f} s CPU; numba kernels from their cache (ppbook.warmup) "
           f"{fixed['kernels'][0]:.2f} s / {fixed['kernels'][1]:.2f} s CPU")
     print(f"warm cache, {mode}: per notebook, the second nbclient execution")
-    every, sums = [], {"wall": 0.0, "cpu": 0.0, "start": 0.0}
+    every, sums, shares = [], {"wall": 0.0, "cpu": 0.0, "start": 0.0}, {}
     for number in numbers:
         with tempfile.TemporaryDirectory(prefix="bench-notebooks-") as cache:
             cold = timed_cells(number, cache, full=full)
@@ -195,7 +278,8 @@ def cells_report(numbers, *, full=False, top=5, profile=None):
             if profile:
                 folder = Path(profile) / number
                 folder.mkdir(parents=True, exist_ok=True)
-            warm = timed_cells(number, cache, full=full, profile=folder and str(folder))
+            warm = timed_cells(number, cache, full=full, profile=folder and str(folder),
+                               sample=sample)
         wall = sum(c[1] for c in warm["cells"])
         cpu = sum(c[2] for c in warm["cells"])
         sums["wall"] += wall
@@ -206,15 +290,54 @@ def cells_report(numbers, *, full=False, top=5, profile=None):
               f"{warm['kernel_start']:.1f} s; nbclient in all {warm['total']:.1f} s", flush=True)
         for index, w, c, line in sorted(warm["cells"], key=lambda r: -r[2])[:top]:
             print(f"    cell {index:3d}: {w:6.2f} s wall {c:6.2f} s CPU  {line}")
+        if sample:
+            counts = warm["samples"]
+            n = sum(counts.values()) or 1
+            for label, k in sorted(counts.items(), key=lambda kv: -kv[1]):
+                shares[label] = shares.get(label, 0.0) + k / n * cpu
+            print("    spent on (share of the samples): " + ", ".join(
+                f"{label} {100 * k / n:.0f} %" for label, k in
+                sorted(counts.items(), key=lambda kv: -kv[1])), flush=True)
         every += [(number, *cell) for cell in warm["cells"]]
     print(f"all: cells {sums['wall']:.1f} s wall / {sums['cpu']:.1f} s CPU, kernel starts "
           f"{sums['start']:.1f} s")
+    if shares:
+        print("all: the cells' CPU by what the kernel was doing (each notebook's samples "
+              "weighted by its CPU): " + ", ".join(
+                  f"{label} {sec:.1f} s" for label, sec in sorted(shares.items(),
+                                                                  key=lambda kv: -kv[1])))
     if len(numbers) == len(MODULES):
         print(f"all nine notebooks ({mode}) <= 60 s of compute on a warm cache: "
               f"{sums['cpu'] <= 60}")
     print(f"the {top * 2} slowest cells (CPU):")
     for number, index, w, c, line in sorted(every, key=lambda r: -r[3])[:top * 2]:
         print(f"  {number} cell {index:3d}: {w:6.2f} s wall {c:6.2f} s CPU  {line}")
+
+
+INLINE_LINE = "pp.plots.inline_figures()"
+"""The setup line of every notebook that draws its figures on ppbook's canvas."""
+
+
+def compare_inline(numbers, *, full=False, repeats=2):
+    """Print, per notebook, its warm cells' CPU with and without its :data:`INLINE_LINE` (the
+    two alternating, ``repeats`` each, the least of each cell's times summed) and the ratio."""
+    mode = "full mode" if full else "PPBOOK_FAST=1"
+    print(f"warm cache, {mode}: cells' CPU without / with {INLINE_LINE} (least of {repeats} "
+          f"alternating runs per cell)")
+    totals = [0.0, 0.0]
+    for number in numbers:
+        with tempfile.TemporaryDirectory(prefix="bench-notebooks-") as cache:
+            timed_cells(number, cache, full=full)                 # fills the cache
+            runs = {INLINE_LINE: [], None: []}
+            for k in range(repeats):
+                for without in ((INLINE_LINE, None) if k % 2 == 0 else (None, INLINE_LINE)):
+                    runs[without].append([c[2] for c in timed_cells(
+                        number, cache, full=full, without=without)["cells"]])
+        plain, ours = (sum(min(cell) for cell in zip(*runs[w])) for w in (INLINE_LINE, None))
+        totals[0] += plain
+        totals[1] += ours
+        print(f"{number}: {plain:6.1f} s -> {ours:6.1f} s CPU ({ours / plain:.2f}x)", flush=True)
+    print(f"all: {totals[0]:.1f} s -> {totals[1]:.1f} s CPU ({totals[1] / totals[0]:.2f}x)")
 
 
 def main(argv=None):
@@ -234,10 +357,22 @@ def main(argv=None):
                       help="--cells: write each warm cell's cProfile statistics to "
                            "PROFILE/NN/cellKKK.prof")
     args.add_argument("--top", type=int, default=5, help="--cells: slowest cells shown per notebook")
+    args.add_argument("--sample", action="store_true",
+                      help="--cells: sample the kernel's stack every 5 ms and print what its "
+                           "cells spent their time on (imports, numba, figures, checks, ...)")
+    args.add_argument("--compare-inline", nargs="*", default=None,
+                      help="each notebook's warm cells' CPU with and without its "
+                           "inline_figures() line, alternating (no number: all nine)")
+    args.add_argument("--repeats", type=int, default=2, help="--compare-inline: runs of each")
     opts = args.parse_args(argv)
+    if opts.compare_inline is not None:
+        compare_inline(opts.compare_inline or [m[1:3] for m in MODULES], full=opts.full,
+                       repeats=opts.repeats)
+        return
     if opts.cells is not None:
         numbers = opts.cells or [m[1:3] for m in MODULES]
-        cells_report(numbers, full=opts.full, top=opts.top, profile=opts.profile)
+        cells_report(numbers, full=opts.full, top=opts.top, profile=opts.profile,
+                     sample=opts.sample)
         return
     modules = [m for m in MODULES if not opts.modules or any(m.startswith(p) for p in opts.modules)]
     total = {"cold": 0.0, "warm": 0.0}
