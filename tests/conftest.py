@@ -1,10 +1,13 @@
-"""Shared pytest set-up: a headless matplotlib backend, one study cache for the whole run, the
-xdist schedule (longest first, a module's shared fixture built once) and the optional
-../shared/realdata."""
+"""Shared pytest set-up: a headless matplotlib backend, one study cache for the whole run, numba's
+kernels compiled once before the workers start, the xdist schedule (longest first, a module's
+shared fixture built once) and the optional ../shared/realdata."""
 
 from __future__ import annotations
 
 import os
+import subprocess
+import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -22,6 +25,50 @@ def pytest_configure(config):
     cache = getattr(config, "cache", None)
     if cache is not None and not os.environ.get("PPBOOK_CACHE"):
         os.environ["PPBOOK_CACHE"] = str(cache.mkdir("ppbook-studies"))
+    _compile_kernels_once(config)
+
+
+def _kernels_are_cold() -> bool:
+    """True when numba's on-disk cache holds no compiled version of one of ppbook's kernels
+    (the planner's search, the detection, the compiled loop) for its current source."""
+    try:
+        import numba
+
+        from ppbook import _detect, _search, _tracking
+        from ppbook.kernels import cache_is_cold
+    except ImportError:
+        return False
+    return any(cache_is_cold(f) for module in (_search, _detect, _tracking)
+               for f in vars(module).values()
+               if isinstance(f, numba.core.registry.CPUDispatcher)
+               and f.targetoptions.get("inline") != "always")     # inlined: never cached alone
+
+
+def _compile_kernels_once(config) -> None:
+    """On a cold numba cache (a fresh clone, an edited kernel), compile every kernel once with
+    ``ppbook warmup`` before the xdist workers start: otherwise each worker, and each process
+    pool a study starts, compiles them again (some 25 s of CPU each). Only in the controller, for
+    a run over a folder (the whole suite, the core tests), not for one test file."""
+    if (hasattr(config, "workerinput") or config.option.collectonly
+            or not any(Path(str(a).split("::")[0]).is_dir() for a in config.args)
+            or not _kernels_are_cold()):
+        return
+    start = time.perf_counter()
+    done = subprocess.run([sys.executable, "-m", "ppbook", "warmup", "--quiet"],
+                          capture_output=True, text=True)
+    seconds = time.perf_counter() - start
+    config.stash[_WARMUP] = (f"ppbook: numba's cold cache filled once by `ppbook warmup` before the "
+                             f"tests ({seconds:.0f} s)" if done.returncode == 0 else
+                             f"ppbook: `ppbook warmup` failed before the tests (each process "
+                             f"compiles instead): {done.stderr.strip().splitlines()[-1:]}")
+
+
+_WARMUP = pytest.StashKey[str]()
+
+
+def pytest_report_header(config):
+    """The compile-once line, when the kernels were compiled before the tests."""
+    return config.stash.get(_WARMUP, None)
 
 
 @pytest.hookimpl(hookwrapper=True)

@@ -262,7 +262,21 @@ def _call(fn, args):
 
 
 def _generated(exercise: Exercise, limit: int) -> list[tuple]:
-    """Up to ``limit`` argument tuples from the exercise's strategy (fixed seed)."""
+    """Up to ``limit`` argument tuples from the exercise's strategy (fixed seed: the same tuples
+    every call, so hypothesis draws them once per strategy and process; each call gets its own
+    copies, which a student's function may change)."""
+    import copy
+
+    key = (exercise.strategy, limit)
+    if key not in _DRAWN:
+        _DRAWN[key] = tuple(_draw(exercise, limit))
+    return copy.deepcopy(list(_DRAWN[key]))
+
+
+_DRAWN: dict = {}
+
+
+def _draw(exercise: Exercise, limit: int) -> list[tuple]:
     from hypothesis import HealthCheck, given, settings
 
     found: list[tuple] = []
