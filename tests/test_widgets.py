@@ -84,10 +84,16 @@ def _all_explorers():
     }
 
 
-def test_every_slider_has_a_unit_and_a_default_inside_its_range_and_room_to_move():
+@pytest.fixture(scope="module")
+def all_explorers():
+    """The explorers of :func:`_all_explorers`, built once for the tests that only read them."""
+    return _all_explorers()
+
+
+def test_every_slider_has_a_unit_and_a_default_inside_its_range_and_room_to_move(all_explorers):
     from ppbook.widgets import _common
 
-    for name, box in _all_explorers().items():
+    for name, box in all_explorers.items():
         assert box.last_error is None, name
         for key, w in box.controls.items():
             if not hasattr(w, "step"):
@@ -98,13 +104,13 @@ def test_every_slider_has_a_unit_and_a_default_inside_its_range_and_room_to_move
             assert w.style.description_width == _common.DESCRIPTION_WIDTH, (name, key)
 
 
-def test_explorer_figures_are_shown_at_their_own_pixel_size_and_fit_the_window():
+def test_explorer_figures_are_shown_at_their_own_pixel_size_and_fit_the_window(all_explorers):
     from PIL import Image
     import io
 
     from ppbook.widgets import _common
 
-    for name, box in _all_explorers().items():
+    for name, box in all_explorers.items():
         for image in box.figures.children:
             png = Image.open(io.BytesIO(bytes(image.value)))
             width, height = (int(image.layout.width[:-2]), int(image.layout.height[:-2]))
