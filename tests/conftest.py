@@ -50,8 +50,7 @@ def _compile_kernels_once(config) -> None:
     pool a study starts, compiles them again (some 25 s of CPU each). Only in the controller, for
     a run over a folder (the whole suite, the core tests), not for one test file."""
     if (hasattr(config, "workerinput") or config.option.collectonly
-            or not any(Path(str(a).split("::")[0]).is_dir() for a in config.args)
-            or not _kernels_are_cold()):
+            or not any(_is_folder(config, a) for a in config.args) or not _kernels_are_cold()):
         return
     start = time.perf_counter()
     done = subprocess.run([sys.executable, "-m", "ppbook", "warmup", "--quiet"],
@@ -60,10 +59,16 @@ def _compile_kernels_once(config) -> None:
     config.stash[_WARMUP] = (f"ppbook: numba's cold cache filled once by `ppbook warmup` before the "
                              f"tests ({seconds:.0f} s)" if done.returncode == 0 else
                              f"ppbook: `ppbook warmup` failed before the tests (each process "
-                             f"compiles instead): {done.stderr.strip().splitlines()[-1:]}")
+                             f"compiles instead): {(done.stderr.strip().splitlines() or ['no output'])[-1]}")
 
 
 _WARMUP = pytest.StashKey[str]()
+
+
+def _is_folder(config, arg) -> bool:
+    """True when the command-line (or ``testpaths``) argument ``arg`` names a folder."""
+    path = Path(str(arg).split("::")[0])
+    return any((base / path).is_dir() for base in (config.invocation_params.dir, config.rootpath))
 
 
 def pytest_report_header(config):
