@@ -29,19 +29,13 @@ def pytest_configure(config):
 
 
 def _kernels_are_cold() -> bool:
-    """True when numba's on-disk cache holds no compiled version of one of ppbook's kernels
-    (the planner's search, the detection, the compiled loop) for its current source."""
+    """True when numba's on-disk cache lacks one of ppbook's kernels (:func:`ppbook.kernels.any_cold`)."""
     try:
-        import numba
+        from ppbook.kernels import any_cold
 
-        from ppbook import _detect, _search, _tracking
-        from ppbook.kernels import cache_is_cold
+        return any_cold()
     except ImportError:
         return False
-    return any(cache_is_cold(f) for module in (_search, _detect, _tracking)
-               for f in vars(module).values()
-               if isinstance(f, numba.core.registry.CPUDispatcher)
-               and f.targetoptions.get("inline") != "always")     # inlined: never cached alone
 
 
 def _compile_kernels_once(config) -> None:

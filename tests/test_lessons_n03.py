@@ -297,6 +297,13 @@ def test_any_grid_case_inside_the_condition_is_avoided(b_cells, d_cells):
     _rejoined_and_reached(run)
 
 
+def _inside_the_condition(b, alpha_deg, frac):
+    """The d [m] a fraction ``frac`` of the way from 1 cm past the condition's least d to 3.3 m
+    (inside the lidar's 3.5 m); None when that least d is beyond 3.3 m."""
+    d_min = float(n03.min_detect_distance(b, math.radians(alpha_deg))) + 0.01
+    return d_min + frac * (3.3 - d_min) if d_min < 3.3 else None
+
+
 # derandomized: the same draws every run, since a random draw can land in the one known
 # counterexample region, which test_known_ppbook_failure_at_the_window_edge carries
 @settings(max_examples=10, deadline=None, suppress_health_check=[HealthCheck.too_slow],
@@ -307,9 +314,8 @@ def test_other_front_windows_inside_the_condition(alpha_deg, b, frac):
     """Window half-widths 30..60° and d with d·tan(alpha) − b > 0.5 m (up to 3.3 m, inside the
     lidar's 3.5 m): avoided, rejoined, goal reached (ppbook's default rules); except the known
     counterexample region of :func:`test_known_ppbook_failure_at_the_window_edge`."""
-    d_min = float(n03.min_detect_distance(b, math.radians(alpha_deg))) + 0.01
-    assume(d_min < 3.3)
-    d = d_min + frac * (3.3 - d_min)
+    d = _inside_the_condition(b, alpha_deg, frac)
+    assume(d is not None)
     assert n03.margin(d, b, math.radians(alpha_deg)) > 0.5
     _rejoined_and_reached(n03.simulate_case(b, d, alpha_deg=alpha_deg, variant="ppbook"))
 
@@ -325,8 +331,7 @@ def test_known_ppbook_failure_at_the_window_edge(alpha_deg, frac):
     three only. The run ends in a stated stop without contact; once the replanner goes round
     them, this test fails and must go."""
     b = 1.0
-    d_min = float(n03.min_detect_distance(b, math.radians(alpha_deg))) + 0.01
-    d = d_min + frac * (3.3 - d_min)
+    d = _inside_the_condition(b, alpha_deg, frac)
     assert n03.margin(d, b, math.radians(alpha_deg)) > 0.5
     run = n03.simulate_case(b, d, alpha_deg=alpha_deg, variant="ppbook")
     assert run.metrics["stop_reason"] == "no_opening" and not run.metrics["collided"]

@@ -37,6 +37,28 @@ def cache_is_cold(dispatcher) -> bool:
         return False
 
 
+#: the modules whose numba kernels are compiled at import (the lidar's are made on first use)
+KERNEL_MODULES = ("_search", "_detect", "_tracking")
+
+
+def any_cold() -> bool:
+    """True when one of the kernels of :data:`KERNEL_MODULES` will compile on its first call
+    (:func:`cache_is_cold`): a fresh install, or a kernel's source edited since it was cached.
+
+    Returns
+    -------
+    bool
+    """
+    import importlib
+
+    import numba
+
+    return any(cache_is_cold(f) for name in KERNEL_MODULES
+               for f in vars(importlib.import_module(f"ppbook.{name}")).values()
+               if isinstance(f, numba.core.registry.CPUDispatcher)
+               and f.targetoptions.get("inline") != "always")     # inlined: never cached alone
+
+
 def note_if_compiling(*dispatchers) -> bool:
     """Print :data:`COMPILING_NOTE` once per process, when one of ``dispatchers`` is about to compile.
 
